@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.18)
+project(shape_manifold VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHAPE_MANIFOLD_BUILD_PYTHON "Build the Python module" ON)
+option(SHAPE_MANIFOLD_BUILD_TESTS "Build the C++ tests" ON)
+option(SHAPE_MANIFOLD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(native)
+if(SHAPE_MANIFOLD_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()
+if(SHAPE_MANIFOLD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/native)
+endif()
+if(SHAPE_MANIFOLD_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,6 @@
+add_executable(reconstruction_benchmark
+  reconstruction_benchmark.cpp
+  benchmark_meshes.cpp
+)
+target_include_directories(reconstruction_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reconstruction_benchmark PRIVATE shape_manifold_core)

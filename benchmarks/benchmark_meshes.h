@@ -1,0 +1,29 @@
+#pragma once
+// Pose sets for the benchmarks: a folder of keyframe files read in name order, and midpoint
+// refinement of a whole set with one shared topology (for meshes larger than the shared data).
+
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/mesh_io.h"
+
+#include <string>
+#include <vector>
+
+namespace shape_manifold::benchmarks {
+
+struct PoseSet {
+  std::string name;
+  std::vector<int> corner_vertices, polygon_sizes;
+  RowMatrix poses;  // n x 3#V
+  int vertex_count() const { return static_cast<int>(poses.cols() / 3); }
+};
+
+// Every .obj/.off/.ply file in `folder` (name order, files whose name starts with '_' or contains
+// "reference" skipped: those are rest shapes, not poses). Throws std::invalid_argument if the folder
+// holds no poses or they disagree in vertex count.
+PoseSet read_pose_set(const std::string& name, const std::string& folder);
+
+// Splits every triangle into four at its edge midpoints, the same way for every pose.
+// Requires a triangle mesh (polygon sizes all 3).
+PoseSet refine_midpoints(const PoseSet& set);
+
+}  // namespace shape_manifold::benchmarks

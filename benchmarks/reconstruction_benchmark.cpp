@@ -1,0 +1,152 @@
+// Speed and fidelity of features -> mesh reconstruction on a real pose set, printed as a table.
+//
+//   reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N]
+//
+// FOLDER holds the poses of one character (../shared/datasets/<set>); --refine splits every triangle
+// into four N times (one shared topology) for larger meshes. The sequence blends the features of the
+// first two poses over --frames frames, each placed on the vertex-space blend: the situation of a bake.
+// Run one set per process so that the peak memory printed belongs to that set.
+
+#include "benchmark_meshes.h"
+
+#include "shape_manifold/mesh_reconstruction.h"
+#include "shape_manifold/rigid_alignment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace shape_manifold;
+
+namespace {
+
+struct Arguments {
+  std::string folder;
+  int refine = 0;
+  int frames = 30;
+  int accurate_frames = 3;
+};
+
+Arguments parse(int argc, char** argv) {
+  Arguments args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    auto value = [&]() {
+      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
+      return std::atoi(argv[++i]);
+    };
+    if (flag == "--refine") args.refine = value();
+    else if (flag == "--frames") args.frames = std::max(2, value());
+    else if (flag == "--accurate-frames") args.accurate_frames = std::max(0, value());
+    else args.folder = flag;
+  }
+  if (args.folder.empty()) throw std::invalid_argument("usage: reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N]");
+  return args;
+}
+
+double milliseconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
+double peak_memory_megabytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
+  }
+  return 0.0;
+}
+
+Eigen::Map<const Points> pose(const RowMatrix& poses, Eigen::Index j, int vertex_count) {
+  return Eigen::Map<const Points>(poses.row(j).data(), vertex_count, 3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Arguments args = parse(argc, argv);
+  std::string name = args.folder.substr(args.folder.find_last_of('/', args.folder.size() - 2) + 1);
+  if (!name.empty() && name.back() == '/') name.pop_back();
+  benchmarks::PoseSet set = benchmarks::read_pose_set(name, args.folder);
+  for (int r = 0; r < args.refine; ++r) set = benchmarks::refine_midpoints(set);
+  const int V = set.vertex_count();
+  const MeshTopology topology = MeshTopology::from_polygons(V, set.corner_vertices, set.polygon_sizes);
+  const RowMatrix keyframes = pose_features(topology, set.poses.topRows(2));
+  const double diagonal = bounding_box_diagonal(pose(set.poses, 0, V));
+  std::printf("set %s%s: %d vertices, %d triangles, %d poses\n", name.c_str(),
+              args.refine ? (" refined x" + std::to_string(args.refine)).c_str() : "", V,
+              topology.triangle_count(), static_cast<int>(set.poses.rows()));
+
+  auto start = std::chrono::steady_clock::now();
+  Reconstructor fast(topology);
+  std::printf("  setup (connectivity analysis and factorisations)  %9.1f ms\n", milliseconds_since(start));
+
+  double worst_pose_error = 0.0;
+  const RowMatrix all_features = pose_features(topology, set.poses);
+  for (Eigen::Index j = 0; j < set.poses.rows(); ++j) {
+    const ReconstructionResult result = fast.reconstruct(all_features.row(j).transpose(), pose(set.poses, j, V));
+    worst_pose_error = std::max(worst_pose_error, max_distance_after_alignment(result.positions, pose(set.poses, j, V)) / diagonal);
+  }
+  std::printf("  poses reproduced: max vertex error / bbox diagonal  %9.2e\n", worst_pose_error);
+
+  // The sequence: features and vertex-space references blended from pose 0 to pose 1.
+  RowMatrix features(args.frames, keyframes.cols()), references(args.frames, set.poses.cols());
+  for (int f = 0; f < args.frames; ++f) {
+    const double w = static_cast<double>(f) / (args.frames - 1);
+    features.row(f) = (1 - w) * keyframes.row(0) + w * keyframes.row(1);
+    references.row(f) = (1 - w) * set.poses.row(0) + w * set.poses.row(1);
+  }
+  std::vector<double> times, energies_fast;
+  std::vector<Points> fast_frames;
+  int repaired = 0;
+  for (int f = 0; f < args.frames; ++f) {
+    start = std::chrono::steady_clock::now();
+    ReconstructionResult result = fast.reconstruct(features.row(f).transpose(), pose(references, f, V));
+    times.push_back(milliseconds_since(start));
+    energies_fast.push_back(result.report.energy);
+    repaired = std::max(repaired, result.report.repaired_triangles);
+    fast_frames.push_back(std::move(result.positions));
+  }
+  std::printf("  fast, one thread: median %.1f ms, max %.1f ms per frame (%d frames; repaired triangles <= %d)\n",
+              median(times), *std::max_element(times.begin(), times.end()), args.frames, repaired);
+  start = std::chrono::steady_clock::now();
+  const SequenceResult parallel = reconstruct_sequence(fast, features, references);
+  const double parallel_ms = milliseconds_since(start);
+  std::printf("  fast, all cores: %d frames in %.0f ms = %.1f ms per frame\n", args.frames, parallel_ms, parallel_ms / args.frames);
+
+  if (args.accurate_frames > 0) {
+    ReconstructionOptions options;
+    options.mode = ReconstructionMode::Accurate;
+    Reconstructor accurate(topology, options);
+    std::vector<double> accurate_times, distances, energy_ratio;
+    int iterations = 0, unconverged = 0;
+    for (int k = 0; k < args.accurate_frames; ++k) {
+      const int f = (k + 1) * (args.frames - 1) / (args.accurate_frames + 1);
+      start = std::chrono::steady_clock::now();
+      const ReconstructionResult result = accurate.reconstruct(features.row(f).transpose(), pose(references, f, V), false);
+      accurate_times.push_back(milliseconds_since(start));
+      iterations = std::max(iterations, result.report.shell_iterations);
+      unconverged += result.report.converged ? 0 : 1;
+      distances.push_back(max_distance_after_alignment(fast_frames[f], result.positions) / diagonal);
+      std::printf("  frame %2d: shell energy fast %.4g, accurate %.4g; fast-accurate max vertex distance / diagonal %.3g\n",
+                  f, energies_fast[f], result.report.energy, distances.back());
+    }
+    std::printf("  accurate, one thread: median %.0f ms per frame, <= %d Levenberg-Marquardt iterations, %d of %d not converged\n",
+                median(accurate_times), iterations, unconverged, args.accurate_frames);
+  }
+  std::printf("  peak memory (VmHWM) %.0f MB\n", peak_memory_megabytes());
+  return 0;
+} catch (const std::exception& error) {
+  std::fprintf(stderr, "reconstruction_benchmark: %s\n", error.what());
+  return 1;
+}

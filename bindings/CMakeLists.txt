@@ -1,0 +1,20 @@
+# The Python extension shape_manifold._native: type conversions only, every algorithm lives in the core.
+# Built for the interpreter given as -DPython_EXECUTABLE (normally /usr/bin/python3, which Blender runs).
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+pybind11_add_module(_native
+  module.cpp
+  bind_mesh_topology.cpp
+  bind_mesh_features.cpp
+  bind_mesh_reconstruction.cpp
+  bind_shell_energy.cpp
+  bind_rigid_alignment.cpp
+  bind_mesh_io.cpp
+)
+target_link_libraries(_native PRIVATE shape_manifold_core)
+target_compile_options(_native PRIVATE -Wall -Wextra)
+# Inside the package, so that `import shape_manifold` finds it with python/ on sys.path, no install step.
+set_target_properties(_native PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_SOURCE_DIR}/python/shape_manifold")

@@ -1,0 +1,24 @@
+#pragma once
+/// @file bindings.h
+/// One registration function per concept of the core; module.cpp calls them in dependency order
+/// (a type must be registered before a function uses it as a default argument).
+
+#include <pybind11/pybind11.h>
+
+namespace shape_manifold::bindings {
+
+/// MeshTopology, EdgeKind and TopologyReport.
+void bind_mesh_topology(pybind11::module_& module);
+/// dihedral_angle, mesh_features and pose_features.
+void bind_mesh_features(pybind11::module_& module);
+/// ReconstructionMode, ReconstructionOptions, ReconstructionReport, Reconstructor, reconstruct_mesh
+/// and reconstruct_sequence.
+void bind_mesh_reconstruction(pybind11::module_& module);
+/// shell_energy.
+void bind_shell_energy(pybind11::module_& module);
+/// RigidMotion, fit_rigid_motion, align_pieces, max_distance_after_alignment and bounding_box_diagonal.
+void bind_rigid_alignment(pybind11::module_& module);
+/// read_mesh and write_obj.
+void bind_mesh_io(pybind11::module_& module);
+
+}  // namespace shape_manifold::bindings

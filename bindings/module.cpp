@@ -1,0 +1,22 @@
+/// @file module.cpp
+/// The extension module shape_manifold._native. Import it through the package `shape_manifold`.
+///
+/// Errors: the core throws std::invalid_argument for bad input and std::runtime_error when a solve
+/// or a file write fails. pybind11's built-in translation already raises ValueError and RuntimeError
+/// for exactly these (tests/python/test_errors.py checks both), so no translator is registered here.
+
+#include "bindings.h"
+
+PYBIND11_MODULE(_native, module) {
+  using namespace shape_manifold::bindings;
+  module.doc() =
+      "Shape Manifold core: mesh topology, edge-length and dihedral-angle features, reconstruction of "
+      "meshes from (blended) features, shell energy, rigid alignment and mesh files. Arrays are numpy "
+      "arrays: positions (#V, 3) float, features (2#E,) float (angles then lengths), indices int.";
+  bind_mesh_topology(module);
+  bind_mesh_features(module);
+  bind_mesh_reconstruction(module);
+  bind_shell_energy(module);
+  bind_rigid_alignment(module);
+  bind_mesh_io(module);
+}

@@ -1,0 +1,46 @@
+#pragma once
+/// @file mesh_features.h
+/// Shape features of a pose (paper section 3): the dihedral angle and the length of every edge,
+/// stacked as Phi = (Theta, L), a point of the 2|E|-dimensional shape space.
+
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+namespace shape_manifold {
+
+/// Row-major matrix, one pose or one feature vector per row (numpy's (n, ...) layout).
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Signed dihedral angle (radians, in (-pi, pi]) between the triangles of an interior edge: the angle
+/// that turns the normal of edge_triangles(e, 0) into the normal of edge_triangles(e, 1) about the
+/// edge direction. 0 means flat; convex folds (outward normals) are positive. Degenerate triangles
+/// give 0. Boundary, seam and non-manifold edges have no angle and return 0.
+/// @param positions #V x 3 vertex positions.
+/// @throws std::invalid_argument for an edge index outside [0, #E) or positions of the wrong size.
+double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge);
+
+/// Feature vector of one pose: a 2|E| vector, angles (radians) of edges 0..#E-1 first, then their
+/// lengths (the units of the positions). Edges without an angle hold 0 there.
+/// @param positions #V x 3 vertex positions.
+/// @throws std::invalid_argument if positions has other than topology.vertex_count() rows or holds a
+///         NaN or an infinite coordinate.
+Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<const Points>& positions);
+
+/// Feature vectors of a stack of poses, n x 2|E|, with each edge's angle unwrapped across the poses:
+/// the n values are shifted by multiples of 2 pi onto the shortest arc of the circle that holds them
+/// all, so that no blend of them jumps by 2 pi (an angle near +-pi in one pose and its wrapped twin in
+/// another stay neighbours).
+/// @param poses n x 3#V, row j the #V x 3 positions of pose j flattened row-major.
+/// @throws std::invalid_argument if n < 1, the width is not 3 * vertex_count(), or a coordinate is
+///         NaN or infinite (the message names the pose).
+RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& poses);
+
+/// Unwraps each column of `angles` (n x m, radians) in place onto the shortest arc holding its values;
+/// the arc is then shifted by 2 pi k so that its middle lies in (-pi, pi].
+void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles);
+
+/// Throws std::invalid_argument naming `what` if `values` holds a NaN or an infinite entry.
+void require_finite(const Eigen::Ref<const RowMatrix>& values, const char* what);
+
+}  // namespace shape_manifold

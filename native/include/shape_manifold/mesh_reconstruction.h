@@ -1,0 +1,127 @@
+#pragma once
+/// @file mesh_reconstruction.h
+/// Features -> mesh (paper section 4.3.2): vertex positions whose edge lengths and dihedral angles
+/// match a feature vector, which may be any blend sum_j c_j F_j of keyframe features and so need not
+/// be exactly realisable.
+///
+/// Fast mode (interactive): triangle shapes from the lengths (repaired where a blend breaks a
+/// triangle inequality), one rotation per triangle from a sparse least-squares frame solve whose
+/// neighbours differ by the dihedral angles (Wang, Liu and Tong 2012), and positions from a Poisson
+/// solve whose matrix depends only on connectivity and is factored once. Rotations never blend, so
+/// parts that turn by 180 degrees or more between keyframes do not collapse.
+/// Accurate mode: the fast result, then Levenberg-Marquardt on the discrete-shell energy (see
+/// shell_energy.h) until it converges.
+/// Both place the result by a weighted rigid fit of each connected piece onto a reference the caller
+/// gives, normally the vertex-space blend sum_j c_j X_j.
+
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace shape_manifold {
+
+/// Which solver a reconstruction runs.
+enum class ReconstructionMode {
+  Fast,      ///< frames and Poisson solves only: for live preview
+  Accurate,  ///< then Levenberg-Marquardt on the shell energy to convergence: for baking
+};
+
+/// Settings of a reconstruction.
+struct ReconstructionOptions {
+  /// Solver: Fast for interactive use, Accurate for final frames.
+  ReconstructionMode mode = ReconstructionMode::Fast;
+  /// Weight mu of bending against stretching in the shell energy (accurate mode and reported energy).
+  double bending_weight = 1.0;
+  /// Most Levenberg-Marquardt iterations in accurate mode.
+  int max_shell_iterations = 100;
+  /// Accurate mode stops when an iteration lowers the energy by less than this fraction of it.
+  double shell_tolerance = 1e-6;
+  /// Thinnest triangle allowed, as height over longest side; blended lengths that break a triangle
+  /// inequality (or come thinner than this) are repaired to it.
+  double min_relative_height = 1e-4;
+  /// #V non-negative weights of the rigid fit onto the reference; empty: every vertex weighs 1.
+  Eigen::VectorXd placement_weights;
+};
+
+/// What a reconstruction did and how well its result fits the features.
+struct ReconstructionReport {
+  double energy = 0.0;                     ///< shell energy of the result against the features
+  double max_relative_length_error = 0.0;  ///< max over edges of |l - L| / L
+  int shell_iterations = 0;                ///< Levenberg-Marquardt iterations (accurate mode)
+  int repaired_triangles = 0;              ///< triangles whose target lengths had to be repaired
+  bool warm_started = false;               ///< accurate mode: started from the previous frame's result
+  bool converged = true;                   ///< accurate mode: the energy met its tolerance
+};
+
+/// Positions and report of one reconstruction.
+struct ReconstructionResult {
+  Points positions;  ///< #V x 3, in the reference's space
+  ReconstructionReport report;
+};
+
+namespace detail {
+struct ReconstructionSystem;
+struct ReconstructionWorkspace;
+}  // namespace detail
+
+/// Stateful reconstruction for one connectivity: factors what depends only on connectivity once,
+/// analyses the sparsity of what changes per frame once, and keeps the last frame's result to
+/// warm-start the accurate mode along a sequence. Copies share the factorisation
+/// (cheap) and have their own warm state, so each thread of a parallel bake uses its own copy.
+class Reconstructor {
+ public:
+  /// @throws std::invalid_argument if placement_weights has the wrong size or a negative entry.
+  explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
+  Reconstructor(const Reconstructor& other);
+  Reconstructor& operator=(const Reconstructor& other);
+  Reconstructor(Reconstructor&&) noexcept;
+  Reconstructor& operator=(Reconstructor&&) noexcept;
+  ~Reconstructor();
+
+  /// Reconstructs one frame.
+  /// @param features 2#E feature vector (angles, then lengths), e.g. sum_j c_j F_j.
+  /// @param reference #V x 3 positions to place the result on (per piece) and to give loose vertices.
+  /// @param warm_start accurate mode: start from the previous call's result when its energy for
+  ///        these features is lower than the fast result's (fast mode is a direct solve and needs
+  ///        no start).
+  /// @throws std::invalid_argument on wrong sizes or non-finite input; std::runtime_error if a solve fails.
+  ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
+                                   const Eigen::Ref<const Points>& reference, bool warm_start = true);
+
+  /// Forgets the previous solution: the next frame starts cold.
+  void reset_warm_start();
+
+  /// The connectivity this reconstructor was built for.
+  const MeshTopology& topology() const;
+  /// The options in force.
+  const ReconstructionOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const detail::ReconstructionSystem> system_;
+  std::unique_ptr<detail::ReconstructionWorkspace> workspace_;
+  ReconstructionOptions options_;
+};
+
+/// One-shot reconstruction of one frame: see Reconstructor::reconstruct().
+ReconstructionResult reconstruct_mesh(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
+                                      const Eigen::Ref<const Points>& reference, const ReconstructionOptions& options = {});
+
+/// Positions and reports of a reconstructed sequence.
+struct SequenceResult {
+  RowMatrix positions;                        ///< m x 3#V, each row a frame's #V x 3 flattened row-major
+  std::vector<ReconstructionReport> reports;  ///< m, one per frame
+};
+
+/// Reconstructs a sequence on several threads, each warm-starting along its own contiguous run of
+/// frames with a copy of `prototype` (its options; its factorisations are shared).
+/// @param features m x 2#E, one frame per row; @param references m x 3#V, each row the #V x 3
+/// reference of a frame flattened row-major; @param threads 0 for all hardware threads.
+/// @throws std::invalid_argument on mismatched sizes or non-finite input.
+SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen::Ref<const RowMatrix>& features,
+                               const Eigen::Ref<const RowMatrix>& references, int threads = 0);
+
+}  // namespace shape_manifold

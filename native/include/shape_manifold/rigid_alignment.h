@@ -1,0 +1,46 @@
+#pragma once
+/// @file rigid_alignment.h
+/// Weighted rigid fits (Kabsch) that place a reconstructed frame onto a reference, one connected piece
+/// at a time, so that a sequence neither jumps nor drifts.
+
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace shape_manifold {
+
+/// Proper rigid motion x -> rotation * x + translation.
+struct RigidMotion {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< 3 x 3, orthonormal, determinant +1
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   ///< 3, units of the positions
+};
+
+/// The proper rigid motion minimising sum_i w_i |R source_i + t - target_i|^2 over the listed rows.
+/// A degenerate target (all points on a line or one point) still returns a proper rotation; zero total
+/// weight returns the identity.
+/// @param source, target #V x 3 positions; @param weights #V non-negative weights, or empty for all 1;
+/// @param rows the row indices that take part (all rows when empty).
+/// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size or a row
+///         index out of range.
+RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
+                             const Eigen::Ref<const Eigen::VectorXd>& weights,
+                             const std::vector<int>& rows = {});
+
+/// Moves each connected piece of `positions` (#V x 3) by its own rigid fit onto `reference` (#V x 3);
+/// loose vertices (on no face) take the reference position. @param weights #V or empty (all 1).
+/// @throws std::invalid_argument on mismatched row counts or negative weights.
+void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
+                  const Eigen::Ref<const Points>& reference, const Eigen::Ref<const Eigen::VectorXd>& weights);
+
+/// Largest vertex distance between `a` and `b` (#V x 3 each) after the best rigid fit of a onto b:
+/// the error measure of a reconstruction. @throws std::invalid_argument on mismatched row counts or
+/// a NaN or infinite coordinate.
+double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b);
+
+/// Length of the diagonal of the axis-aligned bounding box of #V x 3 positions (0 for none).
+/// @throws std::invalid_argument on a NaN or infinite coordinate.
+double bounding_box_diagonal(const Eigen::Ref<const Points>& positions);
+
+}  // namespace shape_manifold

@@ -1,0 +1,66 @@
+#pragma once
+/// @file shell_energy.h
+/// Discrete-shell energy of a mesh against target features (Froehlich and Botsch 2011): the measure
+/// of how well positions realise a (possibly blended, not exactly realisable) feature vector, and the
+/// objective of the accurate reconstruction mode (paper section 4.3.2).
+///
+///   E(x) = sum_e a_e (l_e(x) - L_e)^2 + mu sum_{interior e} b_e (theta_e(x) - Theta_e)^2,
+///   a_e = 1 / L_e^2,  b_e = L_e^2 / A_e,  A_e = (|T1| + |T2|) / 3 of the target triangles,
+/// with the angle difference wrapped into (-pi, pi]. Both terms are scale-free.
+
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace shape_manifold {
+
+/// One residual of the energy and its gradient with respect to the (2 or 4) vertices it involves.
+struct ResidualGradient {
+  std::array<int, 4> vertices{};                 ///< vertex indices; the first `count` are used
+  std::array<Eigen::Vector3d, 4> gradient{};     ///< d residual / d position of each vertex
+  int count = 0;                                 ///< 2 for a length residual, 4 for a bending one
+};
+
+/// The energy for one target feature vector, with its weights precomputed.
+class ShellEnergy {
+ public:
+  /// @param features 2#E target feature vector (angles, then lengths; see mesh_features()).
+  /// @param bending_weight mu >= 0.
+  /// @param min_relative_height triangle repair threshold used for the target areas.
+  /// @throws std::invalid_argument on a feature vector of the wrong size, a NaN or infinite entry, or a
+  ///         negative bending weight.
+  ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
+              double bending_weight = 1.0, double min_relative_height = 1e-4);
+
+  /// Number of residuals: #E length terms then one bending term per interior edge.
+  int residual_count() const { return static_cast<int>(weights_.size()); }
+
+  /// E(x) for #V x 3 positions.
+  double value(const Eigen::Ref<const Points>& positions) const;
+
+  /// Weighted residuals r (E = |r|^2) at #V x 3 positions and, when `gradients` is not null, each
+  /// residual's gradient.
+  void linearize(const Eigen::Ref<const Points>& positions, Eigen::VectorXd& residuals,
+                 std::vector<ResidualGradient>* gradients) const;
+
+  /// Largest |l_e(x) - L_e| / L_e over the edges, for #V x 3 positions.
+  double max_relative_length_error(const Eigen::Ref<const Points>& positions) const;
+
+  /// Mean |l_e(x) - L_e| / L_e over the edges, for #V x 3 positions.
+  double mean_relative_length_error(const Eigen::Ref<const Points>& positions) const;
+
+ private:
+  const MeshTopology* topology_;
+  Eigen::VectorXd target_angles_;   // #E
+  Eigen::VectorXd target_lengths_;  // #E, floored positive
+  Eigen::VectorXd weights_;         // sqrt of a_e, then sqrt of mu b_e per interior edge
+};
+
+/// One-shot E(x): see ShellEnergy.
+double shell_energy(const MeshTopology& topology, const Eigen::Ref<const Points>& positions,
+                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight = 1.0);
+
+}  // namespace shape_manifold

@@ -1,0 +1,73 @@
+#pragma once
+// The frame solve of the reconstruction (after Wang, Liu and Tong 2012): one rotation per triangle,
+// mapping its planar local shape into space, such that neighbours across every interior edge differ by
+// the rotation that the edge's dihedral angle prescribes. Internal to the core.
+
+#include "block_cholesky.h"
+#include "local_triangles.h"
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace shape_manifold::detail {
+
+// R_f for every triangle: local coordinates (x, y, 0) -> space.
+using Frames = std::vector<Eigen::Matrix3d>;
+
+// Nearest rotation to a 3 x 3 matrix (polar decomposition; SVD where Newton's iteration cannot start).
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
+
+// Per-caller state of the frame solve: the numeric factorisation (its pattern analysed once).
+struct FrameWorkspace {
+  std::unique_ptr<BlockCholesky> connection;  // this frame's weighted connection Laplacian and factor
+};
+
+class FrameSolver {
+ public:
+  // Everything that depends on connectivity only: the dual graph of interior edges, one anchor
+  // triangle per dual component (a centre of the component), the block pattern of the connection
+  // Laplacian, and the closed edge rings around the vertices.
+  explicit FrameSolver(const MeshTopology& topology);
+
+  // Frames that best satisfy R_g = R_f T_fg over the interior edges, each anchor's frame fixed to the
+  // identity, weighted by w_e, which falls where the transitions around an end vertex of the edge do
+  // not close up (blended features that no mesh realises), so that such spots do not bend the rest:
+  // the relaxed linear least squares over 3 x 3 matrices (one sparse factorisation, its pattern
+  // analysed once), projected onto the rotations. Exact when the features are integrable.
+  void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
+             FrameWorkspace& workspace) const;
+
+  // Dual component of each triangle; triangles joined by interior edges share one.
+  const std::vector<int>& triangle_component() const { return component_; }
+  int component_count() const { return static_cast<int>(anchors_.size()); }
+
+ private:
+  void build_connection_pattern();
+  BlockCholesky::Rhs assemble(const std::vector<Eigen::Matrix3d>& transition, const Eigen::VectorXd& weights,
+                              BlockCholesky& matrix) const;
+  void build_vertex_rings(const MeshTopology& topology);
+  void transitions(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
+                   std::vector<Eigen::Matrix3d>& out) const;
+  Eigen::VectorXd consistency_weights(const std::vector<Eigen::Matrix3d>& transition) const;
+
+  std::vector<int> edges_;            // interior edges
+  std::vector<int> first_, second_;   // their triangles (forwards, backwards)
+  std::vector<int> first_side_, second_side_;
+  std::vector<int> anchors_;
+  std::vector<int> component_;
+  std::vector<int> reduced_;          // row of a triangle in the reduced Laplacian, -1 for anchors
+  int unknowns_ = 0;                  // non-anchor triangles
+  std::shared_ptr<const BlockCholesky> connection_;  // analysed pattern of the connection Laplacian
+  std::vector<std::pair<int, bool>> edge_slot_;      // per interior edge: its block (b, a), stored transposed?
+  // Closed rings of interior edges around interior vertices (CSR over vertices with a closed ring):
+  // signed steps 2 i + (0 if crossing first -> second, 1 if backwards).
+  std::vector<int> ring_offsets_, ring_steps_, ring_vertex_;
+  std::vector<std::array<int, 2>> edge_rings_;  // per interior edge: ring index of each end vertex or -1
+};
+
+}  // namespace shape_manifold::detail

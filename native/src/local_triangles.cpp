@@ -1,0 +1,51 @@
+#include "local_triangles.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shape_manifold::detail {
+
+Eigen::VectorXd floored_lengths(const Eigen::Ref<const Eigen::VectorXd>& lengths) {
+  const double mean = lengths.size() ? lengths.cwiseAbs().mean() : 1.0;
+  const double floor = 1e-6 * (mean > 0.0 ? mean : 1.0);
+  return lengths.cwiseMax(floor);
+}
+
+LocalTriangles build_local_triangles(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& lengths,
+                                     double min_relative_height) {
+  const Eigen::VectorXd sides = floored_lengths(lengths);
+  const auto& triangle_edges = topology.triangle_edges();
+  const int T = topology.triangle_count();
+  LocalTriangles local;
+  local.corners.resize(T, 6);
+  local.areas.resize(T);
+  for (int t = 0; t < T; ++t) {
+    const double l[3] = {sides[triangle_edges(t, 0)], sides[triangle_edges(t, 1)], sides[triangle_edges(t, 2)]};
+    const int m = static_cast<int>(std::max_element(l, l + 3) - l);  // side m: corner m -> corner m + 1
+    const double base = l[m];
+    const double to_first = l[(m + 2) % 3];   // corner m + 2 -> corner m
+    const double to_second = l[(m + 1) % 3];  // corner m + 1 -> corner m + 2
+    double x = (base * base + to_first * to_first - to_second * to_second) / (2.0 * base);
+    const double height_squared = to_first * to_first - x * x;
+    const double min_height = min_relative_height * base;
+    double y;
+    if (height_squared < min_height * min_height) {
+      y = min_height;  // repair: the thinnest admissible triangle with the same base
+      x = std::clamp(x, 0.0, base);
+      ++local.repaired_count;
+    } else {
+      y = std::sqrt(height_squared);
+    }
+    const int a = m, b = (m + 1) % 3, c = (m + 2) % 3;
+    local.corners(t, 2 * a) = 0.0;
+    local.corners(t, 2 * a + 1) = 0.0;
+    local.corners(t, 2 * b) = base;
+    local.corners(t, 2 * b + 1) = 0.0;
+    local.corners(t, 2 * c) = x;
+    local.corners(t, 2 * c + 1) = y;
+    local.areas[t] = 0.5 * base * y;
+  }
+  return local;
+}
+
+}  // namespace shape_manifold::detail

@@ -1,0 +1,259 @@
+#include "shape_manifold/mesh_reconstruction.h"
+
+#include "frame_solver.h"
+#include "local_triangles.h"
+#include "shape_manifold/rigid_alignment.h"
+#include "shape_manifold/shell_energy.h"
+#include "shell_solver.h"
+
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace shape_manifold {
+namespace detail {
+
+// What depends on connectivity only, shared by every copy of a Reconstructor.
+struct ReconstructionSystem {
+  explicit ReconstructionSystem(const MeshTopology& mesh) : topology(mesh), frames(topology) {
+    const int V = topology.vertex_count();
+    // Poisson solve: x_b - x_a = R_t (p_b - p_a) over every triangle side, in least squares; the first
+    // vertex of each piece is pinned, which removes the translation of that piece.
+    reduced.assign(V, -1);
+    std::vector<char> pinned(topology.report().piece_count, 0);
+    int unknowns = 0;
+    for (int v = 0; v < V; ++v) {
+      const int piece = topology.vertex_piece()[v];
+      if (piece < 0) continue;
+      if (!pinned[piece]) {
+        pinned[piece] = 1;
+        continue;
+      }
+      reduced[v] = unknowns++;
+    }
+    std::vector<Eigen::Triplet<double>> entries;
+    const auto& triangles = topology.triangles();
+    for (int t = 0; t < topology.triangle_count(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = reduced[triangles(t, k)], b = reduced[triangles(t, (k + 1) % 3)];
+        if (a >= 0) entries.emplace_back(a, a, 1.0);
+        if (b >= 0) entries.emplace_back(b, b, 1.0);
+        if (a >= 0 && b >= 0) {
+          entries.emplace_back(a, b, -1.0);
+          entries.emplace_back(b, a, -1.0);
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
+    laplacian.setFromTriplets(entries.begin(), entries.end());
+    if (unknowns > 0) {
+      poisson.compute(laplacian);
+      if (poisson.info() != Eigen::Success) throw std::runtime_error("reconstruction: Poisson factorisation failed");
+    }
+  }
+
+  MeshTopology topology;
+  FrameSolver frames;
+  std::vector<int> reduced;  // Poisson unknown of each vertex, -1 for pinned and loose vertices
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> poisson;
+};
+
+// Per-copy state: the previous solution (warm start) and the accurate mode's solver.
+struct ReconstructionWorkspace {
+  Frames frames;
+  FrameWorkspace frame_workspace;
+  bool has_previous = false;
+  Points previous;  // last result, before placement
+  std::unique_ptr<ShellSolver> shell;
+};
+
+namespace {
+
+Points poisson_positions(const ReconstructionSystem& system, const LocalTriangles& local, const Frames& frames) {
+  const MeshTopology& topology = system.topology;
+  const auto& triangles = topology.triangles();
+  const int V = topology.vertex_count();
+  Eigen::Matrix<double, Eigen::Dynamic, 3> rhs = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(system.poisson.rows(), 3);
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int j = (k + 1) % 3;
+      const Eigen::Vector3d side(local.corners(t, 2 * j) - local.corners(t, 2 * k),
+                                 local.corners(t, 2 * j + 1) - local.corners(t, 2 * k + 1), 0.0);
+      const Eigen::RowVector3d d = (frames[t] * side).transpose();
+      const int a = system.reduced[triangles(t, k)], b = system.reduced[triangles(t, j)];
+      if (b >= 0) rhs.row(b) += d;
+      if (a >= 0) rhs.row(a) -= d;
+    }
+  }
+  Points positions = Points::Zero(V, 3);
+  if (rhs.rows() == 0) return positions;
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> solved = system.poisson.solve(rhs);
+  for (int v = 0; v < V; ++v) {
+    if (system.reduced[v] >= 0) positions.row(v) = solved.row(system.reduced[v]);
+  }
+  return positions;
+}
+
+// Turns each dual component (triangles joined through interior edges) to best match the reference's
+// triangle orientations. Pieces made of several such components (joined only at non-manifold edges or
+// vertices) get their relative orientation from the reference, which the features do not fix.
+void orient_components(const ReconstructionSystem& system, const LocalTriangles& local,
+                       const Eigen::Ref<const Points>& reference, Frames& frames) {
+  const MeshTopology& topology = system.topology;
+  const auto& triangles = topology.triangles();
+  std::vector<Eigen::Matrix3d> sums(system.frames.component_count(), Eigen::Matrix3d::Zero());
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    // Map local corners to the reference's corners: sum of outer products of centred corner pairs.
+    Eigen::Matrix3d local_corners, reference_corners;
+    for (int k = 0; k < 3; ++k) {
+      local_corners.col(k) = frames[t] * Eigen::Vector3d(local.corners(t, 2 * k), local.corners(t, 2 * k + 1), 0.0);
+      reference_corners.col(k) = reference.row(triangles(t, k)).transpose();
+    }
+    const Eigen::Matrix3d centred_local = local_corners.colwise() - local_corners.rowwise().mean();
+    const Eigen::Matrix3d centred_reference = reference_corners.colwise() - reference_corners.rowwise().mean();
+    sums[system.frames.triangle_component()[t]] += centred_reference * centred_local.transpose();
+  }
+  std::vector<Eigen::Matrix3d> turns(sums.size());
+  for (std::size_t c = 0; c < sums.size(); ++c) turns[c] = nearest_rotation(sums[c]);
+  for (int t = 0; t < topology.triangle_count(); ++t) frames[t] = turns[system.frames.triangle_component()[t]] * frames[t];
+}
+
+void check_frame_input(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
+                       const Eigen::Ref<const Points>& reference) {
+  if (features.size() != 2 * topology.edge_count()) {
+    throw std::invalid_argument("feature vector has " + std::to_string(features.size()) + " entries; the mesh needs " +
+                                std::to_string(2 * topology.edge_count()) + " (angle and length of each edge)");
+  }
+  if (!features.allFinite()) throw std::invalid_argument("feature vector holds a NaN or infinite value");
+  if (reference.rows() != topology.vertex_count()) {
+    throw std::invalid_argument("reference has " + std::to_string(reference.rows()) + " rows; the mesh has " +
+                                std::to_string(topology.vertex_count()) + " vertices");
+  }
+  require_finite(reference, "reference");
+}
+
+}  // namespace
+}  // namespace detail
+
+Reconstructor::Reconstructor(const MeshTopology& topology, ReconstructionOptions options)
+    : system_(std::make_shared<const detail::ReconstructionSystem>(topology)),
+      workspace_(std::make_unique<detail::ReconstructionWorkspace>()),
+      options_(std::move(options)) {
+  const auto& w = options_.placement_weights;
+  if (w.size() != 0 && (w.size() != topology.vertex_count() || !w.allFinite() || (w.array() < 0.0).any())) {
+    throw std::invalid_argument("placement weights must be " + std::to_string(topology.vertex_count()) +
+                                " finite non-negative values");
+  }
+  if (!(options_.min_relative_height > 0.0 && options_.min_relative_height < 0.5)) {
+    throw std::invalid_argument("min_relative_height must lie in (0, 0.5)");
+  }
+}
+
+Reconstructor::Reconstructor(const Reconstructor& other)
+    : system_(other.system_), workspace_(std::make_unique<detail::ReconstructionWorkspace>()), options_(other.options_) {}
+
+Reconstructor& Reconstructor::operator=(const Reconstructor& other) {
+  if (this != &other) {
+    system_ = other.system_;
+    workspace_ = std::make_unique<detail::ReconstructionWorkspace>();
+    options_ = other.options_;
+  }
+  return *this;
+}
+
+Reconstructor::Reconstructor(Reconstructor&&) noexcept = default;
+Reconstructor& Reconstructor::operator=(Reconstructor&&) noexcept = default;
+Reconstructor::~Reconstructor() = default;
+
+const MeshTopology& Reconstructor::topology() const { return system_->topology; }
+
+void Reconstructor::reset_warm_start() { workspace_->has_previous = false; }
+
+ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
+                                                const Eigen::Ref<const Points>& reference, bool warm_start) {
+  const detail::ReconstructionSystem& system = *system_;
+  const MeshTopology& topology = system.topology;
+  detail::check_frame_input(topology, features, reference);
+  const int E = topology.edge_count();
+  ReconstructionResult result;
+  ReconstructionReport& report = result.report;
+
+  const detail::LocalTriangles local = detail::build_local_triangles(topology, features.tail(E), options_.min_relative_height);
+  report.repaired_triangles = local.repaired_count;
+  detail::Frames& frames = workspace_->frames;
+  system.frames.solve(local, features.head(E), frames, workspace_->frame_workspace);
+  detail::orient_components(system, local, reference, frames);
+  result.positions = detail::poisson_positions(system, local, frames);
+
+  const ShellEnergy energy(topology, features, options_.bending_weight, options_.min_relative_height);
+  if (options_.mode == ReconstructionMode::Accurate) {
+    if (warm_start && workspace_->has_previous && energy.value(workspace_->previous) < energy.value(result.positions)) {
+      result.positions = workspace_->previous;
+      report.warm_started = true;
+    }
+    if (!workspace_->shell) workspace_->shell = std::make_unique<detail::ShellSolver>(topology);
+    const detail::ShellSolveReport shell = workspace_->shell->minimize(
+        energy, result.positions, options_.max_shell_iterations, options_.shell_tolerance);
+    report.shell_iterations = shell.iterations;
+    report.converged = shell.converged;
+  }
+  workspace_->previous = result.positions;
+  workspace_->has_previous = true;
+  align_pieces(topology, result.positions, reference, options_.placement_weights);
+  if (!result.positions.allFinite()) throw std::runtime_error("reconstruction produced non-finite positions");
+  report.energy = energy.value(result.positions);
+  report.max_relative_length_error = energy.max_relative_length_error(result.positions);
+  return result;
+}
+
+ReconstructionResult reconstruct_mesh(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
+                                      const Eigen::Ref<const Points>& reference, const ReconstructionOptions& options) {
+  return Reconstructor(topology, options).reconstruct(features, reference, false);
+}
+
+SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen::Ref<const RowMatrix>& features,
+                                    const Eigen::Ref<const RowMatrix>& references, int threads) {
+  const MeshTopology& topology = prototype.topology();
+  const Eigen::Index frames = features.rows();
+  if (references.rows() != frames) {
+    throw std::invalid_argument("reconstruct_sequence: " + std::to_string(frames) + " feature rows but " +
+                                std::to_string(references.rows()) + " reference rows");
+  }
+  if (features.cols() != 2 * topology.edge_count() || references.cols() != 3 * topology.vertex_count()) {
+    throw std::invalid_argument("reconstruct_sequence: rows must hold 2 x #E features and 3 x #V coordinates");
+  }
+  SequenceResult result;
+  result.positions.resize(frames, references.cols());
+  result.reports.resize(frames);
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int workers = static_cast<int>(std::clamp<Eigen::Index>(threads > 0 ? threads : hardware, 1, std::max<Eigen::Index>(frames, 1)));
+  std::vector<std::exception_ptr> errors(workers);
+  auto run = [&](int worker) {
+    try {
+      Reconstructor reconstructor(prototype);  // shares the factorisations, own warm state
+      const Eigen::Index begin = frames * worker / workers, end = frames * (worker + 1) / workers;
+      for (Eigen::Index f = begin; f < end; ++f) {
+        const Eigen::VectorXd row = features.row(f).transpose();
+        Eigen::Map<const Points> reference(references.row(f).data(), topology.vertex_count(), 3);
+        ReconstructionResult frame = reconstructor.reconstruct(row, reference, true);
+        result.positions.row(f) = Eigen::Map<const Eigen::RowVectorXd>(frame.positions.data(), frame.positions.size());
+        result.reports[f] = frame.report;
+      }
+    } catch (...) {
+      errors[worker] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
+  run(0);
+  for (auto& thread : pool) thread.join();
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return result;
+}
+
+}  // namespace shape_manifold

@@ -1,0 +1,137 @@
+#include "shape_manifold/shell_energy.h"
+
+#include "local_triangles.h"
+#include "shape_manifold/mesh_features.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace shape_manifold {
+namespace {
+
+Eigen::Vector3d at(const Eigen::Ref<const Points>& x, int v) { return x.row(v).transpose(); }
+
+// Vertices of the hinge of interior edge e: v0 -> v1 along the edge, c opposite in the first triangle,
+// d opposite in the second.
+std::array<int, 4> hinge_vertices(const MeshTopology& topology, int e) {
+  const int v0 = topology.edges()(e, 0), v1 = topology.edges()(e, 1);
+  auto opposite = [&](int t) {
+    const auto& tri = topology.triangles();
+    for (int k = 0; k < 3; ++k) {
+      if (tri(t, k) != v0 && tri(t, k) != v1) return tri(t, k);
+    }
+    return -1;
+  };
+  return {v0, v1, opposite(topology.edge_triangles()(e, 0)), opposite(topology.edge_triangles()(e, 1))};
+}
+
+}  // namespace
+
+ShellEnergy::ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
+                         double bending_weight, double min_relative_height)
+    : topology_(&topology) {
+  const int E = topology.edge_count();
+  if (features.size() != 2 * E) {
+    throw std::invalid_argument("feature vector has " + std::to_string(features.size()) + " entries; the mesh needs " +
+                                std::to_string(2 * E) + " (angle and length of each edge)");
+  }
+  if (!features.allFinite()) throw std::invalid_argument("feature vector holds a NaN or infinite value");
+  if (!(bending_weight >= 0.0)) throw std::invalid_argument("bending weight must be >= 0");
+  target_angles_ = features.head(E);
+  target_lengths_ = detail::floored_lengths(features.tail(E));
+  const detail::LocalTriangles local = detail::build_local_triangles(topology, target_lengths_, min_relative_height);
+  const auto& interior = topology.interior_edges();
+  weights_.resize(E + static_cast<Eigen::Index>(interior.size()));
+  weights_.head(E) = target_lengths_.cwiseInverse();
+  for (std::size_t i = 0; i < interior.size(); ++i) {
+    const int e = interior[i];
+    const double area = (local.areas[topology.edge_triangles()(e, 0)] + local.areas[topology.edge_triangles()(e, 1)]) / 3.0;
+    weights_[E + i] = std::sqrt(bending_weight * target_lengths_[e] * target_lengths_[e] / area);
+  }
+}
+
+void ShellEnergy::linearize(const Eigen::Ref<const Points>& x, Eigen::VectorXd& residuals,
+                            std::vector<ResidualGradient>* gradients) const {
+  const MeshTopology& topology = *topology_;
+  const int E = topology.edge_count();
+  const auto& interior = topology.interior_edges();
+  residuals.resize(residual_count());
+  if (gradients) gradients->resize(residual_count());
+  for (int e = 0; e < E; ++e) {
+    const int a = topology.edges()(e, 0), b = topology.edges()(e, 1);
+    const Eigen::Vector3d d = at(x, b) - at(x, a);
+    const double length = d.norm();
+    residuals[e] = weights_[e] * (length - target_lengths_[e]);
+    if (gradients) {
+      ResidualGradient& g = (*gradients)[e];
+      g.count = 2;
+      g.vertices = {a, b, 0, 0};
+      const Eigen::Vector3d unit = length > 0.0 ? Eigen::Vector3d(d / length) : Eigen::Vector3d::Zero();
+      g.gradient[0] = -weights_[e] * unit;
+      g.gradient[1] = weights_[e] * unit;
+    }
+  }
+  for (std::size_t i = 0; i < interior.size(); ++i) {
+    const int e = interior[i];
+    const int r = E + static_cast<int>(i);
+    const std::array<int, 4> v = hinge_vertices(topology, e);
+    const Eigen::Vector3d x0 = at(x, v[0]), x1 = at(x, v[1]), xc = at(x, v[2]), xd = at(x, v[3]);
+    const Eigen::Vector3d edge = x1 - x0;
+    const Eigen::Vector3d n1 = edge.cross(xc - x0);
+    const Eigen::Vector3d n2 = (x0 - x1).cross(xd - x1);
+    const double length = edge.norm();
+    const double theta = length > 0.0 ? std::atan2(edge.dot(n1.cross(n2)) / length, n1.dot(n2)) : 0.0;
+    residuals[r] = weights_[r] * std::remainder(theta - target_angles_[e], 2.0 * M_PI);
+    if (!gradients) continue;
+    ResidualGradient& g = (*gradients)[r];
+    g.count = 4;
+    g.vertices = v;
+    const double s1 = n1.squaredNorm(), s2 = n2.squaredNorm();
+    if (!(length > 0.0 && s1 > 0.0 && s2 > 0.0)) {
+      g.gradient.fill(Eigen::Vector3d::Zero());
+      continue;
+    }
+    // Gradient of the dihedral angle (Bridson et al. 2003): the opposite vertices move along their
+    // normals, the edge vertices by their projections onto the edge.
+    const Eigen::Vector3d gc = -length / s1 * n1;
+    const Eigen::Vector3d gd = -length / s2 * n2;
+    const double tc = (xc - x0).dot(edge) / (length * length);
+    const double td = (xd - x0).dot(edge) / (length * length);
+    g.gradient[2] = weights_[r] * gc;
+    g.gradient[3] = weights_[r] * gd;
+    g.gradient[0] = -weights_[r] * ((1.0 - tc) * gc + (1.0 - td) * gd);
+    g.gradient[1] = -weights_[r] * (tc * gc + td * gd);
+  }
+}
+
+double ShellEnergy::value(const Eigen::Ref<const Points>& positions) const {
+  Eigen::VectorXd residuals;
+  linearize(positions, residuals, nullptr);
+  return residuals.squaredNorm();
+}
+
+double ShellEnergy::max_relative_length_error(const Eigen::Ref<const Points>& positions) const {
+  Eigen::VectorXd residuals;
+  linearize(positions, residuals, nullptr);
+  return residuals.head(topology_->edge_count()).cwiseAbs().maxCoeff();
+}
+
+double ShellEnergy::mean_relative_length_error(const Eigen::Ref<const Points>& positions) const {
+  Eigen::VectorXd residuals;
+  linearize(positions, residuals, nullptr);
+  return residuals.head(topology_->edge_count()).cwiseAbs().mean();
+}
+
+double shell_energy(const MeshTopology& topology, const Eigen::Ref<const Points>& positions,
+                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight) {
+  if (positions.rows() != topology.vertex_count()) {
+    throw std::invalid_argument("positions need " + std::to_string(topology.vertex_count()) + " rows");
+  }
+  require_finite(positions, "positions");
+  return ShellEnergy(topology, features, bending_weight).value(positions);
+}
+
+}  // namespace shape_manifold

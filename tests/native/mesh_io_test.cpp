@@ -1,0 +1,203 @@
+#include "shape_manifold/mesh_io.h"
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace shape_manifold::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test for the files it writes, removed afterwards.
+class TempFolder {
+ public:
+  TempFolder() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "." + info->name();
+    for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    path_ = fs::temp_directory_path() / ("shape_manifold_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempFolder() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& content) const {
+    std::ofstream(file(name), std::ios::binary) << content;
+    return file(name);
+  }
+
+ private:
+  fs::path path_;
+};
+
+// The small mixed polygon mesh the hand-written files below describe: a triangle, a quad, a pentagon.
+TestMesh mixed_polygons() {
+  TestMesh mesh;
+  mesh.positions.resize(7, 3);
+  mesh.positions << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0.5, 2.5, 1, 0.25, -1, 0.5, 1.125;
+  mesh.corners = {0, 1, 2, /* quad */ 0, 2, 3, 6, /* pentagon */ 1, 4, 5, 2, 3};
+  mesh.sizes = {3, 4, 5};
+  return mesh;
+}
+
+void expect_same_mesh(const PolygonMesh& read, const TestMesh& expected) {
+  ASSERT_EQ(read.positions.rows(), expected.positions.rows());
+  EXPECT_EQ((read.positions - expected.positions).cwiseAbs().maxCoeff(), 0.0) << "positions must round trip exactly";
+  EXPECT_EQ(read.corner_vertices, expected.corners);
+  EXPECT_EQ(read.polygon_sizes, expected.sizes);
+}
+
+std::string vertex_lines(const Points& positions, const std::string& prefix) {
+  std::ostringstream out;
+  out.precision(17);
+  for (Eigen::Index v = 0; v < positions.rows(); ++v) {
+    out << prefix << positions(v, 0) << ' ' << positions(v, 1) << ' ' << positions(v, 2) << '\n';
+  }
+  return out.str();
+}
+
+std::string face_lines(const TestMesh& mesh, bool with_size, int base) {
+  std::ostringstream out;
+  std::size_t offset = 0;
+  for (int size : mesh.sizes) {
+    out << (with_size ? std::to_string(size) : std::string("f"));
+    for (int k = 0; k < size; ++k) out << ' ' << mesh.corners[offset + k] + base;
+    out << '\n';
+    offset += size;
+  }
+  return out.str();
+}
+
+class ObjRoundTripTest : public ::testing::TestWithParam<MeshFamily> {};
+
+TEST_P(ObjRoundTripTest, WriteObjThenReadMeshGivesTheSameMesh) {
+  const TempFolder folder;
+  const TestMesh& mesh = GetParam().mesh;
+  const std::string path = folder.file("round_trip.obj");
+  write_obj(path, mesh.positions, mesh.corners, mesh.sizes);
+  expect_same_mesh(read_mesh(path), mesh);
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, ObjRoundTripTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
+
+TEST(MeshIo, ReadsObjCornerFormsNegativeIndicesAndUpperCaseExtension) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  const std::string obj = "# written by the test\no mixed\n" + vertex_lines(mesh.positions, "v ") +
+                          "vt 0 0\nvn 0 0 1\ns off\n"
+                          "f 1/1/1 2/1/1 3/1/1\n"  // vertex/texture/normal
+                          "f 1//1 3//1 4//1 7//1\n"  // vertex//normal
+                          "f -6 -3 -2 -5 -4\n";      // relative to the 7 vertices read so far
+  expect_same_mesh(read_mesh(folder.write("mixed.OBJ", obj)), mesh);
+}
+
+TEST(MeshIo, ReadsAsciiOffWithCommentsAndCountsOnEitherLine) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  const std::string body = vertex_lines(mesh.positions, "") + "# faces follow\n\n" + face_lines(mesh, true, 0);
+  expect_same_mesh(read_mesh(folder.write("same_line.off", "OFF 7 3 0\n" + body)), mesh);
+  expect_same_mesh(read_mesh(folder.write("next_line.off", "OFF\n# counts\n7 3 0\n" + body)), mesh);
+}
+
+std::string ply_header(const std::string& format, const TestMesh& mesh) {
+  return "ply\nformat " + format + " 1.0\ncomment written by the test\nelement vertex " +
+         std::to_string(mesh.vertex_count()) +
+         "\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\nproperty uchar red\n"
+         "element face " + std::to_string(mesh.sizes.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+TEST(MeshIo, ReadsAsciiPlySkippingOtherProperties) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  std::string vertices = vertex_lines(mesh.positions, "");
+  std::string body;
+  std::istringstream lines(vertices);
+  for (std::string line; std::getline(lines, line);) body += line + " 0.5 200\n";  // nx and red
+  body += face_lines(mesh, true, 0);
+  expect_same_mesh(read_mesh(folder.write("mixed.ply", ply_header("ascii", mesh) + body)), mesh);
+}
+
+template <typename T>
+void append_binary(std::string& out, T value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof(value));
+}
+
+TEST(MeshIo, ReadsBinaryLittleEndianPly) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  std::string content = ply_header("binary_little_endian", mesh);
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    for (int c = 0; c < 3; ++c) append_binary(content, mesh.positions(v, c));
+    append_binary(content, 0.5f);
+    append_binary(content, std::uint8_t{200});
+  }
+  std::size_t offset = 0;
+  for (int size : mesh.sizes) {
+    append_binary(content, static_cast<std::uint8_t>(size));
+    for (int k = 0; k < size; ++k) append_binary(content, static_cast<std::int32_t>(mesh.corners[offset + k]));
+    offset += size;
+  }
+  expect_same_mesh(read_mesh(folder.write("binary.ply", content)), mesh);
+}
+
+TEST(MeshIo, WriteObjThrowsRuntimeErrorWhereItCannotWrite) {
+  const TestMesh mesh = mixed_polygons();
+  EXPECT_THROW(write_obj("/nonexistent-folder/mesh.obj", mesh.positions, mesh.corners, mesh.sizes), std::runtime_error);
+}
+
+struct BadFile {
+  std::string name;
+  std::string file;     // file name written in the temp folder
+  std::string content;  // empty: the file is not created
+};
+
+class BadFileTest : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadFileTest, ThrowsInvalidArgumentNamingTheFile) {
+  const TempFolder folder;
+  const BadFile& bad = GetParam();
+  const std::string path = bad.content.empty() ? folder.file(bad.file) : folder.write(bad.file, bad.content);
+  try {
+    read_mesh(path);
+    ADD_FAILURE() << "read_mesh accepted " << bad.file;
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(bad.file), std::string::npos) << error.what();
+  }
+}
+
+const std::string kTriangleVertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+const std::string kOffTriangle = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+const std::string kPlyTriangleHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    BadFiles, BadFileTest,
+    ::testing::Values(BadFile{"missing_file", "missing.obj", ""},
+                      BadFile{"unknown_extension", "mesh.stl", "solid mesh\n"},
+                      BadFile{"obj_index_out_of_range", "range.obj", kTriangleVertices + "f 1 2 4\n"},
+                      BadFile{"obj_index_zero", "zero.obj", kTriangleVertices + "f 0 1 2\n"},
+                      BadFile{"obj_short_vertex", "short.obj", "v 0 0\n"},
+                      BadFile{"obj_bad_corner", "corner.obj", kTriangleVertices + "f 1 x 3\n"},
+                      BadFile{"obj_without_vertices", "empty.obj", "# nothing here\n"},
+                      BadFile{"off_without_header", "header.off", "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+                      BadFile{"off_index_out_of_range", "range.off", kOffTriangle + "3 0 1 3\n"},
+                      BadFile{"off_missing_vertex", "vertex.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n"},
+                      BadFile{"off_missing_face", "face.off", kOffTriangle},
+                      BadFile{"ply_index_out_of_range", "range.ply", kPlyTriangleHeader + "3 0 1 5\n"},
+                      BadFile{"ply_missing_face", "face.ply", kPlyTriangleHeader},
+                      BadFile{"ply_big_endian", "endian.ply", "ply\nformat binary_big_endian 1.0\nend_header\n"}),
+    param_name<BadFile>);
+
+}  // namespace
+}  // namespace shape_manifold::test

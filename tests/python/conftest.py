@@ -1,0 +1,78 @@
+"""Shared setup of the Python tests: the package on sys.path, procedural meshes and the real datasets.
+
+Run from the repository root with the Python the module was built for:
+    /usr/bin/python3 -m pytest tests/python
+"""
+
+import sys
+
+import pytest
+
+from repository_paths import DATASET_POSE_COUNTS, DATASETS_DIR, PYTHON_PACKAGE_DIR
+
+# The tests import the package from the source tree, with or without PYTHONPATH set.
+sys.path.insert(0, str(PYTHON_PACKAGE_DIR))
+
+import numpy as np  # noqa: E402  (imports below need the package on sys.path)
+
+import procedural_meshes  # noqa: E402
+import shape_manifold as sm  # noqa: E402
+
+
+def dataset_pose_files(name):
+    """The pose files of one dataset folder, sorted; skips the test when the datasets are absent."""
+    folder = DATASETS_DIR / name
+    if not folder.is_dir():
+        pytest.skip(f"../shared/datasets not found: {folder} is absent (a clone without the shared datasets)")
+    return sorted(list(folder.glob("*.obj")) + list(folder.glob("*.off")))
+
+
+@pytest.fixture(params=[mesh.name for mesh in procedural_meshes.all_families()])
+def procedural_mesh(request):
+    """Each procedural family in turn (closed, open, quads, n-gons, pieces, non-manifold, loose vertex)."""
+    return next(mesh for mesh in procedural_meshes.all_families() if mesh.name == request.param)
+
+
+@pytest.fixture
+def icosphere():
+    return procedural_meshes.icosphere()
+
+
+@pytest.fixture
+def cloth():
+    return procedural_meshes.cloth()
+
+
+@pytest.fixture
+def quad_torus():
+    return procedural_meshes.quad_torus()
+
+
+@pytest.fixture
+def ngon_prism():
+    return procedural_meshes.ngon_prism()
+
+
+@pytest.fixture
+def two_pieces():
+    return procedural_meshes.two_pieces()
+
+
+@pytest.fixture
+def non_manifold_fin():
+    return procedural_meshes.non_manifold_fin()
+
+
+@pytest.fixture
+def loose_vertex_mesh():
+    return procedural_meshes.with_loose_vertex()
+
+
+@pytest.fixture(scope="session", params=sorted(DATASET_POSE_COUNTS))
+def dataset(request):
+    """(name, poses (n, #V, 3), corner_vertices, polygon_sizes) of each real dataset, read with read_mesh."""
+    files = dataset_pose_files(request.param)
+    meshes = [sm.read_mesh(path) for path in files]
+    poses = np.stack([positions for positions, _, _ in meshes])
+    _, corners, sizes = meshes[0]
+    return request.param, poses, corners, sizes
