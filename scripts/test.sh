@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds in Release, and runs every test: C++ through ctest, Python (and
+# Blender) through pytest. Usage: scripts/test.sh
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+bash scripts/install_deps.sh
+bash scripts/build.sh "$root/build"
+echo "== C++ tests (ctest)"
+(cd build && ctest --output-on-failure -j"$(nproc)")
+echo "== Python tests (pytest, /usr/bin/python3: the interpreter Blender runs)"
+PYTHONPATH="$root/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
