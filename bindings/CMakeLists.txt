@@ -12,8 +12,12 @@ pybind11_add_module(_native
   bind_shell_energy.cpp
   bind_rigid_alignment.cpp
   bind_mesh_io.cpp
+  bind_shape_layout.cpp
+  bind_loop_surface.cpp
+  bind_bspline_path.cpp
+  bind_shape_manifold.cpp
 )
-target_link_libraries(_native PRIVATE shape_manifold_core)
+target_link_libraries(_native PRIVATE shape_manifold)
 target_compile_options(_native PRIVATE -Wall -Wextra)
 # Inside the package, so that `import shape_manifold` finds it with python/ on sys.path, no install step.
 set_target_properties(_native PROPERTIES

@@ -20,5 +20,13 @@ void bind_shell_energy(pybind11::module_& module);
 void bind_rigid_alignment(pybind11::module_& module);
 /// read_mesh and write_obj.
 void bind_mesh_io(pybind11::module_& module);
+/// LayoutMethod, LayoutOptions, compute_layout and delaunay_triangulation.
+void bind_shape_layout(pybind11::module_& module);
+/// InterpolationMode, LoopSurfaceOptions, LoopSurface and ShapeDomain.
+void bind_loop_surface(pybind11::module_& module);
+/// InterpolatingSpline (paths through user points).
+void bind_bspline_path(pybind11::module_& module);
+/// ShapeManifoldOptions and ShapeManifold.
+void bind_shape_manifold(pybind11::module_& module);
 
 }  // namespace shape_manifold::bindings

@@ -19,4 +19,8 @@ PYBIND11_MODULE(_native, module) {
   bind_shell_energy(module);
   bind_rigid_alignment(module);
   bind_mesh_io(module);
+  bind_shape_layout(module);
+  bind_loop_surface(module);
+  bind_bspline_path(module);
+  bind_shape_manifold(module);
 }

@@ -15,3 +15,17 @@ target_link_libraries(shape_manifold_tests PRIVATE shape_manifold_core GTest::gt
 target_compile_definitions(shape_manifold_tests PRIVATE
   SHAPE_MANIFOLD_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 gtest_discover_tests(shape_manifold_tests DISCOVERY_TIMEOUT 60)
+
+# Shape space: one executable per concept family, so each builds without the others.
+function(shape_manifold_test name library)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SHAPE_MANIFOLD_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+shape_manifold_test(layout_tests shape_manifold_layout shape_layout_test.cpp control_mesh_test.cpp)
+shape_manifold_test(surface_tests shape_manifold_surface loop_surface_test.cpp shape_domain_test.cpp)
+shape_manifold_test(path_tests shape_manifold_path bspline_path_test.cpp)
+shape_manifold_test(manifold_tests shape_manifold test_support.cpp shape_manifold_test.cpp)

@@ -1,0 +1,7 @@
+#include "bindings.h"
+
+namespace shape_manifold::bindings {
+
+void bind_shape_layout(pybind11::module_& module) { (void)module; }
+
+}  // namespace shape_manifold::bindings

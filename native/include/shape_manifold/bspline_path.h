@@ -1,0 +1,3 @@
+#pragma once
+/// @file bspline_path.h
+/// (being written)

@@ -1,0 +1,3 @@
+#pragma once
+/// @file control_mesh.h
+/// (being written)

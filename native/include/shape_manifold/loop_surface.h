@@ -1,0 +1,3 @@
+#pragma once
+/// @file loop_surface.h
+/// (being written)

@@ -1,0 +1,3 @@
+#pragma once
+/// @file shape_domain.h
+/// (being written)

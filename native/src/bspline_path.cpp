@@ -1,0 +1,1 @@
+#include "shape_manifold/bspline_path.h"

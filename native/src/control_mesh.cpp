@@ -1,0 +1,1 @@
+#include "shape_manifold/control_mesh.h"

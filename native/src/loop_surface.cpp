@@ -1,0 +1,1 @@
+#include "shape_manifold/loop_surface.h"

@@ -1,0 +1,1 @@
+#include "shape_manifold/shape_layout.h"
