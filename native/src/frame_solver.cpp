@@ -137,7 +137,7 @@ void FrameSolver::build_connection_pattern() {
     neighbours[a].push_back(b);
     neighbours[b].push_back(a);
   }
-  connection_ = std::make_shared<const BlockCholesky>(neighbours);
+  connection_ = std::make_shared<const BlockPattern>(neighbours);
   edge_slot_.assign(first_.size(), {-1, 0});
   for (std::size_t i = 0; i < first_.size(); ++i) {
     const int a = reduced_[first_[i]], b = reduced_[second_[i]];
@@ -250,7 +250,7 @@ BlockCholesky::Rhs FrameSolver::assemble(const std::vector<Eigen::Matrix3d>& tra
     const int a = reduced_[first_[i]], b = reduced_[second_[i]];
     const double w = weights[i];
     for (int u : {a, b}) {
-      if (u >= 0) blocks[matrix.diagonal_slot(u)].diagonal().array() += w;
+      if (u >= 0) blocks[matrix.pattern().diagonal_slot[u]].diagonal().array() += w;
     }
     if (a >= 0 && b >= 0) {
       const auto [slot, transposed] = edge_slot_[i];
@@ -270,7 +270,7 @@ void FrameSolver::solve(const LocalTriangles& local, const Eigen::Ref<const Eige
   if (unknowns_ == 0) return;
   std::vector<Eigen::Matrix3d> transition;
   transitions(local, angles, transition);
-  if (!workspace.connection) workspace.connection = std::make_unique<BlockCholesky>(*connection_);
+  if (!workspace.connection) workspace.connection = std::make_unique<BlockCholesky>(connection_);
   const BlockCholesky::Rhs rhs = assemble(transition, consistency_weights(transition), *workspace.connection);
   if (!workspace.connection->factorize()) throw std::runtime_error("frame solve: connection Laplacian is not positive definite");
   const BlockCholesky::Rhs y = workspace.connection->solve(rhs);

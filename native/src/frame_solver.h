@@ -62,7 +62,7 @@ class FrameSolver {
   std::vector<int> component_;
   std::vector<int> reduced_;          // row of a triangle in the reduced Laplacian, -1 for anchors
   int unknowns_ = 0;                  // non-anchor triangles
-  std::shared_ptr<const BlockCholesky> connection_;  // analysed pattern of the connection Laplacian
+  std::shared_ptr<const BlockPattern> connection_;  // analysed pattern of the connection Laplacian
   std::vector<std::pair<int, bool>> edge_slot_;      // per interior edge: its block (b, a), stored transposed?
   // Closed rings of interior edges around interior vertices (CSR over vertices with a closed ring):
   // signed steps 2 i + (0 if crossing first -> second, 1 if backwards).
