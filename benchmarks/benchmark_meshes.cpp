@@ -12,9 +12,8 @@ namespace shape_manifold::benchmarks {
 PoseSet read_pose_set(const std::string& name, const std::string& folder) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    const std::string file = entry.path().filename().string();
     const std::string ext = entry.path().extension().string();
-    if ((ext == ".obj" || ext == ".off" || ext == ".ply") && file[0] != '_' && file.find("reference") == std::string::npos) {
+    if (ext == ".obj" || ext == ".off" || ext == ".ply") {
       files.push_back(entry.path().string());
     }
   }

@@ -17,9 +17,8 @@ struct PoseSet {
   int vertex_count() const { return static_cast<int>(poses.cols() / 3); }
 };
 
-// Every .obj/.off/.ply file in `folder` (name order, files whose name starts with '_' or contains
-// "reference" skipped: those are rest shapes, not poses). Throws std::invalid_argument if the folder
-// holds no poses or they disagree in vertex count.
+// Every .obj/.off/.ply file in `folder` (name order; rest and reference shapes count as poses).
+// Throws std::invalid_argument if the folder holds no poses or they disagree in vertex count.
 PoseSet read_pose_set(const std::string& name, const std::string& folder);
 
 // Splits every triangle into four at its edge midpoints, the same way for every pose.

@@ -142,14 +142,25 @@ Reconstructor::Reconstructor(const MeshTopology& topology, ReconstructionOptions
     : system_(std::make_shared<const detail::ReconstructionSystem>(topology)),
       workspace_(std::make_unique<detail::ReconstructionWorkspace>()),
       options_(std::move(options)) {
+  check_options();
+}
+
+void Reconstructor::check_options() const {
   const auto& w = options_.placement_weights;
-  if (w.size() != 0 && (w.size() != topology.vertex_count() || !w.allFinite() || (w.array() < 0.0).any())) {
-    throw std::invalid_argument("placement weights must be " + std::to_string(topology.vertex_count()) +
-                                " finite non-negative values");
+  const int V = system_->topology.vertex_count();
+  if (w.size() != 0 && (w.size() != V || !w.allFinite() || (w.array() < 0.0).any())) {
+    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite non-negative values");
   }
   if (!(options_.min_relative_height > 0.0 && options_.min_relative_height < 0.5)) {
     throw std::invalid_argument("min_relative_height must lie in (0, 0.5)");
   }
+}
+
+Reconstructor Reconstructor::with_options(ReconstructionOptions options) const {
+  Reconstructor copy(*this);
+  copy.options_ = std::move(options);
+  copy.check_options();
+  return copy;
 }
 
 Reconstructor::Reconstructor(const Reconstructor& other)

@@ -1,1 +1,94 @@
 #include "shape_manifold/shape_manifold.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace shape_manifold {
+namespace {
+
+ReconstructionOptions fast_mode(ReconstructionOptions options) {
+  options.mode = ReconstructionMode::Fast;
+  return options;
+}
+
+const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes) {
+  if (keyframes.rows() < 3) {
+    throw std::invalid_argument("a shape manifold needs at least 3 keyframes, got " + std::to_string(keyframes.rows()));
+  }
+  if (keyframes.cols() != 3 * static_cast<Eigen::Index>(topology.vertex_count())) {
+    throw std::invalid_argument("each keyframe must hold 3 x " + std::to_string(topology.vertex_count()) +
+                                " coordinates, got " + std::to_string(keyframes.cols()));
+  }
+  return topology;
+}
+
+}  // namespace
+
+RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
+  const Eigen::Index E = features.cols() / 2;
+  RowMatrix scaled = features;
+  const double mean_length = features.rightCols(E).cwiseAbs().mean();
+  if (mean_length > 0.0) scaled.rightCols(E) /= mean_length;
+  return scaled;
+}
+
+ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                             const ShapeManifoldOptions& options, const Points2& keyframe_points)
+    : keyframes_(keyframes),
+      features_(pose_features(checked(topology, keyframes), keyframes)),
+      options_(options),
+      reconstructor_(topology, options.reconstruction),
+      preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
+  const int n = keyframe_count();
+  if (keyframe_points.rows() == 0) {
+    keyframe_points_ = compute_layout(layout_features(features_), options.layout);  // paper 4.1, eqs. (1)-(2)
+  } else if (keyframe_points.rows() != n) {
+    throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
+                                "), got " + std::to_string(keyframe_points.rows()));
+  } else {
+    require_finite(keyframe_points, "keyframe_points");
+    keyframe_points_ = keyframe_points;
+  }
+  // Paper section 3 step 2: the Delaunay triangulation of the layout is the control mesh.
+  const Triangles control = delaunay_triangulation(keyframe_points_);
+  surface_ = std::make_unique<LoopSurface>(n, control, options.surface);  // step 3, section 4.2
+  domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
+}
+
+Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
+  if (!point.allFinite()) throw std::invalid_argument("domain point holds a NaN or infinite coordinate");
+  return domain_->weights_at(point);
+}
+
+Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
+  if (weights.size() != keyframe_count()) {
+    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
+                                std::to_string(weights.size()));
+  }
+  return features_.transpose() * weights;
+}
+
+Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
+  if (weights.size() != keyframe_count()) {
+    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
+                                std::to_string(weights.size()));
+  }
+  const Eigen::RowVectorXd blend = weights.transpose() * keyframes_;
+  return Eigen::Map<const Points>(blend.data(), keyframes_.cols() / 3, 3);
+}
+
+ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) {
+  const Eigen::VectorXd weights = weights_at(point);
+  return preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
+}
+
+SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, int threads) const {
+  require_finite(points, "path samples");
+  RowMatrix weights(points.rows(), keyframe_count());
+  for (Eigen::Index f = 0; f < points.rows(); ++f) weights.row(f) = weights_at(points.row(f).transpose()).transpose();
+  const RowMatrix features = weights * features_;
+  const RowMatrix references = weights * keyframes_;
+  return reconstruct_sequence(reconstructor_, features, references, threads);
+}
+
+}  // namespace shape_manifold

@@ -1,1 +1,156 @@
+#include "shape_manifold/shape_manifold.h"
+
+#include "shape_manifold/rigid_alignment.h"
+#include "test_support.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace shape_manifold::test {
+namespace {
+
+// Keyframes of a bar twisted by several angles: n poses of one connectivity with large rotations.
+struct TwistSet {
+  Bar bar;
+  RowMatrix keyframes;
+};
+
+TwistSet twist_set(const std::vector<double>& degrees) {
+  TwistSet set{box_bar(20, 1.0, 0.1), {}};
+  std::vector<Points> poses;
+  for (double d : degrees) poses.push_back(twisted(set.bar, d * M_PI / 180.0));
+  set.keyframes = stack_poses(poses);
+  return set;
+}
+
+// A 2D layout override in general position for n keyframes.
+Points2 spread_points(int n) {
+  Points2 points(n, 2);
+  for (int j = 0; j < n; ++j) points.row(j) << std::cos(2.4 * j) * (1.0 + 0.1 * j), std::sin(2.4 * j) * (1.0 + 0.1 * j);
+  return points;
+}
+
+double worst_keyframe_error(const ShapeManifold& manifold, const SequenceResult& frames) {
+  double worst = 0.0;
+  for (int j = 0; j < manifold.keyframe_count(); ++j) {
+    const Points expected = unstack_pose(manifold.keyframes(), j);
+    const Points got = unstack_pose(frames.positions, j);
+    worst = std::max(worst, max_distance_after_alignment(got, expected) / bounding_box_diagonal(expected));
+  }
+  return worst;
+}
+
+TEST(ShapeManifold, KeyframePointsGiveTheirKeyframeExactly) {
+  const TwistSet set = twist_set({0, 90, 200, 300});
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  for (int j = 0; j < manifold.keyframe_count(); ++j) {
+    const Eigen::VectorXd weights = manifold.weights_at(manifold.keyframe_points().row(j).transpose());
+    EXPECT_NEAR((weights - Eigen::VectorXd::Unit(manifold.keyframe_count(), j)).cwiseAbs().maxCoeff(), 0.0, 1e-9);
+  }
+  const SequenceResult frames = manifold.sample(manifold.keyframe_points());
+  EXPECT_LE(worst_keyframe_error(manifold, frames), 1e-6);
+}
+
+TEST(ShapeManifold, WeightsSumToOneAndFeaturesAreTheirBlend) {
+  const TwistSet set = twist_set({0, 120, 240});
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  const Eigen::Vector2d centre = manifold.keyframe_points().colwise().mean().transpose();
+  const Eigen::VectorXd weights = manifold.weights_at(centre);
+  EXPECT_NEAR(weights.sum(), 1.0, 1e-12);
+  const Eigen::VectorXd direct = manifold.features().transpose() * weights;
+  EXPECT_LE((manifold.features_for(weights) - direct).cwiseAbs().maxCoeff(), 1e-12);
+  const Points blend = manifold.reference_for(weights);
+  Points expected = Points::Zero(blend.rows(), 3);
+  for (int j = 0; j < 3; ++j) expected += weights[j] * unstack_pose(set.keyframes, j);
+  EXPECT_LE(max_vertex_distance(blend, expected), 1e-12);
+}
+
+TEST(ShapeManifold, ThreeKeyframesWork) {
+  const TwistSet set = twist_set({0, 150, 300});
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  EXPECT_EQ(manifold.control_triangles().rows(), 1);
+  const SequenceResult frames = manifold.sample(manifold.keyframe_points());
+  EXPECT_LE(worst_keyframe_error(manifold, frames), 1e-6);
+}
+
+TEST(ShapeManifold, GivenKeyframePointsOverrideTheLayout) {
+  const TwistSet set = twist_set({0, 60, 120, 180, 240});
+  const Points2 points = spread_points(5);
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes, {}, points);
+  EXPECT_EQ(manifold.keyframe_points(), points);
+  const Eigen::VectorXd weights = manifold.weights_at(points.row(3).transpose());
+  EXPECT_NEAR(weights[3], 1.0, 1e-9);
+}
+
+TEST(ShapeManifold, PreviewMatchesSampleInFastMode) {
+  const TwistSet set = twist_set({0, 100, 200, 300});
+  ShapeManifoldOptions options;
+  options.reconstruction.mode = ReconstructionMode::Fast;
+  ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes, options);
+  const Eigen::Vector2d point = 0.5 * (manifold.keyframe_points().row(0) + manifold.keyframe_points().row(1)).transpose();
+  const ReconstructionResult preview = manifold.preview(point);
+  Points2 single(1, 2);
+  single.row(0) = point.transpose();
+  const SequenceResult sampled = manifold.sample(single, 1);
+  const double diagonal = bounding_box_diagonal(preview.positions);
+  EXPECT_LE(max_vertex_distance(preview.positions, unstack_pose(sampled.positions, 0)), 1e-9 * diagonal);
+}
+
+TEST(ShapeManifold, WeightsChangeContinuouslyAlongALine) {
+  const TwistSet set = twist_set({0, 70, 140, 210, 280, 350});
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  const Eigen::Vector2d a = manifold.keyframe_points().row(0).transpose();
+  const Eigen::Vector2d b = manifold.keyframe_points().row(3).transpose();
+  Eigen::VectorXd previous = manifold.weights_at(a);
+  double largest_jump = 0.0;
+  for (int k = 1; k <= 400; ++k) {
+    const Eigen::VectorXd current = manifold.weights_at(a + (b - a) * (k / 400.0));
+    largest_jump = std::max(largest_jump, (current - previous).cwiseAbs().maxCoeff());
+    previous = current;
+  }
+  EXPECT_LT(largest_jump, 0.05);
+}
+
+TEST(ShapeManifold, RejectsTooFewKeyframesIdenticalShapesAndBadPoints) {
+  const TwistSet two = twist_set({0, 90});
+  EXPECT_THROW(ShapeManifold(two.bar.mesh.topology(), two.keyframes), std::invalid_argument);
+  TwistSet same = twist_set({0, 90, 180});
+  same.keyframes.row(2) = same.keyframes.row(1);
+  EXPECT_THROW(ShapeManifold(same.bar.mesh.topology(), same.keyframes), std::invalid_argument);
+  const TwistSet set = twist_set({0, 90, 180});
+  Points2 collinear(3, 2);
+  collinear << 0, 0, 1, 1, 2, 2;
+  EXPECT_THROW(ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, collinear), std::invalid_argument);
+  EXPECT_THROW(ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, spread_points(4)), std::invalid_argument);
+  RowMatrix broken = set.keyframes;
+  broken(1, 7) = std::nan("");
+  EXPECT_THROW(ShapeManifold(set.bar.mesh.topology(), broken), std::invalid_argument);
+  const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  EXPECT_THROW(manifold.weights_at(Eigen::Vector2d(std::nan(""), 0.0)), std::invalid_argument);
+  EXPECT_THROW(manifold.features_for(Eigen::VectorXd::Ones(4)), std::invalid_argument);
+}
+
+// Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.
+class SharedSetManifoldTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SharedSetManifoldTest, KeyframesAreReproducedEndToEnd) {
+  SKIP_WITHOUT_DATASET(GetParam());
+  const PoseSet set = load_pose_set(GetParam());
+  ShapeManifoldOptions options;
+  options.reconstruction.mode = ReconstructionMode::Fast;
+  const ShapeManifold manifold(set.topology(), stack_poses(set.poses), options);
+  EXPECT_EQ(manifold.keyframe_count(), static_cast<int>(set.poses.size()));
+  EXPECT_LE(worst_keyframe_error(manifold, manifold.sample(manifold.keyframe_points())), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedSets, SharedSetManifoldTest, ::testing::Values("horse-poses", "cat-poses"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) c = c == '-' ? '_' : c;
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace shape_manifold::test

@@ -92,6 +92,10 @@ class Reconstructor {
   ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
                                    const Eigen::Ref<const Points>& reference, bool warm_start = true);
 
+  /// A reconstructor sharing this one's factorisations but with other options (and no warm state).
+  /// @throws std::invalid_argument as the constructor does.
+  Reconstructor with_options(ReconstructionOptions options) const;
+
   /// Forgets the previous solution: the next frame starts cold.
   void reset_warm_start();
 
@@ -101,6 +105,8 @@ class Reconstructor {
   const ReconstructionOptions& options() const { return options_; }
 
  private:
+  void check_options() const;
+
   std::shared_ptr<const detail::ReconstructionSystem> system_;
   std::unique_ptr<detail::ReconstructionWorkspace> workspace_;
   ReconstructionOptions options_;

@@ -1,3 +1,99 @@
 #pragma once
 /// @file shape_manifold.h
-/// (being written)
+/// The shape manifold of a set of keyframes (paper sections 3 and 4): their features, a 2D layout,
+/// the Delaunay control mesh over it, the interpolating Loop surface in shape space and its 2D
+/// domain; any domain point is a shape sum_j c_j F_j, reconstructed into a mesh.
+
+#include "shape_manifold/control_mesh.h"
+#include "shape_manifold/loop_surface.h"
+#include "shape_manifold/mesh_reconstruction.h"
+#include "shape_manifold/shape_domain.h"
+#include "shape_manifold/shape_layout.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+
+namespace shape_manifold {
+
+/// Settings of a shape manifold.
+struct ShapeManifoldOptions {
+  /// How keyframes are laid out in 2D (LLE with k = ceil(n/2) by default, paper 4.1 and 5.2).
+  LayoutOptions layout;
+  /// Exact interpolation of the keyframes (default) or the paper's progressive iteration.
+  LoopSurfaceOptions surface;
+  /// Reconstruction of sampled frames (sample()); preview() always uses fast mode.
+  ReconstructionOptions reconstruction;
+  /// Tessellation rate of each control face for locating points in the domain and for drawing it.
+  int domain_tessellation = 16;
+};
+
+/// Keyframes -> manifold -> frames. Everything after construction is linear in the keyframes: a
+/// domain point yields n weights c (sum 1), its shape is sum_j c_j F_j and its placement reference
+/// is sum_j c_j X_j (the vertex-space blend).
+class ShapeManifold {
+ public:
+  /// @param topology connectivity shared by every keyframe.
+  /// @param keyframes n x 3#V, row j the #V x 3 positions of keyframe j flattened row-major, n >= 3.
+  /// @param keyframe_points n x 2 positions of the keyframes in the domain, overriding the computed
+  ///        layout (artists drag keyframes), or empty to compute the layout.
+  /// @throws std::invalid_argument for fewer than 3 keyframes, wrong sizes, non-finite coordinates,
+  ///         keyframes of identical shape, or a layout whose points coincide or lie on a line.
+  ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                const ShapeManifoldOptions& options = {}, const Points2& keyframe_points = Points2(0, 2));
+  ShapeManifold(const ShapeManifold&) = delete;
+  ShapeManifold& operator=(const ShapeManifold&) = delete;
+
+  /// Number of keyframes n.
+  int keyframe_count() const { return static_cast<int>(keyframes_.rows()); }
+  /// n x 2#E keyframe features (angles unwrapped across keyframes, then lengths).
+  const RowMatrix& features() const { return features_; }
+  /// n x 3#V keyframe positions.
+  const RowMatrix& keyframes() const { return keyframes_; }
+  /// n x 2 keyframe positions in the domain (computed or given).
+  const Points2& keyframe_points() const { return keyframe_points_; }
+  /// #T x 3 Delaunay control mesh over the keyframe points.
+  const Triangles& control_triangles() const { return surface_->triangles(); }
+  /// The Loop surface over the control mesh, as weights over keyframes.
+  const LoopSurface& surface() const { return *surface_; }
+  /// The 2D domain: outline, tessellation, point location.
+  const ShapeDomain& domain() const { return *domain_; }
+  /// The connectivity of the keyframes.
+  const MeshTopology& topology() const { return reconstructor_.topology(); }
+  /// The options in force.
+  const ShapeManifoldOptions& options() const { return options_; }
+
+  /// n weights (sum 1) over the keyframes of the domain point nearest to `point` (points outside
+  /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
+  Eigen::VectorXd weights_at(const Eigen::Vector2d& point) const;
+  /// 2#E features sum_j c_j F_j for n weights. @throws std::invalid_argument on a wrong size.
+  Eigen::VectorXd features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+  /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size.
+  Points reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+
+  /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
+  /// display under a moving cursor.
+  ReconstructionResult preview(const Eigen::Vector2d& point);
+
+  /// Frames at m domain points (m x 2), reconstructed with the options' mode on `threads` threads
+  /// (0: all hardware threads), each thread warm-starting along its run of frames.
+  /// @returns positions m x 3#V (row f: frame f's #V x 3 flattened) and a report per frame.
+  SequenceResult sample(const Eigen::Ref<const Points2>& points, int threads = 0) const;
+
+ private:
+  RowMatrix keyframes_;
+  RowMatrix features_;
+  Points2 keyframe_points_;
+  ShapeManifoldOptions options_;
+  std::unique_ptr<LoopSurface> surface_;
+  std::unique_ptr<ShapeDomain> domain_;
+  Reconstructor reconstructor_;          // options' mode, prototype of sample()'s threads
+  Reconstructor preview_reconstructor_;  // fast mode, keeps the preview's warm state
+};
+
+/// Features of keyframes scaled for the layout: angles as they are (radians), lengths divided by
+/// their mean over all keyframes, so that the layout does not depend on the model's size or units.
+/// @param features n x 2#E.
+RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features);
+
+}  // namespace shape_manifold
