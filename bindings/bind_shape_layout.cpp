@@ -1,7 +1,87 @@
+/// @file bind_shape_layout.cpp
+/// Keyframes in the plane: LayoutMethod, LayoutOptions, compute_layout and delaunay_triangulation.
+
 #include "bindings.h"
+#include "numpy_conversion.h"
+
+#include "shape_manifold/control_mesh.h"
+#include "shape_manifold/shape_layout.h"
+
+#include <string>
+#include <utility>
 
 namespace shape_manifold::bindings {
+namespace {
 
-void bind_shape_layout(pybind11::module_& module) { (void)module; }
+LayoutOptions make_options(LayoutMethod method, int neighbours, double regularization) {
+  LayoutOptions options;
+  options.method = method;
+  options.neighbours = neighbours;
+  options.regularization = regularization;
+  return options;
+}
+
+std::string options_repr(const LayoutOptions& o) {
+  return "LayoutOptions(method=" + std::string(py::str(py::cast(o.method))) + ", neighbours=" +
+         std::to_string(o.neighbours) + ", regularization=" + std::string(py::repr(py::cast(o.regularization))) + ")";
+}
+
+py::array layout_of(const ArrayLike& features, const LayoutOptions& options) {
+  const auto stack = stack_view(features, "features", {{"n", -1}, {"d", -1}});
+  Points2 layout;
+  {
+    py::gil_scoped_release release;  // the distances of n long feature vectors touch no Python object
+    layout = compute_layout(stack.map, options);
+  }
+  const py::ssize_t rows = layout.rows();
+  return owning_array(std::move(layout), {rows, 2});
+}
+
+py::array triangulation_of(const ArrayLike& points) {
+  require_shape(points, "points", {{"n", -1}, {"2", 2}});
+  const Float64Array data = float64_array(points, "points");
+  Triangles triangles = delaunay_triangulation(Eigen::Map<const Points2>(data.data(), data.shape(0), 2));
+  const py::ssize_t rows = triangles.rows();
+  return owning_array(std::move(triangles), {rows, 3});
+}
+
+void bind_method(py::module_& module) {
+  py::enum_<LayoutMethod>(module, "LayoutMethod", "Dimension reduction placing the keyframes in the plane.")
+      .value("LLE", LayoutMethod::LLE, "locally linear embedding, the paper's choice (eqs (1)-(2))")
+      .value("Isomap", LayoutMethod::Isomap, "geodesic distances in the neighbour graph, then classical MDS")
+      .value("LTSA", LayoutMethod::LTSA, "local tangent space alignment");
+}
+
+void bind_options(py::module_& module) {
+  const LayoutOptions defaults;
+  py::class_<LayoutOptions>(module, "LayoutOptions", "Settings of compute_layout().")
+      .def(py::init(&make_options), py::kw_only(), py::arg("method") = defaults.method,
+           py::arg("neighbours") = defaults.neighbours, py::arg("regularization") = defaults.regularization,
+           "Options from keywords; every field defaults to the core's default.")
+      .def_readwrite("method", &LayoutOptions::method, "LayoutMethod: LLE (the paper's), Isomap or LTSA")
+      .def_readwrite("neighbours", &LayoutOptions::neighbours,
+                     "neighbours k per keyframe; 0: ceil(n / 2). Clamped to [2, n - 1] ([3, n - 1] for LTSA) and "
+                     "grown until the neighbour graph is connected")
+      .def_readwrite("regularization", &LayoutOptions::regularization,
+                     "LLE: fraction of its trace added to each local Gram matrix's diagonal")
+      .def("__repr__", &options_repr);
+}
+
+}  // namespace
+
+void bind_shape_layout(py::module_& module) {
+  bind_method(module);
+  bind_options(module);
+  module.def("compute_layout", &layout_of, py::arg("features"), py::arg("options") = LayoutOptions(),
+             "(n, 2) float64 positions in the plane of n >= 3 keyframes, rows of features (n, d), e.g. "
+             "pose_features(): similar shapes lie close. Normalised: centred, principal axis along x, RMS radius "
+             "1, keyframe 0 at x <= 0, the first point off the x axis at y > 0. Falls back to PCA where the "
+             "method's embedding collapses. Raises ValueError for n < 3, NaN or infinite features, duplicate "
+             "keyframes (naming both), bad options, or keyframes on a line in shape space. Releases the GIL.");
+  module.def("delaunay_triangulation", &triangulation_of, py::arg("points"),
+             "(#T, 3) int32 counter-clockwise Delaunay triangles over (n, 2) points, each starting at its lowest "
+             "index, rows sorted. Raises ValueError for fewer than 3 points, NaN or infinite coordinates, "
+             "coincident points (naming both) or collinear points.");
+}
 
 }  // namespace shape_manifold::bindings

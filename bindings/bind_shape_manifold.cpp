@@ -1,7 +1,132 @@
+/// @file bind_shape_manifold.cpp
+/// ShapeManifoldOptions and ShapeManifold: keyframes in, weights, shapes and frames out.
+
 #include "bindings.h"
+#include "numpy_conversion.h"
+
+#include "shape_manifold/shape_manifold.h"
+
+#include <string>
 
 namespace shape_manifold::bindings {
+namespace {
 
-void bind_shape_manifold(pybind11::module_& module) { (void)module; }
+Eigen::Vector2d domain_point(const ArrayLike& point) { return vector_view(point, "point", {"2", 2}).map; }
+
+Points2 points2(const std::optional<ArrayLike>& input, const char* name) {
+  if (!input) return Points2(0, 2);
+  require_shape(*input, name, {{"n", -1}, {"2", 2}});
+  const Float64Array data = float64_array(*input, name);
+  return Eigen::Map<const Points2>(data.data(), data.shape(0), 2);
+}
+
+py::array row_matrix(const RowMatrix& m) { return owning_array(RowMatrix(m), {m.rows(), m.cols()}); }
+
+std::unique_ptr<ShapeManifold> make_manifold(const MeshTopology& topology, const ArrayLike& keyframes,
+                                             const ShapeManifoldOptions& options,
+                                             const std::optional<ArrayLike>& keyframe_points) {
+  const auto poses = stack_view(keyframes, "keyframes", {{"n", -1}, {"#V", topology.vertex_count()}, {"3", 3}});
+  const Points2 points = points2(keyframe_points, "keyframe_points");
+  py::gil_scoped_release release;
+  return std::make_unique<ShapeManifold>(topology, poses.map, options, points);
+}
+
+py::tuple preview(ShapeManifold& manifold, const ArrayLike& point) {
+  const Eigen::Vector2d at = domain_point(point);
+  ReconstructionResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.preview(at);
+  }
+  const py::ssize_t rows = result.positions.rows();
+  return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
+}
+
+py::tuple sample(const ShapeManifold& manifold, const ArrayLike& points, int threads) {
+  if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
+  require_shape(points, "points", {{"m", -1}, {"2", 2}});
+  const Points2 samples = points2(points, "points");
+  SequenceResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.sample(samples, threads);
+  }
+  const py::ssize_t frames = samples.rows();
+  py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
+  return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
+}
+
+void bind_options(py::module_& module) {
+  py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
+      .def(py::init([](const LayoutOptions& layout, const LoopSurfaceOptions& surface,
+                       const ReconstructionOptions& reconstruction, int domain_tessellation) {
+             if (domain_tessellation < 1) throw py::value_error("domain_tessellation must be >= 1");
+             return ShapeManifoldOptions{layout, surface, reconstruction, domain_tessellation};
+           }),
+           py::kw_only(), py::arg("layout") = LayoutOptions(), py::arg("surface") = LoopSurfaceOptions(),
+           py::arg("reconstruction") = ReconstructionOptions(),
+           py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation)
+      .def_readwrite("layout", &ShapeManifoldOptions::layout, "LayoutOptions: keyframe layout (LLE by default)")
+      .def_readwrite("surface", &ShapeManifoldOptions::surface, "LoopSurfaceOptions: exact or progressive interpolation")
+      .def_readwrite("reconstruction", &ShapeManifoldOptions::reconstruction,
+                     "ReconstructionOptions of sample(); preview() always runs fast mode")
+      .def_readwrite("domain_tessellation", &ShapeManifoldOptions::domain_tessellation,
+                     "tessellation rate of each control face, for point location and drawing");
+}
+
+void bind_manifold(py::module_& module) {
+  py::class_<ShapeManifold>(module, "ShapeManifold",
+                            "Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space "
+                            "-> 2D domain (paper sections 3-4). A domain point yields n weights c over the keyframes; "
+                            "its shape is sum_j c_j F_j, placed on sum_j c_j X_j. Not safe to call preview() from two "
+                            "threads at once.")
+      .def(py::init(&make_manifold), py::arg("topology"), py::arg("keyframes"),
+           py::arg("options") = ShapeManifoldOptions(), py::arg("keyframe_points") = py::none(),
+           "keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError for "
+           "fewer than 3 keyframes, wrong shapes, NaN, keyframes of identical shape, or a degenerate layout.")
+      .def_property_readonly("keyframe_count", &ShapeManifold::keyframe_count)
+      .def_property_readonly("features", [](const ShapeManifold& m) { return row_matrix(m.features()); },
+                             "(n, 2#E) keyframe features (a copy)")
+      .def_property_readonly("keyframe_points",
+                             [](const ShapeManifold& m) { return owning_array(Points2(m.keyframe_points()), {m.keyframe_count(), 2}); },
+                             "(n, 2) keyframe positions in the domain")
+      .def_property_readonly("control_triangles",
+                             [](const ShapeManifold& m) {
+                               const Triangles& t = m.control_triangles();
+                               return owning_array(Triangles(t), {t.rows(), 3});
+                             },
+                             "(#T, 3) Delaunay control mesh over the keyframe points")
+      .def_property_readonly("surface", &ShapeManifold::surface, py::return_value_policy::reference_internal)
+      .def_property_readonly("domain", &ShapeManifold::domain, py::return_value_policy::reference_internal)
+      .def_property_readonly("topology", &ShapeManifold::topology, py::return_value_policy::reference_internal)
+      .def("weights_at", [](const ShapeManifold& m, const ArrayLike& point) {
+             Eigen::VectorXd w = m.weights_at(domain_point(point));
+             const py::ssize_t n = w.size();
+             return owning_array(std::move(w), {n});
+           }, py::arg("point"),
+           "(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline).")
+      .def("features_for", [](const ShapeManifold& m, const ArrayLike& weights) {
+             Eigen::VectorXd f = m.features_for(vector_view(weights, "weights", {"n", m.keyframe_count()}).map);
+             const py::ssize_t size = f.size();
+             return owning_array(std::move(f), {size});
+           }, py::arg("weights"), "(2#E,) features sum_j c_j F_j.")
+      .def("reference_for", [](const ShapeManifold& m, const ArrayLike& weights) {
+             Points p = m.reference_for(vector_view(weights, "weights", {"n", m.keyframe_count()}).map);
+             const py::ssize_t rows = p.rows();
+             return owning_array(std::move(p), {rows, 3});
+           }, py::arg("weights"), "(#V, 3) vertex-space blend sum_j c_j X_j.")
+      .def("preview", &preview, py::arg("point"),
+           "Fast, warm-started shape at a 2D domain point: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
+      .def("sample", &sample, py::arg("points"), py::arg("threads") = 0,
+           "Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all). "
+           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.");
+}
+
+}  // namespace
+
+void bind_shape_manifold(py::module_& module) {
+  bind_options(module);
+  bind_manifold(module);
+}
 
 }  // namespace shape_manifold::bindings

@@ -8,7 +8,7 @@ the argument and the expected shape.
 """
 
 import os
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -351,3 +351,364 @@ def write_obj(path: _Path, positions: npt.ArrayLike, corner_vertices: npt.ArrayL
 
     Raises ValueError on bad polygons, RuntimeError if the file cannot be written.
     """
+
+# Paths in the 2D domain (bspline_path.h, paper section 4.3.1) -------------------------------------
+
+class PathSpacing:
+    """How InterpolatingSpline.sample() places its samples (a pybind11 enum)."""
+
+    Parameter: ClassVar[PathSpacing]
+    """Equal steps of the curve parameter s: every segment gets the same share of samples."""
+    ArcLength: ClassVar[PathSpacing]
+    """Equal steps of arc length: the samples move at constant speed along the curve."""
+    __members__: ClassVar[dict[str, PathSpacing]]
+
+    def __init__(self, value: int) -> None:
+        """The member with this value."""
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    @property
+    def name(self) -> str:
+        """The member's name, e.g. "ArcLength"."""
+    @property
+    def value(self) -> int:
+        """The member's value, e.g. 1."""
+
+class InterpolatingSpline:
+    """Uniform cubic B-spline through the user's points (paper eq. 4).
+
+    Point i sits at parameter s = i; s runs over [0, segment_count]. Open paths (n - 1 segments)
+    have natural ends (second derivative 0); closed paths (n segments, the last one back to point 0)
+    are C2 at the seam. One point gives a constant curve, two open points a straight segment. Every
+    edit re-solves the control points in O(n). Array properties are copies.
+    """
+
+    def __init__(self, points: npt.ArrayLike | None = None, closed: bool = False) -> None:
+        """Path through the rows of (n, 2) points (None: no points yet).
+
+        Raises ValueError on a wrong shape or a NaN or infinite coordinate.
+        """
+    @property
+    def points(self) -> _Float64Array:
+        """(n, 2) user points."""
+    @property
+    def closed(self) -> bool:
+        """Whether the path runs from the last point back to the first (setting it re-solves)."""
+    @closed.setter
+    def closed(self, closed: bool) -> None: ...
+    @property
+    def point_count(self) -> int:
+        """Number of user points n."""
+    @property
+    def segment_count(self) -> int:
+        """Cubic segments: n - 1 open, n closed, 0 without points."""
+    @property
+    def control_points(self) -> _Float64Array:
+        """(segment_count + 3, 2) control points q of eq. (4).
+
+        Segment i uses rows i .. i + 3, and point i = (q[i] + 4 q[i+1] + q[i+2]) / 6. Closed paths
+        repeat rows n, 1 and 2 as rows 0, n + 1 and n + 2.
+        """
+    @property
+    def length(self) -> float:
+        """Arc length of the whole path (0 without points)."""
+    def append(self, point: npt.ArrayLike) -> None:
+        """Appends a (2,) point at the end. Raises ValueError if it is not finite."""
+    def remove_last(self) -> None:
+        """Deletes the last point. Raises ValueError if the path has no points."""
+    def move_point(self, index: int, point: npt.ArrayLike) -> None:
+        """Moves point index to the (2,) point.
+
+        Raises ValueError for an index outside [0, point_count) or a point that is not finite.
+        """
+    def insert_on_curve(self, parameter: float) -> int:
+        """Adds the curve point at s = parameter as a user point between its neighbours.
+
+        Returns its index, floor(parameter) + 1; a parameter at a user point adds nothing and returns
+        that point's index. Raises ValueError as evaluate().
+        """
+    def nearest_parameter(self, point: npt.ArrayLike) -> float:
+        """Parameter s of the curve point closest to the (2,) point (global minimum, ties to the smaller s)."""
+    def evaluate(self, parameter: float) -> _Float64Array:
+        """(2,) curve point at s in [0, segment_count]; exactly point i at s = i.
+
+        Raises ValueError if the path has no points ("the path has no points") or s is outside
+        [0, segment_count].
+        """
+    def derivative(self, parameter: float, order: int = 1) -> _Float64Array:
+        """(2,) derivative of order 1 .. 3 with respect to s.
+
+        At an interior knot the segment starting there is used (orders 1 and 2 agree from both sides).
+        """
+    def sample(self, count: int, spacing: PathSpacing = ...) -> _Float64Array:
+        """(count, 2) points from the start to the end at equal steps of s (default) or arc length.
+
+        Open paths include both end points; closed paths do not repeat the start at the end. Raises
+        ValueError if the path has no points or count < 1.
+        """
+    def sample_parameters(self, count: int, spacing: PathSpacing = ...) -> _Float64Array:
+        """(count,) parameters s of sample(count, spacing)."""
+    def sample_per_segment(self, frames_per_segment: int) -> _Float64Array:
+        """(segment_count * frames_per_segment (+ 1 if open), 2) points at equal steps of s per segment.
+
+        Point i is exactly row i * frames_per_segment. Raises ValueError if the path has no points
+        or frames_per_segment < 1.
+        """
+
+# Keyframes in the plane (shape_layout.h, control_mesh.h, paper sections 3 and 4.1) -----------------
+
+class LayoutMethod:
+    """Dimension reduction placing the keyframes in the plane (a pybind11 enum, like EdgeKind)."""
+
+    LLE: ClassVar[LayoutMethod]
+    """0: locally linear embedding, the paper's choice (eqs (1)-(2))."""
+    Isomap: ClassVar[LayoutMethod]
+    """1: geodesic distances in the neighbour graph, then classical MDS."""
+    LTSA: ClassVar[LayoutMethod]
+    """2: local tangent space alignment."""
+    __members__: ClassVar[dict[str, LayoutMethod]]
+
+    def __init__(self, value: int) -> None:
+        """The member with this value."""
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    @property
+    def name(self) -> str:
+        """The member's name, e.g. "LLE"."""
+    @property
+    def value(self) -> int:
+        """The member's value, e.g. 0."""
+
+class LayoutOptions:
+    """Settings of compute_layout(); every field is read/write."""
+
+    method: LayoutMethod
+    """LLE (the paper's), Isomap or LTSA."""
+    neighbours: int
+    """Neighbours k per keyframe; 0: ceil(n / 2) (paper section 5.2). Clamped to [2, n - 1] ([3, n - 1]
+    for LTSA) and grown until the neighbour graph is connected. Negative values are refused."""
+    regularization: float
+    """LLE: fraction of its trace added to each local Gram matrix's diagonal (finite, >= 0)."""
+
+    def __init__(self, *, method: LayoutMethod = ..., neighbours: int = 0, regularization: float = 1e-3) -> None:
+        """Options from keywords; each omitted field keeps the core's default (LayoutOptions in shape_layout.h)."""
+
+def compute_layout(features: npt.ArrayLike, options: LayoutOptions = ...) -> _Float64Array:
+    """(n, 2) positions in the plane of n >= 3 keyframes, rows of (n, d) features (e.g. pose_features()).
+
+    Neighbours are the nearest by Euclidean distance (ties to the lower index). With n = 3 every method
+    reduces to classical MDS, which keeps the three distances. Normalised deterministically: centred,
+    principal axis along x (for LLE and LTSA, whose output has none, keyframe 0 on the negative x
+    axis), RMS radius 1, keyframe 0 at x <= 0 and the first point with |y| > 1e-9 at y > 0. Where the
+    method's embedding collapses (a line, or two coincident points) it falls back to the PCA of the
+    features. Raises ValueError for n < 3, NaN or infinite features, two equal keyframes (naming both),
+    bad options, or keyframes that lie on a line in shape space (give their 2D positions explicitly
+    then). Releases the GIL.
+    """
+
+def delaunay_triangulation(points: npt.ArrayLike) -> _Int32Array:
+    """(#T, 3) counter-clockwise Delaunay triangles over (n, 2) points, #T = 2n - 2 - (points on the hull).
+
+    Each triangle starts at its lowest index; rows are sorted. Raises ValueError for fewer than 3
+    points, NaN or infinite coordinates, two equal points (naming both) or collinear points.
+    """
+
+# The Loop surface and its 2D domain (loop_surface.h, shape_domain.h, paper sections 4.2 and 4.3) -----
+
+class InterpolationMode:
+    """How a LoopSurface makes its control points from the keyframes (a pybind11 enum, like EdgeKind)."""
+
+    Exact: ClassVar[InterpolationMode]
+    """0: control points B^-1 Q: the limit surface passes through every keyframe."""
+    Progressive: ClassVar[InterpolationMode]
+    """1: paper eq (3), T steps of progressive interpolation, leaving the residual (I - B)^(T+1) Q."""
+    __members__: ClassVar[dict[str, InterpolationMode]]
+
+    def __init__(self, value: int) -> None:
+        """The member with this value."""
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    @property
+    def name(self) -> str:
+        """The member's name, e.g. "Exact"."""
+    @property
+    def value(self) -> int:
+        """The member's value, e.g. 0."""
+
+class LoopSurfaceOptions:
+    """Settings of a LoopSurface; every field is read/write."""
+
+    interpolation: InterpolationMode
+    """Exact (control points B^-1 Q, the default) or Progressive (paper eq (3))."""
+    progressive_steps: int
+    """Steps T of progressive interpolation (the paper uses 5, the default), >= 0; ignored in exact mode."""
+
+    def __init__(self, *, interpolation: InterpolationMode = ..., progressive_steps: int = 5) -> None:
+        """Options from keywords; each omitted field keeps the core's default (LoopSurfaceOptions in loop_surface.h)."""
+
+class LoopSurface:
+    """Loop subdivision surface over a triangle control mesh whose vertices are the n keyframes.
+
+    Everything is weights over keyframes: a surface point is sum_j c_j Q_j. Face f is parameterised by
+    (u, v) with u, v >= 0, u + v <= 1; its corners 0, 1, 2 (triangles[f]) sit at (0, 0), (1, 0), (0, 1).
+    Subdivision follows OpenSubdiv's Loop scheme: boundary edges are B-spline creases, single-face
+    boundary vertices are corners. Immutable; array properties are read-only views or copies.
+    """
+
+    def __init__(self, vertex_count: int, triangles: npt.ArrayLike, options: LoopSurfaceOptions = ...) -> None:
+        """Builds over (#T, 3) integer triangles on vertex_count >= 3 keyframes.
+
+        Raises ValueError for a wrong shape, an index outside [0, vertex_count), a triangle using a vertex
+        twice, an edge of three triangles, inconsistent orientation, a vertex on no triangle or
+        progressive_steps < 0; RuntimeError if B is singular (exact mode) or progressive interpolation
+        would diverge (an eigenvalue of B with |1 - lambda| >= 1).
+        """
+    @property
+    def vertex_count(self) -> int:
+        """n, the keyframes (control vertices)."""
+    @property
+    def face_count(self) -> int:
+        """#T, the control triangles."""
+    @property
+    def triangles(self) -> _Int32Array:
+        """(#T, 3) control triangles (read-only view)."""
+    @property
+    def options(self) -> LoopSurfaceOptions:
+        """The options in force (a copy)."""
+    def evaluate(self, face: int, u: float, v: float) -> tuple[_Float64Array, _Float64Array, _Float64Array]:
+        """(weights, du, dv), each (n,): keyframe weights of the limit point at (u, v) of face (sum 1)
+        and of its derivatives d/du and d/dv (sum 0).
+
+        Raises ValueError for a face outside [0, #T) or (u, v) outside u >= 0, v >= 0, u + v <= 1
+        (beyond 1e-12).
+        """
+    @property
+    def limit_matrix(self) -> _Float64Array:
+        """(n, n) B: row i is the limit-position mask of control vertex i (rows sum to 1; a copy)."""
+    @property
+    def control_matrix(self) -> _Float64Array:
+        """(n, n) M, control points = M @ keyframes: B^-1, or sum_{t=0..T} (I - B)^t (a copy)."""
+    @property
+    def interpolation_residual(self) -> float:
+        """max |B M - I|: about 1e-15 in exact mode, the leftover (I - B)^(T+1) in progressive mode."""
+    def vertex_location(self, vertex: int) -> tuple[int, float, float]:
+        """(face, u, v) of a control vertex: a corner of the lowest-numbered face containing it.
+
+        Raises ValueError for a vertex outside [0, n).
+        """
+
+_ShapeDomainLocation = NamedTuple(
+    "Location", [("face", int), ("u", float), ("v", float), ("inside", bool), ("point", _Float64Array)]
+)
+"""Where a 2D point lies in a ShapeDomain: control face, parameters (u, v) in it, inside (False if the point lay
+outside the domain and was snapped to its outline) and the (2,) domain point at (face, u, v)."""
+
+class ShapeDomain:
+    """The 2D domain of a LoopSurface over the keyframe points (paper 4.3), with point location.
+
+    The domain point at (face, u, v) is weights . keyframe_points; locate() and weights_at() invert
+    that map (grid lookup in a tessellation, then Newton on the exact map). Immutable.
+    """
+
+    Location: ClassVar[type[_ShapeDomainLocation]]
+    """The named tuple locate() returns: (face, u, v, inside, point)."""
+
+    def __init__(self, surface: LoopSurface, keyframe_points: npt.ArrayLike, tessellation_rate: int = 16) -> None:
+        """Builds over the surface (whose data it shares) and (n, 2) keyframe points.
+
+        tessellation_rate: segments per control edge, in [1, 256]. Raises ValueError on a wrong shape,
+        a NaN or infinite point, a rate out of range, a degenerate or clockwise control triangle, or a
+        control mesh that is not a disk.
+        """
+    @property
+    def surface(self) -> LoopSurface:
+        """The LoopSurface this domain inverts."""
+    @property
+    def keyframe_points(self) -> _Float64Array:
+        """(n, 2) keyframe points (read-only view)."""
+    @property
+    def tessellation_rate(self) -> int:
+        """Segments per control edge of the tessellation."""
+    def point(self, face: int, u: float, v: float) -> _Float64Array:
+        """(2,) domain point at (u, v) of a control face. Raises ValueError as LoopSurface.evaluate()."""
+    def locate(self, point: npt.ArrayLike) -> _ShapeDomainLocation:
+        """ShapeDomain.Location of a (2,) point; outside points snap to the nearest outline point (inside False).
+
+        Raises ValueError for a wrong shape or a NaN or infinite coordinate.
+        """
+    def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
+        """(n,) keyframe weights (sum 1) at a (2,) point; keyframe j's point gives e_j in exact mode.
+
+        Outside points snap to the outline. Raises ValueError as locate().
+        """
+    def outline(self) -> _Float64Array:
+        """(m, 2) counter-clockwise boundary polyline; closed: the last point joins the first (not repeated)."""
+    @property
+    def tessellation_points(self) -> _Float64Array:
+        """(#P, 2) points of the tessellation, shared between faces, for drawing (read-only view)."""
+    @property
+    def tessellation_triangles(self) -> _Int32Array:
+        """(#T * rate^2, 3) triangles of the tessellation, for drawing (read-only view)."""
+    @property
+    def folded_triangle_count(self) -> int:
+        """Clockwise or degenerate tessellation triangles: 0 unless the domain map folds over itself.
+
+        The limit of a control mesh with sliver triangles (thin Delaunay triangles along the hull of a
+        layout) can fold; there a point has several preimages, locate() picks the one the control mesh
+        places nearest (keyframe points still give their keyframe), and nearby points may locate on
+        different sheets.
+        """
+
+
+# --- Shape manifold (bind_shape_manifold.cpp) ---------------------------------------------------------
+
+class ShapeManifoldOptions:
+    """Settings of a shape manifold."""
+
+    layout: LayoutOptions
+    """keyframe layout (LLE with k = ceil(n/2) by default)"""
+    surface: LoopSurfaceOptions
+    """exact (default) or progressive interpolation"""
+    reconstruction: ReconstructionOptions
+    """reconstruction of sample(); preview() always runs fast mode"""
+    domain_tessellation: int
+    """tessellation rate of each control face, for point location and drawing"""
+    def __init__(self, *, layout: LayoutOptions = ..., surface: LoopSurfaceOptions = ...,
+                 reconstruction: ReconstructionOptions = ..., domain_tessellation: int = ...) -> None: ...
+
+class ShapeManifold:
+    """Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space -> 2D domain
+    (paper sections 3-4). A domain point yields n weights c over the keyframes; its shape is sum_j c_j F_j,
+    placed on sum_j c_j X_j."""
+
+    def __init__(self, topology: MeshTopology, keyframes: npt.ArrayLike, options: ShapeManifoldOptions = ...,
+                 keyframe_points: npt.ArrayLike | None = None) -> None:
+        """keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError
+        for fewer than 3 keyframes, wrong shapes, NaN, keyframes of identical shape, or a degenerate layout."""
+    @property
+    def keyframe_count(self) -> int: ...
+    @property
+    def features(self) -> _Float64Array:
+        """(n, 2#E) keyframe features (a copy)"""
+    @property
+    def keyframe_points(self) -> _Float64Array:
+        """(n, 2) keyframe positions in the domain"""
+    @property
+    def control_triangles(self) -> _Int32Array:
+        """(#T, 3) Delaunay control mesh over the keyframe points"""
+    @property
+    def surface(self) -> LoopSurface: ...
+    @property
+    def domain(self) -> ShapeDomain: ...
+    @property
+    def topology(self) -> MeshTopology: ...
+    def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
+        """(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline)."""
+    def features_for(self, weights: npt.ArrayLike) -> _Float64Array:
+        """(2#E,) features sum_j c_j F_j."""
+    def reference_for(self, weights: npt.ArrayLike) -> _Float64Array:
+        """(#V, 3) vertex-space blend sum_j c_j X_j."""
+    def preview(self, point: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
+        """Fast, warm-started shape at a 2D domain point. Releases the GIL."""
+    def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
+        """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all)."""

@@ -1,0 +1,169 @@
+"""Command line: keyframe files -> shape manifold -> a path through its domain -> frames.
+
+    python3 -m shape_manifold KEYFRAMES... --through A B C --frames 60 -o out/
+
+KEYFRAMES are mesh files (.obj, .off, .ply) with one shared connectivity, or one folder holding them.
+The path goes through 2D domain points (--path "x,y" ...) or through named keyframes (--through, names
+are the file names without extension). Writes the frames (OBJ files or one .npz) and a PNG of the
+domain with the labelled keyframes, the path and its samples.
+"""
+
+import argparse
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+MESH_SUFFIXES = (".obj", ".off", ".ply")
+
+
+def parse_arguments(argv):
+    parser = argparse.ArgumentParser(prog="python3 -m shape_manifold", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("keyframes", nargs="+", type=pathlib.Path, help="keyframe mesh files, or one folder of them")
+    parser.add_argument("-o", "--out", type=pathlib.Path, required=True, help="folder for the frames and the PNG")
+    route = parser.add_mutually_exclusive_group(required=True)
+    route.add_argument("--path", nargs="+", metavar="X,Y", type=domain_point, help="2D domain points to pass through")
+    route.add_argument("--through", nargs="+", metavar="NAME", help="keyframe names to pass through, in order")
+    parser.add_argument("--closed", action="store_true", help="closed (periodic) path, for cycles such as walks")
+    count = parser.add_mutually_exclusive_group()
+    count.add_argument("--frames", type=positive_int, default=60, help="frames along the whole path (default 60)")
+    count.add_argument("--frames-per-segment", type=positive_int,
+                       help="frames per path segment; every path point is then exactly a frame")
+    parser.add_argument("--spacing", choices=["parameter", "arc-length"], default="parameter",
+                        help="sample uniformly in the curve parameter (default) or in arc length")
+    parser.add_argument("--layout", choices=["lle", "isomap", "ltsa"], default="lle", help="keyframe layout (default lle)")
+    parser.add_argument("--neighbours", type=positive_int, default=0, help="layout neighbours k (default ceil(n/2))")
+    parser.add_argument("--interpolation", choices=["exact", "progressive"], default="exact",
+                        help="exact interpolation of the keyframes (default) or the paper's progressive iteration")
+    parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
+    parser.add_argument("--mode", choices=["fast", "accurate"], default="accurate",
+                        help="reconstruction: accurate (default) or fast")
+    parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
+    parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
+    parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
+    return parser.parse_args(argv)
+
+
+def domain_point(text):
+    try:
+        x, y = (float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a 2D point written as x,y")
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a finite point")
+    return (x, y)
+
+
+def positive_int(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text} must be at least 1")
+    return value
+
+
+def keyframe_files(paths):
+    """The keyframe files named on the command line, or the mesh files of one folder in name order."""
+    if len(paths) == 1 and paths[0].is_dir():
+        paths = sorted(p for p in paths[0].iterdir() if p.suffix.lower() in MESH_SUFFIXES)
+        if not paths:
+            raise ValueError(f"folder holds no {', '.join(MESH_SUFFIXES)} files")
+    for path in paths:
+        if not path.is_file():
+            raise ValueError(f"{path}: no such file")
+    names = [p.stem for p in paths]
+    duplicates = sorted({name for name in names if names.count(name) > 1})
+    if duplicates:
+        raise ValueError(f"keyframe names must be unique, repeated: {', '.join(duplicates)}")
+    return paths
+
+
+def read_keyframes(sm, paths):
+    """Topology, keyframes (n, #V, 3), polygons; every file must share the first one's polygons."""
+    positions, corners, sizes = sm.read_mesh(str(paths[0]))
+    keyframes = [positions]
+    for path in paths[1:]:
+        other, other_corners, other_sizes = sm.read_mesh(str(path))
+        if other.shape != positions.shape or not (np.array_equal(other_corners, corners) and np.array_equal(other_sizes, sizes)):
+            raise ValueError(f"{path}: its vertices or faces differ from {paths[0]}; keyframes must share one connectivity")
+        keyframes.append(other)
+    topology = sm.MeshTopology.from_polygons(len(positions), corners, sizes)
+    return topology, np.stack(keyframes), corners, sizes
+
+
+def manifold_options(sm, args):
+    layout = {"lle": sm.LayoutMethod.LLE, "isomap": sm.LayoutMethod.Isomap, "ltsa": sm.LayoutMethod.LTSA}[args.layout]
+    interpolation = sm.InterpolationMode.Exact if args.interpolation == "exact" else sm.InterpolationMode.Progressive
+    mode = sm.ReconstructionMode.Accurate if args.mode == "accurate" else sm.ReconstructionMode.Fast
+    return sm.ShapeManifoldOptions(
+        layout=sm.LayoutOptions(method=layout, neighbours=args.neighbours),
+        surface=sm.LoopSurfaceOptions(interpolation=interpolation, progressive_steps=args.steps),
+        reconstruction=sm.ReconstructionOptions(mode=mode))
+
+
+def path_points(manifold, names, args):
+    if args.path:
+        return np.array(args.path, dtype=float)
+    unknown = [name for name in args.through if name not in names]
+    if unknown:
+        raise ValueError(f"--through names unknown keyframes: {', '.join(unknown)} (known: {', '.join(names)})")
+    return manifold.keyframe_points[[names.index(name) for name in args.through]]
+
+
+def samples_along(sm, spline, args):
+    if args.frames_per_segment:
+        return spline.sample_per_segment(args.frames_per_segment)
+    spacing = sm.PathSpacing.ArcLength if args.spacing == "arc-length" else sm.PathSpacing.Parameter
+    return spline.sample(args.frames, spacing)
+
+
+def reconstruct_with_progress(manifold, samples, threads):
+    """Frames in chunks, printing progress; each chunk runs on all threads."""
+    chunk = 16
+    frames = []
+    start = time.monotonic()
+    for begin in range(0, len(samples), chunk):
+        positions, _ = manifold.sample(samples[begin:begin + chunk], threads)
+        frames.append(positions)
+        done = begin + len(positions)
+        print(f"\rframes {done}/{len(samples)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+    return np.concatenate(frames)
+
+
+def write_frames(sm, frames, corners, sizes, args):
+    args.out.mkdir(parents=True, exist_ok=True)
+    if args.format == "npz":
+        np.savez_compressed(args.out / "frames.npz", frames=frames, corner_vertices=corners, polygon_sizes=sizes)
+        return [args.out / "frames.npz"]
+    written = []
+    for index, positions in enumerate(frames):
+        path = args.out / f"frame_{index:04d}.obj"
+        sm.write_obj(str(path), positions, corners, sizes)
+        written.append(path)
+    return written
+
+
+def main(argv=None):
+    args = parse_arguments(sys.argv[1:] if argv is None else argv)
+    try:
+        import shape_manifold as sm
+        from shape_manifold.domain_picture import draw_domain
+
+        paths = keyframe_files(args.keyframes)
+        names = [p.stem for p in paths]
+        topology, keyframes, corners, sizes = read_keyframes(sm, paths)
+        print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold", file=sys.stderr)
+        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args))
+        spline = sm.InterpolatingSpline(path_points(manifold, names, args), args.closed)
+        samples = samples_along(sm, spline, args)
+        frames = reconstruct_with_progress(manifold, samples, args.threads)
+        written = write_frames(sm, frames, corners, sizes, args)
+        picture = args.png or args.out / "domain.png"
+        draw_domain(manifold, names, spline, samples, picture)
+    except (ValueError, RuntimeError, OSError) as error:
+        print(f"shape_manifold: error: {error}", file=sys.stderr)
+        return 2
+    print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture}", file=sys.stderr)
+    return 0

@@ -1,0 +1,74 @@
+"""`python3 -m shape_manifold`: keyframe files in, frames and a domain picture out; clear errors."""
+
+import subprocess
+
+import numpy as np
+import pytest
+
+import procedural_meshes as pm
+import shape_manifold as sm
+from repository_paths import PYTHON_PACKAGE_DIR
+
+SEGMENTS = 12
+
+
+def run_cli(*arguments, cwd):
+    return subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)], cwd=cwd,
+                          env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin"},
+                          capture_output=True, text=True, timeout=120)
+
+
+@pytest.fixture
+def keyframe_files(tmp_path):
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    corners, sizes = triangles.ravel(), np.full(len(triangles), 3)
+    paths = []
+    for name, degrees in [("straight", 0), ("quarter", 90), ("half", 200), ("most", 300)]:
+        path = tmp_path / f"{name}.obj"
+        sm.write_obj(str(path), pm.twisted_bar(SEGMENTS, degrees), corners, sizes)
+        paths.append(path)
+    return paths
+
+
+def test_frames_through_named_keyframes_and_a_picture(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "most", "--frames-per-segment", "3",
+                     "--mode", "fast", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    frames = sorted(out.glob("frame_*.obj"))
+    assert len(frames) == 7  # 2 segments x 3 frames + the last point
+    expected, _, _ = sm.read_mesh(str(keyframe_files[2]))
+    got, _, _ = sm.read_mesh(str(frames[3]))
+    assert sm.max_distance_after_alignment(got, expected) <= 1e-6 * sm.bounding_box_diagonal(expected)
+    picture = (out / "domain.png").read_bytes()
+    assert picture[:8] == b"\x89PNG\r\n\x1a\n" and len(picture) > 10_000
+    assert "frames 7/7" in result.stderr
+
+
+def test_npz_output_from_a_folder_and_points(keyframe_files, tmp_path):
+    out = tmp_path / "npz"
+    result = run_cli(keyframe_files[0].parent, "--path", "0,0", "0.3,0.2", "--frames", "5", "--format", "npz",
+                     "--mode", "fast", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    with np.load(out / "frames.npz") as data:
+        assert data["frames"].shape == (5, 4 * (SEGMENTS + 1), 3)
+        assert np.isfinite(data["frames"]).all()
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--through", "straight", "nowhere"], "unknown keyframes: nowhere"),
+    (["--path", "1;2"], "not a 2D point"),
+    (["--through", "straight", "half", "--frames", "0"], "must be at least 1"),
+])
+def test_bad_arguments_say_what_is_wrong(keyframe_files, tmp_path, arguments, message):
+    result = run_cli(*keyframe_files, *arguments, "-o", tmp_path / "x", cwd=tmp_path)
+    assert result.returncode == 2
+    assert message in result.stderr
+
+
+def test_keyframes_of_another_mesh_are_refused(keyframe_files, tmp_path):
+    other = tmp_path / "other.obj"
+    sm.write_obj(str(other), np.eye(3), np.array([0, 1, 2]), np.array([3]))
+    result = run_cli(*keyframe_files, other, "--through", "straight", "half", "-o", tmp_path / "x", cwd=tmp_path)
+    assert result.returncode == 2
+    assert "share one connectivity" in result.stderr

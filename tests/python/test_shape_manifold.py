@@ -1,0 +1,77 @@
+"""The shape manifold end to end from Python: keyframes -> weights -> frames, and its errors."""
+
+import numpy as np
+import pytest
+
+import procedural_meshes as pm
+import shape_manifold as sm
+
+SEGMENTS = 20
+
+
+def twisted_keyframes(degrees):
+    topology = sm.MeshTopology.from_triangles(4 * (SEGMENTS + 1), pm.bar_triangles(SEGMENTS, True))
+    return topology, np.stack([pm.twisted_bar(SEGMENTS, d) for d in degrees])
+
+
+def test_keyframe_points_reproduce_their_keyframes():
+    topology, keyframes = twisted_keyframes([0, 90, 200, 300])
+    manifold = sm.ShapeManifold(topology, keyframes)
+    frames, reports = manifold.sample(manifold.keyframe_points)
+    diagonal = sm.bounding_box_diagonal(keyframes[0])
+    for j, frame in enumerate(frames):
+        assert sm.max_distance_after_alignment(frame, keyframes[j]) <= 1e-6 * diagonal
+        assert np.allclose(manifold.weights_at(manifold.keyframe_points[j]), np.eye(4)[j], atol=1e-9)
+    assert len(reports) == 4
+
+
+def test_weights_blend_features_and_references():
+    topology, keyframes = twisted_keyframes([0, 120, 240])
+    manifold = sm.ShapeManifold(topology, keyframes)
+    weights = manifold.weights_at(manifold.keyframe_points.mean(axis=0))
+    assert weights.sum() == pytest.approx(1.0, abs=1e-12)
+    assert np.allclose(manifold.features_for(weights), weights @ manifold.features)
+    assert np.allclose(manifold.reference_for(weights), np.tensordot(weights, keyframes, axes=1))
+
+
+def test_a_path_through_the_keyframes_passes_every_keyframe():
+    topology, keyframes = twisted_keyframes([0, 100, 200, 300])
+    options = sm.ShapeManifoldOptions(reconstruction=sm.ReconstructionOptions(mode=sm.ReconstructionMode.Fast))
+    manifold = sm.ShapeManifold(topology, keyframes, options)
+    path = sm.InterpolatingSpline(manifold.keyframe_points[[0, 2, 1, 3]])
+    samples = path.sample_per_segment(4)
+    frames, _ = manifold.sample(samples)
+    assert frames.shape == (len(samples), len(keyframes[0]), 3)
+    diagonal = sm.bounding_box_diagonal(keyframes[0])
+    for point_index, keyframe in zip(range(0, len(samples), 4), [0, 2, 1, 3]):
+        assert sm.max_distance_after_alignment(frames[point_index], keyframes[keyframe]) <= 1e-6 * diagonal
+
+
+def test_preview_is_the_fast_shape_at_a_point():
+    topology, keyframes = twisted_keyframes([0, 100, 200, 300])
+    options = sm.ShapeManifoldOptions(reconstruction=sm.ReconstructionOptions(mode=sm.ReconstructionMode.Fast))
+    manifold = sm.ShapeManifold(topology, keyframes, options)
+    point = manifold.keyframe_points[:2].mean(axis=0)
+    preview, report = manifold.preview(point)
+    sampled, _ = manifold.sample(point[None, :], threads=1)
+    assert np.allclose(preview, sampled[0], atol=1e-9)
+    assert report.max_relative_length_error < 0.05
+
+
+@pytest.mark.parametrize("keyframes, message", [
+    (lambda k: k[:2], "at least 3 keyframes"),
+    (lambda k: np.stack([k[0], k[1], k[1]]), "identical|duplicate|same"),
+    (lambda k: np.where(np.arange(k.size).reshape(k.shape) == 7, np.nan, k), "NaN"),
+])
+def test_bad_keyframes_raise_value_error(keyframes, message):
+    topology, poses = twisted_keyframes([0, 90, 180])
+    with pytest.raises(ValueError, match=message):
+        sm.ShapeManifold(topology, keyframes(poses))
+
+
+def test_degenerate_or_mismatched_keyframe_points_raise_value_error():
+    topology, poses = twisted_keyframes([0, 90, 180])
+    with pytest.raises(ValueError, match="collinear|line"):
+        sm.ShapeManifold(topology, poses, keyframe_points=[[0, 0], [1, 1], [2, 2]])
+    with pytest.raises(ValueError, match="keyframe_points"):
+        sm.ShapeManifold(topology, poses, keyframe_points=[[0, 0], [1, 0]])
