@@ -10,3 +10,5 @@ echo "== C++ tests (ctest)"
 (cd build && ctest --output-on-failure -j"$(nproc)")
 echo "== Python tests (pytest, /usr/bin/python3: the interpreter Blender runs)"
 PYTHONPATH="$root/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
+echo "== Blender add-on tests (pytest driving blender -b, and the real UI under Xvfb)"
+SHAPE_MANIFOLD_ADDON_BUILD=0 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/blender

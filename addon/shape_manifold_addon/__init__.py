@@ -1,0 +1,51 @@
+"""Shape Manifold: interpolate pose shape keys through a 2D domain of shapes, preview live, bake to keys.
+
+Blend poses by their edge lengths and dihedral angles (Xu et al. 2021) instead of per vertex: limbs
+turn instead of collapsing. Sidebar (N) > Shape Manifold. Scripts: bpy.ops.object.shape_manifold_*
+or the module shape_manifold_addon.api.
+"""
+
+bl_info = {
+    "name": "Shape Manifold",
+    "author": "Shape Manifold contributors",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "View3D > Sidebar > Shape Manifold",
+    "description": "Rotation-aware interpolation of pose shape keys through a 2D shape domain, baked to shape keys",
+    "category": "Animation",
+    "support": "COMMUNITY",
+}
+
+import bpy  # noqa: E402
+from bpy.app.handlers import persistent  # noqa: E402
+
+from . import operators, panels, path_editor, properties  # noqa: E402
+
+# Registered in this order, unregistered in reverse.
+classes = properties.classes + operators.classes + path_editor.classes + panels.classes
+
+
+@persistent
+def _forget_manifolds(*_args):
+    """A loaded file has other objects: drop the session's built manifolds (rebuilt on demand)."""
+    from . import core
+    core.clear_cache()
+
+
+def register():
+    for cls in classes:
+        bpy.utils.register_class(cls)
+    properties.register_properties()
+    from . import core
+    core.register_previews()
+    bpy.app.handlers.load_post.append(_forget_manifolds)
+
+
+def unregister():
+    if _forget_manifolds in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(_forget_manifolds)
+    from . import core
+    core.unregister_previews()
+    properties.unregister_properties()
+    for cls in reversed(classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,71 @@
+"""F-curves of shape-key values across Blender versions.
+
+Up to 4.3 an Action holds its F-curves directly (Action.fcurves); from 4.4 actions are layered (F-curves
+live in a channel bag per slot) and 5.0 removes Action.fcurves. keyframe_insert() creates whatever is
+needed in every version, so it creates the F-curve; the points are then written in bulk
+(keyframe_points.add + foreach_set).
+"""
+
+import numpy as np
+
+GROUP = "Shape Manifold"
+# FCurve keyframe interpolation as foreach_set takes it (the enum's value: CONSTANT 0, LINEAR 1, BEZIER 2).
+LINEAR = 1
+
+
+def value_path(key_name):
+    """RNA path of a shape key's value on its Key datablock."""
+    return f'key_blocks["{key_name}"].value'
+
+
+def fcurves_of(id_data):
+    """The F-curve collection animating `id_data` (None without an action)."""
+    anim = id_data.animation_data
+    if anim is None or anim.action is None:
+        return None
+    action = anim.action
+    slot = getattr(anim, "action_slot", None)  # 4.4+: layered actions
+    if slot is not None:
+        try:
+            from bpy_extras import anim_utils
+            channelbag = anim_utils.action_get_channelbag_for_slot(action, slot)
+        except (ImportError, AttributeError):
+            channelbag = None
+        if channelbag is not None:
+            return channelbag.fcurves
+    return getattr(action, "fcurves", None)
+
+
+def remove_fcurves(id_data, predicate):
+    """Removes the F-curves whose data_path satisfies `predicate`; returns how many."""
+    fcurves = fcurves_of(id_data)
+    if fcurves is None:
+        return 0
+    doomed = [fcurve for fcurve in fcurves if predicate(fcurve.data_path)]
+    for fcurve in doomed:
+        fcurves.remove(fcurve)
+    return len(doomed)
+
+
+def key_pulses(key, names, frames):
+    """Keys each named shape key 0 / 1 / 0 at frame - 1, frame, frame + 1 with LINEAR interpolation, so
+    that key i shows alone (value 1) at frames[i]. The keys must not be animated yet."""
+    blocks = key.key_blocks
+    for name, frame in zip(names, frames):
+        block = blocks[name]
+        block.value = 0.0
+        block.keyframe_insert("value", frame=float(frame), group=GROUP)
+    fcurves = fcurves_of(key)
+    if fcurves is None:
+        raise RuntimeError("keyframe_insert did not create an action on the shape keys")
+    interpolation = np.full(3, LINEAR, dtype=np.int32)
+    for name, frame in zip(names, frames):
+        fcurve = fcurves.find(value_path(name))
+        if fcurve is None:
+            raise RuntimeError(f"no F-curve for shape key {name!r} after keyframe_insert")
+        points = fcurve.keyframe_points
+        points.add(3 - len(points))
+        frame = float(frame)
+        points.foreach_set("co", np.array([frame - 1.0, 0.0, frame, 1.0, frame + 1.0, 0.0], dtype=np.float32))
+        points.foreach_set("interpolation", interpolation)
+        fcurve.update()

@@ -1,0 +1,100 @@
+"""A small Python API for scripts (blender -b), on top of what the operators do:
+
+    from shape_manifold_addon import api
+    api.build(obj)                                   # keyframes: all shape keys, or api.set_keyframes(obj, names)
+    api.path_through_keyframes(obj, ["Basis", "Bend", "Twist"])   # or api.set_path(obj, [(x, y), ...])
+    api.bake(obj, start_frame=1, frame_count=48)     # one shape key per frame, keyed
+
+Errors raise ShapeManifoldError with the message the panel would show. (Installed as a 4.2+ extension the
+package is bl_ext.<repository>.shape_manifold_addon instead.)
+"""
+
+import numpy as np
+
+from . import core
+
+ShapeManifoldError = core.UserError
+
+_BAKE_SETTINGS = ("start_frame", "frame_count", "frames_per_segment", "frame_mode", "frame_range", "spacing",
+                  "reconstruction", "output", "cache_filepath", "set_scene_range")
+_BUILD_SETTINGS = ("layout_method", "neighbours", "interpolation", "progressive_steps", "domain_tessellation")
+
+
+def _apply(obj, names, values):
+    settings = obj.shape_manifold
+    for name, value in values.items():
+        if name not in names:
+            raise TypeError(f"unknown setting {name!r}; expected one of {', '.join(names)}")
+        if value is not None:
+            setattr(settings, name, value)
+
+
+def set_keyframes(obj, names):
+    """Chooses the named shape keys (the Basis may be one) as keyframes."""
+    core.set_keyframes(obj, list(names))
+
+
+def build(obj, **settings):
+    """Builds the manifold (settings: layout_method 'LLE'|'ISOMAP'|'LTSA', neighbours, interpolation
+    'EXACT'|'PROGRESSIVE', progressive_steps, domain_tessellation). Returns {keyframe name: (x, y)}."""
+    core.check_object(obj)
+    _apply(obj, _BUILD_SETTINGS, settings)
+    entry = core.build(obj)
+    return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
+
+
+def keyframe_points(obj):
+    """{keyframe name: (x, y)} of the built manifold (building it if needed)."""
+    entry = core.build(obj)
+    return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
+
+
+def set_path(obj, points, closed=False):
+    """Sets the path through (x, y) domain points."""
+    core.check_object(obj)
+    core.set_path(obj, np.asarray(points, dtype=np.float64), closed)
+
+
+def path_through_keyframes(obj, names=None, closed=False):
+    """Sets the path through the named keyframes' points, in the order given (default: all)."""
+    core.check_object(obj)
+    core.path_through_keyframes(obj, names, closed)
+
+
+def preview(obj, position):
+    """Shows the shape at a path position in [0, 1] through the preview shape key."""
+    core.check_object(obj)
+    core.preview_position(obj, position)
+    core.set_path_position_quietly(obj, position)
+
+
+def sample(obj, points):
+    """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
+    core.check_object(obj)
+    return core.sample_frames(obj, np.asarray(points, dtype=np.float64).reshape(-1, 2))
+
+
+def bake(obj, **settings):
+    """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
+    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH', reconstruction 'ACCURATE'|'FAST',
+    output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). Returns (frame count, start frame)."""
+    core.check_object(obj)
+    _apply(obj, _BAKE_SETTINGS, settings)
+    count, start, _ = core.bake(obj)
+    return count, start
+
+
+def clear_bake(obj):
+    """Removes the baked keys (or the PC2 modifier); returns how many keys were removed."""
+    return core.clear_bake(obj)
+
+
+def baked_key_names(obj):
+    from . import baking
+    return baking.bake_key_names(obj)
+
+
+def save_domain_picture(obj, filepath, size=512):
+    """Writes the domain with the path as a PNG."""
+    core.check_object(obj)
+    return core.save_picture(obj, filepath, size)

@@ -1,0 +1,592 @@
+"""What the operators and the Python API do, as plain functions of an object: check the input, move
+Blender data to numpy, call the shape_manifold package, and write results back.
+
+Built manifolds are cached per object name for the session (never saved, never holding Blender data);
+a cached manifold is used only while the settings and the keyframes' coordinates it was built from are
+unchanged, so after an undo, a reload or an edit it is rebuilt on demand.
+"""
+
+import hashlib
+
+import bpy
+import numpy as np
+
+from . import blender_mesh, native, picture
+
+PICTURE_SIZE = 256
+
+
+class UserError(Exception):
+    """Bad input or a failed step, with a message for the user (operators report it as an error)."""
+
+
+class Entry:
+    """A built manifold with what the UI needs of it."""
+
+    def __init__(self, manifold, names, settings_key, data_key, vertex_count):
+        self.manifold = manifold
+        self.names = names
+        self.settings_key = settings_key
+        self.data_key = data_key
+        self.vertex_count = vertex_count
+        domain = manifold.domain
+        self.outline = np.asarray(domain.outline(), dtype=np.float64)
+        self.tessellation_points = np.asarray(domain.tessellation_points, dtype=np.float64)
+        self.tessellation_triangles = np.asarray(domain.tessellation_triangles, dtype=np.int64)
+        self.keyframe_points = np.asarray(manifold.keyframe_points, dtype=np.float64)
+        self.control_triangles = np.asarray(manifold.control_triangles, dtype=np.int64)
+        self.frame_points = None
+        self.picture_icon = 0
+        self.picture_name = None
+        self.message = ""
+
+
+_entries = {}
+_previews = None
+_picture_generation = 0
+
+
+# -- the picture collection (bpy.utils.previews), created at registration --------------------------
+
+def register_previews():
+    global _previews
+    try:
+        import bpy.utils.previews
+        _previews = bpy.utils.previews.new()
+    except Exception:  # previews are a UI nicety; a Blender without them still bakes
+        _previews = None
+
+
+def unregister_previews():
+    global _previews
+    if _previews is not None:
+        import bpy.utils.previews
+        bpy.utils.previews.remove(_previews)
+    _previews = None
+    _entries.clear()
+
+
+def picture_preview(obj):
+    """The panel picture's ImagePreview of the object (None without one)."""
+    entry = _entries.get(obj.name)
+    if entry is None or entry.picture_name is None or _previews is None:
+        return None
+    return _previews.get(entry.picture_name)
+
+
+def clear_cache():
+    _entries.clear()
+    if _previews is not None:
+        _previews.clear()
+
+
+# -- input checks ----------------------------------------------------------------------------------
+
+def settings_of(obj):
+    return obj.shape_manifold
+
+
+def check_object(obj, require_keys=True):
+    """Raises UserError unless obj is a mesh in Object Mode (with shape keys when require_keys)."""
+    if obj is None:
+        raise UserError("No active object: select a mesh with shape keys")
+    if obj.type != 'MESH':
+        raise UserError(f"'{obj.name}' is a {obj.type.lower()} object, not a mesh: select a mesh with shape keys")
+    if obj.mode == 'EDIT':
+        raise UserError(f"'{obj.name}' is in Edit Mode: switch to Object Mode (shape keys are read there)")
+    if require_keys and (obj.data.shape_keys is None or len(obj.data.shape_keys.key_blocks) == 0):
+        raise UserError(f"'{obj.name}' has no shape keys: add at least 3 (the Basis counts), one per pose")
+
+
+def candidate_keys(obj):
+    """Names of the object's shape keys that may be keyframes (not the add-on's own), in key order."""
+    key = obj.data.shape_keys
+    return [block.name for block in key.key_blocks if not blender_mesh.is_addon_key(block.name)] if key else []
+
+
+def keyframes_in_sync(obj):
+    """Whether the keyframe list matches the object's shape keys (cheap: for drawing)."""
+    return [item.name for item in settings_of(obj).keyframes] == candidate_keys(obj)
+
+
+def sync_keyframes(obj):
+    """Makes the keyframe list match the shape keys, keeping each kept key's choice, point and override;
+    new keys start chosen. Returns whether anything changed."""
+    settings = settings_of(obj)
+    names = candidate_keys(obj)
+    if [item.name for item in settings.keyframes] == names:
+        return False
+    old = {item.name: (item.use, tuple(item.point), item.has_point, item.override) for item in settings.keyframes}
+    settings.keyframes.clear()
+    for name in names:
+        item = settings.keyframes.add()
+        item.name = name
+        if name in old:
+            item.use, item.point, item.has_point, item.override = old[name]
+    settings.active_keyframe = min(settings.active_keyframe, max(len(names) - 1, 0))
+    return True
+
+
+def chosen_keyframes(obj):
+    """Names of the chosen keyframes in key order (every candidate while the list has never been filled)."""
+    settings = settings_of(obj)
+    names = candidate_keys(obj)
+    if len(settings.keyframes) == 0:
+        return names
+    use = {item.name: item.use for item in settings.keyframes}
+    return [name for name in names if use.get(name, True)]
+
+
+def set_keyframes(obj, names):
+    """Chooses exactly `names` (shape key names) as keyframes."""
+    check_object(obj)
+    missing = [name for name in names if name not in obj.data.shape_keys.key_blocks]
+    if missing:
+        raise UserError(f"'{obj.name}' has no shape key named {', '.join(repr(n) for n in missing)}")
+    sync_keyframes(obj)
+    wanted = set(names)
+    for item in settings_of(obj).keyframes:
+        item.use = item.name in wanted
+
+
+# -- building ---------------------------------------------------------------------------------------
+
+def _settings_key(obj, names):
+    settings = settings_of(obj)
+    overrides = tuple((item.name, round(item.point[0], 12), round(item.point[1], 12))
+                      for item in settings.keyframes if item.override and item.name in names)
+    return (tuple(names), settings.layout_method, settings.neighbours, settings.interpolation,
+            settings.progressive_steps, settings.domain_tessellation, overrides, len(obj.data.vertices))
+
+
+def _options(sm, settings):
+    method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA}
+    interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
+    mode = {'ACCURATE': sm.ReconstructionMode.Accurate, 'FAST': sm.ReconstructionMode.Fast}
+    return sm.ShapeManifoldOptions(
+        layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours),
+        surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
+                                      progressive_steps=settings.progressive_steps),
+        reconstruction=sm.ReconstructionOptions(mode=mode[settings.reconstruction]),
+        domain_tessellation=settings.domain_tessellation)
+
+
+def _read_input(obj, names):
+    """(keyframes (n, #V, 3), corners, sizes, data key), checking the mesh and the keyframes."""
+    mesh = obj.data
+    if len(names) < 3:
+        chosen = ", ".join(repr(n) for n in names) or "none"
+        raise UserError(f"{len(names)} keyframe(s) chosen ({chosen}): choose at least 3 shape keys "
+                        "(the Basis may be one)")
+    if len(mesh.polygons) == 0:
+        raise UserError(f"Degenerate mesh: '{obj.name}' has no faces")
+    corners, sizes = blender_mesh.polygons(mesh)
+    keyframes = blender_mesh.keyframe_stack(mesh, names)
+    if not np.all(np.isfinite(keyframes)):
+        raise UserError("A keyframe holds a NaN or infinite coordinate")
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if np.array_equal(keyframes[i], keyframes[j]):
+                raise UserError(f"Shape keys '{names[i]}' and '{names[j]}' are identical: each keyframe must be "
+                                "a different pose (unchoose one)")
+    digest = hashlib.sha1()
+    digest.update(corners.tobytes())
+    digest.update(sizes.tobytes())
+    digest.update(keyframes.astype(np.float32).tobytes())
+    return keyframes, corners, sizes, digest.hexdigest()
+
+
+def _topology(sm, obj, keyframes, corners, sizes, names):
+    try:
+        topology = sm.MeshTopology.from_polygons(len(obj.data.vertices), corners, sizes)
+    except ValueError as error:
+        raise UserError(f"Degenerate mesh: {error}") from None
+    edges = np.asarray(topology.edges)
+    scale = max(float(np.ptp(keyframes[0], axis=0).max()), 0.0)
+    if scale == 0.0:
+        raise UserError(f"Degenerate mesh: every vertex of '{names[0]}' is at the same place")
+    for name, positions in zip(names, keyframes):
+        lengths = np.linalg.norm(positions[edges[:, 0]] - positions[edges[:, 1]], axis=1)
+        short = int(np.count_nonzero(lengths <= 1e-9 * scale))
+        if short:
+            raise UserError(f"Degenerate mesh: {short} edge(s) of zero length in shape key '{name}' "
+                            "(merge the doubled vertices)")
+    return topology
+
+
+def _construct(sm, topology, keyframes, options, points):
+    try:
+        return sm.ShapeManifold(topology, keyframes, options, points)
+    except (ValueError, RuntimeError) as error:
+        raise UserError(f"Could not build the shape manifold: {error}") from None
+
+
+def validate(obj):
+    """Every check of build() that needs no solving (raises UserError; changes nothing)."""
+    check_object(obj)
+    sm = _native()
+    names = chosen_keyframes(obj)
+    keyframes, corners, sizes, _ = _read_input(obj, names)
+    _topology(sm, obj, keyframes, corners, sizes, names)
+
+
+def build(obj, force=False):
+    """The object's manifold, built now if there is no current one. Stores the keyframes' domain points
+    in the settings. Raises UserError (and then changes nothing)."""
+    check_object(obj)
+    sm = _native()
+    names = chosen_keyframes(obj)
+    keyframes, corners, sizes, data_key = _read_input(obj, names)
+    settings_key = _settings_key(obj, names)
+    entry = _entries.get(obj.name)
+    settings = settings_of(obj)
+    if (not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key
+            and entry.reconstruction == settings.reconstruction):
+        return entry
+    topology = _topology(sm, obj, keyframes, corners, sizes, names)
+    options = _options(sm, settings)
+    items = {item.name: item for item in settings.keyframes}
+    overridden = [name in items and items[name].override for name in names]
+    points = None
+    if any(overridden):
+        points = np.array([items[name].point if overridden[i] else (0.0, 0.0) for i, name in enumerate(names)])
+        if not all(overridden):
+            computed = np.asarray(_construct(sm, topology, keyframes, options, None).keyframe_points)
+            points[~np.array(overridden)] = computed[~np.array(overridden)]
+    manifold = _construct(sm, topology, keyframes, options, points)
+    # Only now, with everything checked, change the settings.
+    sync_keyframes(obj)
+    items = {item.name: item for item in settings.keyframes}
+    for name, point in zip(names, np.asarray(manifold.keyframe_points)):
+        items[name].point = (float(point[0]), float(point[1]))
+        items[name].has_point = True
+    entry = Entry(manifold, names, _settings_key(obj, names), data_key, len(obj.data.vertices))
+    entry.reconstruction = settings.reconstruction
+    _entries[obj.name] = entry
+    update_picture(obj)
+    return entry
+
+
+def current_entry(obj):
+    """The cached manifold if it matches the current settings (cheap check, for drawing), else None."""
+    entry = _entries.get(obj.name) if obj is not None else None
+    if entry is None or obj.type != 'MESH' or obj.data.shape_keys is None:
+        return None
+    return entry if entry.settings_key == _settings_key(obj, chosen_keyframes(obj)) else None
+
+
+def forget(obj):
+    _entries.pop(obj.name, None)
+
+
+def _native():
+    try:
+        return native.module()
+    except native.NativeModuleError as error:
+        raise UserError(f"The shape_manifold module is not available: {error}") from None
+
+
+def move_keyframe_point(obj, name, point):
+    """Places keyframe `name` at a domain point by hand and rebuilds; on failure restores the setting."""
+    settings = settings_of(obj)
+    item = settings.keyframes.get(name)
+    if item is None:
+        raise UserError(f"'{name}' is not in the keyframe list")
+    before = (tuple(item.point), item.override)
+    item.point, item.override = (float(point[0]), float(point[1])), True
+    try:
+        return build(obj)
+    except UserError:
+        item.point, item.override = before
+        raise
+
+
+def reset_layout(obj):
+    for item in settings_of(obj).keyframes:
+        item.override = False
+    return build(obj)
+
+
+# -- the path ---------------------------------------------------------------------------------------
+
+def path_array(obj):
+    settings = settings_of(obj)
+    points = np.empty(2 * len(settings.path_points), dtype=np.float64)
+    settings.path_points.foreach_get("co", points)
+    return points.reshape(-1, 2)
+
+
+def set_path(obj, points, closed=None):
+    settings = settings_of(obj)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if not np.all(np.isfinite(points)):
+        raise UserError("A path point is NaN or infinite")
+    settings.path_points.clear()
+    for point in points:
+        settings.path_points.add().co = (float(point[0]), float(point[1]))
+    if closed is not None:
+        settings.path_closed = bool(closed)
+    update_picture(obj)
+
+
+def path_through_keyframes(obj, names=None, closed=False):
+    """Sets the path through the domain points of the named keyframes (default: all, in key order)."""
+    entry = build(obj)
+    names = list(entry.names if names is None else names)
+    unknown = [name for name in names if name not in entry.names]
+    if unknown:
+        raise UserError(f"Not keyframes: {', '.join(repr(n) for n in unknown)}")
+    index = {name: i for i, name in enumerate(entry.names)}
+    set_path(obj, entry.keyframe_points[[index[name] for name in names]], closed)
+
+
+def spline(obj):
+    sm = _native()
+    return sm.InterpolatingSpline(path_array(obj), closed=settings_of(obj).path_closed)
+
+
+def position_point(obj, position=None):
+    """Domain point at a path position in [0, 1] (default: the setting); None without a path."""
+    curve = spline(obj)
+    if curve.point_count == 0:
+        return None
+    position = settings_of(obj).path_position if position is None else position
+    return np.asarray(curve.evaluate(float(np.clip(position, 0.0, 1.0)) * curve.segment_count))
+
+
+def sample_points(obj):
+    """(m, 2) domain points of the frames to bake, and the start frame."""
+    settings = settings_of(obj)
+    sm = _native()
+    curve = spline(obj)
+    if curve.point_count < 2:
+        raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
+    start, count = frame_range(obj)
+    if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM':
+        points = curve.sample_per_segment(settings.frames_per_segment)
+    else:
+        spacing = sm.PathSpacing.ArcLength if settings.spacing == 'ARC_LENGTH' else sm.PathSpacing.Parameter
+        points = curve.sample(count, spacing)
+    return np.asarray(points, dtype=np.float64), start
+
+
+def frame_range(obj, scene=None):
+    """(start frame, frame count) the bake will use (count for the COUNT mode)."""
+    settings = settings_of(obj)
+    if settings.frame_range == 'SCENE':
+        scene = scene or bpy.context.scene
+        return scene.frame_start, max(scene.frame_end - scene.frame_start + 1, 2)
+    return settings.start_frame, settings.frame_count
+
+
+def planned_range(obj, scene=None):
+    """(start frame, number of frames) the next bake will write."""
+    settings = settings_of(obj)
+    start, count = frame_range(obj, scene)
+    if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM':
+        points = len(settings.path_points)
+        segments = points if settings.path_closed else max(points - 1, 0)
+        count = max(segments * settings.frames_per_segment + (0 if settings.path_closed else 1), 1)
+    return start, count
+
+
+# -- preview ----------------------------------------------------------------------------------------
+
+def write_preview(obj, positions):
+    """Shows (#V, 3) positions through the preview shape key (value 1)."""
+    active = obj.active_shape_key_index
+    block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+    obj.active_shape_key_index = active
+    blender_mesh.set_key_positions(block, positions)
+    block.value = 1.0
+    obj.data.update()
+
+
+def preview_at(obj, point, entry=None):
+    """The fast shape at a domain point written to the preview key; returns the report."""
+    entry = entry or build(obj)
+    positions, report = entry.manifold.preview(np.asarray(point, dtype=np.float64))
+    write_preview(obj, positions)
+    return report
+
+
+def preview_position(obj, position=None):
+    if current_entry(obj) is None:
+        validate(obj)
+    point = position_point(obj, position)
+    if point is None:
+        raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
+    return preview_at(obj, point)
+
+
+_quiet = False
+
+
+def set_path_position_quietly(obj, position):
+    """Sets the slider without its update (the caller has just previewed there)."""
+    global _quiet
+    _quiet = True
+    try:
+        settings_of(obj).path_position = position
+    finally:
+        _quiet = False
+    update_picture(obj)
+
+
+def path_position_changed(obj):
+    """Update of the path position slider: preview there (errors go to the panel's message line)."""
+    if _quiet:
+        return
+    try:
+        check_object(obj)
+        preview_position(obj)
+        entry = _entries.get(obj.name)
+        if entry is not None:
+            entry.message = ""
+        update_picture(obj)
+    except UserError as error:
+        entry = _entries.get(obj.name)
+        if entry is not None:
+            entry.message = str(error)
+        print(f"Shape Manifold: {error}")
+
+
+# -- bake -------------------------------------------------------------------------------------------
+
+def sample_frames(obj, points, progress=None, chunk=None):
+    """(m, #V, 3) frames at (m, 2) domain points with the bake's solver, in chunks for progress."""
+    entry = build(obj)
+    count = len(points)
+    chunk = chunk or max(8, (count + 9) // 10)
+    frames = []
+    for begin in range(0, count, chunk):
+        try:
+            part, _ = entry.manifold.sample(points[begin:begin + chunk])
+        except (ValueError, RuntimeError) as error:
+            raise UserError(f"Reconstruction failed: {error}") from None
+        frames.append(np.asarray(part))
+        if progress is not None:
+            progress(min(begin + chunk, count))
+    return np.concatenate(frames) if frames else np.zeros((0, entry.vertex_count, 3))
+
+
+def check_bake(obj):
+    """Every check of a bake that needs no solving (raises UserError)."""
+    check_object(obj)
+    settings = settings_of(obj)
+    if settings.output == 'SHAPE_KEYS' and not obj.data.shape_keys.use_relative:
+        raise UserError("The shape keys are absolute (Relative is off): bake to PC2, or turn Relative on")
+    if settings.output == 'PC2':
+        from . import baking
+        try:
+            baking.resolve_cache_path(settings.cache_filepath)
+        except ValueError as error:
+            raise UserError(str(error)) from None
+
+
+def bake(obj, progress=None, scene=None):
+    """Samples the path and writes the frames (shape keys or PC2), replacing the previous bake only.
+    Returns (frame count, start frame, what was written)."""
+    from . import baking
+    check_bake(obj)
+    validate(obj)
+    points, start = sample_points(obj)
+    entry = build(obj)
+    frames = sample_frames(obj, points, progress=None if progress is None else lambda done: progress(done, 2 * len(points)))
+    settings = settings_of(obj)
+    baking.remove_bake(obj)
+    baking.remove_preview_key(obj)
+    count = len(frames)
+    if settings.output == 'PC2':
+        try:
+            written = baking.write_cache(obj, frames, start, settings.cache_filepath)
+        except (OSError, ValueError) as error:
+            raise UserError(f"Could not write the PC2 file: {error}") from None
+    else:
+        names = baking.write_keys(obj, frames, start, None if progress is None else
+                                  lambda done: progress(count + done, 2 * count))
+        written = f"{len(names)} shape keys {names[0]} .. {names[-1]}"
+    settings.baked_start, settings.baked_count = start, count
+    if settings.set_scene_range:
+        scene = scene or bpy.context.scene
+        scene.frame_start, scene.frame_end = start, start + count - 1
+    entry.frame_points = points
+    update_picture(obj)
+    return count, start, written
+
+
+def clear_bake(obj):
+    from . import baking
+    check_object(obj)
+    removed = baking.remove_bake(obj)
+    settings = settings_of(obj)
+    settings.baked_count = 0
+    entry = _entries.get(obj.name)
+    if entry is not None:
+        entry.frame_points = None
+        update_picture(obj)
+    return removed
+
+
+# -- the picture ------------------------------------------------------------------------------------
+
+def render_picture(obj, size=PICTURE_SIZE, entry=None):
+    """(size, size, 4) RGBA of the domain with the path, or None without a built manifold."""
+    entry = entry or _entries.get(obj.name)
+    if entry is None:
+        return None
+    settings = settings_of(obj)
+    path = path_array(obj)
+    curve = marker = None
+    if len(path) > 0:
+        try:
+            sm = native.module()
+            line = sm.InterpolatingSpline(path, closed=settings.path_closed)
+            curve = np.asarray(line.sample(max(64, 24 * line.segment_count)))
+            marker = np.asarray(line.evaluate(settings.path_position * line.segment_count))
+        except Exception:  # a picture must never fail an operator
+            curve = marker = None
+    items = {item.name: item for item in settings.keyframes}
+    overridden = [bool(items[name].override) if name in items else False for name in entry.names]
+    rgba, _ = picture.draw_domain(size, size, entry.outline, entry.keyframe_points, entry.names,
+                                  entry.control_triangles, overridden, curve, settings.path_closed, path,
+                                  entry.frame_points, marker)
+    return rgba
+
+
+def update_picture(obj):
+    """Redraws the panel's picture of the object's domain (if it has a built manifold)."""
+    global _picture_generation
+    entry = _entries.get(obj.name)
+    if entry is None or _previews is None:
+        return
+    rgba = render_picture(obj, entry=entry)
+    _picture_generation += 1
+    name = f"{obj.name}:{_picture_generation}"
+    old = [key for key in _previews.keys() if key.rsplit(":", 1)[0] == obj.name]
+    preview = _previews.new(name)
+    preview.image_size = (PICTURE_SIZE, PICTURE_SIZE)
+    preview.image_pixels_float.foreach_set(rgba.ravel())
+    entry.picture_icon = preview.icon_id    # 0 in background mode (no icons without a window)
+    entry.picture_name = name
+    for key in old:
+        del _previews[key]
+    for window in getattr(bpy.context.window_manager, "windows", []):
+        for area in window.screen.areas:
+            if area.type == 'VIEW_3D':
+                area.tag_redraw()
+
+
+def save_picture(obj, filepath, size=512):
+    """Writes the domain picture (with the path) to a PNG; builds the manifold if needed."""
+    entry = build(obj)
+    rgba = render_picture(obj, size, entry)
+    image = bpy.data.images.new("Shape Manifold Domain (temporary)", size, size, alpha=True)
+    try:
+        image.pixels.foreach_set(rgba.ravel())
+        image.filepath_raw = filepath
+        image.file_format = 'PNG'
+        image.save()
+    finally:
+        bpy.data.images.remove(image)
+    return filepath

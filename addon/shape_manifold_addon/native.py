@@ -1,0 +1,109 @@
+"""Finds the shape_manifold package: the copy bundled inside the add-on first (lib/shape_manifold, put
+there by scripts/build_addon.sh), then one on sys.path. The import is attempted once, at the first
+need (a panel drawing or an operator running), never at registration, and a failure becomes a message
+for the panel instead of a traceback.
+"""
+
+import importlib
+import pathlib
+import sys
+
+BUNDLED_DIR = pathlib.Path(__file__).resolve().parent / "lib"
+# Names the add-on calls; a package without them is too old for this add-on.
+REQUIRED_NAMES = ("MeshTopology", "ShapeManifold", "ShapeManifoldOptions", "LayoutOptions", "LayoutMethod",
+                  "LoopSurfaceOptions", "InterpolationMode", "ReconstructionOptions", "ReconstructionMode",
+                  "InterpolatingSpline", "PathSpacing")
+
+_module = None
+_error = None
+_source = None
+
+
+class NativeModuleError(RuntimeError):
+    """The shape_manifold package or its compiled module could not be loaded (message for the user)."""
+
+
+def _package_modules():
+    return {name: module for name, module in sys.modules.items()
+            if name == "shape_manifold" or name.startswith("shape_manifold.")}
+
+
+def _check(module):
+    missing = [name for name in REQUIRED_NAMES if not hasattr(module, name)]
+    if missing:
+        raise ImportError(f"the shape_manifold package at {pathlib.Path(module.__file__).parent} lacks "
+                          f"{', '.join(missing)}: it is older than this add-on; rebuild it (scripts/build.sh) "
+                          "or reinstall the add-on zip")
+    return module
+
+
+def _import_bundled():
+    """Imports lib/shape_manifold as the top-level package `shape_manifold` (it imports its own _native)."""
+    saved = _package_modules()
+    existing = saved.get("shape_manifold")
+    if existing is not None and pathlib.Path(getattr(existing, "__file__", "")).resolve().is_relative_to(BUNDLED_DIR):
+        return _check(existing)
+    for name in saved:
+        del sys.modules[name]
+    sys.path.insert(0, str(BUNDLED_DIR))
+    try:
+        return _check(importlib.import_module("shape_manifold"))
+    except BaseException:
+        for name in _package_modules():
+            del sys.modules[name]
+        sys.modules.update(saved)
+        raise
+    finally:
+        sys.path.remove(str(BUNDLED_DIR))
+
+
+def _import_from_sys_path():
+    return _check(importlib.import_module("shape_manifold"))
+
+
+def _load():
+    global _module, _error, _source
+    errors = []
+    if (BUNDLED_DIR / "shape_manifold" / "__init__.py").is_file():
+        try:
+            _module, _source = _import_bundled(), str(BUNDLED_DIR / "shape_manifold")
+            return
+        except Exception as error:  # ImportError normally; anything else must not become a traceback either
+            errors.append(f"Bundled copy in {BUNDLED_DIR}: {error}")
+    try:
+        _module = _import_from_sys_path()
+        _source = str(pathlib.Path(_module.__file__).parent)
+        return
+    except Exception as error:
+        if not errors or "No module named 'shape_manifold'" not in str(error):
+            errors.append(f"On sys.path: {error}")
+    if not errors:
+        errors.append("No shape_manifold package found.")
+    python = ".".join(str(part) for part in sys.version_info[:3])
+    errors.append(f"This Blender runs Python {python}. Install the add-on zip built by scripts/build_addon.sh "
+                  "for this Python, or put the package on sys.path.")
+    _error = "\n".join(errors)
+
+
+def module():
+    """The shape_manifold package; raises NativeModuleError with a readable message when it cannot load."""
+    if _module is None and _error is None:
+        _load()
+    if _module is None:
+        raise NativeModuleError(_error)
+    return _module
+
+
+def status():
+    """(True, where it was loaded from) or (False, why it could not be loaded)."""
+    try:
+        module()
+    except NativeModuleError as error:
+        return False, str(error)
+    return True, _source
+
+
+def reset():
+    """Forgets the outcome of the last attempt (the next call tries again)."""
+    global _module, _error, _source
+    _module = _error = _source = None

@@ -1,0 +1,225 @@
+"""The path editor: a modal operator over the 3D Viewport (needs a window). It draws the domain as an
+overlay, edits the path with the mouse and keys, and shows the shape under the cursor live through the
+preview shape key. The editing logic lives in path_state.py and is tested headless.
+
+Left click adds a point, clicking on the curve inserts one, dragging moves a path point or a keyframe
+(moving a keyframe re-lays out and rebuilds the manifold), Backspace removes the last point, C opens or
+closes the path, Enter finishes (the path is stored on the object), Esc cancels and restores the path,
+the keyframe points and the preview as they were.
+"""
+
+import time
+
+import bpy
+from bpy.props import StringProperty
+
+PASS_THROUGH_EVENTS = {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'WHEELINMOUSE', 'WHEELOUTMOUSE',
+                       'TRACKPADPAN', 'TRACKPADZOOM', 'MOUSEROTATE', 'NDOF_MOTION', 'TIMER', 'TIMER_REPORT',
+                       'WINDOW_DEACTIVATE', 'INBETWEEN_MOUSEMOVE'}
+
+
+_active_state = None
+
+
+def active_state():
+    """The EditorState of the running path editor (None when none runs): for tests and tools."""
+    return _active_state
+
+
+def _window_region(area):
+    return next((region for region in area.regions if region.type == 'WINDOW'), None)
+
+
+class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
+    """Draw and edit the path in the domain over the viewport, previewing the shape under the cursor"""
+    bl_idname = "view3d.shape_manifold_edit_path"
+    bl_label = "Edit Path"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    object_name: StringProperty(name="Object", description="Object to act on (empty: the active object)",
+                                default="")
+
+    @classmethod
+    def poll(cls, context):
+        return context.area is not None and context.area.type == 'VIEW_3D' and context.window is not None
+
+    # No __init__: state is set up in invoke (Blender 4.4 requires super().__init__ in any __init__).
+    def invoke(self, context, event):
+        from . import blender_mesh, core, overlay, path_state
+        obj = bpy.data.objects.get(self.object_name) if self.object_name else context.active_object
+        try:
+            core.check_object(obj)
+            entry = core.build(obj)
+            spline = core.spline(obj)
+        except core.UserError as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        self._object_name = obj.name
+        self._area = context.area
+        self._region = _window_region(context.area)
+        if self._region is None:
+            self.report({'ERROR'}, "The 3D Viewport has no main region")
+            return {'CANCELLED'}
+        settings = obj.shape_manifold
+        key = obj.data.shape_keys
+        preview = key.key_blocks.get(blender_mesh.PREVIEW_KEY)
+        self._saved = {
+            "overrides": {item.name: (tuple(item.point), item.override, item.has_point) for item in settings.keyframes},
+            "show_only": obj.show_only_shape_key,
+            "active": key.key_blocks[obj.active_shape_key_index].name if len(key.key_blocks) else None,
+            "preview": None if preview is None else (blender_mesh.key_positions(preview), preview.value),
+        }
+        # Show the preview key alone while editing: the user's key values stay as they are.
+        block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+        obj.active_shape_key_index = key.key_blocks.find(block.name)
+        obj.show_only_shape_key = True
+        self._entry = entry
+        self._state = path_state.EditorState(
+            spline, entry.keyframe_points, entry.names, entry.outline, entry.tessellation_points,
+            entry.tessellation_triangles, entry.control_triangles,
+            path_state.overlay_rect(self._region.width, self._region.height))
+        self._state.area_pointer = self._area.as_pointer()
+        self._region_size = (self._region.width, self._region.height)
+        global _active_state
+        _active_state = self._state
+        self._handle = bpy.types.SpaceView3D.draw_handler_add(overlay.draw, (self._state,), 'WINDOW', 'POST_PIXEL')
+        self._area.header_text_set(self._state.header_text())
+        if context.workspace is not None:
+            context.workspace.status_text_set(path_state.HELP)
+        context.window_manager.modal_handler_add(self)
+        self._area.tag_redraw()
+        return {'RUNNING_MODAL'}
+
+    # -- helpers --------------------------------------------------------------------------------------
+    def _object(self):
+        return bpy.data.objects.get(self._object_name)
+
+    def _pixel(self, event):
+        return (event.mouse_x - self._region.x, event.mouse_y - self._region.y)
+
+    def _preview(self, obj, point):
+        from . import core
+        started = time.perf_counter()
+        try:
+            core.preview_at(obj, point, self._entry)
+        except (core.UserError, ValueError, RuntimeError) as error:
+            self._state.message = str(error)
+            return
+        self._state.preview_ms = 1000.0 * (time.perf_counter() - started)
+
+    def _keyframe_moved(self, obj, index, point):
+        from . import core
+        name = self._state.names[index]
+        try:
+            entry = core.move_keyframe_point(obj, name, point)
+        except core.UserError as error:
+            self.report({'WARNING'}, str(error))
+            self._state.message = f"Keyframe not moved: {error}"
+            self._state.keyframe_points[index] = self._entry.keyframe_points[index]
+            return
+        self._entry = entry
+        self._state.message = ""
+        self._state.set_domain(entry.keyframe_points, entry.outline, entry.tessellation_points,
+                               entry.tessellation_triangles, entry.control_triangles)
+
+    def _finish(self, context, obj, cancelled):
+        from . import baking, blender_mesh, core
+        global _active_state
+        _active_state = None
+        bpy.types.SpaceView3D.draw_handler_remove(self._handle, 'WINDOW')
+        from . import overlay
+        overlay.forget(self._state)
+        self._area.header_text_set(None)
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+        self._area.tag_redraw()
+        if obj is None:
+            return
+        settings = obj.shape_manifold
+        if cancelled:
+            for item in settings.keyframes:
+                if item.name in self._saved["overrides"]:
+                    item.point, item.override, item.has_point = self._saved["overrides"][item.name]
+        else:
+            core.set_path(obj, self._state.path_points(), self._state.spline.closed)
+        # Restore the preview key and the shape-key display as they were before editing.
+        saved = self._saved["preview"]
+        if saved is None:
+            baking.remove_preview_key(obj)
+        else:
+            block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+            blender_mesh.set_key_positions(block, saved[0])
+            block.value = saved[1]
+        obj.show_only_shape_key = self._saved["show_only"]
+        blocks = obj.data.shape_keys.key_blocks
+        if self._saved["active"] in blocks:
+            obj.active_shape_key_index = blocks.find(self._saved["active"])
+        obj.data.update()
+        try:
+            core.build(obj)
+            core.update_picture(obj)
+        except core.UserError:
+            pass
+
+    # -- events ---------------------------------------------------------------------------------------
+    def modal(self, context, event):
+        obj = self._object()
+        if obj is None or obj.data.shape_keys is None:
+            self._finish(context, obj, cancelled=True)
+            self.report({'ERROR'}, "The object of the path editor is gone")
+            return {'CANCELLED'}
+        try:
+            return self._modal(context, event, obj)
+        except Exception as error:  # never leave a dangling draw handler
+            self._finish(context, obj, cancelled=True)
+            self.report({'ERROR'}, f"Path editor stopped: {error}")
+            raise
+
+    def _modal(self, context, event, obj):
+        state = self._state
+        if (self._region.width, self._region.height) != self._region_size:
+            from . import path_state
+            self._region_size = (self._region.width, self._region.height)
+            state.fit(path_state.overlay_rect(*self._region_size))
+        pixel = self._pixel(event)
+        kind, value = event.type, event.value
+        result = {'RUNNING_MODAL'}
+        if kind in PASS_THROUGH_EVENTS:
+            return {'PASS_THROUGH'}
+        if kind == 'MOUSEMOVE':
+            what = state.move(pixel)
+            if what in ('hover', 'drag_path'):
+                self._preview(obj, state.hover)
+            result = {'RUNNING_MODAL'} if state.drag is not None else {'PASS_THROUGH'}
+        elif kind == 'LEFTMOUSE' and value == 'PRESS':
+            what = state.press(pixel, prefer_keyframe=event.shift)
+            if what is None:
+                return {'PASS_THROUGH'}
+            if what in ('add', 'insert'):
+                state.hover = state.path_points()[state.drag[1]]
+                self._preview(obj, state.hover)
+        elif kind == 'LEFTMOUSE' and value == 'RELEASE':
+            moved = state.release(pixel)
+            if moved is not None:
+                self._keyframe_moved(obj, moved[1], moved[2])
+        elif kind == 'BACK_SPACE' and value == 'PRESS':
+            state.remove_last()
+        elif kind == 'C' and value == 'PRESS':
+            state.toggle_closed()
+        elif kind in ('RET', 'NUMPAD_ENTER') and value == 'PRESS':
+            self._finish(context, obj, cancelled=False)
+            self.report({'INFO'}, f"Path of {state.spline.point_count} points stored")
+            return {'FINISHED'}
+        elif kind in ('ESC', 'RIGHTMOUSE') and value == 'PRESS':
+            self._finish(context, obj, cancelled=True)
+            return {'CANCELLED'}
+        elif kind in ('LEFTMOUSE', 'RIGHTMOUSE'):
+            pass
+        elif value == 'PRESS' and not state.inside(pixel):
+            return {'PASS_THROUGH'}
+        self._area.header_text_set(state.header_text())
+        self._area.tag_redraw()
+        return result
+
+
+classes = (VIEW3D_OT_shape_manifold_edit_path,)

@@ -1,0 +1,238 @@
+"""The path editor's state and its reaction to mouse and keys, without Blender: the modal operator
+(path_editor.py) feeds it region pixel coordinates and carries out what it returns; the overlay
+(overlay.py) draws the triangles it computes. Testable headless."""
+
+import numpy as np
+
+from .picture import View
+
+POINT_RADIUS = 9.0      # pixels within which a click grabs a path point or a keyframe
+CURVE_RADIUS = 7.0      # pixels within which a click inserts a point on the curve
+HELP = ("Shape Manifold path: click: add point | click on curve: insert | drag: move point | "
+        "drag a keyframe (Shift: under a path point): move it | Backspace: remove last | C: open/close | "
+        "Enter: finish | Esc, right click: cancel")
+
+
+def overlay_rect(region_width, region_height):
+    """(x, y, width, height) of the domain overlay in a 3D Viewport's window region (pixels, y up)."""
+    size = max(min(0.62 * region_height, 0.45 * region_width, 560.0), 120.0)
+    return (70.0, 50.0, size, size)
+
+
+class EditorState:
+    """Path and keyframe points being edited over a built manifold's domain."""
+
+    def __init__(self, spline, keyframe_points, names, outline, tessellation_points, tessellation_triangles,
+                 control_triangles, rect):
+        self.spline = spline
+        self.names = list(names)
+        self.drag = None          # ('path', index) or ('keyframe', index) while the button is down
+        self.hover = None         # domain point under the cursor (inside the overlay)
+        self.preview_ms = None    # time of the last live preview
+        self.message = ""
+        self.area_pointer = None  # the 3D Viewport area the editor draws in (others show nothing)
+        self.set_domain(keyframe_points, outline, tessellation_points, tessellation_triangles, control_triangles)
+        self.fit(rect)
+
+    # -- geometry ---------------------------------------------------------------------------------
+    static_version = 0   # changes whenever the domain or the view does (the overlay caches its batches)
+
+    def set_domain(self, keyframe_points, outline, tessellation_points, tessellation_triangles, control_triangles):
+        self.static_version += 1
+        self.keyframe_points = np.array(keyframe_points, dtype=np.float64).reshape(-1, 2)
+        self.outline = np.asarray(outline, dtype=np.float64).reshape(-1, 2)
+        self.tessellation_points = np.asarray(tessellation_points, dtype=np.float64).reshape(-1, 2)
+        self.tessellation_triangles = np.asarray(tessellation_triangles, dtype=np.int64).reshape(-1, 3)
+        self.control_triangles = np.asarray(control_triangles, dtype=np.int64).reshape(-1, 3)
+
+    def fit(self, rect):
+        self.static_version += 1
+        self.rect = tuple(float(v) for v in rect)
+        self.view = View.fitting([self.outline, self.keyframe_points, self.path_points()], self.rect, margin=0.08)
+
+    def path_points(self):
+        return np.asarray(self.spline.points, dtype=np.float64).reshape(-1, 2)
+
+    def inside(self, pixel):
+        return self.view.contains_pixel(pixel)
+
+    # -- hit testing ------------------------------------------------------------------------------
+    def hit(self, pixel, prefer_keyframe=False):
+        """('path', i), ('keyframe', i), ('curve', s), ('domain', point) or None outside the overlay.
+        Path points win over keyframes under them, unless prefer_keyframe."""
+        pixel = np.asarray(pixel, dtype=np.float64)
+        if not self.inside(pixel):
+            return None
+        path = self.path_points()
+        if len(path) and not (prefer_keyframe and self._near_keyframe(pixel)):
+            distance = np.linalg.norm(self.view.to_pixels(path) - pixel, axis=1)
+            nearest = int(np.argmin(distance))
+            if distance[nearest] <= POINT_RADIUS:
+                return ('path', nearest)
+        if len(self.keyframe_points):
+            distance = np.linalg.norm(self.view.to_pixels(self.keyframe_points) - pixel, axis=1)
+            nearest = int(np.argmin(distance))
+            if distance[nearest] <= POINT_RADIUS:
+                return ('keyframe', nearest)
+        point = self.view.to_domain(pixel)
+        if self.spline.segment_count > 0:
+            s = float(self.spline.nearest_parameter(point))
+            on_curve = self.view.to_pixels(np.asarray(self.spline.evaluate(s)).reshape(1, 2))[0]
+            if np.linalg.norm(on_curve - pixel) <= CURVE_RADIUS:
+                return ('curve', s)
+        return ('domain', point)
+
+    def _near_keyframe(self, pixel):
+        if not len(self.keyframe_points):
+            return False
+        return float(np.linalg.norm(self.view.to_pixels(self.keyframe_points) - pixel, axis=1).min()) <= POINT_RADIUS
+
+    # -- events -----------------------------------------------------------------------------------
+    def press(self, pixel, prefer_keyframe=False):
+        """Left button down. Returns what happened: 'add', 'insert', 'grab_path', 'grab_keyframe' or None."""
+        hit = self.hit(pixel, prefer_keyframe)
+        if hit is None:
+            return None
+        kind, value = hit
+        if kind == 'path':
+            self.drag = ('path', value)
+            return 'grab_path'
+        if kind == 'keyframe':
+            self.drag = ('keyframe', value)
+            return 'grab_keyframe'
+        if kind == 'curve':
+            index = int(self.spline.insert_on_curve(value))
+            self.drag = ('path', index)
+            return 'insert'
+        self.spline.append(np.asarray(value, dtype=np.float64))
+        self.drag = ('path', self.spline.point_count - 1)
+        return 'add'
+
+    def move(self, pixel):
+        """Cursor moved. Returns 'drag_path', 'drag_keyframe', 'hover' (a new hover point) or None."""
+        pixel = np.asarray(pixel, dtype=np.float64)
+        point = self.view.to_domain(pixel)
+        if self.drag is not None:
+            kind, index = self.drag
+            if kind == 'path':
+                self.spline.move_point(index, point)
+                self.hover = point
+                return 'drag_path'
+            self.keyframe_points[index] = point
+            return 'drag_keyframe'
+        if self.inside(pixel):
+            self.hover = point
+            return 'hover'
+        self.hover = None
+        return None
+
+    def release(self, pixel):
+        """Left button up. Returns ('keyframe_moved', index, point) after a keyframe drag, else None."""
+        drag, self.drag = self.drag, None
+        if drag is not None and drag[0] == 'keyframe':
+            index = drag[1]
+            return ('keyframe_moved', index, self.keyframe_points[index].copy())
+        return None
+
+    def remove_last(self):
+        if self.spline.point_count > 0:
+            self.spline.remove_last()
+            self.drag = None
+            return True
+        return False
+
+    def toggle_closed(self):
+        points = self.path_points()
+        closed = not self.spline.closed
+        self.spline = type(self.spline)(points, closed=closed)
+        return closed
+
+    def header_text(self):
+        state = f"{self.spline.point_count} points, {'closed' if self.spline.closed else 'open'}"
+        timing = f" | preview {self.preview_ms:.0f} ms" if self.preview_ms is not None else ""
+        return f"{HELP} | {state}{timing}"
+
+    # -- what the overlay draws -------------------------------------------------------------------
+    def draw_lists(self):
+        """[(rgba, (k, 2) triangle vertices in region pixels)] in drawing order, and [(x, y, text)] labels."""
+        static, labels = self.static_lists()
+        return static + self.dynamic_lists(), labels
+
+    def static_lists(self):
+        """What changes only with the domain or the view (see static_version): background, domain fill,
+        control edges, outline; and the keyframe labels."""
+        from . import picture
+        view = self.view
+        x, y, width, height = self.rect
+        tris = [((0.08, 0.08, 0.09, 0.72), rectangle(x, y, width, height))]
+        if len(self.tessellation_triangles):
+            fill = view.to_pixels(self.tessellation_points)[self.tessellation_triangles].reshape(-1, 2)
+            tris.append((picture.DOMAIN_FILL + (0.9,), fill))
+        keyframe_pixels = view.to_pixels(self.keyframe_points)
+        edges = set()
+        for triangle in self.control_triangles:
+            for a, b in ((triangle[0], triangle[1]), (triangle[1], triangle[2]), (triangle[2], triangle[0])):
+                edges.add((min(a, b), max(a, b)))
+        if edges:
+            tris.append((picture.CONTROL_EDGES + (0.8,),
+                         np.vstack([line_triangles(keyframe_pixels[[a, b]], 1.0) for a, b in sorted(edges)])))
+        if len(self.outline) >= 3:
+            tris.append((picture.OUTLINE + (1.0,), line_triangles(view.to_pixels(self.outline), 1.5, closed=True)))
+        labels = [(float(p[0] + 8), float(p[1] + 4), name) for p, name in zip(keyframe_pixels, self.names)]
+        return tris, labels
+
+    def dynamic_lists(self):
+        """The path, its points, the keyframe points (they can be dragged) and the hover marker."""
+        from . import picture
+        view = self.view
+        tris = []
+        keyframe_pixels = view.to_pixels(self.keyframe_points)
+        if self.spline.segment_count > 0:
+            curve = np.asarray(self.spline.sample(max(64, 24 * self.spline.segment_count)))
+            tris.append((picture.PATH + (1.0,), line_triangles(view.to_pixels(curve), 2.5, closed=self.spline.closed)))
+        path = view.to_pixels(self.path_points())
+        if len(path):
+            tris.append((picture.PATH_POINT + (1.0,), np.vstack([disc_triangles(p, 5.0) for p in path])))
+        if len(keyframe_pixels):
+            tris.append((picture.KEYFRAME + (1.0,), np.vstack([rectangle(p[0] - 5, p[1] - 5, 10, 10)
+                                                                for p in keyframe_pixels])))
+        if self.hover is not None:
+            h = view.to_pixels(np.asarray(self.hover).reshape(1, 2))[0]
+            tris.append(((1.0, 1.0, 1.0, 1.0), ring_triangles(h, 7.0, 2.0)))
+        return tris
+
+
+def rectangle(x, y, width, height):
+    a, b, c, d = (x, y), (x + width, y), (x + width, y + height), (x, y + height)
+    return np.array([a, b, c, a, c, d], dtype=np.float64)
+
+
+def line_triangles(points, width, closed=False):
+    """Triangles of a polyline of the given pixel width (each segment a quad, joints covered by overlap)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if closed and len(points) > 2:
+        points = np.vstack([points, points[:1]])
+    if len(points) < 2:
+        return np.zeros((0, 2))
+    a, b = points[:-1], points[1:]
+    d = b - a
+    length = np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-9)
+    along = d / length * (0.5 * width)
+    normal = np.column_stack([-along[:, 1], along[:, 0]])
+    a, b = a - along, b + along   # overlap at joints
+    quad = np.stack([a - normal, b - normal, b + normal, a - normal, b + normal, a + normal], axis=1)
+    return quad.reshape(-1, 2)
+
+
+def disc_triangles(centre, radius, segments=16):
+    angles = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    rim = np.column_stack([np.cos(angles), np.sin(angles)]) * radius + centre
+    centre = np.broadcast_to(np.asarray(centre, dtype=np.float64), (segments, 2))
+    return np.stack([centre, rim[:-1], rim[1:]], axis=1).reshape(-1, 2)
+
+
+def ring_triangles(centre, radius, width, segments=24):
+    angles = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    direction = np.column_stack([np.cos(angles), np.sin(angles)])
+    outer, inner = direction * radius + centre, direction * (radius - width) + centre
+    return np.stack([inner[:-1], outer[:-1], outer[1:], inner[:-1], outer[1:], inner[1:]], axis=1).reshape(-1, 2)

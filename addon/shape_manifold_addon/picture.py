@@ -1,0 +1,300 @@
+"""The domain picture, rasterised with numpy (no GPU, so it works headless and in every Blender):
+the domain's outline, the control triangles, the keyframe points labelled with their shape-key
+names, the path with its points and frames, and the current path position.
+
+Pixels are RGBA float32 in Blender's order: row 0 at the bottom (y up), ready for
+Image.pixels.foreach_set or ImagePreview.image_pixels_float.
+"""
+
+import base64
+import zlib
+
+import numpy as np
+
+from . import font_data
+
+BACKGROUND = (0.16, 0.16, 0.17)
+DOMAIN_FILL = (0.33, 0.35, 0.38)
+OUTLINE = (0.78, 0.80, 0.84)
+CONTROL_EDGES = (0.50, 0.53, 0.58)
+KEYFRAME = (0.35, 0.62, 1.00)
+KEYFRAME_OVERRIDDEN = (0.55, 0.90, 1.00)
+PATH = (1.00, 0.70, 0.10)
+PATH_POINT = (1.00, 0.45, 0.10)
+FRAME_DOT = (1.00, 0.85, 0.45)
+MARKER = (1.00, 1.00, 1.00)
+LABEL = (0.92, 0.94, 1.00)
+
+_glyphs = None
+
+
+def glyphs():
+    """(95, HEIGHT, WIDTH) float32 alpha masks of printable ASCII, top row first."""
+    global _glyphs
+    if _glyphs is None:
+        raw = zlib.decompress(base64.b64decode("".join(font_data.GLYPHS_ZLIB_BASE64)))
+        _glyphs = np.frombuffer(raw, dtype=np.uint8).reshape(
+            font_data.CHAR_COUNT, font_data.HEIGHT, font_data.WIDTH).astype(np.float32) / 255.0
+    return _glyphs
+
+
+class View:
+    """Uniform fit of a domain bounding box into a pixel rectangle (x, y, width, height), y up."""
+
+    def __init__(self, lower, upper, rect, margin=0.1):
+        lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+        x, y, width, height = (float(v) for v in rect)
+        extent = np.maximum(upper - lower, 1e-9)
+        self.scale = min(width * (1.0 - 2.0 * margin) / extent[0], height * (1.0 - 2.0 * margin) / extent[1])
+        self.centre = 0.5 * (lower + upper)
+        self.pixel_centre = np.array([x + 0.5 * width, y + 0.5 * height])
+        self.rect = (x, y, width, height)
+
+    @classmethod
+    def fitting(cls, point_sets, rect, margin=0.1):
+        """The view showing every (k, 2) array of `point_sets` (empty ones ignored)."""
+        points = np.vstack([np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in point_sets])
+        if len(points) == 0:
+            points = np.array([[-1.0, -1.0], [1.0, 1.0]])
+        return cls(points.min(axis=0), points.max(axis=0), rect, margin)
+
+    def to_pixels(self, points):
+        return (np.asarray(points, dtype=np.float64) - self.centre) * self.scale + self.pixel_centre
+
+    def to_domain(self, pixels):
+        return (np.asarray(pixels, dtype=np.float64) - self.pixel_centre) / self.scale + self.centre
+
+    def contains_pixel(self, pixel):
+        x, y, width, height = self.rect
+        return x <= pixel[0] <= x + width and y <= pixel[1] <= y + height
+
+
+class Canvas:
+    """An RGB float image, y up, with anti-aliased primitives composited over it."""
+
+    def __init__(self, width, height, background=BACKGROUND):
+        self.width, self.height = int(width), int(height)
+        self.rgb = np.empty((self.height, self.width, 3), dtype=np.float32)
+        self.rgb[:] = background
+        self.xs = np.arange(self.width, dtype=np.float64) + 0.5
+        self.ys = np.arange(self.height, dtype=np.float64) + 0.5
+
+    def composite(self, alpha, color, box=None):
+        """Blends `color` with coverage `alpha` (over the whole image, or the window box = (x0, x1, y0, y1))."""
+        color = np.asarray(color, dtype=np.float32)
+        target = self.rgb if box is None else self.rgb[box[2]:box[3], box[0]:box[1]]
+        a = np.asarray(alpha, dtype=np.float32)[..., None]
+        target *= 1.0 - a
+        target += a * color
+
+    def _box(self, lower, upper):
+        x0, y0 = np.floor(lower).astype(int)
+        x1, y1 = np.ceil(upper).astype(int) + 1
+        x0, y0 = max(x0, 0), max(y0, 0)
+        x1, y1 = min(x1, self.width), min(y1, self.height)
+        return (x0, x1, y0, y1) if x0 < x1 and y0 < y1 else None
+
+    def fill_polygon(self, polygon, color, opacity=1.0, samples=4):
+        """Even-odd fill of a closed (k, 2) pixel polygon, `samples` x `samples` supersampled."""
+        polygon = np.asarray(polygon, dtype=np.float64)
+        if len(polygon) < 3:
+            return
+        box = self._box(polygon.min(axis=0), polygon.max(axis=0))
+        if box is None:
+            return
+        x0, x1, y0, y1 = box
+        offsets = (np.arange(samples) + 0.5) / samples
+        sub_y = (np.arange(y0, y1)[:, None] + offsets[None, :]).ravel()          # rows of sub-samples
+        sub_x = (np.arange(x0, x1)[:, None] + offsets[None, :]).ravel()
+        a, b = polygon, np.roll(polygon, -1, axis=0)
+        crosses = (a[None, :, 1] <= sub_y[:, None]) != (b[None, :, 1] <= sub_y[:, None])   # (rows, edges)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (sub_y[:, None] - a[None, :, 1]) / (b[None, :, 1] - a[None, :, 1])
+        x_cross = a[None, :, 0] + t * (b[None, :, 0] - a[None, :, 0])
+        # Count crossings left of each sub-sample column: histogram of crossing columns, then cumsum.
+        column = np.clip(np.ceil((x_cross - x0) * samples - 0.5), 0, len(sub_x)).astype(np.int64)
+        counts = np.zeros((len(sub_y), len(sub_x) + 1), dtype=np.int32)
+        rows, edges = np.nonzero(crosses)
+        np.add.at(counts, (rows, column[rows, edges]), 1)
+        inside = (np.cumsum(counts, axis=1)[:, :-1] % 2).astype(np.float32)
+        coverage = inside.reshape(y1 - y0, samples, x1 - x0, samples).mean(axis=(1, 3))
+        self.composite(coverage * opacity, color, box)
+
+    def polyline(self, points, color, width=1.5, closed=False, opacity=1.0, dash=None):
+        """Anti-aliased line through (k, 2) pixel points; dash = (on, off) lengths in pixels."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if closed and len(points) > 2:
+            points = np.vstack([points, points[:1]])
+        if len(points) < 2:
+            return
+        if dash is not None:
+            self._dashed(points, color, width, opacity, dash)
+            return
+        half = 0.5 * width
+        box = self._box(points.min(axis=0) - half - 1, points.max(axis=0) + half + 1)
+        if box is None:
+            return
+        x0, x1, y0, y1 = box
+        layer = np.zeros((y1 - y0, x1 - x0), dtype=np.float32)
+        for a, b in zip(points[:-1], points[1:]):
+            lower, upper = np.minimum(a, b) - half - 1, np.maximum(a, b) + half + 1
+            sub = self._box(lower, upper)
+            if sub is None:
+                continue
+            sx0, sx1, sy0, sy1 = sub
+            px, py = np.meshgrid(self.xs[sx0:sx1], self.ys[sy0:sy1])
+            d = b - a
+            length2 = float(d @ d)
+            t = np.zeros_like(px) if length2 == 0.0 else np.clip(((px - a[0]) * d[0] + (py - a[1]) * d[1]) / length2, 0, 1)
+            distance = np.hypot(px - (a[0] + t * d[0]), py - (a[1] + t * d[1]))
+            coverage = np.clip(half + 0.5 - distance, 0.0, 1.0).astype(np.float32)
+            window = layer[sy0 - y0:sy1 - y0, sx0 - x0:sx1 - x0]
+            np.maximum(window, coverage, out=window)
+        self.composite(layer * opacity, color, box)
+
+    def _dashed(self, points, color, width, opacity, dash):
+        on, off = dash
+        segments = []
+        for a, b in zip(points[:-1], points[1:]):
+            length = float(np.hypot(*(b - a)))
+            position = 0.0
+            while position < length:
+                end = min(position + on, length)
+                segments.append((a + (b - a) * position / max(length, 1e-12), a + (b - a) * end / max(length, 1e-12)))
+                position += on + off
+        for a, b in segments:
+            self.polyline(np.array([a, b]), color, width, opacity=opacity)
+
+    def disc(self, centre, radius, color, opacity=1.0, ring=None):
+        """Filled disc (or a ring of width `ring`) at a pixel centre."""
+        centre = np.asarray(centre, dtype=np.float64)
+        box = self._box(centre - radius - 1, centre + radius + 1)
+        if box is None:
+            return
+        x0, x1, y0, y1 = box
+        px, py = np.meshgrid(self.xs[x0:x1], self.ys[y0:y1])
+        distance = np.hypot(px - centre[0], py - centre[1])
+        coverage = np.clip(radius + 0.5 - distance, 0.0, 1.0)
+        if ring is not None:
+            coverage = np.minimum(coverage, np.clip(distance - (radius - ring) + 0.5, 0.0, 1.0))
+        self.composite(coverage.astype(np.float32) * opacity, color, box)
+
+    def square(self, centre, half, color, opacity=1.0):
+        centre = np.asarray(centre, dtype=np.float64)
+        box = self._box(centre - half - 1, centre + half + 1)
+        if box is None:
+            return
+        x0, x1, y0, y1 = box
+        px, py = np.meshgrid(self.xs[x0:x1], self.ys[y0:y1])
+        coverage = np.clip(half + 0.5 - np.maximum(abs(px - centre[0]), abs(py - centre[1])), 0.0, 1.0)
+        self.composite(coverage.astype(np.float32) * opacity, color, box)
+
+    def text_size(self, text):
+        return len(text) * font_data.WIDTH, font_data.HEIGHT
+
+    def text(self, x, y, text, color=LABEL, halo=BACKGROUND):
+        """Draws `text` with its lower-left corner at pixel (x, y), over a soft halo for contrast."""
+        table = glyphs()
+        codes = [min(max(ord(c), 32), 126) - font_data.FIRST_CHAR for c in text]
+        if not codes:
+            return
+        mask = np.hstack([table[c] for c in codes])[::-1]     # y up
+        height, width = mask.shape
+        x, y = int(round(x)), int(round(y))
+        x0, y0 = max(x, 0), max(y, 0)
+        x1, y1 = min(x + width, self.width), min(y + height, self.height)
+        if x0 >= x1 or y0 >= y1:
+            return
+        mask = mask[y0 - y:y1 - y, x0 - x:x1 - x]
+        if halo is not None:
+            padded = np.pad(mask, 1)
+            grown = np.maximum.reduce([padded[1 + dy:1 + dy + mask.shape[0], 1 + dx:1 + dx + mask.shape[1]]
+                                       for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
+            self.composite(grown * 0.8, halo, (x0, x1, y0, y1))
+        self.composite(mask, color, (x0, x1, y0, y1))
+
+    def rgba(self):
+        """(height, width, 4) float32, alpha 1."""
+        return np.concatenate([self.rgb, np.ones((self.height, self.width, 1), dtype=np.float32)], axis=2)
+
+
+def _label_place(point, text_width, text_height, width, height, placed, markers):
+    """Lower-left corner for a label next to `point`: the first of eight places around it that stays in
+    the image and clear of the labels already placed and of the other markers (else the least bad)."""
+    gap = 7.0
+    candidates = [(point[0] + gap, point[1] + 2), (point[0] + gap, point[1] - 2 - text_height),
+                  (point[0] - gap - text_width, point[1] + 2), (point[0] - gap - text_width, point[1] - 2 - text_height),
+                  (point[0] - text_width / 2, point[1] + gap), (point[0] - text_width / 2, point[1] - gap - text_height),
+                  (point[0] + gap, point[1] - text_height / 2), (point[0] - gap - text_width, point[1] - text_height / 2)]
+    best, best_cost = candidates[0], None
+    for x, y in candidates:
+        box = (x, y, x + text_width, y + text_height)
+        cost = 0.0
+        outside = max(0.0, -box[0]) + max(0.0, box[2] - width) + max(0.0, -box[1]) + max(0.0, box[3] - height)
+        cost += 100.0 * outside
+        for other in placed:
+            overlap_x = min(box[2], other[2]) - max(box[0], other[0])
+            overlap_y = min(box[3], other[3]) - max(box[1], other[1])
+            if overlap_x > 0 and overlap_y > 0:
+                cost += overlap_x * overlap_y
+        for marker in markers:
+            if box[0] - 4 <= marker[0] <= box[2] + 4 and box[1] - 4 <= marker[1] <= box[3] + 4:
+                cost += 50.0
+        if best_cost is None or cost < best_cost:
+            best, best_cost = (x, y), cost
+        if cost == 0.0:
+            break
+    return best
+
+
+def draw_domain(width, height, outline, keyframe_points, names, control_triangles=None, overridden=None,
+                curve=None, closed=False, path_points=None, frame_points=None, marker=None, view=None):
+    """The picture of a domain as (height, width, 4) float32 RGBA, y up, and the View used.
+
+    outline (k, 2) closed CCW polyline; keyframe_points (n, 2) with `names`; control_triangles (t, 3);
+    overridden (n,) bools (keyframes placed by hand); curve (c, 2) dense samples of the path;
+    path_points (p, 2) the path's own points; frame_points (f, 2) the baked frames' points;
+    marker (2,) the current path position.
+    """
+    outline = np.asarray(outline, dtype=np.float64).reshape(-1, 2)
+    keyframe_points = np.asarray(keyframe_points, dtype=np.float64).reshape(-1, 2)
+    path_points = np.zeros((0, 2)) if path_points is None else np.asarray(path_points, dtype=np.float64).reshape(-1, 2)
+    if view is None:
+        view = View.fitting([outline, keyframe_points, path_points], (0, 0, width, height), margin=0.17)
+    canvas = Canvas(width, height)
+    if len(outline) >= 3:
+        ring = view.to_pixels(outline)
+        canvas.fill_polygon(ring, DOMAIN_FILL)
+    pixels = view.to_pixels(keyframe_points)
+    if control_triangles is not None:
+        drawn = set()
+        for triangle in np.asarray(control_triangles, dtype=np.int64).reshape(-1, 3):
+            for a, b in ((triangle[0], triangle[1]), (triangle[1], triangle[2]), (triangle[2], triangle[0])):
+                edge = (min(a, b), max(a, b))
+                if edge not in drawn:
+                    drawn.add(edge)
+                    canvas.polyline(pixels[[a, b]], CONTROL_EDGES, width=1.0, dash=(4.0, 3.0))
+    if len(outline) >= 3:
+        canvas.polyline(view.to_pixels(outline), OUTLINE, width=1.5, closed=True)
+    if curve is not None and len(curve) >= 2:
+        canvas.polyline(view.to_pixels(curve), PATH, width=2.5, closed=closed)
+    if frame_points is not None:
+        for point in view.to_pixels(np.asarray(frame_points).reshape(-1, 2)):
+            canvas.disc(point, 1.6, FRAME_DOT)
+    overridden = np.zeros(len(pixels), dtype=bool) if overridden is None else np.asarray(overridden, dtype=bool)
+    for index, point in enumerate(pixels):
+        canvas.square(point, 4.0, KEYFRAME_OVERRIDDEN if overridden[index] else KEYFRAME)
+    for point in view.to_pixels(path_points):
+        canvas.disc(point, 5.5, PATH_POINT, ring=2.0)
+    placed = []
+    for index, point in enumerate(pixels):
+        label = names[index] if index < len(names) else str(index)
+        label = label if len(label) <= 16 else label[:15] + "~"
+        text_width, text_height = canvas.text_size(label)
+        x, y = _label_place(point, text_width, text_height, width, height, placed, pixels)
+        placed.append((x, y, x + text_width, y + text_height))
+        canvas.text(x, y, label)
+    if marker is not None:
+        centre = view.to_pixels(np.asarray(marker, dtype=np.float64).reshape(1, 2))[0]
+        canvas.disc(centre, 6.0, MARKER, ring=2.0)
+    return canvas.rgba(), view

@@ -1,0 +1,129 @@
+"""Settings stored on the object (Object.shape_manifold), so that they are saved in the .blend and
+undone with it: the keyframe choice and layout overrides, the manifold options, the path and the bake
+settings. Nothing here imports numpy or the native module."""
+
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, FloatVectorProperty,
+                       IntProperty, PointerProperty, StringProperty)
+
+LAYOUT_METHODS = (
+    ('LLE', "LLE", "Locally linear embedding (the paper's choice)"),
+    ('ISOMAP', "Isomap", "Geodesic distances in the neighbour graph, then classical MDS"),
+    ('LTSA', "LTSA", "Local tangent space alignment"),
+)
+INTERPOLATION_MODES = (
+    ('EXACT', "Exact", "The domain passes exactly through every keyframe"),
+    ('PROGRESSIVE', "Progressive", "The paper's progressive interpolation (smoother, keyframes nearly reproduced)"),
+)
+RECONSTRUCTION_MODES = (
+    ('ACCURATE', "Accurate", "Refine every frame on the shell energy (slower, best quality)"),
+    ('FAST', "Fast", "The live preview's solver (quick)"),
+)
+FRAME_MODES = (
+    ('COUNT', "Frame Count", "A number of frames along the whole path"),
+    ('PER_SEGMENT', "Per Segment", "A number of frames between consecutive path points"),
+)
+SPACINGS = (
+    ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames"),
+    ('ARC_LENGTH', "Arc Length", "Equal steps of length along the path: constant speed through the domain"),
+)
+OUTPUTS = (
+    ('SHAPE_KEYS', "Shape Keys", "One shape key per frame, keyed to show at its frame"),
+    ('PC2', "PC2 Cache", "A PC2 point cache played by a Mesh Cache modifier (for long sequences)"),
+)
+
+
+def _path_position_changed(settings, context):
+    # Importing here keeps numpy and the native module out of registration.
+    from . import core
+    core.path_position_changed(settings.id_data)
+
+
+class ShapeManifoldKeyframe(bpy.types.PropertyGroup):
+    """One shape key of the mesh as a candidate keyframe (`name` is the shape key's name)."""
+
+    use: BoolProperty(name="Keyframe", description="Use this shape key as a keyframe of the shape manifold",
+                      default=True)
+    point: FloatVectorProperty(name="Domain Point", description="Place of this keyframe in the 2D domain "
+                               "(computed by Build, or set by dragging it in the path editor)",
+                               size=2, default=(0.0, 0.0))
+    has_point: BoolProperty(name="Has Point", description="The domain point has been computed or set",
+                            default=False)
+    override: BoolProperty(name="Placed by Hand", description="Keep this keyframe's domain point instead of "
+                           "the computed layout", default=False)
+
+
+class ShapeManifoldPathPoint(bpy.types.PropertyGroup):
+    """A point of the path in the 2D domain."""
+
+    co: FloatVectorProperty(name="Point", description="Position in the 2D domain", size=2, default=(0.0, 0.0))
+
+
+class ShapeManifoldSettings(bpy.types.PropertyGroup):
+    """Everything the add-on keeps on an object."""
+
+    keyframes: CollectionProperty(type=ShapeManifoldKeyframe, name="Keyframes",
+                                  description="The mesh's shape keys and whether each is a keyframe")
+    active_keyframe: IntProperty(name="Active Keyframe", description="Row of the keyframe list", default=0, min=0)
+
+    layout_method: EnumProperty(name="Layout", description="How keyframes are placed in the 2D domain",
+                                items=LAYOUT_METHODS, default='LLE')
+    neighbours: IntProperty(name="Neighbours", description="Neighbours of each keyframe in the layout "
+                            "(0: half the keyframes, the paper's choice)", default=0, min=0, max=64)
+    interpolation: EnumProperty(name="Interpolation", description="How the domain's surface passes through "
+                                "the keyframes", items=INTERPOLATION_MODES, default='EXACT')
+    progressive_steps: IntProperty(name="Steps", description="Steps of progressive interpolation "
+                                   "(the paper uses 5)", default=5, min=0, max=100)
+    domain_tessellation: IntProperty(name="Domain Detail", description="Tessellation of each control "
+                                     "triangle, for locating points and drawing the domain",
+                                     default=16, min=2, max=64)
+
+    path_points: CollectionProperty(type=ShapeManifoldPathPoint, name="Path",
+                                    description="The path through the domain (an interpolating spline)")
+    path_closed: BoolProperty(name="Closed Path", description="The path returns to its first point (cycles)",
+                              default=False)
+    path_position: FloatProperty(name="Path Position", description="Show the shape at this point along the "
+                                 "path (0: first point, 1: last), without baking", default=0.0, min=0.0,
+                                 max=1.0, subtype='FACTOR', update=_path_position_changed)
+
+    frame_range: EnumProperty(name="Range", description="Which frames the bake fills",
+                              items=(('CUSTOM', "Custom", "Start frame and frames set here"),
+                                     ('SCENE', "Scene", "The scene's frame range")), default='CUSTOM')
+    start_frame: IntProperty(name="Start Frame", description="Frame of the path's first point",
+                             default=1, min=-100000, max=1000000)
+    frame_mode: EnumProperty(name="Frames", description="How the number of frames is given", items=FRAME_MODES,
+                             default='COUNT')
+    frame_count: IntProperty(name="Frame Count", description="Frames along the whole path", default=48, min=2,
+                             max=100000)
+    frames_per_segment: IntProperty(name="Per Segment", description="Frames from one path point to the next",
+                                    default=12, min=1, max=10000)
+    spacing: EnumProperty(name="Spacing", description="Where frames fall along the path", items=SPACINGS,
+                          default='PARAMETER')
+    reconstruction: EnumProperty(name="Quality", description="Solver of the baked frames",
+                                 items=RECONSTRUCTION_MODES, default='ACCURATE')
+    output: EnumProperty(name="Output", description="What the bake writes", items=OUTPUTS, default='SHAPE_KEYS')
+    cache_filepath: StringProperty(name="Cache File", description="PC2 file of the PC2 output "
+                                   "(// is relative to the .blend)", default="//shape_manifold.pc2",
+                                   subtype='FILE_PATH')
+    set_scene_range: BoolProperty(name="Set Scene Range", description="After baking, set the scene's frame "
+                                  "range to the baked frames", default=False)
+
+    baked_start: IntProperty(name="Baked Start", description="First frame of the last bake", default=0)
+    baked_count: IntProperty(name="Baked Frames", description="Frames written by the last bake (0: none)",
+                             default=0, min=0)
+
+
+classes = (
+    ShapeManifoldKeyframe,
+    ShapeManifoldPathPoint,
+    ShapeManifoldSettings,
+)
+
+
+def register_properties():
+    bpy.types.Object.shape_manifold = PointerProperty(type=ShapeManifoldSettings, name="Shape Manifold",
+                                                      description="Shape Manifold settings of this object")
+
+
+def unregister_properties():
+    del bpy.types.Object.shape_manifold

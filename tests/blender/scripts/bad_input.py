@@ -1,0 +1,116 @@
+"""Each bad input makes the operators report an error (a RuntimeError in a script: Blender raises the
+operator's error report) and change nothing.
+
+    blender -b --factory-startup --python-exit-code 1 --python bad_input.py -- --out R.json
+"""
+
+import pathlib
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import common  # noqa: E402
+
+args = common.arguments()
+common.enable_addon()
+from shape_manifold_addon import api  # noqa: E402
+
+OPERATORS = ("shape_manifold_build", "shape_manifold_bake", "shape_manifold_path_through_keyframes",
+             "shape_manifold_preview")
+messages = {}
+
+
+def expect_error(case, obj, needle, operators=OPERATORS, check_api=True):
+    """Every operator in `operators` fails on obj with a message containing `needle`; obj is unchanged."""
+    bpy.context.view_layer.objects.active = obj
+    before = common.snapshot(obj)
+    for name in operators:
+        try:
+            getattr(bpy.ops.object, name)()
+        except RuntimeError as error:
+            text = str(error)
+        else:
+            raise AssertionError(f"{case}: {name} succeeded")
+        assert needle.lower() in text.lower(), f"{case}: {name} said {text!r}, expected {needle!r}"
+        messages.setdefault(case, text.replace("Error: ", "").strip())
+    after = common.snapshot(bpy.data.objects[before["name"]])
+    assert after == before, f"{case}: the object changed"
+    # The Python API raises the same message.
+    if check_api and obj.type == 'MESH':
+        try:
+            api.build(obj)
+        except api.ShapeManifoldError as error:
+            assert needle.lower() in str(error).lower(), (case, str(error))
+        else:
+            raise AssertionError(f"{case}: api.build succeeded")
+
+
+obj = common.new_example("column")
+scene = bpy.context.scene
+
+# Not a mesh: the camera.
+expect_error("not a mesh", scene.camera, "not a mesh")
+
+# No shape keys.
+plain = common.make_examples.make_object("Plain", *common.make_examples.column()[:2], {})
+plain.shape_key_clear()
+expect_error("no shape keys", plain, "no shape keys")
+
+# Fewer than 3 keyframes: two chosen out of five, and a mesh with only two shape keys.
+bpy.context.view_layer.objects.active = obj
+assert bpy.ops.object.shape_manifold_sync_keys() == {'FINISHED'}
+for item in obj.shape_manifold.keyframes:
+    item.use = item.name in ("Basis", "Bend Left")
+expect_error("fewer than 3 keyframes", obj, "at least 3")
+for item in obj.shape_manifold.keyframes:
+    item.use = True
+positions, polygons, poses = common.make_examples.column()
+two = common.make_examples.make_object("Two Keys", positions, polygons, {"Bend Left": poses["Bend Left"]})
+expect_error("only two shape keys", two, "at least 3")
+
+# Edit Mode.
+bpy.context.view_layer.objects.active = obj
+bpy.ops.object.mode_set(mode='EDIT')
+expect_error("edit mode", obj, "Edit Mode")
+bpy.ops.object.mode_set(mode='OBJECT')
+
+# Identical keys: a copy of a pose.
+copy = common.make_examples.make_object("Copies", positions, polygons,
+                                         {"Bend Left": poses["Bend Left"], "Bend Left Again": poses["Bend Left"],
+                                          "S Curve": poses["S Curve"]})
+expect_error("identical keys", copy, "identical")
+
+# Degenerate meshes: no faces; an edge of zero length.
+loose = bpy.data.meshes.new("Loose")
+loose.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], [(0, 1), (1, 2)], [])
+loose_obj = bpy.data.objects.new("Loose", loose)
+scene.collection.objects.link(loose_obj)
+loose_obj.shape_key_add(name="Basis")
+for index in range(3):
+    block = loose_obj.shape_key_add(name=f"Pose {index}")
+    block.data.foreach_set("co", (np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)], np.float32)
+                                  * (1.0 + 0.1 * (index + 1))).ravel())
+expect_error("no faces", loose_obj, "no faces")
+squashed = positions.copy()
+squashed[1] = squashed[0]                      # two neighbouring vertices of the bottom ring coincide
+flat = common.make_examples.make_object("Squashed", squashed, polygons,
+                                         {"Bend Left": poses["Bend Left"], "S Curve": poses["S Curve"]})
+expect_error("zero-length edge", flat, "zero length")
+
+# Bake without a path, and a PC2 bake to a relative path in an unsaved file.
+bpy.context.view_layer.objects.active = obj
+expect_error("no path", obj, "Path Through Keyframes", operators=("shape_manifold_bake", "shape_manifold_preview"),
+             check_api=False)
+api.path_through_keyframes(obj)
+obj.shape_manifold.output = 'PC2'
+expect_error("pc2 unsaved", obj, "has not been saved", operators=("shape_manifold_bake",), check_api=False)
+obj.shape_manifold.output = 'SHAPE_KEYS'
+
+# After all that, the example still bakes.
+assert bpy.ops.object.shape_manifold_bake() == {'FINISHED'}
+common.write_result(args.out, messages=messages)
+for case, text in messages.items():
+    print(f"{case:24s} {text}")
+print("BAD_INPUT_OK")

@@ -1,0 +1,150 @@
+"""Headless checks of what normally needs a window: every panel's draw() runs against a recording
+layout (before and after a build, and with the native module missing when --expect-missing), and the
+path editor's logic (path_state) edits a path from pixel events as the modal operator feeds them.
+
+    blender -b --factory-startup --python-exit-code 1 --python panel_draw.py -- --out R.json [--expect-missing]
+"""
+
+import pathlib
+import sys
+import types
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import common  # noqa: E402
+
+args = common.arguments(("--expect-missing", {"action": "store_true"}))
+common.enable_addon()
+from shape_manifold_addon import native, panels  # noqa: E402
+
+
+class Recorder:
+    """Stands in for a UILayout: records every call and returns itself for sub-layouts."""
+
+    def __init__(self, calls=None):
+        self.calls = [] if calls is None else calls
+
+    def __getattr__(self, name):
+        def call(*positional, **keywords):
+            self.calls.append((name, positional, keywords))
+            return self
+        return call
+
+    def __setattr__(self, name, value):
+        if name == "calls":
+            object.__setattr__(self, name, value)
+
+
+def draw_all(obj):
+    """Draws every panel whose poll passes; returns the texts of their labels."""
+    context = types.SimpleNamespace(active_object=obj, region=types.SimpleNamespace(width=320),
+                                    preferences=bpy.context.preferences, scene=bpy.context.scene)
+    labels = []
+    for cls in panels.classes:
+        if not issubclass(cls, bpy.types.Panel):
+            continue
+        if hasattr(cls, "poll") and cls.__dict__.get("poll") is not None or hasattr(cls, "poll"):
+            try:
+                if not cls.poll(context):
+                    continue
+            except AttributeError:
+                pass
+        layout = Recorder()
+        cls.draw(types.SimpleNamespace(layout=layout), context)
+        labels += [k.get("text", "") for name, _, k in layout.calls if name == "label"]
+    return labels
+
+
+obj = common.new_example("column")
+if args.expect_missing:
+    ok, message = native.status()
+    assert not ok, "the native module loaded although it was removed"
+    labels = draw_all(obj)
+    assert "The native module could not be loaded" in labels, labels
+    try:
+        bpy.ops.object.shape_manifold_build()
+    except RuntimeError as error:
+        assert "not available" in str(error), str(error)
+    else:
+        raise AssertionError("build succeeded without the native module")
+    common.write_result(args.out, message=message, labels=labels)
+    print("NATIVE_MISSING_OK")
+    raise SystemExit(0)
+
+from shape_manifold_addon import core, path_state  # noqa: E402
+
+labels_before = draw_all(obj)
+assert "Build to see the domain" in labels_before, labels_before
+entry = core.build(obj)
+core.path_through_keyframes(obj, ["Basis", "Bend Left", "S Curve"])
+labels_after = draw_all(obj)
+assert "Build to see the domain" not in labels_after and "3 points" in labels_after, labels_after
+preview = core.picture_preview(obj)
+assert preview is not None and tuple(preview.image_size) == (core.PICTURE_SIZE, core.PICTURE_SIZE), "no picture"
+rgba = core.render_picture(obj, 128)
+assert rgba.shape == (128, 128, 4) and rgba[..., :3].std() > 0.05
+
+# The path editor's logic, fed pixels as the modal operator would.
+sm = native.module()
+state = path_state.EditorState(sm.InterpolatingSpline(None, closed=False), entry.keyframe_points, entry.names,
+                               entry.outline, entry.tessellation_points, entry.tessellation_triangles,
+                               entry.control_triangles, path_state.overlay_rect(1200, 800))
+view = state.view
+centre = view.to_pixels(entry.outline.mean(axis=0).reshape(1, 2))[0]
+assert state.press((5.0, 5.0)) is None, "a click outside the overlay was taken"
+# Three clicks between keyframes add three points.
+targets = [entry.keyframe_points[0] * 0.5 + entry.keyframe_points[i] * 0.5 for i in (1, 3, 2)]
+for target in targets:
+    pixel = view.to_pixels(target.reshape(1, 2))[0]
+    assert state.press(pixel) == 'add'
+    assert state.release(pixel) is None
+assert state.spline.point_count == 3
+assert np.abs(state.path_points() - np.array(targets)).max() < 1e-9
+# A click on the curve between the first two points inserts one there.
+on_curve = view.to_pixels(np.asarray(state.spline.evaluate(0.5)).reshape(1, 2))[0]
+assert state.press(on_curve + 1.0) == 'insert'
+state.release(on_curve)
+assert state.spline.point_count == 4
+# Dragging a point moves it.
+grab = view.to_pixels(state.path_points()[3].reshape(1, 2))[0]
+assert state.press(grab) == 'grab_path'
+assert state.move(grab + (20.0, -10.0)) == 'drag_path'
+state.release(grab + (20.0, -10.0))
+assert np.abs(view.to_pixels(state.path_points()[3].reshape(1, 2))[0] - (grab + (20.0, -10.0))).max() < 1e-6
+# Hovering gives a domain point for the live preview.
+assert state.move(centre) == 'hover' and state.hover is not None
+report = core.preview_at(obj, state.hover, entry)
+assert obj.data.shape_keys.key_blocks.get("Shape Manifold Preview") is not None
+# Backspace removes the last point, C closes.
+assert state.remove_last() and state.spline.point_count == 3
+assert state.toggle_closed() and state.spline.closed and state.spline.point_count == 3
+# Dragging a keyframe reports its new place; moving it rebuilds with an override.
+keyframe = view.to_pixels(entry.keyframe_points[4].reshape(1, 2))[0]
+assert state.press(keyframe) == 'grab_keyframe'
+state.move(keyframe + (-15.0, 12.0))
+moved = state.release(keyframe + (-15.0, 12.0))
+assert moved[0] == 'keyframe_moved' and moved[1] == 4
+rebuilt = core.move_keyframe_point(obj, entry.names[4], moved[2])
+assert np.abs(rebuilt.keyframe_points[4] - moved[2]).max() < 1e-6, (rebuilt.keyframe_points[4], moved[2])
+assert obj.shape_manifold.keyframes[entry.names[4]].override
+assert np.abs(rebuilt.keyframe_points[:4] - entry.keyframe_points[:4]).max() < 1e-9
+# What the overlay would draw.
+triangles, labels = state.draw_lists()
+assert all(v.ndim == 2 and v.shape[1] == 2 and len(v) % 3 == 0 for _, v in triangles)
+assert [text for _, _, text in labels] == entry.names
+assert "Backspace" in state.header_text()
+core.reset_layout(obj)
+assert not any(k.override for k in obj.shape_manifold.keyframes)
+# Every layout method with both interpolations builds, and the panel picture follows.
+from shape_manifold_addon import api  # noqa: E402
+layouts = {}
+for method in ('LLE', 'ISOMAP', 'LTSA'):
+    for interpolation in ('EXACT', 'PROGRESSIVE'):
+        points = api.build(obj, layout_method=method, interpolation=interpolation, neighbours=3)
+        layouts[f"{method} {interpolation}"] = points
+        assert core.current_entry(obj) is not None and len(points) == 5
+api.build(obj, layout_method='LLE', interpolation='EXACT', neighbours=0)
+common.write_result(args.out, labels=labels_after, points=state.path_points().tolist())
+print("PANEL_AND_PATH_STATE_OK")

@@ -1,0 +1,230 @@
+"""Real-UI test of the path editor, in a Blender window under Xvfb with simulated events:
+
+    xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup blend_examples/column.blend \
+        --enable-event-simulate --python-exit-code 1 --python ui_test.py -- --out R.json --screenshots DIR
+
+Opens the sidebar's Shape Manifold tab, builds, opens the path editor over the 3D Viewport, clicks points
+on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview), finishes
+with Enter and checks the stored path; then checks that Esc restores the path, that Ctrl+Z undoes a bake
+in one step, and saves screenshots. Writes R.json and exits (code 1 on a failed check).
+"""
+
+import argparse
+import json
+import pathlib
+import sys
+import traceback
+
+import addon_utils
+import bpy
+import numpy as np
+
+args = argparse.ArgumentParser()
+args.add_argument("--out", required=True)
+args.add_argument("--screenshots", required=True)
+args = args.parse_args(sys.argv[sys.argv.index("--") + 1:])
+shots = pathlib.Path(args.screenshots)
+shots.mkdir(parents=True, exist_ok=True)
+result = {"steps": []}
+
+addon_utils.enable("shape_manifold_addon", default_set=True, handle_error=None)
+from shape_manifold_addon import blender_mesh, core, path_editor, path_state  # noqa: E402
+
+
+def finish(ok, error=None):
+    result["ok"] = ok
+    if error:
+        result["error"] = error
+    pathlib.Path(args.out).write_text(json.dumps(result, indent=1, default=float))
+    if not ok:
+        print("UI_TEST_FAILED", error)
+        sys.stdout.flush()
+        import os
+        os._exit(1)     # quit_blender may not run from a failing timer; leave now with the error code
+    print("UI_TEST_OK")
+    bpy.ops.wm.quit_blender()
+
+
+def view3d():
+    window = bpy.context.window_manager.windows[0]
+    area = max((a for a in window.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
+    region = next(r for r in area.regions if r.type == 'WINDOW')
+    return window, area, region
+
+
+def window_xy(region, pixel):
+    return int(round(region.x + pixel[0])), int(round(region.y + pixel[1]))
+
+
+def steps():
+    """The test, as a generator: each yield waits that many seconds for Blender to process events."""
+    window, area, region = view3d()
+    obj = bpy.data.objects["Column"]
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    space = area.spaces.active
+    space.show_region_ui = True
+    yield 0.3
+    sidebar = next(r for r in area.regions if r.type == 'UI')
+    if hasattr(sidebar, "active_panel_category"):       # Blender 4.1+
+        sidebar.active_panel_category = "Shape Manifold"
+    else:   # Ctrl+Wheel over the sidebar steps through its tabs: Item, Tool, View, Shape Manifold
+        x, y = sidebar.x + sidebar.width - 10, sidebar.y + sidebar.height - 60   # over the tabs, not a field
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+        for _ in range(3):
+            window.event_simulate(type='WHEELDOWNMOUSE', value='PRESS', x=x, y=y, ctrl=True)
+            yield 0.1
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        assert bpy.ops.object.shape_manifold_build() == {'FINISHED'}
+    entry = core.current_entry(obj)
+    assert entry is not None and entry.picture_icon != 0, "no picture icon in the UI"
+    result["steps"].append("built")
+    yield 0.5
+
+    # -- open the path editor and click -------------------------------------------------------------
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        assert bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT') == {'RUNNING_MODAL'}
+    yield 0.3
+    state = path_editor.active_state()
+    assert state is not None, "the path editor is not running"
+    assert state.rect == path_state.overlay_rect(region.width, region.height)
+    key_points = entry.keyframe_points
+    targets = [0.6 * key_points[0] + 0.4 * key_points[i] for i in (1, 4, 2, 3)]
+    for target in targets:
+        x, y = window_xy(region, state.view.to_pixels(target.reshape(1, 2))[0])
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+        window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+        window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+        yield 0.15
+    assert state.spline.point_count == 4, state.spline.point_count
+    window.event_simulate(type='BACK_SPACE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='BACK_SPACE', value='RELEASE', x=x, y=y)
+    yield 0.15
+    assert state.spline.point_count == 3, state.spline.point_count
+    # Click on the curve halfway between the first two points: inserts a point there.
+    on_curve = np.asarray(state.spline.evaluate(0.5))
+    x, y = window_xy(region, state.view.to_pixels(on_curve.reshape(1, 2))[0])
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+    yield 0.15
+    assert state.spline.point_count == 4, state.spline.point_count
+    expected = state.path_points().copy()
+    # Hover over the domain centre: the preview key shows the shape there, alone.
+    hover = key_points.mean(axis=0)
+    x, y = window_xy(region, state.view.to_pixels(hover.reshape(1, 2))[0])
+    for step in range(6):
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x + step, y=y)
+    yield 0.3
+    preview = obj.data.shape_keys.key_blocks.get(blender_mesh.PREVIEW_KEY)
+    assert preview is not None and obj.show_only_shape_key, "no live preview while hovering"
+    assert state.preview_ms is not None
+    result["preview_ms"] = state.preview_ms
+    shown = blender_mesh.key_positions(preview)
+    basis = blender_mesh.key_positions(obj.data.shape_keys.key_blocks["Basis"])
+    assert np.abs(shown - basis).max() > 1e-3, "the preview shows the Basis"
+    yield 0.2
+    bpy.ops.screen.screenshot(filepath=str(shots / "path_editor.png"))
+    result["steps"].append("clicked")
+    window.event_simulate(type='RET', value='PRESS', x=x, y=y)
+    window.event_simulate(type='RET', value='RELEASE', x=x, y=y)
+    yield 0.3
+    assert path_editor.active_state() is None, "Enter did not finish the path editor"
+    stored = np.array([tuple(p.co) for p in obj.shape_manifold.path_points])
+    assert stored.shape == (4, 2) and np.abs(stored - expected).max() < 1e-5, (stored, expected)
+    assert blender_mesh.PREVIEW_KEY not in obj.data.shape_keys.key_blocks, "the preview key was left behind"
+    assert not obj.show_only_shape_key
+    result["path"] = stored.tolist()
+    result["steps"].append("finished")
+
+    # -- Esc restores the path ---------------------------------------------------------------------
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT')
+    yield 0.3
+    state = path_editor.active_state()
+    x, y = window_xy(region, state.view.to_pixels(key_points[1].reshape(1, 2) * 0.3)[0])
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+    window.event_simulate(type='BACK_SPACE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='BACK_SPACE', value='RELEASE', x=x, y=y)
+    window.event_simulate(type='BACK_SPACE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='BACK_SPACE', value='RELEASE', x=x, y=y)
+    yield 0.2
+    assert state.spline.point_count == 3
+    window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
+    window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
+    yield 0.3
+    assert path_editor.active_state() is None, "Esc did not end the path editor"
+    again = np.array([tuple(p.co) for p in obj.shape_manifold.path_points])
+    assert np.array_equal(again, stored), "Esc did not restore the path"
+    result["steps"].append("cancelled")
+
+    # -- dragging a keyframe moves its place in the layout and rebuilds ---------------------------------
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT')
+    yield 0.3
+    state = path_editor.active_state()
+    name = state.names[3]
+    start_pixel = state.view.to_pixels(state.keyframe_points[3].reshape(1, 2))[0]
+    x, y = window_xy(region, start_pixel)
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    for step in range(1, 6):
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 5 * step, y=y + 3 * step)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x - 25, y=y + 15)
+    yield 0.4
+    target = state.view.to_domain(np.array([[x - 25 - region.x, y + 15 - region.y]], dtype=float))[0]
+    window.event_simulate(type='RET', value='PRESS', x=x, y=y)
+    window.event_simulate(type='RET', value='RELEASE', x=x, y=y)
+    yield 0.3
+    item = obj.shape_manifold.keyframes[name]
+    assert item.override, f"dragging {name} did not place it by hand"
+    assert np.abs(np.array(item.point) - target).max() < 1e-5, (tuple(item.point), target)
+    entry = core.current_entry(obj)
+    assert entry is not None and np.abs(entry.keyframe_points[3] - target).max() < 1e-5, "no rebuild"
+    result["steps"].append("keyframe moved")
+
+    # -- a bake run from an event (as a click on Bake is), then one Ctrl+Z ----------------------------
+    # Operators called from Python push no undo step; one run by the window manager from an event does.
+    # A key bound to the operator stands in for the panel button.
+    obj.shape_manifold.frame_count = 12
+    keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new(name="3D View", space_type='VIEW_3D')
+    keymap.keymap_items.new("object.shape_manifold_bake", 'F5', 'PRESS')
+    yield 0.2
+    x, y = window_xy(region, (region.width * 0.7, region.height * 0.5))
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
+    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+    yield 0.5
+    assert len([b for b in obj.data.shape_keys.key_blocks if b.name.startswith("SM_bake_")]) == 12
+    bpy.context.scene.frame_set(6)
+    yield 0.3
+    bpy.ops.screen.screenshot(filepath=str(shots / "baked_panel.png"))
+    x, y = window_xy(region, (region.width * 0.7, region.height * 0.5))
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='Z', value='PRESS', x=x, y=y, ctrl=True)
+    window.event_simulate(type='Z', value='RELEASE', x=x, y=y, ctrl=True)
+    yield 0.5
+    obj = bpy.data.objects["Column"]
+    remaining = [b.name for b in obj.data.shape_keys.key_blocks if b.name.startswith("SM_bake_")]
+    assert not remaining, f"one undo left {len(remaining)} bake keys"
+    assert len(obj.shape_manifold.path_points) == 4, "one undo went past the bake"
+    assert obj.shape_manifold.keyframes[name].override, "one undo went past the bake"
+    result["steps"].append("undone")
+    finish(True)
+
+
+def runner(generator):
+    def tick():
+        try:
+            return next(generator)
+        except StopIteration:
+            return None
+        except Exception:
+            finish(False, traceback.format_exc())
+            return None
+    return tick
+
+
+bpy.app.timers.register(runner(steps()), first_interval=1.0)

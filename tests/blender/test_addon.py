@@ -1,0 +1,100 @@
+"""Headless tests of the Blender add-on: each launches
+    blender -b --factory-startup --python-exit-code 1 --python tests/blender/scripts/<script> -- args
+with the add-on installed from its zip, and checks what the script reports."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture(scope="module")
+def baked(blender, tmp_path_factory):
+    """Runs the build / bake / re-bake / undo cycle once; returns (folder, result)."""
+    folder = tmp_path_factory.mktemp("baked")
+    blender("bake_cycle.py", "--out", folder / "result.json", "--blend", folder / "baked.blend",
+            "--frames", folder / "frames.npy")
+    return folder, json.loads((folder / "result.json").read_text())
+
+
+def test_build_bake_rebake_undo(baked):
+    folder, result = baked
+    assert result["frames"] == 10
+    assert result["keys"][:5] == ["Basis", "Bend Left", "Bend Right", "Bend Forward", "S Curve"]
+    assert result["keys"][5:] == [f"SM_bake_{i:04d}" for i in range(1, 11)]
+    assert np.load(folder / "frames.npy").shape == (10, result["vertices"], 3)
+
+
+def test_reload_then_rebake_gives_identical_frames(blender, baked):
+    folder, _ = baked
+    blender("reopen_rebake.py", "--out", folder / "reopen.json", "--frames", folder / "frames.npy",
+            blend=folder / "baked.blend")
+    assert json.loads((folder / "reopen.json").read_text())["max_difference"] == 0.0
+
+
+def test_baked_file_plays_without_the_addon(blender, baked, tmp_path):
+    folder, _ = baked
+    # A Blender without the add-on: no user scripts folder, factory settings (no add-ons enabled).
+    blender("play_without_addon.py", "--out", tmp_path / "play.json", "--frames", folder / "frames.npy",
+            "--start", 5, blend=folder / "baked.blend", user_scripts=None)
+    errors = json.loads((tmp_path / "play.json").read_text())["errors"]
+    assert len(errors) == 2 and max(errors.values()) < 1e-5
+
+
+def test_bad_input_reports_and_changes_nothing(blender, tmp_path):
+    blender("bad_input.py", "--out", tmp_path / "bad.json")
+    messages = json.loads((tmp_path / "bad.json").read_text())["messages"]
+    assert set(messages) == {"not a mesh", "no shape keys", "fewer than 3 keyframes", "only two shape keys",
+                             "edit mode", "identical keys", "no faces", "zero-length edge", "no path",
+                             "pc2 unsaved"}
+    assert all("Traceback" not in text for text in messages.values())
+
+
+def test_pc2_cache_and_mesh_cache_modifier(blender, tmp_path):
+    blender("pc2_bake.py", "--out", tmp_path / "pc2.json", "--dir", tmp_path / "files")
+    assert max(json.loads((tmp_path / "pc2.json").read_text())["errors"]) < 1e-5
+    assert (tmp_path / "files" / "cloth.pc2").stat().st_size > 0
+
+
+def test_panels_and_path_editor_logic(blender, tmp_path):
+    blender("panel_draw.py", "--out", tmp_path / "panels.json")
+    result = json.loads((tmp_path / "panels.json").read_text())
+    assert len(result["points"]) == 3
+
+
+@pytest.mark.parametrize("breakage", ["missing", "other_python"])
+def test_missing_native_module_shows_a_message(blender, user_scripts, tmp_path, breakage):
+    """The installed add-on with its compiled module removed, or replaced by one for another Python."""
+    broken = tmp_path / "scripts"
+    shutil.copytree(user_scripts, broken)
+    library = broken / "addons" / "shape_manifold_addon" / "lib" / "shape_manifold"
+    modules = sorted(library.glob("_native*.so"))
+    assert modules
+    for module in modules:
+        if breakage == "missing":
+            module.unlink()
+        else:
+            module.rename(library / "_native.cpython-39-x86_64-linux-gnu.so")
+    blender("panel_draw.py", "--out", tmp_path / "missing.json", "--expect-missing", user_scripts=broken)
+    result = json.loads((tmp_path / "missing.json").read_text())
+    assert "The native module could not be loaded" in result["labels"]
+    expected = "No compiled module" if breakage == "missing" else "CPython 3.9"
+    assert expected in result["message"], result["message"]
+    assert "Traceback" not in result["message"]
+
+
+def test_live_preview_rate_on_the_horse(blender, tmp_path):
+    """Live preview on the 8.4k-vertex horse (../shared/datasets/horse-poses; skipped without it): the
+    add-on's share of an update (write the preview key, update and evaluate the mesh) stays small next to
+    the solve, and the whole update runs at an interactive rate (target 20 per second on an idle machine)."""
+    from conftest import REPOSITORY
+    poses = REPOSITORY.parent / "shared" / "datasets" / "horse-poses"
+    if not poses.is_dir():
+        pytest.skip(f"{poses} is absent")
+    blender("preview_speed.py", "--out", tmp_path / "speed.json", "--poses", poses, "--updates", 40)
+    result = json.loads((tmp_path / "speed.json").read_text())
+    print(f"horse live preview: {result}")
+    assert result["vertices"] == 8431
+    assert result["addon_ms"] < 20.0, result
+    assert result["rate"] > 10.0, result

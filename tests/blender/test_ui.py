@@ -1,0 +1,30 @@
+"""The real-UI test: a Blender window under Xvfb with simulated events (tests/blender/scripts/ui_test.py):
+
+    xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup blend_examples/column.blend \
+        --enable-event-simulate --python-exit-code 1 --python tests/blender/scripts/ui_test.py -- ...
+
+Screenshots go to results/blender_tests/ (path_editor.png with the overlay, baked_panel.png with the panel).
+"""
+
+import json
+import shutil
+
+import pytest
+
+from conftest import REPOSITORY
+
+
+@pytest.mark.ui
+def test_path_editor_in_a_real_window(blender, results_dir, tmp_path):
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run is not installed (Debian package xvfb)")
+    blender("ui_test.py", "--out", tmp_path / "ui.json", "--screenshots", results_dir,
+            blend=REPOSITORY / "blend_examples" / "column.blend", background=False,
+            prefix=("xvfb-run", "-a", "-s", "-screen 0 1600x900x24"), extra_args=("--enable-event-simulate",),
+            timeout=240)
+    result = json.loads((tmp_path / "ui.json").read_text())
+    assert result["ok"], result.get("error")
+    assert result["steps"] == ["built", "clicked", "finished", "cancelled", "keyframe moved", "undone"]
+    assert len(result["path"]) == 4
+    assert (results_dir / "path_editor.png").stat().st_size > 10000
+    assert (results_dir / "baked_panel.png").stat().st_size > 10000
