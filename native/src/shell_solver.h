@@ -1,11 +1,13 @@
 #pragma once
 // Levenberg-Marquardt minimisation of the discrete-shell energy, the accurate reconstruction mode.
-// The sparsity of J^T J depends on connectivity only: it is laid out and analysed once. Internal.
+// J^T J is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern depends on
+// connectivity only and is analysed once (block Cholesky). Internal.
 
+#include "block_cholesky.h"
 #include "shape_manifold/shell_energy.h"
 
-#include <Eigen/SparseCholesky>
-
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace shape_manifold::detail {
@@ -26,14 +28,10 @@ class ShellSolver {
  private:
   void assemble(const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);
 
-  Eigen::SparseMatrix<double> normal_;        // lower triangle of J^T J, fixed pattern
-  Eigen::VectorXd gradient_;                  // J^T r
-  std::vector<int> diagonal_offsets_;         // value index of entry (3v + c, 3v + c); column c rows follow
-  std::vector<int> pair_offsets_;             // per vertex pair block and column: value index of its first row
-  std::vector<int> residual_pairs_;           // per residual, block ids of its vertex pairs (see pair_begin_)
-  std::vector<int> pair_begin_;
-  std::vector<std::array<int, 2>> pair_vertices_;  // (higher, lower) vertex of each pair block
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factorization_;
+  std::unique_ptr<BlockCholesky> normal_;              // J^T J (+ damping) and its factorisation
+  Eigen::VectorXd gradient_;                           // J^T r
+  std::vector<std::pair<int, bool>> residual_pairs_;   // per residual, per vertex pair (i > j): block slot, transposed
+  std::vector<int> pair_begin_;                        // residual k's pairs start at pair_begin_[k]
 };
 
 }  // namespace shape_manifold::detail
