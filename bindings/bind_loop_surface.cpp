@@ -14,14 +14,6 @@
 namespace shape_manifold::bindings {
 namespace {
 
-/// Read-only numpy view of `data`, which `owner` holds; the view keeps `owner` alive.
-template <typename Element>
-py::array readonly_view(const Element* data, std::vector<py::ssize_t> shape, const py::object& owner) {
-  py::array view = py::array_t<Element>(std::move(shape), data, owner);
-  view.attr("flags").attr("writeable") = false;
-  return view;
-}
-
 /// A C-ordered copy of a (column-major) matrix.
 py::array matrix_array(const Eigen::MatrixXd& matrix) {
   const py::ssize_t rows = matrix.rows(), columns = matrix.cols();

@@ -12,14 +12,6 @@
 namespace shape_manifold::bindings {
 namespace {
 
-/// Read-only numpy view of `data`, which `owner` holds; the view keeps `owner` alive.
-template <typename Element>
-py::array readonly_view(const Element* data, std::vector<py::ssize_t> shape, const py::object& owner) {
-  py::array view = py::array_t<Element>(std::move(shape), data, owner);
-  view.attr("flags").attr("writeable") = false;
-  return view;
-}
-
 const MeshTopology& topology_of(const py::object& self) { return self.cast<const MeshTopology&>(); }
 
 MeshTopology topology_from_polygons(int vertex_count, const ArrayLike& corner_vertices, const ArrayLike& polygon_sizes) {

@@ -161,6 +161,14 @@ inline void require_indices_below(const std::vector<int>& indices, int count, co
   }
 }
 
+/// Read-only numpy view of `data`, which `owner` holds; the view keeps `owner` alive.
+template <typename Element>
+py::array readonly_view(const Element* data, std::vector<py::ssize_t> shape, const py::object& owner) {
+  py::array view = py::array_t<Element>(std::move(shape), data, owner);
+  view.attr("flags").attr("writeable") = false;
+  return view;
+}
+
 /// numpy array that takes over `values` (moved, not copied) and frees it with the array.
 /// `shape` must hold exactly values.size() entries in C order.
 template <typename Container>
