@@ -14,8 +14,8 @@ def draw_domain(manifold, names, spline, samples, path, size_inches=6.0):
     domain = manifold.domain
     figure, axes = plt.subplots(figsize=(size_inches, size_inches))
     points, triangles = domain.tessellation_points, domain.tessellation_triangles
-    axes.tripcolor(points[:, 0], points[:, 1], triangles, np.zeros(len(triangles)), cmap="Greys", vmin=-4, vmax=1,
-                   shading="flat", edgecolors="none")
+    axes.tripcolor(points[:, 0], points[:, 1], triangles, facecolors=np.full(len(triangles), 0.15), cmap="Greys",
+                   vmin=0.0, vmax=1.0, edgecolors="none")
     outline = np.vstack([domain.outline(), domain.outline()[:1]])
     axes.plot(outline[:, 0], outline[:, 1], color="0.35", linewidth=1.0)
     keyframe_points = manifold.keyframe_points
