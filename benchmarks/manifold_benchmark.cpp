@@ -35,6 +35,7 @@ double median(std::vector<double> values) {
 }  // namespace
 
 int main(int argc, char** argv) try {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
   std::string folder;
   int frames = 120, queries = 20000;
   for (int i = 1; i < argc; ++i) {

@@ -74,6 +74,7 @@ Eigen::Map<const Points> pose(const RowMatrix& poses, Eigen::Index j, int vertex
 }  // namespace
 
 int main(int argc, char** argv) try {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
   const Arguments args = parse(argc, argv);
   std::string name = args.folder.substr(args.folder.find_last_of('/', args.folder.size() - 2) + 1);
   if (!name.empty() && name.back() == '/') name.pop_back();
