@@ -6,6 +6,8 @@
 #include "shape_manifold/shape_layout.h"
 
 #include <Eigen/LU>
+#include "expect_invalid.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +25,8 @@
 
 namespace shape_manifold {
 namespace {
+
+using test::expect_invalid;
 
 Points2 random_points(int count, unsigned seed) {
   std::mt19937 random(seed);
@@ -69,17 +73,6 @@ int hull_size(const Points2& points) {
     std::reverse(order.begin(), order.end());
   }
   return static_cast<int>(hull.size());
-}
-
-/// Expects `call` to throw std::invalid_argument whose message contains every one of `parts`.
-void expect_invalid(const std::function<void()>& call, const std::vector<std::string>& parts) {
-  try {
-    call();
-    ADD_FAILURE() << "no std::invalid_argument thrown";
-  } catch (const std::invalid_argument& error) {
-    const std::string message = error.what();
-    for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message;
-  }
 }
 
 /// Expects a valid triangulation of the convex hull of `points` in general position, triangles

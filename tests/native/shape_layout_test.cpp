@@ -1,6 +1,8 @@
 #include "shape_manifold/shape_layout.h"
 
 #include <Eigen/QR>
+#include "expect_invalid.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +17,8 @@
 
 namespace shape_manifold {
 namespace {
+
+using test::expect_invalid;
 
 const LayoutMethod kMethods[] = {LayoutMethod::LLE, LayoutMethod::Isomap, LayoutMethod::LTSA};
 
@@ -127,17 +131,6 @@ void expect_normalised(const Points2& layout) {
       EXPECT_GT(layout(i, 1), 0.0) << "the first point off the x axis, " << i << ", has y > 0";
       break;
     }
-  }
-}
-
-/// Expects `call` to throw std::invalid_argument whose message contains every one of `parts`.
-void expect_invalid(const std::function<void()>& call, const std::vector<std::string>& parts) {
-  try {
-    call();
-    ADD_FAILURE() << "no std::invalid_argument thrown";
-  } catch (const std::invalid_argument& error) {
-    const std::string message = error.what();
-    for (const std::string& part : parts) EXPECT_NE(message.find(part), std::string::npos) << message;
   }
 }
 
