@@ -165,14 +165,21 @@ class Canvas:
         for a, b in segments:
             self.polyline(np.array([a, b]), color, width, opacity=opacity)
 
+    def _pixels_around(self, centre, reach):
+        """The box of pixels within `reach` of a pixel centre and their coordinates (None if off the picture)."""
+        box = self._box(centre - reach, centre + reach)
+        if box is None:
+            return None, None, None
+        x0, x1, y0, y1 = box
+        px, py = np.meshgrid(self.xs[x0:x1], self.ys[y0:y1])
+        return box, px, py
+
     def disc(self, centre, radius, color, opacity=1.0, ring=None):
         """Filled disc (or a ring of width `ring`) at a pixel centre."""
         centre = np.asarray(centre, dtype=np.float64)
-        box = self._box(centre - radius - 1, centre + radius + 1)
+        box, px, py = self._pixels_around(centre, radius + 1)
         if box is None:
             return
-        x0, x1, y0, y1 = box
-        px, py = np.meshgrid(self.xs[x0:x1], self.ys[y0:y1])
         distance = np.hypot(px - centre[0], py - centre[1])
         coverage = np.clip(radius + 0.5 - distance, 0.0, 1.0)
         if ring is not None:
@@ -181,11 +188,9 @@ class Canvas:
 
     def square(self, centre, half, color, opacity=1.0):
         centre = np.asarray(centre, dtype=np.float64)
-        box = self._box(centre - half - 1, centre + half + 1)
+        box, px, py = self._pixels_around(centre, half + 1)
         if box is None:
             return
-        x0, x1, y0, y1 = box
-        px, py = np.meshgrid(self.xs[x0:x1], self.ys[y0:y1])
         coverage = np.clip(half + 0.5 - np.maximum(abs(px - centre[0]), abs(py - centre[1])), 0.0, 1.0)
         self.composite(coverage.astype(np.float32) * opacity, color, box)
 
