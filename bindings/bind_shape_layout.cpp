@@ -1,10 +1,11 @@
 /// @file bind_shape_layout.cpp
-/// Keyframes in the plane: LayoutMethod, LayoutOptions, compute_layout and delaunay_triangulation.
+/// Keyframes in the plane: LayoutMethod, LayoutOptions, compute_layout, delaunay_triangulation, relax_layout.
 
 #include "bindings.h"
 #include "numpy_conversion.h"
 
 #include "shape_manifold/control_mesh.h"
+#include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/shape_layout.h"
 
 #include <string>
@@ -45,6 +46,17 @@ py::array triangulation_of(const ArrayLike& points) {
   return owning_array(std::move(triangles), {rows, 3});
 }
 
+py::array relaxed_layout_of(const ArrayLike& points, const ArrayLike& triangles) {
+  require_shape(points, "points", {{"n", -1}, {"2", 2}});
+  require_shape(triangles, "triangles", {{"#T", -1}, {"3", 3}});
+  const Float64Array point_data = float64_array(points, "points");
+  const std::vector<int> corners = index_vector(triangles, "triangles");
+  Points2 relaxed = relax_layout(Eigen::Map<const Points2>(point_data.data(), point_data.shape(0), 2),
+                                 Eigen::Map<const Triangles>(corners.data(), triangles.shape(0), 3));
+  const py::ssize_t rows = relaxed.rows();
+  return owning_array(std::move(relaxed), {rows, 2});
+}
+
 void bind_method(py::module_& module) {
   py::enum_<LayoutMethod>(module, "LayoutMethod", "Dimension reduction placing the keyframes in the plane.")
       .value("LLE", LayoutMethod::LLE, "locally linear embedding, the paper's choice (eqs (1)-(2))")
@@ -82,6 +94,12 @@ void bind_shape_layout(py::module_& module) {
              "(#T, 3) int32 counter-clockwise Delaunay triangles over (n, 2) points, each starting at its lowest "
              "index, rows sorted. Raises ValueError for fewer than 3 points, NaN or infinite coordinates, "
              "coincident points (naming both) or collinear points.");
+  module.def("relax_layout", &relaxed_layout_of, py::arg("points"), py::arg("triangles"),
+             "(n, 2) float64 new positions of the n points of a counter-clockwise triangulated disk (#T, 3), e.g. "
+             "delaunay_triangulation(points): its triangles as close to equilateral as the connectivity allows "
+             "(symmetric Dirichlet energy from a Tutte start), then fitted to points by a similarity, so the "
+             "domain over them does not fold. Raises ValueError for non-finite points, bad indices or triangles "
+             "that do not form a disk.");
 }
 
 }  // namespace shape_manifold::bindings

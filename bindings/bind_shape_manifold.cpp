@@ -58,15 +58,19 @@ py::tuple sample(const ShapeManifold& manifold, const ArrayLike& points, int thr
 
 void bind_options(py::module_& module) {
   py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
-      .def(py::init([](const LayoutOptions& layout, const LoopSurfaceOptions& surface,
+      .def(py::init([](const LayoutOptions& layout, bool relax_layout, const LoopSurfaceOptions& surface,
                        const ReconstructionOptions& reconstruction, int domain_tessellation) {
              if (domain_tessellation < 1) throw py::value_error("domain_tessellation must be >= 1");
-             return ShapeManifoldOptions{layout, surface, reconstruction, domain_tessellation};
+             return ShapeManifoldOptions{layout, relax_layout, surface, reconstruction, domain_tessellation};
            }),
-           py::kw_only(), py::arg("layout") = LayoutOptions(), py::arg("surface") = LoopSurfaceOptions(),
+           py::kw_only(), py::arg("layout") = LayoutOptions(),
+           py::arg("relax_layout") = ShapeManifoldOptions().relax_layout, py::arg("surface") = LoopSurfaceOptions(),
            py::arg("reconstruction") = ReconstructionOptions(),
            py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation)
       .def_readwrite("layout", &ShapeManifoldOptions::layout, "LayoutOptions: keyframe layout (LLE by default)")
+      .def_readwrite("relax_layout", &ShapeManifoldOptions::relax_layout,
+                     "spread a computed layout over its control mesh (relax_layout()) so the domain does not fold; "
+                     "False keeps the raw layout, as the paper draws it; given keyframe_points are used as given")
       .def_readwrite("surface", &ShapeManifoldOptions::surface, "LoopSurfaceOptions: exact or progressive interpolation")
       .def_readwrite("reconstruction", &ShapeManifoldOptions::reconstruction,
                      "ReconstructionOptions of sample(); preview() always runs fast mode")

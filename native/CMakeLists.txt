@@ -38,7 +38,7 @@ set_target_properties(OpenSubdiv::osdCPU PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
 
 shape_manifold_library(shape_manifold_layout
-  SOURCES src/shape_layout.cpp src/control_mesh.cpp
+  SOURCES src/shape_layout.cpp src/control_mesh.cpp src/layout_relaxation.cpp
   PUBLIC shape_manifold_core
   PRIVATE CGAL::CGAL)
 shape_manifold_library(shape_manifold_surface

@@ -155,7 +155,7 @@ def _settings_key(obj, names):
     settings = settings_of(obj)
     overrides = tuple((item.name, round(item.point[0], 12), round(item.point[1], 12))
                       for item in settings.keyframes if item.override and item.name in names)
-    return (tuple(names), settings.layout_method, settings.neighbours, settings.interpolation,
+    return (tuple(names), settings.layout_method, settings.neighbours, settings.relax_layout, settings.interpolation,
             settings.progressive_steps, settings.domain_tessellation, overrides, len(obj.data.vertices))
 
 
@@ -165,6 +165,7 @@ def _options(sm, settings):
     mode = {'ACCURATE': sm.ReconstructionMode.Accurate, 'FAST': sm.ReconstructionMode.Fast}
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours),
+        relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
         reconstruction=sm.ReconstructionOptions(mode=mode[settings.reconstruction]),

@@ -104,6 +104,7 @@ class VIEW3D_PT_shape_manifold_keyframes(_SubPanel, bpy.types.Panel):
         column.label(text="Layout")
         column.row(align=True).prop(settings, "layout_method", expand=True)
         column.prop(settings, "neighbours")
+        column.prop(settings, "relax_layout")
         column = layout.column(align=True)
         column.label(text="Interpolation")
         column.row(align=True).prop(settings, "interpolation", expand=True)

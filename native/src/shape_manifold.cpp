@@ -1,5 +1,7 @@
 #include "shape_manifold/shape_manifold.h"
 
+#include "shape_manifold/layout_relaxation.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -40,7 +42,8 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
-  if (keyframe_points.rows() == 0) {
+  const bool computed = keyframe_points.rows() == 0;
+  if (computed) {
     keyframe_points_ = compute_layout(layout_features(features_), options.layout);  // paper 4.1, eqs. (1)-(2)
   } else if (keyframe_points.rows() != n) {
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
@@ -51,6 +54,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   }
   // Paper section 3 step 2: the Delaunay triangulation of the layout is the control mesh.
   const Triangles control = delaunay_triangulation(keyframe_points_);
+  if (computed && options.relax_layout) keyframe_points_ = relax_layout(keyframe_points_, control);
   surface_ = std::make_unique<LoopSurface>(n, control, options.surface);  // step 3, section 4.2
   domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
 }

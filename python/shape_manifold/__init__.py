@@ -95,6 +95,7 @@ try:
         read_mesh,
         reconstruct_mesh,
         reconstruct_sequence,
+        relax_layout,
         shell_energy,
         write_obj,
     )
@@ -132,6 +133,7 @@ __all__ = [
     "read_mesh",
     "reconstruct_mesh",
     "reconstruct_sequence",
+    "relax_layout",
     "shell_energy",
     "write_obj",
 ]

@@ -513,6 +513,15 @@ def delaunay_triangulation(points: npt.ArrayLike) -> _Int32Array:
     points, NaN or infinite coordinates, two equal points (naming both) or collinear points.
     """
 
+def relax_layout(points: npt.ArrayLike, triangles: npt.ArrayLike) -> _Float64Array:
+    """(n, 2) new positions of the n points of a counter-clockwise triangulated disk (#T, 3), e.g.
+    delaunay_triangulation(points), with the same triangles as close to equilateral as the connectivity
+    allows (symmetric Dirichlet energy from a Tutte start), fitted to points by a similarity (rotation,
+    uniform scale, translation), so that the domain over them does not fold.
+
+    Raises ValueError for non-finite points, bad indices or triangles that do not form a disk.
+    """
+
 # The Loop surface and its 2D domain (loop_surface.h, shape_domain.h, paper sections 4.2 and 4.3) -----
 
 class InterpolationMode:
@@ -667,13 +676,16 @@ class ShapeManifoldOptions:
 
     layout: LayoutOptions
     """keyframe layout (LLE with k = ceil(n/2) by default)"""
+    relax_layout: bool
+    """spread a computed layout over its control mesh so the domain does not fold (default True); False keeps
+    the raw layout, as the paper draws it; given keyframe_points are used as given"""
     surface: LoopSurfaceOptions
     """exact (default) or progressive interpolation"""
     reconstruction: ReconstructionOptions
     """reconstruction of sample(); preview() always runs fast mode"""
     domain_tessellation: int
     """tessellation rate of each control face, for point location and drawing"""
-    def __init__(self, *, layout: LayoutOptions = ..., surface: LoopSurfaceOptions = ...,
+    def __init__(self, *, layout: LayoutOptions = ..., relax_layout: bool = ..., surface: LoopSurfaceOptions = ...,
                  reconstruction: ReconstructionOptions = ..., domain_tessellation: int = ...) -> None: ...
 
 class ShapeManifold:

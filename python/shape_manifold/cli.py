@@ -34,6 +34,8 @@ def parse_arguments(argv):
     parser.add_argument("--spacing", choices=["parameter", "arc-length"], default="parameter",
                         help="sample uniformly in the curve parameter (default) or in arc length")
     parser.add_argument("--layout", choices=["lle", "isomap", "ltsa"], default="lle", help="keyframe layout (default lle)")
+    parser.add_argument("--raw-layout", action="store_true",
+                        help="keep the raw layout as the paper draws it (default: relaxed, so the domain does not fold)")
     parser.add_argument("--neighbours", type=positive_int, default=0, help="layout neighbours k (default ceil(n/2))")
     parser.add_argument("--interpolation", choices=["exact", "progressive"], default="exact",
                         help="exact interpolation of the keyframes (default) or the paper's progressive iteration")
@@ -98,6 +100,7 @@ def manifold_options(sm, args):
     mode = sm.ReconstructionMode.Accurate if args.mode == "accurate" else sm.ReconstructionMode.Fast
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=layout, neighbours=args.neighbours),
+        relax_layout=not args.raw_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation, progressive_steps=args.steps),
         reconstruction=sm.ReconstructionOptions(mode=mode))
 

@@ -1,5 +1,6 @@
 #include "shape_manifold/shape_manifold.h"
 
+#include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "test_support.h"
 
@@ -84,6 +85,17 @@ TEST(ShapeManifold, GivenKeyframePointsOverrideTheLayout) {
   EXPECT_NEAR(weights[3], 1.0, 1e-9);
 }
 
+TEST(ShapeManifold, RelaxesAComputedLayoutUnlessToldNot) {
+  const TwistSet set = twist_set({0, 60, 120, 180, 240, 300});
+  ShapeManifoldOptions raw_options;
+  raw_options.relax_layout = false;
+  const ShapeManifold raw(set.bar.mesh.topology(), set.keyframes, raw_options);
+  EXPECT_EQ(raw.keyframe_points(), compute_layout(layout_features(raw.features()), raw_options.layout));
+  const ShapeManifold relaxed(set.bar.mesh.topology(), set.keyframes);
+  EXPECT_EQ(relaxed.control_triangles(), raw.control_triangles());
+  EXPECT_EQ(relaxed.keyframe_points(), relax_layout(raw.keyframe_points(), raw.control_triangles()));
+}
+
 TEST(ShapeManifold, PreviewMatchesSampleInFastMode) {
   const TwistSet set = twist_set({0, 100, 200, 300});
   ShapeManifoldOptions options;
@@ -145,12 +157,45 @@ TEST_P(SharedSetManifoldTest, KeyframesAreReproducedEndToEnd) {
   EXPECT_LE(worst_keyframe_error(manifold, manifold.sample(manifold.keyframe_points())), 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedSets, SharedSetManifoldTest, ::testing::Values("horse-poses", "cat-poses"),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param;
-                           for (char& c : name) c = c == '-' ? '_' : c;
-                           return name;
-                         });
+std::string set_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = info.param;
+  for (char& c : name) c = c == '-' ? '_' : c;
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedSets, SharedSetManifoldTest, ::testing::Values("horse-poses", "cat-poses"), set_name);
+
+// The LLE layouts of real sets put slivers on the hull, over which the raw domain folds (horse 238
+// of 3840 tessellation triangles, lion 529 of 3072); the relaxed layout's domain must not fold, and
+// weights must change without jumps along lines between any two keyframes.
+class SharedSetDomainTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SharedSetDomainTest, RelaxedDomainIsUnfoldedAndContinuous) {
+  SKIP_WITHOUT_DATASET(GetParam());
+  const PoseSet set = load_pose_set(GetParam());
+  ShapeManifoldOptions options;
+  options.reconstruction.mode = ReconstructionMode::Fast;
+  const ShapeManifold manifold(set.topology(), stack_poses(set.poses), options);
+  EXPECT_EQ(manifold.domain().folded_triangle_count(), 0);
+  const Points2& points = manifold.keyframe_points();
+  const double step = 1e-3 * (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    for (Eigen::Index j = i + 1; j < points.rows(); ++j) {
+      const Eigen::Vector2d a = points.row(i).transpose(), b = points.row(j).transpose();
+      const int steps = static_cast<int>(std::ceil((b - a).norm() / step));
+      Eigen::VectorXd previous = manifold.weights_at(a);
+      for (int k = 1; k <= steps; ++k) {
+        const Eigen::VectorXd current = manifold.weights_at(a + (b - a) * (static_cast<double>(k) / steps));
+        // Weights are Lipschitz in the point: a step of 1/1000 of the domain moves them by far less than 0.05.
+        ASSERT_LT((current - previous).cwiseAbs().maxCoeff(), 0.05) << "keyframes " << i << "-" << j << " step " << k;
+        previous = current;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedSets, SharedSetDomainTest,
+                         ::testing::Values("lion-poses", "cat-poses", "horse-poses", "face-poses"), set_name);
 
 }  // namespace
 }  // namespace shape_manifold::test

@@ -139,3 +139,35 @@ def reference_lle(features, k, regularization=1e-3):
 def test_small_lle_matches_a_numpy_reference():
     features = random_features(7, 5, seed=6)
     np.testing.assert_allclose(sm.compute_layout(features), reference_lle(features, k=4), atol=1e-9)
+
+
+def doubled_areas(points, triangles):
+    a, b, c = (points[triangles[:, k]] for k in range(3))
+    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
+@pytest.mark.parametrize("squeeze", [1.0, 0.1], ids=["spread", "squeezed"])
+def test_relaxed_layout_keeps_its_triangles_valid_and_the_domain_unfolded(squeeze):
+    rng = np.random.default_rng(3)
+    for n in range(4, 16):
+        points = rng.normal(size=(n, 2)) * [1.0, squeeze]
+        triangles = sm.delaunay_triangulation(points)
+        relaxed = sm.relax_layout(points, triangles)
+        assert relaxed.shape == (n, 2) and relaxed.dtype == np.float64
+        assert (doubled_areas(relaxed, triangles) > 0).all()
+        # The relaxed drawing keeps the input's place and size: centroid and RMS radius of the fit.
+        np.testing.assert_allclose(relaxed.mean(axis=0), points.mean(axis=0), atol=1e-12)
+        domain = sm.ShapeDomain(sm.LoopSurface(n, triangles), relaxed, 16)
+        assert domain.folded_triangle_count == 0, f"n = {n}"
+
+
+def test_relax_layout_errors_raise_value_error_with_the_message():
+    points = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [3.0, 0.0], [4.0, 0.0], [3.0, 1.0]])
+    with raises_value_error("do not form a disk"):
+        sm.relax_layout(points, [[0, 1, 2], [3, 4, 5]])
+    with raises_value_error("point 3 lies on no triangle"):
+        sm.relax_layout(points[:4], [[0, 1, 2]])
+    with raises_value_error("triangles must have shape (#T, 3)"):
+        sm.relax_layout(points, [[0, 1]])
+    with raises_value_error("NaN or infinite"):
+        sm.relax_layout([[0.0, 0.0], [np.nan, 0.0], [0.0, 1.0]], [[0, 1, 2]])

@@ -34,6 +34,16 @@ def test_weights_blend_features_and_references():
     assert np.allclose(manifold.reference_for(weights), np.tensordot(weights, keyframes, axes=1))
 
 
+def test_a_computed_layout_is_relaxed_unless_the_options_say_raw():
+    topology, keyframes = twisted_keyframes([0, 60, 120, 180, 240, 300])
+    raw = sm.ShapeManifold(topology, keyframes, sm.ShapeManifoldOptions(relax_layout=False))
+    relaxed = sm.ShapeManifold(topology, keyframes)
+    assert sm.ShapeManifoldOptions().relax_layout is True
+    np.testing.assert_array_equal(relaxed.control_triangles, raw.control_triangles)
+    np.testing.assert_array_equal(relaxed.keyframe_points, sm.relax_layout(raw.keyframe_points, raw.control_triangles))
+    assert relaxed.domain.folded_triangle_count == 0
+
+
 def test_a_path_through_the_keyframes_passes_every_keyframe():
     topology, keyframes = twisted_keyframes([0, 100, 200, 300])
     options = sm.ShapeManifoldOptions(reconstruction=sm.ReconstructionOptions(mode=sm.ReconstructionMode.Fast))
