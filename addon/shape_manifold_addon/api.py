@@ -76,7 +76,7 @@ def sample(obj, points):
 
 def bake(obj, **settings):
     """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
-    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH', reconstruction 'ACCURATE'|'FAST',
+    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH', reconstruction 'AUTO'|'ACCURATE'|'FAST',
     output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). Returns (frame count, start frame)."""
     core.check_object(obj)
     _apply(obj, _BAKE_SETTINGS, settings)

@@ -159,16 +159,22 @@ def _settings_key(obj, names):
             settings.progressive_steps, settings.domain_tessellation, overrides, len(obj.data.vertices))
 
 
-def _options(sm, settings):
+def _reconstruction_mode(sm, settings, vertex_count):
+    chosen = {'ACCURATE': sm.ReconstructionMode.Accurate, 'FAST': sm.ReconstructionMode.Fast}
+    if settings.reconstruction in chosen:
+        return chosen[settings.reconstruction]
+    return sm.automatic_mode(vertex_count)
+
+
+def _options(sm, settings, vertex_count):
     method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
-    mode = {'ACCURATE': sm.ReconstructionMode.Accurate, 'FAST': sm.ReconstructionMode.Fast}
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours),
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
-        reconstruction=sm.ReconstructionOptions(mode=mode[settings.reconstruction]),
+        reconstruction=sm.ReconstructionOptions(mode=_reconstruction_mode(sm, settings, vertex_count)),
         domain_tessellation=settings.domain_tessellation)
 
 
@@ -245,7 +251,7 @@ def build(obj, force=False):
             and entry.reconstruction == settings.reconstruction):
         return entry
     topology = _topology(sm, obj, keyframes, corners, sizes, names)
-    options = _options(sm, settings)
+    options = _options(sm, settings, len(obj.data.vertices))
     items = {item.name: item for item in settings.keyframes}
     overridden = [name in items and items[name].override for name in names]
     points = None

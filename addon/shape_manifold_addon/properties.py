@@ -16,6 +16,8 @@ INTERPOLATION_MODES = (
     ('PROGRESSIVE', "Progressive", "The paper's progressive interpolation (smoother, keyframes nearly reproduced)"),
 )
 RECONSTRUCTION_MODES = (
+    ('AUTO', "Automatic", "Accurate up to 10,000 vertices, fast above (accurate takes minutes per frame "
+     "on large meshes)"),
     ('ACCURATE', "Accurate", "Refine every frame on the shell energy (slower, best quality)"),
     ('FAST', "Fast", "The live preview's solver (quick)"),
 )
@@ -103,7 +105,7 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
     spacing: EnumProperty(name="Spacing", description="Where frames fall along the path", items=SPACINGS,
                           default='PARAMETER')
     reconstruction: EnumProperty(name="Quality", description="Solver of the baked frames",
-                                 items=RECONSTRUCTION_MODES, default='ACCURATE')
+                                 items=RECONSTRUCTION_MODES, default='AUTO')
     output: EnumProperty(name="Output", description="What the bake writes", items=OUTPUTS, default='SHAPE_KEYS')
     cache_filepath: StringProperty(name="Cache File", description="PC2 file of the PC2 output "
                                    "(// is relative to the .blend)", default="//shape_manifold.pc2",

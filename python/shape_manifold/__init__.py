@@ -102,7 +102,10 @@ try:
 except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
+from shape_manifold.quality import ACCURATE_VERTEX_LIMIT, automatic_mode  # noqa: E402  (needs _native)
+
 __all__ = [
+    "ACCURATE_VERTEX_LIMIT",
     "EdgeKind",
     "InterpolatingSpline",
     "InterpolationMode",
@@ -122,6 +125,7 @@ __all__ = [
     "ShapeManifoldOptions",
     "TopologyReport",
     "align_pieces",
+    "automatic_mode",
     "bounding_box_diagonal",
     "compute_layout",
     "delaunay_triangulation",

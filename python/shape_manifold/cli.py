@@ -40,8 +40,9 @@ def parse_arguments(argv):
     parser.add_argument("--interpolation", choices=["exact", "progressive"], default="exact",
                         help="exact interpolation of the keyframes (default) or the paper's progressive iteration")
     parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
-    parser.add_argument("--mode", choices=["fast", "accurate"], default="accurate",
-                        help="reconstruction: accurate (default) or fast")
+    parser.add_argument("--mode", choices=["auto", "fast", "accurate"], default="auto",
+                        help="reconstruction: accurate, fast, or auto (default: accurate up to "
+                             "10,000 vertices, fast above, where accurate takes minutes per frame)")
     parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
@@ -94,10 +95,14 @@ def read_keyframes(sm, paths):
     return topology, np.stack(keyframes), corners, sizes
 
 
-def manifold_options(sm, args):
+def reconstruction_mode(sm, args, vertex_count):
+    chosen = {"accurate": sm.ReconstructionMode.Accurate, "fast": sm.ReconstructionMode.Fast}
+    return chosen[args.mode] if args.mode in chosen else sm.automatic_mode(vertex_count)
+
+
+def manifold_options(sm, args, mode):
     layout = {"lle": sm.LayoutMethod.LLE, "isomap": sm.LayoutMethod.Isomap, "ltsa": sm.LayoutMethod.LTSA}[args.layout]
     interpolation = sm.InterpolationMode.Exact if args.interpolation == "exact" else sm.InterpolationMode.Progressive
-    mode = sm.ReconstructionMode.Accurate if args.mode == "accurate" else sm.ReconstructionMode.Fast
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=layout, neighbours=args.neighbours),
         relax_layout=not args.raw_layout,
@@ -157,8 +162,10 @@ def main(argv=None):
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
         topology, keyframes, corners, sizes = read_keyframes(sm, paths)
-        print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold", file=sys.stderr)
-        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args))
+        mode = reconstruction_mode(sm, args, topology.vertex_count)
+        print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
+              f"({mode.name.lower()} reconstruction)", file=sys.stderr)
+        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode))
         spline = sm.InterpolatingSpline(path_points(manifold, names, args), args.closed)
         samples = samples_along(sm, spline, args)
         frames = reconstruct_with_progress(manifold, samples, args.threads)

@@ -80,10 +80,14 @@ def test_build_for_another_python_names_the_python_it_was_built_for(tmp_path):
     assert f"Python {sys.version_info.major}.{sys.version_info.minor}" in result.stderr
 
 
-def test_package_reexports_the_whole_native_api():
-    assert public_names(native) == set(shape_manifold.__all__)
-    for name in shape_manifold.__all__:
+def test_package_reexports_the_whole_native_api_and_its_python_helpers():
+    from shape_manifold import quality
+    python_names = {"ACCURATE_VERTEX_LIMIT", "automatic_mode"}
+    assert public_names(native) == set(shape_manifold.__all__) - python_names
+    for name in public_names(native):
         assert getattr(shape_manifold, name) is getattr(native, name)
+    for name in python_names:
+        assert getattr(shape_manifold, name) is getattr(quality, name)
 
 
 def stub_definitions():

@@ -85,3 +85,11 @@ def test_degenerate_or_mismatched_keyframe_points_raise_value_error():
         sm.ShapeManifold(topology, poses, keyframe_points=[[0, 0], [1, 1], [2, 2]])
     with pytest.raises(ValueError, match="keyframe_points"):
         sm.ShapeManifold(topology, poses, keyframe_points=[[0, 0], [1, 0]])
+
+
+def test_automatic_mode_is_accurate_up_to_the_limit_and_fast_above():
+    assert sm.automatic_mode(0) == sm.ReconstructionMode.Accurate
+    assert sm.automatic_mode(sm.ACCURATE_VERTEX_LIMIT) == sm.ReconstructionMode.Accurate
+    assert sm.automatic_mode(sm.ACCURATE_VERTEX_LIMIT + 1) == sm.ReconstructionMode.Fast
+    with pytest.raises(ValueError, match="vertex_count must be >= 0"):
+        sm.automatic_mode(-1)

@@ -1,4 +1,4 @@
-"""Live-preview rate on a real pose set (default: the 8.4k-vertex horse of ../shared/datasets): builds a
+"""Live-preview rate on a real pose set, printed as figures (a benchmark: nothing here asserts a time) (default: the 8.4k-vertex horse of ../shared/datasets): builds a
 mesh with one shape key per pose, builds the manifold, then moves a point across the domain and times
 each update as the path editor does it (fast solve, foreach_set into the preview key, mesh update,
 depsgraph evaluation).
@@ -18,7 +18,7 @@ import common  # noqa: E402
 
 args = common.arguments(("--poses", {"required": True}), ("--updates", {"type": int, "default": 60}))
 common.enable_addon()
-from shape_manifold_addon import core, native  # noqa: E402
+from shape_manifold_addon import blender_mesh, core, native  # noqa: E402
 
 sm = native.module()
 files = sorted(pathlib.Path(args.poses).glob("*.obj"), key=lambda p: (len(p.stem), p.stem))
@@ -62,9 +62,15 @@ for step in range(args.updates):
     times.append(time.perf_counter() - started)
 times = np.array(times[1:])
 rate = 1.0 / float(np.median(times))
+# What the artist sees after the last update: the preview key holds the solver's shape at that point.
+shown = np.empty(3 * len(mesh.vertices), dtype=np.float32)
+obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY].data.foreach_get("co", shown)
+expected, _ = entry.manifold.preview(point)
+preview_error = float(np.abs(shown.reshape(-1, 3) - expected).max() / sm.bounding_box_diagonal(expected))
 common.write_result(args.out, vertices=len(mesh.vertices), keyframes=len(entry.names), build_seconds=build_seconds,
                     median_ms=1000 * float(np.median(times)), max_ms=1000 * float(times.max()), rate=rate,
-                    solve_ms=1000 * solve, addon_ms=1000 * (float(np.median(times)) - solve))
+                    solve_ms=1000 * solve, addon_ms=1000 * (float(np.median(times)) - solve),
+                    updates=len(times) + 1, preview_error=preview_error)
 print(f"PREVIEW_SPEED {len(mesh.vertices)} vertices, {len(entry.names)} keyframes: build {build_seconds:.2f} s, "
       f"update median {1000 * np.median(times):.1f} ms (max {1000 * times.max():.1f} ms, of which the fast solve "
       f"{1000 * solve:.1f} ms): {rate:.0f} per second")

@@ -1,0 +1,22 @@
+"""The reconstruction mode a bake gets when the user leaves the choice to the tool.
+
+Accurate mode (Levenberg-Marquardt on the shell energy after the fast solve) costs about a second per
+frame per thousand vertices on the shared pose sets and grows faster than linearly: lion (5,000
+vertices) 4.7 s per frame, horse (8,431) 7.8 s, face (29,299) 600 s. Above the limit a 120-frame bake
+would take hours, so automatic mode falls back to fast mode there, the live preview's solver.
+"""
+
+from shape_manifold._native import ReconstructionMode
+
+ACCURATE_VERTEX_LIMIT = 10_000
+"""Meshes with at most this many vertices are baked in accurate mode by automatic choice."""
+
+
+def automatic_mode(vertex_count: int) -> ReconstructionMode:
+    """ReconstructionMode.Accurate for at most ACCURATE_VERTEX_LIMIT vertices, Fast above.
+
+    Raises ValueError for a negative vertex count.
+    """
+    if vertex_count < 0:
+        raise ValueError(f"vertex_count must be >= 0, got {vertex_count}")
+    return ReconstructionMode.Accurate if vertex_count <= ACCURATE_VERTEX_LIMIT else ReconstructionMode.Fast
