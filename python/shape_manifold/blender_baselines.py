@@ -1,0 +1,185 @@
+"""Blender's own shape-key interpolation of a keyframe sequence, evaluated by Blender itself.
+
+The same file has two halves. Outside Blender, evaluate_in_blender() writes the keyframes to an .npz,
+runs this file inside `blender -b` and reads Blender's frames back. Inside Blender (run as a script),
+it builds one mesh object per method from the keyframes, animates it and reads every frame's evaluated
+vertex positions through the depsgraph:
+
+  blender_linear       relative shape keys whose values are keyed 0/1 with linear F-curves, so that frame
+                       i * m shows keyframe path[i] and frames between blend two keys linearly
+  blender_catmull_rom  absolute shape keys (use_relative off), one per path keyframe, eval_time keyed
+                       linearly so that frame i * m sits on key i, interpolation KEY_CATMULL_ROM
+  blender_bspline      the same with KEY_BSPLINE (an approximating spline: it does not pass the keys)
+
+    blender -b --factory-startup --python-exit-code 1 --python blender_baselines.py -- IN.npz OUT.npz
+
+IN.npz holds keyframes (n, #V, 3), corner_vertices, polygon_sizes (Blender's polygon layout), path
+(P,) keyframe indices in visiting order, frames_per_segment m and keep_frames (0: timing only). OUT.npz
+holds, per method, frames_<method> ((P - 1) m + 1, #V, 3) float32 (Blender's precision) and
+seconds_<method>, the wall time of each frame's evaluation (frame_set plus reading the positions).
+"""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+METHODS = ("blender_linear", "blender_catmull_rom", "blender_bspline")
+_ABSOLUTE_INTERPOLATION = {"blender_catmull_rom": "KEY_CATMULL_ROM", "blender_bspline": "KEY_BSPLINE"}
+
+
+def frame_count(path_length, frames_per_segment):
+    """Frames of a sequence visiting path_length keyframes with frames_per_segment frames per step."""
+    return (path_length - 1) * frames_per_segment + 1
+
+
+def blender_executable():
+    """The Blender to run: $BLENDER, else blender on PATH; RuntimeError if there is none."""
+    blender = os.environ.get("BLENDER") or shutil.which("blender")
+    if blender is None:
+        raise RuntimeError("Blender not found: put blender on PATH or set BLENDER")
+    return blender
+
+
+def evaluate_in_blender(keyframes, corner_vertices, polygon_sizes, path, frames_per_segment,
+                        keep_frames=True, timeout=3600):
+    """Runs Blender on the keyframes and returns {method: {"frames": (F, #V, 3) float64 or None,
+    "seconds": (F,) per-frame evaluation times}} for every name in METHODS, plus "blender_version".
+
+    keyframes (n, #V, 3); corner_vertices, polygon_sizes: the polygons (as read_mesh returns them);
+    path: keyframe indices in visiting order (at least 2, consecutive ones different); F is
+    frame_count(len(path), frames_per_segment). Raises ValueError on bad input, RuntimeError if
+    Blender is missing or fails.
+    """
+    keyframes = np.asarray(keyframes, dtype=np.float64)
+    if keyframes.ndim != 3 or keyframes.shape[2] != 3:
+        raise ValueError(f"keyframes must have shape (n, #V, 3), got {keyframes.shape}")
+    path = np.asarray(path, dtype=np.int64)
+    if path.ndim != 1 or len(path) < 2 or path.min() < 0 or path.max() >= len(keyframes):
+        raise ValueError(f"path must list at least 2 keyframe indices in [0, {len(keyframes)}), got {path.tolist()}")
+    if np.any(path[1:] == path[:-1]):
+        raise ValueError("path visits the same keyframe twice in a row")
+    if int(frames_per_segment) < 1:
+        raise ValueError(f"frames_per_segment must be at least 1, got {frames_per_segment}")
+    with tempfile.TemporaryDirectory(prefix="blender_baselines_") as folder:
+        given, taken = pathlib.Path(folder) / "in.npz", pathlib.Path(folder) / "out.npz"
+        np.savez(given, keyframes=keyframes, corner_vertices=np.asarray(corner_vertices, dtype=np.int32),
+                 polygon_sizes=np.asarray(polygon_sizes, dtype=np.int32), path=path,
+                 frames_per_segment=int(frames_per_segment), keep_frames=int(bool(keep_frames)))
+        command = [blender_executable(), "-b", "--factory-startup", "--python-exit-code", "1",
+                   "--python", str(pathlib.Path(__file__).resolve()), "--", str(given), str(taken)]
+        process = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+        if process.returncode != 0 or not taken.exists():
+            raise RuntimeError(f"Blender failed ({process.returncode}):\n{process.stdout[-3000:]}\n{process.stderr[-3000:]}")
+        with np.load(taken) as out:
+            results = {method: {"frames": out[f"frames_{method}"].astype(np.float64) if keep_frames else None,
+                                "seconds": out[f"seconds_{method}"]} for method in METHODS}
+            results["blender_version"] = str(out["blender_version"])
+    return results
+
+
+# -- inside Blender -------------------------------------------------------------------------------------
+
+def _new_object(name, base, corner_vertices, polygon_sizes):
+    """A mesh object at the base positions with the given polygons, linked to the scene."""
+    import bpy
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(base))
+    mesh.vertices.foreach_set("co", base.astype(np.float32).ravel())
+    mesh.loops.add(len(corner_vertices))
+    mesh.loops.foreach_set("vertex_index", corner_vertices)
+    mesh.polygons.add(len(polygon_sizes))
+    mesh.polygons.foreach_set("loop_start", np.concatenate([[0], np.cumsum(polygon_sizes)[:-1]]).astype(np.int32))
+    mesh.polygons.foreach_set("loop_total", polygon_sizes)
+    mesh.update(calc_edges=True)
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def _add_key(obj, name, positions):
+    block = obj.shape_key_add(name=name, from_mix=False)
+    block.data.foreach_set("co", positions.astype(np.float32).ravel())
+    return block
+
+
+def _linear_fcurves(id_data):
+    for fcurve in id_data.animation_data.action.fcurves:
+        for point in fcurve.keyframe_points:
+            point.interpolation = 'LINEAR'
+
+
+def _relative_linear_object(keyframes, corner_vertices, polygon_sizes, path, m):
+    """Relative keys over the Basis keyframes[path[0]]; at frame i * m key path[i] is 1, the others 0."""
+    obj = _new_object("blender_linear", keyframes[path[0]], corner_vertices, polygon_sizes)
+    obj.shape_key_add(name="Basis", from_mix=False)
+    blocks = {index: _add_key(obj, f"key {index}", keyframes[index]) for index in dict.fromkeys(path[1:].tolist())
+              if index != path[0]}
+    for step, shown in enumerate(path.tolist()):
+        for index, block in blocks.items():
+            block.value = 1.0 if index == shown else 0.0
+            block.keyframe_insert("value", frame=step * m)
+    _linear_fcurves(obj.data.shape_keys)
+    return obj
+
+
+def _absolute_object(method, keyframes, corner_vertices, polygon_sizes, path, m):
+    """Absolute keys, one per path entry in visiting order; eval_time reaches key i at frame i * m."""
+    obj = _new_object(method, keyframes[path[0]], corner_vertices, polygon_sizes)
+    obj.shape_key_add(name="Basis", from_mix=False)
+    for step, index in enumerate(path[1:].tolist(), start=1):
+        _add_key(obj, f"step {step}: key {index}", keyframes[index])
+    key = obj.data.shape_keys
+    key.use_relative = False
+    for step, block in enumerate(key.key_blocks):
+        block.interpolation = _ABSOLUTE_INTERPOLATION[method]
+        key.eval_time = block.frame           # where Blender placed this key on the eval_time axis
+        key.keyframe_insert("eval_time", frame=step * m)
+    _linear_fcurves(key)
+    return obj
+
+
+def _evaluate_frames(obj, count, keep_frames):
+    """Blender's evaluated positions of obj at frames 0 .. count - 1 and the seconds each frame took."""
+    import bpy
+    scene = bpy.context.scene
+    vertex_count = len(obj.data.vertices)
+    frames = np.empty((count if keep_frames else 1, vertex_count * 3), dtype=np.float32)
+    seconds = np.empty(count)
+    for frame in range(count):
+        started = time.perf_counter()
+        scene.frame_set(frame)
+        evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        evaluated.data.vertices.foreach_get("co", frames[frame if keep_frames else 0])
+        seconds[frame] = time.perf_counter() - started
+    return frames.reshape(-1, vertex_count, 3), seconds
+
+
+def _blender_main(given, taken):
+    import bpy
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    with np.load(given) as data:
+        keyframes, corners, sizes = data["keyframes"], data["corner_vertices"], data["polygon_sizes"]
+        path, m, keep = data["path"], int(data["frames_per_segment"]), bool(data["keep_frames"])
+    count = frame_count(len(path), m)
+    out = {"blender_version": bpy.app.version_string}
+    for method in METHODS:
+        if method == "blender_linear":
+            obj = _relative_linear_object(keyframes, corners, sizes, path, m)
+        else:
+            obj = _absolute_object(method, keyframes, corners, sizes, path, m)
+        out[f"frames_{method}"], out[f"seconds_{method}"] = _evaluate_frames(obj, count, keep)
+        mesh = obj.data
+        bpy.data.objects.remove(obj)
+        bpy.data.meshes.remove(mesh)
+        print(f"{method}: {count} frames, {np.median(out[f'seconds_{method}']) * 1e3:.2f} ms a frame", flush=True)
+    np.savez(taken, **out)
+
+
+if __name__ == "__main__":
+    _blender_main(*sys.argv[sys.argv.index("--") + 1:][:2])
