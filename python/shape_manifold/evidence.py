@@ -1,0 +1,212 @@
+"""Evidence: quality and speed of the shape manifold against Blender's own shape-key interpolation and
+the paper's measures, in one run:
+
+    python3 -m shape_manifold.evidence --out results/evidence [--quick] [--accurate]
+
+For every case (evidence_cases.py) every method (evidence_methods.py) makes the same frames from the
+same keyframes in the same order; measures.py scores them. Writes into --out:
+
+  evidence.json        every figure: per-frame curves and per-sequence summaries of every method and
+                       case, the targets and whether they are met, the timing rows
+  summary.md           the summary table and the targets, as the README shows them
+  curves_<case>.png    per-frame edge-length deviation, smoothness (and volume, ground truth) per method
+  strip_<case>.png     frames of each method across the segment where Blender's linear blend is worst
+                       (made for the cases named by --strip)
+  timing.png           time of each stage against vertex count, log-log, with Blender's key evaluation
+"""
+
+import argparse
+import json
+import math
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+import shape_manifold as sm
+from shape_manifold import evidence_cases, evidence_methods, evidence_plots, evidence_timing, measures
+
+DATASETS = pathlib.Path(__file__).resolve().parents[3] / "shared" / "datasets"
+REFERENCE_METHOD = "blender_linear"
+OURS_EXACT = "ours_exact"
+
+
+def parse_arguments(argv):
+    parser = argparse.ArgumentParser(prog="python3 -m shape_manifold.evidence", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=pathlib.Path, required=True, help="results folder")
+    parser.add_argument("--datasets", type=pathlib.Path, default=DATASETS, help=f"pose sets (default {DATASETS})")
+    parser.add_argument("--quick", action="store_true",
+                        help="the smallest dataset, the examples and the captured motions; timing without refinement")
+    parser.add_argument("--accurate", action="store_true",
+                        help="accurate (Levenberg-Marquardt) reconstruction: far slower above ~10k vertices")
+    parser.add_argument("--frames-per-segment", type=int, default=8, help="frames per step between keyframes (default 8)")
+    parser.add_argument("--capture-step", type=int, default=8, help="captured motions: keyframe every k-th frame (default 8)")
+    parser.add_argument("--strip", nargs="*", default=["twisted_bar", "bar_twist"], help="cases to draw picture strips of")
+    parser.add_argument("--no-timing", action="store_true", help="skip the time-against-vertex-count measurement")
+    parser.add_argument("--threads", type=int, default=0, help="reconstruction threads (default: all cores)")
+    args = parser.parse_args(argv)
+    if args.frames_per_segment < 2 or args.capture_step < 2:
+        parser.error("--frames-per-segment and --capture-step must be at least 2 (frames between keyframes)")
+    return args
+
+
+def finite_or_none(values):
+    """A list of floats with NaN as None (JSON has no NaN)."""
+    return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=np.float64)]
+
+
+def per_frame_measures(case, frames, topology, diagonal, closed):
+    """{measure: (F,) array} of one method's frames (see measures.py)."""
+    keys = case.path_keyframes
+    curves = {}
+    curves["length_deviation_max"], curves["length_deviation_mean"] = measures.length_deviation(
+        frames, keys, case.key_frames, topology.edges)
+    curves["smoothness_mean"], curves["smoothness_max"] = measures.smoothness(frames, diagonal)
+    if closed:
+        curves["volume_change"] = measures.volume_change(frames, keys, case.key_frames, topology.triangles)
+    if case.truth is not None:
+        curves["truth_distance_max"], curves["truth_distance_mean"] = measures.ground_truth_distance(
+            frames, case.truth, diagonal)
+    return curves
+
+
+def sequence_summary(case, frames, curves, diagonal):
+    """Per-sequence figures: means and maxima of the curves, keyframe error, jumps at interior keyframes."""
+    summary = {"length_deviation_mean": float(np.mean(curves["length_deviation_mean"])),
+               "length_deviation_max": float(np.max(curves["length_deviation_max"])),
+               "smooth_mean": float(np.nanmean(curves["smoothness_mean"])),
+               "smooth_max": float(np.nanmax(curves["smoothness_max"])),
+               "keyframe_error": float(measures.keyframe_error(frames, case.path_keyframes, case.key_frames, diagonal).max())}
+    if len(case.path) > 2:
+        summary["keyframe_jump_max"] = float(measures.keyframe_jumps(frames, case.key_frames, diagonal).max())
+    for name in ("volume_change", "truth_distance_max", "truth_distance_mean"):
+        if name in curves:
+            summary[name] = float(np.max(curves[name]) if name != "truth_distance_mean" else np.mean(curves[name]))
+    return summary
+
+
+def evaluate_case(case, accurate, threads):
+    """(report of the case, {method: frames}) with every method's curves, summary and timings."""
+    topology = evidence_methods.topology_of(case)
+    diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
+    closed = measures.is_closed(topology.triangles)
+    report = {"description": case.description, "vertices": int(case.keyframes.shape[1]),
+              "keyframes": list(case.keyframe_names), "path": [case.keyframe_names[i] for i in case.path],
+              "frames": case.frame_count, "key_frames": case.key_frames.tolist(), "closed": closed,
+              "diagonal": diagonal, "methods": {}}
+    frames_of = {}
+    for method, result in evidence_methods.all_frames(case, accurate, threads).items():
+        if "error" in result:
+            report["methods"][method] = {"error": result["error"]}
+            continue
+        curves = per_frame_measures(case, result["frames"], topology, diagonal, closed)
+        report["methods"][method] = {
+            "summary": sequence_summary(case, result["frames"], curves, diagonal),
+            "seconds_per_frame": result["seconds_per_frame"], "build_seconds": result["build_seconds"],
+            "per_frame": {name: finite_or_none(values) for name, values in curves.items()}}
+        frames_of[method] = result["frames"]
+    return report, frames_of
+
+
+def _summary(report, case, method):
+    return report["cases"][case]["methods"].get(method, {}).get("summary")
+
+
+def _target(name, case, value, threshold, met, why=""):
+    return {"target": name, "case": case, "value": value, "threshold": threshold, "met": bool(met), "note": why}
+
+
+def targets(report, dataset_names, large_turn_cases):
+    """The issue's targets, one entry per (target, case): value, threshold, met."""
+    rows = []
+    for case in dataset_names:
+        ours, linear, catmull = (_summary(report, case, m) for m in (OURS_EXACT, REFERENCE_METHOD, "blender_catmull_rom"))
+        if ours is None or linear is None or catmull is None:
+            rows.append(_target("all measures", case, None, None, False, "a method failed on this case"))
+            continue
+        ratio = ours["length_deviation_mean"] / linear["length_deviation_mean"]
+        rows.append(_target("mean length deviation / Blender linear", case, ratio, 0.1, ratio <= 0.1))
+        rows.append(_target("smooth_max / Catmull-Rom smooth_max", case, ours["smooth_max"] / catmull["smooth_max"],
+                            1.0, ours["smooth_max"] <= catmull["smooth_max"]))
+        rows.append(_target("keyframe error / diagonal", case, ours["keyframe_error"], 1e-6, ours["keyframe_error"] <= 1e-6))
+    for case in large_turn_cases:
+        ours, linear = _summary(report, case, OURS_EXACT), _summary(report, case, REFERENCE_METHOD)
+        if ours is None or linear is None:
+            continue
+        rows.append(_target("> 180 deg: max length deviation (ours)", case, ours["length_deviation_max"], 0.01,
+                            ours["length_deviation_max"] <= 0.01))
+        if "volume_change" in linear:
+            rows.append(_target("> 180 deg: Blender linear volume loss (collapse)", case, linear["volume_change"], 0.1,
+                                linear["volume_change"] >= 0.1, "met when Blender's blend loses >= 10 % volume"))
+    return rows
+
+
+def summary_markdown(report):
+    """The summary table (one row per case and method) and the targets, as Markdown."""
+    columns = ["length_deviation_mean", "length_deviation_max", "smooth_mean", "smooth_max", "keyframe_jump_max",
+               "keyframe_error", "volume_change", "truth_distance_mean"]
+    lines = ["| case | method | " + " | ".join(columns) + " | ms / frame |", "|---|---|" + "---|" * (len(columns) + 1)]
+    for name, case in report["cases"].items():
+        for method, result in case["methods"].items():
+            if "error" in result:
+                lines.append(f"| {name} | {method} | failed: {result['error'][:80]} |")
+                continue
+            cells = [f"{result['summary'][c]:.3g}" if c in result["summary"] else "" for c in columns]
+            lines.append(f"| {name} | {method} | " + " | ".join(cells) + f" | {1e3 * result['seconds_per_frame']:.3g} |")
+    lines += ["", "| target | case | value | threshold | met |", "|---|---|---|---|---|"]
+    for row in report["targets"]:
+        value = "" if row["value"] is None else f"{row['value']:.3g}"
+        lines.append(f"| {row['target']} | {row['case']} | {value} | {row['threshold']} | "
+                     f"{'yes' if row['met'] else 'NO'} {row['note']} |")
+    if report.get("timing"):
+        stages = [k for k in report["timing"][0] if k not in ("mesh", "vertices", "keyframes")]
+        lines += ["", "| mesh | vertices | " + " | ".join(f"{s} (ms)" for s in stages) + " |",
+                  "|---|---|" + "---|" * len(stages)]
+        for row in report["timing"]:
+            lines.append(f"| {row['mesh']} | {row['vertices']:,} | " + " | ".join(f"{1e3 * row[s]:.3g}" for s in stages) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def run(args):
+    """Runs every case and the timing; writes the JSON, the Markdown summary and the plots; returns the report."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    cases = evidence_cases.all_cases(args.datasets, args.frames_per_segment, args.capture_step, args.quick)
+    report = {"settings": {"reconstruction": "accurate" if args.accurate else "fast", "quick": args.quick,
+                           "frames_per_segment": args.frames_per_segment, "capture_step": args.capture_step,
+                           "datasets": str(args.datasets)}, "cases": {}}
+    for case in cases:
+        case_started = time.perf_counter()
+        report["cases"][case.name], frames_of = evaluate_case(case, args.accurate, args.threads)
+        evidence_plots.curves(case.name, report["cases"][case.name], args.out / f"curves_{case.name}.png")
+        if case.name in args.strip and frames_of:
+            evidence_plots.strip(case, frames_of, report["cases"][case.name], args.out / f"strip_{case.name}.png")
+        print(f"case {case.name}: {case.keyframes.shape[1]} vertices, {case.frame_count} frames, "
+              f"{time.perf_counter() - case_started:.1f} s", file=sys.stderr, flush=True)
+    dataset_names = [c.name for c in cases if c.kind == "dataset"]
+    report["targets"] = targets(report, dataset_names, [n for n in args.strip if n in report["cases"]])
+    if not args.no_timing:
+        report["timing"] = evidence_timing.scaling(args.datasets, refinements=0 if args.quick else 2)
+        if report["timing"]:
+            evidence_plots.timing(report["timing"], args.out / "timing.png")
+    report["run_seconds"] = time.perf_counter() - started
+    (args.out / "evidence.json").write_text(json.dumps(report, indent=1))
+    (args.out / "summary.md").write_text(summary_markdown(report))
+    return report
+
+
+def main(argv=None):
+    args = parse_arguments(sys.argv[1:] if argv is None else argv)
+    try:
+        report = run(args)
+    except (ValueError, RuntimeError, OSError) as error:
+        print(f"shape_manifold.evidence: error: {error}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out}/evidence.json, summary.md and plots in {report['run_seconds']:.0f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

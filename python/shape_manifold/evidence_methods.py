@@ -1,0 +1,87 @@
+"""The interpolation methods the evidence run compares, all on one Case (evidence_cases.py):
+
+  blender_linear, blender_catmull_rom, blender_bspline   Blender's own shape keys (blender_baselines.py)
+  piecewise_linear      lengths and angles blended linearly between consecutive keyframes, reconstructed
+                        with our Reconstructor on the linear vertex blend (C0 at the keyframes)
+  ours_exact            the shape manifold, exact interpolation, a cubic B-spline path through the keyframes
+  ours_progressive5     the same with the paper's five steps of progressive interpolation
+
+Each returns {"frames": (F, #V, 3), "seconds_per_frame": float, "build_seconds": float}; frame i m is
+the path's i-th keyframe for every method that interpolates.
+"""
+
+import time
+
+import numpy as np
+
+import shape_manifold as sm
+from shape_manifold import blender_baselines
+from shape_manifold.measures import interpolate_between_keys
+
+OURS = {"ours_exact": (sm.InterpolationMode.Exact, 0), "ours_progressive5": (sm.InterpolationMode.Progressive, 5)}
+METHODS = blender_baselines.METHODS + ("piecewise_linear",) + tuple(OURS)
+
+
+def reconstruction_options(accurate):
+    """ReconstructionOptions in accurate (Levenberg-Marquardt) or fast mode."""
+    return sm.ReconstructionOptions(mode=sm.ReconstructionMode.Accurate if accurate else sm.ReconstructionMode.Fast)
+
+
+def topology_of(case):
+    return sm.MeshTopology.from_polygons(case.keyframes.shape[1], case.corner_vertices, case.polygon_sizes)
+
+
+def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, threads=0):
+    """Ours: a ShapeManifold over every keyframe, an interpolating spline through the path's keyframe
+    points, frames_per_segment samples per segment (so every path keyframe is exactly a sample)."""
+    started = time.perf_counter()
+    options = sm.ShapeManifoldOptions(surface=sm.LoopSurfaceOptions(interpolation=interpolation, progressive_steps=steps),
+                                      reconstruction=reconstruction_options(accurate))
+    manifold = sm.ShapeManifold(topology, case.keyframes, options)
+    spline = sm.InterpolatingSpline(manifold.keyframe_points[case.path])
+    points = spline.sample_per_segment(case.frames_per_segment)
+    built = time.perf_counter()
+    frames, _ = manifold.sample(points, threads)
+    return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(points),
+            "build_seconds": built - started}
+
+
+def piecewise_linear_frames(case, topology, accurate=False, threads=0):
+    """Features blended linearly between consecutive path keyframes, reconstructed on the vertex blend."""
+    started = time.perf_counter()
+    features = sm.pose_features(topology, case.keyframes)[case.path]
+    blended = interpolate_between_keys(features, case.key_frames)
+    references = interpolate_between_keys(case.path_keyframes, case.key_frames)
+    reconstructor = sm.Reconstructor(topology, reconstruction_options(accurate))
+    built = time.perf_counter()
+    frames, _ = sm.reconstruct_sequence(reconstructor, blended, references, threads)
+    return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(frames),
+            "build_seconds": built - started}
+
+
+def blender_frames(case):
+    """Blender's three key interpolations of the case ({method: result} for blender_baselines.METHODS)."""
+    evaluated = blender_baselines.evaluate_in_blender(case.keyframes, case.corner_vertices, case.polygon_sizes,
+                                                      case.path, case.frames_per_segment)
+    return {method: {"frames": evaluated[method]["frames"], "seconds_per_frame": float(np.median(evaluated[method]["seconds"])),
+                     "build_seconds": 0.0} for method in blender_baselines.METHODS}
+
+
+def all_frames(case, accurate=False, threads=0):
+    """{method: result or {"error": message}} for every name in METHODS; a method that refuses the
+    case (ValueError, RuntimeError) is recorded, not fatal, so one bad case does not stop a run."""
+    topology = topology_of(case)
+    results = {}
+    try:
+        results.update(blender_frames(case))
+    except RuntimeError as error:
+        results.update({method: {"error": str(error)} for method in blender_baselines.METHODS})
+    runs = {"piecewise_linear": lambda: piecewise_linear_frames(case, topology, accurate, threads)}
+    for method, (interpolation, steps) in OURS.items():
+        runs[method] = lambda i=interpolation, s=steps: shape_manifold_frames(case, topology, i, s, accurate, threads)
+    for method, run in runs.items():
+        try:
+            results[method] = run()
+        except (ValueError, RuntimeError) as error:
+            results[method] = {"error": str(error)}
+    return results
