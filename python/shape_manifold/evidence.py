@@ -106,6 +106,8 @@ def evaluate_case(case, accurate, threads):
             "summary": sequence_summary(case, result["frames"], curves, diagonal),
             "seconds_per_frame": result["seconds_per_frame"], "build_seconds": result["build_seconds"],
             "per_frame": {name: finite_or_none(values) for name, values in curves.items()}}
+        if "domain" in result:
+            report["methods"][method]["domain"] = result["domain"]
         frames_of[method] = result["frames"]
     return report, frames_of
 
@@ -155,6 +157,14 @@ def summary_markdown(report):
                 continue
             cells = [f"{result['summary'][c]:.3g}" if c in result["summary"] else "" for c in columns]
             lines.append(f"| {name} | {method} | " + " | ".join(cells) + f" | {1e3 * result['seconds_per_frame']:.3g} |")
+    lines += ["", f"Domain of {OURS_EXACT} along the path (folds and outline snapping break smoothness):", "",
+              "| case | folded tessellation triangles | samples outside the domain | most negative weight |",
+              "|---|---|---|---|"]
+    for name, case in report["cases"].items():
+        domain = case["methods"].get(OURS_EXACT, {}).get("domain")
+        if domain:
+            lines.append(f"| {name} | {domain['folded_triangles']} / {domain['tessellation_triangles']} | "
+                         f"{domain['samples_outside']} / {domain['samples']} | {domain['min_weight']:.3f} |")
     lines += ["", "| target | case | value | threshold | met |", "|---|---|---|---|---|"]
     for row in report["targets"]:
         value = "" if row["value"] is None else f"{row['value']:.3g}"

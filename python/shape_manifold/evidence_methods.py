@@ -6,8 +6,8 @@
   ours_exact            the shape manifold, exact interpolation, a cubic B-spline path through the keyframes
   ours_progressive5     the same with the paper's five steps of progressive interpolation
 
-Each returns {"frames": (F, #V, 3), "seconds_per_frame": float, "build_seconds": float}; frame i m is
-the path's i-th keyframe for every method that interpolates.
+Each returns {"frames": (F, #V, 3), "seconds_per_frame": float, "build_seconds": float} (ours also
+"domain": domain_diagnostics()); frame i m is the path's i-th keyframe for every method that interpolates.
 """
 
 import time
@@ -43,7 +43,17 @@ def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, 
     built = time.perf_counter()
     frames, _ = manifold.sample(points, threads)
     return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(points),
-            "build_seconds": built - started}
+            "build_seconds": built - started, "domain": domain_diagnostics(manifold, points)}
+
+
+def domain_diagnostics(manifold, points):
+    """Why a path through the domain may not be smooth: folded tessellation triangles (the domain map
+    folds over itself), samples outside the domain (snapped to its outline) and the most negative weight."""
+    weights = np.array([manifold.weights_at(point) for point in points])
+    return {"folded_triangles": manifold.domain.folded_triangle_count,
+            "tessellation_triangles": len(manifold.domain.tessellation_triangles),
+            "samples_outside": sum(not manifold.domain.locate(point).inside for point in points),
+            "samples": len(points), "min_weight": float(weights.min())}
 
 
 def piecewise_linear_frames(case, topology, accurate=False, threads=0):

@@ -52,14 +52,12 @@ def curves(name, case_report, path):
     plt.close(figure)
 
 
-def _worst_segment_frames(case, case_report, count):
-    """count frames across the path step where Blender's linear blend deviates most (any method if it failed)."""
-    methods = _measured(case_report)
-    reference = methods.get("blender_linear") or next(iter(methods.values()))
-    worst = int(np.nanargmax(np.array(reference["per_frame"]["length_deviation_max"], dtype=float)))
+def _strip_frames(case, most=9):
+    """The key frames and the frames halfway between them (where blends are furthest from both keys),
+    from at most `most` // 2 consecutive steps of the path, starting at the first."""
     m = case.frames_per_segment
-    start = min(worst // m, len(case.path) - 2) * m
-    return np.round(np.linspace(start, start + m, count)).astype(int)
+    steps = min(len(case.path) - 1, most // 2)
+    return np.unique(np.round(np.arange(2 * steps + 1) * m / 2).astype(int))
 
 
 def _shaded_polygons(positions, polygons):
@@ -71,16 +69,18 @@ def _shaded_polygons(positions, polygons):
     return faces, 0.35 + 0.6 * np.abs(normals @ light)
 
 
-def strip(case, frames_of, case_report, path, count=5):
-    """A picture strip: one row per method, `count` frames across the path step where Blender's linear
-    blend is worst, each labelled with its largest edge-length deviation; into a PNG at path."""
-    shown = _worst_segment_frames(case, case_report, count)
+def strip(case, frames_of, case_report, path):
+    """A picture strip: one row per method, the key frames and the frames halfway between them, each
+    labelled with its largest edge-length deviation; into a PNG at path."""
+    shown = _strip_frames(case)
+    count = len(shown)
     starts = np.concatenate([[0], np.cumsum(case.polygon_sizes)[:-1]])
     polygons = [case.corner_vertices[s:s + n] for s, n in zip(starts, case.polygon_sizes)]
     points = np.concatenate([frames.reshape(-1, 3) for frames in frames_of.values()])
     lower, upper = np.percentile(points, 0.5, axis=0), np.percentile(points, 99.5, axis=0)
     centre, radius = (lower + upper) / 2, (upper - lower).max() / 2
-    figure = plt.figure(figsize=(1.9 * count, 2.3 * len(frames_of)))
+    key_frames = set(case.key_frames.tolist())
+    figure = plt.figure(figsize=(1.7 * count, 2.0 * len(frames_of)))
     for row, (method, frames) in enumerate(frames_of.items()):
         deviation = case_report["methods"][method]["per_frame"]["length_deviation_max"]
         for column, frame in enumerate(shown):
@@ -93,10 +93,11 @@ def strip(case, frames_of, case_report, path, count=5):
             axis.set_box_aspect((1, 1, 1))
             axis.view_init(elev=18, azim=-55)
             axis.set_axis_off()
-            axis.set_title(f"frame {frame}: max dl {100 * deviation[frame]:.2g} %", fontsize=7)
+            label = "key " if frame in key_frames else ""
+            axis.set_title(f"{label}frame {frame}\nmax dl {100 * deviation[frame]:.2g} %", fontsize=7)
             if column == 0:
                 axis.text2D(-0.1, 0.5, method, transform=axis.transAxes, rotation=90, va="center", fontsize=8)
-    figure.suptitle(f"{case.name}: frames {shown[0]}-{shown[-1]} (keyframes {shown[0]} and {shown[-1]})", fontsize=10)
+    figure.suptitle(f"{case.name}: key frames and halfway frames; dl: largest edge-length deviation", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=80)
     plt.close(figure)

@@ -30,7 +30,7 @@ def _seconds(function):
     return time.perf_counter() - started, result
 
 
-def stage_times(keyframes, corner_vertices, polygon_sizes, frames=2, weight_queries=200):
+def stage_times(keyframes, corner_vertices, polygon_sizes, frames=4, weight_queries=200):
     """{stage: seconds} for one mesh: keyframes (n, #V, 3) and its polygons (see the module docstring)."""
     times = {}
     times["topology"], topology = _seconds(lambda: sm.MeshTopology.from_polygons(keyframes.shape[1], corner_vertices,
