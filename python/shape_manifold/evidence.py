@@ -10,8 +10,8 @@ same keyframes in the same order; measures.py scores them. Writes into --out:
                        case, the targets and whether they are met, the timing rows
   summary.md           the summary table and the targets, as the README shows them
   curves_<case>.png    per-frame edge-length deviation, smoothness (and volume, ground truth) per method
-  strip_<case>.png     frames of each method across the segment where Blender's linear blend is worst
-                       (made for the cases named by --strip)
+  strip_<case>.png     key frames and halfway frames of every method, for the cases where a part turns by
+                       more than 180 degrees (or those named by --strip)
   timing.png           time of each stage against vertex count, log-log, with Blender's key evaluation
 """
 
@@ -33,6 +33,7 @@ OURS_EXACT = "ours_exact"
 
 
 def parse_arguments(argv):
+    """The command line's options (see --help); exits with a usage message on bad ones."""
     parser = argparse.ArgumentParser(prog="python3 -m shape_manifold.evidence", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=pathlib.Path, required=True, help="results folder")
@@ -43,7 +44,8 @@ def parse_arguments(argv):
                         help="accurate (Levenberg-Marquardt) reconstruction: far slower above ~10k vertices")
     parser.add_argument("--frames-per-segment", type=int, default=8, help="frames per step between keyframes (default 8)")
     parser.add_argument("--capture-step", type=int, default=8, help="captured motions: keyframe every k-th frame (default 8)")
-    parser.add_argument("--strip", nargs="*", default=["twisted_bar", "bar_twist"], help="cases to draw picture strips of")
+    parser.add_argument("--cases", nargs="+", metavar="NAME", help="only these cases (default: all)")
+    parser.add_argument("--strip", nargs="*", help="cases to draw picture strips of (default: those turning > 180 degrees)")
     parser.add_argument("--no-timing", action="store_true", help="skip the time-against-vertex-count measurement")
     parser.add_argument("--threads", type=int, default=0, help="reconstruction threads (default: all cores)")
     args = parser.parse_args(argv)
@@ -184,6 +186,12 @@ def run(args):
     args.out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     cases = evidence_cases.all_cases(args.datasets, args.frames_per_segment, args.capture_step, args.quick)
+    if args.cases:
+        unknown = sorted(set(args.cases) - {case.name for case in cases})
+        if unknown:
+            raise ValueError(f"--cases names unknown cases: {', '.join(unknown)} "
+                             f"(known: {', '.join(case.name for case in cases)})")
+        cases = [case for case in cases if case.name in args.cases]
     report = {"settings": {"reconstruction": "accurate" if args.accurate else "fast", "quick": args.quick,
                            "frames_per_segment": args.frames_per_segment, "capture_step": args.capture_step,
                            "datasets": str(args.datasets)}, "cases": {}}
@@ -191,12 +199,12 @@ def run(args):
         case_started = time.perf_counter()
         report["cases"][case.name], frames_of = evaluate_case(case, args.accurate, args.threads)
         evidence_plots.curves(case.name, report["cases"][case.name], args.out / f"curves_{case.name}.png")
-        if case.name in args.strip and frames_of:
+        if (case.name in args.strip if args.strip is not None else case.large_turn) and frames_of:
             evidence_plots.strip(case, frames_of, report["cases"][case.name], args.out / f"strip_{case.name}.png")
         print(f"case {case.name}: {case.keyframes.shape[1]} vertices, {case.frame_count} frames, "
               f"{time.perf_counter() - case_started:.1f} s", file=sys.stderr, flush=True)
     dataset_names = [c.name for c in cases if c.kind == "dataset"]
-    report["targets"] = targets(report, dataset_names, [n for n in args.strip if n in report["cases"]])
+    report["targets"] = targets(report, dataset_names, [c.name for c in cases if c.large_turn])
     if not args.no_timing:
         report["timing"] = evidence_timing.scaling(args.datasets, refinements=0 if args.quick else 2)
         if report["timing"]:
@@ -208,6 +216,7 @@ def run(args):
 
 
 def main(argv=None):
+    """Runs the evidence from command-line arguments; returns the exit status (2 on bad input or a failure)."""
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
         report = run(args)

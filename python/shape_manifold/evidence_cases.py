@@ -16,15 +16,18 @@ import pathlib
 import numpy as np
 
 from shape_manifold import cli
+from shape_manifold.blender_baselines import frame_count
 
 EXAMPLES_SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "blend_examples" / "make_examples.py"
 
 
 @dataclasses.dataclass(frozen=True)
 class Case:
-    """kind: "dataset", "example" or "captured"; keyframes (n, #V, 3) with names (n,); corner_vertices, polygon_sizes: the shared polygons; path:
-    keyframe indices in visiting order; frames_per_segment m: frame i m shows keyframe path[i]; truth:
-    ((P - 1) m + 1, #V, 3) true frames or None."""
+    """kind: "dataset", "example" or "captured"; keyframes (n, #V, 3) with names (n,); corner_vertices,
+    polygon_sizes: the shared polygons; path: keyframe indices in visiting order; frames_per_segment m:
+    frame i m shows keyframe path[i]; truth: ((P - 1) m + 1, #V, 3) true frames or None; large_turn: a
+    part turns by more than 180 degrees along the path (known from how the motion was made: keyframes
+    alone cannot tell a 270 degree turn from a 90 degree one the other way)."""
 
     name: str
     kind: str
@@ -36,10 +39,12 @@ class Case:
     path: np.ndarray
     frames_per_segment: int
     truth: np.ndarray | None = None
+    large_turn: bool = False
 
     @property
     def frame_count(self):
-        return (len(self.path) - 1) * self.frames_per_segment + 1
+        """(P - 1) m + 1 frames: the path's P keyframes with m frames a step."""
+        return frame_count(len(self.path), self.frames_per_segment)
 
     @property
     def key_frames(self):
@@ -90,7 +95,7 @@ def load_make_examples():
     return module
 
 
-def example_case(key, frames_per_segment):
+def example_case(key, frames_per_segment, large_turn=False):
     """Case of blend_examples example `key` ("column", "twisted_bar"): Basis then its poses, in key order."""
     examples = load_make_examples()
     function, title = examples.EXAMPLES[key]
@@ -99,10 +104,10 @@ def example_case(key, frames_per_segment):
     names = ("Basis",) + tuple(poses)
     keyframes = np.stack([positions] + list(poses.values()))
     return Case(key, "example", f"{title} of blend_examples ({', '.join(names)})", keyframes, names, corners, sizes,
-                np.arange(len(names)), frames_per_segment)
+                np.arange(len(names)), frames_per_segment, large_turn=large_turn)
 
 
-def captured_case(name, description, sequence, corners, sizes, step):
+def captured_case(name, description, sequence, corners, sizes, step, large_turn=False):
     """Case whose keyframes are every step-th frame of the (F, #V, 3) sequence ((F - 1) % step == 0)."""
     sequence = np.asarray(sequence, dtype=np.float64)
     if (len(sequence) - 1) % step or len(sequence) < 2 * step + 1:
@@ -110,7 +115,8 @@ def captured_case(name, description, sequence, corners, sizes, step):
                          "with at least 3 keyframes")
     keyframes = sequence[::step]
     names = tuple(f"frame {i * step}" for i in range(len(keyframes)))
-    return Case(name, "captured", description, keyframes, names, corners, sizes, np.arange(len(keyframes)), step, sequence)
+    return Case(name, "captured", description, keyframes, names, corners, sizes, np.arange(len(keyframes)), step,
+                sequence, large_turn)
 
 
 def _turn_about_z(positions, angle):
@@ -123,7 +129,7 @@ def column_swing(step, keyframe_count=5, bend_degrees=100.0, swing_degrees=270.0
     the vertical by swing_degrees at constant speed; keyframes every step-th frame."""
     examples = load_make_examples()
     positions, polygons, _ = examples.column()
-    frames = (keyframe_count - 1) * step + 1
+    frames = frame_count(keyframe_count, step)
     sequence = []
     for direction in np.radians(swing_degrees) * np.arange(frames) / (frames - 1):
         bent = examples.bend(_turn_about_z(positions, -direction), math.radians(bend_degrees), "x")
@@ -137,10 +143,10 @@ def bar_twist(step, keyframe_count=5, twist_degrees=360.0):
     """Captured case: the blend_examples bar twisting from 0 to twist_degrees at constant speed."""
     examples = load_make_examples()
     positions, polygons, _ = examples.twisted_bar()
-    frames = (keyframe_count - 1) * step + 1
+    frames = frame_count(keyframe_count, step)
     sequence = [examples.twist(positions, angle) for angle in np.radians(twist_degrees) * np.arange(frames) / (frames - 1)]
     return captured_case("bar_twist", f"bar twisting 0 -> {twist_degrees:g} deg, {frames} frames, keyframe every {step}",
-                         sequence, *_polygon_arrays(polygons), step)
+                         sequence, *_polygon_arrays(polygons), step, large_turn=twist_degrees > 180.0)
 
 
 def all_cases(datasets_root, frames_per_segment, capture_step, quick=False):
@@ -149,6 +155,7 @@ def all_cases(datasets_root, frames_per_segment, capture_step, quick=False):
     if quick and cases:
         cases = [min(cases, key=lambda case: case.keyframes.shape[1])]
     if load_make_examples() is not None:
-        cases += [example_case("column", frames_per_segment), example_case("twisted_bar", frames_per_segment),
+        cases += [example_case("column", frames_per_segment),
+                  example_case("twisted_bar", frames_per_segment, large_turn=True),   # twists by 270 degrees
                   column_swing(capture_step), bar_twist(capture_step)]
     return cases

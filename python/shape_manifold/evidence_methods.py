@@ -28,6 +28,7 @@ def reconstruction_options(accurate):
 
 
 def topology_of(case):
+    """The MeshTopology of a case's polygons."""
     return sm.MeshTopology.from_polygons(case.keyframes.shape[1], case.corner_vertices, case.polygon_sizes)
 
 

@@ -1,4 +1,5 @@
-"""The evidence runner end to end on the procedural cases only (no datasets, no timing), small frame counts."""
+"""The evidence runner end to end on two procedural cases (an example and a captured motion, both turning by more
+than 180 degrees), no datasets, no timing, two frames a step: seconds."""
 
 import json
 import shutil
@@ -15,13 +16,14 @@ def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("evidence")
     no_datasets = tmp_path_factory.mktemp("no_datasets")
     assert evidence.main(["--out", str(out), "--datasets", str(no_datasets), "--frames-per-segment", "2",
-                          "--capture-step", "2", "--no-timing", "--strip", "bar_twist"]) == 0
+                          "--capture-step", "2", "--no-timing", "--cases", "twisted_bar", "bar_twist",
+                          "--strip", "twisted_bar"]) == 0
     return out, json.loads((out / "evidence.json").read_text())
 
 
 def test_every_case_has_every_method_measured(report):
     _, data = report
-    assert set(data["cases"]) == {"column", "twisted_bar", "column_swing", "bar_twist"}
+    assert set(data["cases"]) == {"twisted_bar", "bar_twist"}
     for name, case in data["cases"].items():
         assert set(case["methods"]) == set(evidence_methods.METHODS), name
         for method, result in case["methods"].items():
@@ -38,14 +40,29 @@ def test_ours_hits_the_keyframes(report):
 
 def test_captured_cases_are_scored_against_their_truth(report):
     _, data = report
-    for name in ("column_swing", "bar_twist"):
-        summary = data["cases"][name]["methods"]["ours_exact"]["summary"]
-        assert summary["truth_distance_max"] >= summary["truth_distance_mean"] >= 0.0
+    case = data["cases"]["bar_twist"]
+    distance = case["methods"]["ours_exact"]["per_frame"]["truth_distance_max"]
+    assert len(distance) == case["frames"]
+    assert max(distance[k] for k in case["key_frames"]) <= 1e-6      # the keyframes are true frames
+    assert max(distance) > 1e-6                                      # the in-betweens are measured
+    assert "truth_distance_max" not in data["cases"]["twisted_bar"]["methods"]["ours_exact"]["per_frame"]
+
+
+def test_targets_cover_the_sets_and_the_large_turns(report):
+    _, data = report
+    assert {row["case"] for row in data["targets"]} == {"twisted_bar", "bar_twist"}   # no datasets here
+    assert all(isinstance(row["met"], bool) for row in data["targets"])
 
 
 def test_pictures_and_summary_are_written(report):
     out, data = report
     for name in data["cases"]:
         assert (out / f"curves_{name}.png").stat().st_size > 0
-    assert (out / "strip_bar_twist.png").stat().st_size > 0
+    assert (out / "strip_twisted_bar.png").stat().st_size > 0
+    assert not (out / "strip_bar_twist.png").exists()            # only the strips asked for
     assert "| bar_twist | ours_exact |" in (out / "summary.md").read_text()
+
+
+def test_an_unknown_case_is_an_error_naming_it(tmp_path, capsys):
+    assert evidence.main(["--out", str(tmp_path), "--datasets", str(tmp_path), "--cases", "no_such_case"]) == 2
+    assert "no_such_case" in capsys.readouterr().err
