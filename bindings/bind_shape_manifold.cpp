@@ -69,8 +69,9 @@ void bind_options(py::module_& module) {
            py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation)
       .def_readwrite("layout", &ShapeManifoldOptions::layout, "LayoutOptions: keyframe layout (LLE by default)")
       .def_readwrite("relax_layout", &ShapeManifoldOptions::relax_layout,
-                     "spread a computed layout over its control mesh (relax_layout()) so the domain does not fold; "
-                     "False keeps the raw layout, as the paper draws it; given keyframe_points are used as given")
+                     "where the domain over a computed layout folds, move its points towards relax_layout()'s drawing by "
+                     "the least of 1/4, 1/2, 3/4 or all of the way that unfolds it; False keeps the raw layout always; "
+                     "given keyframe_points are used as given")
       .def_readwrite("surface", &ShapeManifoldOptions::surface, "LoopSurfaceOptions: exact or progressive interpolation")
       .def_readwrite("reconstruction", &ShapeManifoldOptions::reconstruction,
                      "ReconstructionOptions of sample(); preview() always runs fast mode")

@@ -72,9 +72,9 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                                 items=LAYOUT_METHODS, default='LLE')
     neighbours: IntProperty(name="Neighbours", description="Neighbours of each keyframe in the layout "
                             "(0: half the keyframes, the paper's choice)", default=0, min=0, max=64)
-    relax_layout: BoolProperty(name="Relax Layout", description="Spread the keyframes over their control mesh "
-                               "so that the domain does not fold (off: the raw layout, as the paper draws it, "
-                               "where weights can jump)", default=True)
+    relax_layout: BoolProperty(name="Relax Layout", description="Where the domain folds over itself, spread "
+                               "the keyframes just enough that it does not (off: always the raw layout, as the "
+                               "paper draws it, where weights can jump)", default=True)
     interpolation: EnumProperty(name="Interpolation", description="How the domain's surface passes through "
                                 "the keyframes", items=INTERPOLATION_MODES, default='EXACT')
     progressive_steps: IntProperty(name="Steps", description="Steps of progressive interpolation "

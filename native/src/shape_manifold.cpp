@@ -24,6 +24,24 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
   return topology;
 }
 
+/// The domain over (1 - a) layout + a relax_layout(layout) for the smallest a in {0, 1/4, 1/2, 3/4, 1}
+/// whose domain does not fold: the paper's drawing where it works, the least departure from it where
+/// not. An in-between drawing may flip a control triangle (ShapeDomain refuses it): the next a is tried.
+std::unique_ptr<ShapeDomain> least_relaxed_domain(const LoopSurface& surface, const Points2& layout, int tessellation) {
+  const Points2 relaxed = relax_layout(layout, surface.triangles());
+  constexpr int kSteps = 4;
+  for (int step = 0; step < kSteps; ++step) {
+    const double amount = static_cast<double>(step) / kSteps;
+    try {
+      auto domain = std::make_unique<ShapeDomain>(surface, (1.0 - amount) * layout + amount * relaxed, tessellation);
+      if (domain->folded_triangle_count() == 0) return domain;
+    } catch (const std::invalid_argument&) {
+      // a flipped or degenerate control triangle at this blend: relax further
+    }
+  }
+  return std::make_unique<ShapeDomain>(surface, relaxed, tessellation);
+}
+
 }  // namespace
 
 RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
@@ -54,9 +72,13 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   }
   // Paper section 3 step 2: the Delaunay triangulation of the layout is the control mesh.
   const Triangles control = delaunay_triangulation(keyframe_points_);
-  if (computed && options.relax_layout) keyframe_points_ = relax_layout(keyframe_points_, control);
   surface_ = std::make_unique<LoopSurface>(n, control, options.surface);  // step 3, section 4.2
-  domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
+  if (computed && options.relax_layout) {
+    domain_ = least_relaxed_domain(*surface_, keyframe_points_, options.domain_tessellation);
+    keyframe_points_ = domain_->keyframe_points();
+  } else {
+    domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
+  }
 }
 
 Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {

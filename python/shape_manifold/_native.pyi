@@ -677,8 +677,9 @@ class ShapeManifoldOptions:
     layout: LayoutOptions
     """keyframe layout (LLE with k = ceil(n/2) by default)"""
     relax_layout: bool
-    """spread a computed layout over its control mesh so the domain does not fold (default True); False keeps
-    the raw layout, as the paper draws it; given keyframe_points are used as given"""
+    """where the domain over a computed layout folds, move its points towards relax_layout()'s drawing by the
+    least of 1/4, 1/2, 3/4 or all of the way that unfolds it (default True); False keeps the raw layout
+    always; given keyframe_points are used as given"""
     surface: LoopSurfaceOptions
     """exact (default) or progressive interpolation"""
     reconstruction: ReconstructionOptions

@@ -35,7 +35,7 @@ def parse_arguments(argv):
                         help="sample uniformly in the curve parameter (default) or in arc length")
     parser.add_argument("--layout", choices=["lle", "isomap", "ltsa"], default="lle", help="keyframe layout (default lle)")
     parser.add_argument("--raw-layout", action="store_true",
-                        help="keep the raw layout as the paper draws it (default: relaxed, so the domain does not fold)")
+                        help="keep the raw layout as the paper draws it (default: relaxed where its domain folds)")
     parser.add_argument("--neighbours", type=positive_int, default=0, help="layout neighbours k (default ceil(n/2))")
     parser.add_argument("--interpolation", choices=["exact", "progressive"], default="exact",
                         help="exact interpolation of the keyframes (default) or the paper's progressive iteration")

@@ -85,15 +85,49 @@ TEST(ShapeManifold, GivenKeyframePointsOverrideTheLayout) {
   EXPECT_NEAR(weights[3], 1.0, 1e-9);
 }
 
-TEST(ShapeManifold, RelaxesAComputedLayoutUnlessToldNot) {
-  const TwistSet set = twist_set({0, 60, 120, 180, 240, 300});
-  ShapeManifoldOptions raw_options;
-  raw_options.relax_layout = false;
-  const ShapeManifold raw(set.bar.mesh.topology(), set.keyframes, raw_options);
-  EXPECT_EQ(raw.keyframe_points(), compute_layout(layout_features(raw.features()), raw_options.layout));
-  const ShapeManifold relaxed(set.bar.mesh.topology(), set.keyframes);
-  EXPECT_EQ(relaxed.control_triangles(), raw.control_triangles());
-  EXPECT_EQ(relaxed.keyframe_points(), relax_layout(raw.keyframe_points(), raw.control_triangles()));
+/// The blend (1 - a) layout + a relax_layout(layout), a in {0, 1/4, ..., 1}, that `points` equals, or -1.
+double relaxation_amount(const Points2& points, const Points2& layout, const Triangles& triangles) {
+  const Points2 relaxed = relax_layout(layout, triangles);
+  for (int step = 0; step <= 4; ++step) {
+    const double amount = step / 4.0;
+    if (((1.0 - amount) * layout + amount * relaxed - points).cwiseAbs().maxCoeff() < 1e-12) return amount;
+  }
+  return -1.0;
+}
+
+bool folds(const LoopSurface& surface, const Points2& points) {
+  try {
+    return ShapeDomain(surface, points).folded_triangle_count() > 0;
+  } catch (const std::invalid_argument&) {
+    return true;  // a flipped control triangle
+  }
+}
+
+TEST(ShapeManifold, RelaxesAComputedLayoutOnlyAsFarAsItsDomainNeeds) {
+  // Bars twisted in several patterns: layouts whose raw domains fold (the first three: 80, 120 and 48
+  // folded tessellation triangles) and layouts whose raw domains do not (the last two: kept as drawn).
+  for (const std::vector<double>& degrees : std::vector<std::vector<double>>{{0, 60, 120, 180, 240, 300},
+                                                                            {0, 20, 45, 90, 160, 250, 300, 330},
+                                                                            {0, 150, 30, 300, 90, 200, 10},
+                                                                            {0, 90, 200, 300},
+                                                                            {0, 45, 90, 135, 180}}) {
+    const TwistSet set = twist_set(degrees);
+    ShapeManifoldOptions raw_options;
+    raw_options.relax_layout = false;
+    const ShapeManifold raw(set.bar.mesh.topology(), set.keyframes, raw_options);
+    EXPECT_EQ(raw.keyframe_points(), compute_layout(layout_features(raw.features()), raw_options.layout));
+    const ShapeManifold relaxed(set.bar.mesh.topology(), set.keyframes);
+    EXPECT_EQ(relaxed.control_triangles(), raw.control_triangles());
+    EXPECT_EQ(relaxed.domain().folded_triangle_count(), 0);
+    const double amount = relaxation_amount(relaxed.keyframe_points(), raw.keyframe_points(), raw.control_triangles());
+    ASSERT_GE(amount, 0.0) << "the keyframe points are no quarter-step blend towards the relaxed drawing";
+    if (!folds(raw.surface(), raw.keyframe_points())) EXPECT_EQ(amount, 0.0);
+    if (amount > 0.0) {
+      const Points2 less = (1.0 - (amount - 0.25)) * raw.keyframe_points() +
+                           (amount - 0.25) * relax_layout(raw.keyframe_points(), raw.control_triangles());
+      EXPECT_TRUE(folds(raw.surface(), less)) << "relaxed by " << amount << " where " << amount - 0.25 << " sufficed";
+    }
+  }
 }
 
 TEST(ShapeManifold, PreviewMatchesSampleInFastMode) {
@@ -166,8 +200,8 @@ std::string set_name(const ::testing::TestParamInfo<std::string>& info) {
 INSTANTIATE_TEST_SUITE_P(SharedSets, SharedSetManifoldTest, ::testing::Values("horse-poses", "cat-poses"), set_name);
 
 // The LLE layouts of real sets put slivers on the hull, over which the raw domain folds (horse 238
-// of 3840 tessellation triangles, lion 529 of 3072); the relaxed layout's domain must not fold, and
-// weights must change without jumps along lines between any two keyframes.
+// of 3840 tessellation triangles, lion 529 of 3072); the domain of the default, relaxed where needed,
+// must not fold, and weights must change without jumps along lines between any two keyframes.
 class SharedSetDomainTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SharedSetDomainTest, RelaxedDomainIsUnfoldedAndContinuous) {

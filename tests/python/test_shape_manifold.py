@@ -34,13 +34,15 @@ def test_weights_blend_features_and_references():
     assert np.allclose(manifold.reference_for(weights), np.tensordot(weights, keyframes, axes=1))
 
 
-def test_a_computed_layout_is_relaxed_unless_the_options_say_raw():
+def test_a_computed_layout_is_relaxed_where_its_domain_folds_unless_the_options_say_raw():
     topology, keyframes = twisted_keyframes([0, 60, 120, 180, 240, 300])
     raw = sm.ShapeManifold(topology, keyframes, sm.ShapeManifoldOptions(relax_layout=False))
     relaxed = sm.ShapeManifold(topology, keyframes)
     assert sm.ShapeManifoldOptions().relax_layout is True
     np.testing.assert_array_equal(relaxed.control_triangles, raw.control_triangles)
-    np.testing.assert_array_equal(relaxed.keyframe_points, sm.relax_layout(raw.keyframe_points, raw.control_triangles))
+    drawing = sm.relax_layout(raw.keyframe_points, raw.control_triangles)
+    blends = [(1 - a) * raw.keyframe_points + a * drawing for a in (0.0, 0.25, 0.5, 0.75, 1.0)]
+    assert any(np.abs(blend - relaxed.keyframe_points).max() < 1e-12 for blend in blends)
     assert relaxed.domain.folded_triangle_count == 0
 
 

@@ -20,9 +20,10 @@ namespace shape_manifold {
 struct ShapeManifoldOptions {
   /// How keyframes are laid out in 2D (LLE with k = ceil(n/2) by default, paper 4.1 and 5.2).
   LayoutOptions layout;
-  /// Spread a computed layout's points over their Delaunay control mesh (relax_layout()) so that the
-  /// domain does not fold; false keeps the raw layout, as the paper draws it. Caller-given points are
-  /// always used as given.
+  /// Where the domain over a computed layout folds, move its points towards relax_layout()'s drawing
+  /// of the control mesh, by the least of 1/4, 1/2, 3/4 or all of the way that unfolds it (a layout
+  /// whose domain does not fold stays as the paper draws it); false keeps the raw layout always.
+  /// Caller-given points are always used as given.
   bool relax_layout = true;
   /// Exact interpolation of the keyframes (default) or the paper's progressive iteration.
   LoopSurfaceOptions surface;
@@ -54,7 +55,7 @@ class ShapeManifold {
   const RowMatrix& features() const { return features_; }
   /// n x 3#V keyframe positions.
   const RowMatrix& keyframes() const { return keyframes_; }
-  /// n x 2 keyframe positions in the domain (computed and relaxed, or given).
+  /// n x 2 keyframe positions in the domain (computed, relaxed where its domain folded, or given).
   const Points2& keyframe_points() const { return keyframe_points_; }
   /// #T x 3 Delaunay control mesh over the keyframe points.
   const Triangles& control_triangles() const { return surface_->triangles(); }
