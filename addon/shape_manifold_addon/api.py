@@ -17,7 +17,8 @@ ShapeManifoldError = core.UserError
 
 _BAKE_SETTINGS = ("start_frame", "frame_count", "frames_per_segment", "frame_mode", "frame_range", "spacing",
                   "reconstruction", "output", "cache_filepath", "set_scene_range")
-_BUILD_SETTINGS = ("layout_method", "neighbours", "interpolation", "progressive_steps", "domain_tessellation")
+_BUILD_SETTINGS = ("layout_method", "neighbours", "relax_layout", "interpolation", "progressive_steps",
+                   "domain_tessellation")
 
 
 def _apply(obj, names, values):
@@ -35,7 +36,7 @@ def set_keyframes(obj, names):
 
 
 def build(obj, **settings):
-    """Builds the manifold (settings: layout_method 'LLE'|'ISOMAP'|'LTSA', neighbours, interpolation
+    """Builds the manifold (settings: layout_method 'LLE'|'ISOMAP'|'LTSA', neighbours, relax_layout, interpolation
     'EXACT'|'PROGRESSIVE', progressive_steps, domain_tessellation). Returns {keyframe name: (x, y)}."""
     core.check_object(obj)
     _apply(obj, _BUILD_SETTINGS, settings)

@@ -274,6 +274,16 @@ def build(obj, force=False):
     return entry
 
 
+def fold_warning(entry):
+    """A sentence for the artist when the entry's domain folds over itself (where weights can jump), else None."""
+    folded = entry.manifold.domain.folded_triangle_count
+    if folded == 0:
+        return None
+    total = len(entry.tessellation_triangles)
+    return (f"The domain folds over itself ({folded} of {total} drawn triangles): the shape can jump where the "
+            "path crosses a fold. Spread the keyframe points apart, or turn on Relax Layout and Reset Layout.")
+
+
 def current_entry(obj):
     """The cached manifold if it matches the current settings (cheap check, for drawing), else None."""
     entry = _entries.get(obj.name) if obj is not None else None

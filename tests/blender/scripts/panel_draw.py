@@ -146,5 +146,18 @@ for method in ('LLE', 'ISOMAP', 'LTSA'):
         layouts[f"{method} {interpolation}"] = points
         assert core.current_entry(obj) is not None and len(points) == 5
 api.build(obj, layout_method='LLE', interpolation='EXACT', neighbours=0)
+
+# A bar twisted in six steps: its raw layout's domain folds, and the panel says so; relaxed, it does not.
+import math  # noqa: E402
+bar_positions, bar_polygons, _ = common.make_examples.twisted_bar(segments=12)
+twists = {f"Twist {d}": common.make_examples.twist(bar_positions, math.radians(d)) for d in (60, 120, 180, 240, 300)}
+bar = common.make_examples.make_object("Six Twists", bar_positions, bar_polygons, twists)
+api.build(bar, relax_layout=False)
+fold_labels = " ".join(draw_all(bar))
+assert "folds over itself" in fold_labels, fold_labels
+assert core.fold_warning(core.current_entry(bar)) is not None
+api.build(bar, relax_layout=True)
+assert "folds over itself" not in " ".join(draw_all(bar))
+assert core.fold_warning(core.current_entry(bar)) is None
 common.write_result(args.out, labels=labels_after, points=state.path_points().tolist())
 print("PANEL_AND_PATH_STATE_OK")
