@@ -2,6 +2,7 @@
 
 #include "shape_manifold/layout_relaxation.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +23,19 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
                                 " coordinates, got " + std::to_string(keyframes.cols()));
   }
   return topology;
+}
+
+/// Length x of a blend, bent smoothly above floor / 2 where it drops below `floor` (see features_for()).
+double floored_length(double x, double floor) {
+  return x >= floor ? x : floor * (1.0 + 0.5 * std::tanh(2.0 * (x - floor) / floor));
+}
+
+/// Rows of 2#E blended features with their lengths (the last #E columns) floored per edge.
+void floor_lengths(RowMatrix& features, const Eigen::RowVectorXd& floor) {
+  const Eigen::Index E = floor.size();
+  for (Eigen::Index row = 0; row < features.rows(); ++row) {
+    for (Eigen::Index e = 0; e < E; ++e) features(row, E + e) = floored_length(features(row, E + e), floor[e]);
+  }
 }
 
 /// The domain over (1 - a) layout + a relax_layout(layout) for the smallest a in {0, 1/4, 1/2, 3/4, 1}
@@ -60,6 +74,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
+  length_floor_ = 0.5 * features_.rightCols(features_.cols() / 2).colwise().minCoeff();
   const bool computed = keyframe_points.rows() == 0;
   if (computed) {
     keyframe_points_ = compute_layout(layout_features(features_), options.layout);  // paper 4.1, eqs. (1)-(2)
@@ -91,7 +106,9 @@ Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::Vector
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
                                 std::to_string(weights.size()));
   }
-  return features_.transpose() * weights;
+  RowMatrix blend = weights.transpose() * features_;
+  floor_lengths(blend, length_floor_);
+  return blend.transpose();
 }
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
@@ -112,7 +129,8 @@ SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, in
   require_finite(points, "path samples");
   RowMatrix weights(points.rows(), keyframe_count());
   for (Eigen::Index f = 0; f < points.rows(); ++f) weights.row(f) = weights_at(points.row(f).transpose()).transpose();
-  const RowMatrix features = weights * features_;
+  RowMatrix features = weights * features_;
+  floor_lengths(features, length_floor_);
   const RowMatrix references = weights * keyframes_;
   return reconstruct_sequence(reconstructor_, features, references, threads);
 }

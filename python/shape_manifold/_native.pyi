@@ -718,7 +718,8 @@ class ShapeManifold:
     def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
         """(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline)."""
     def features_for(self, weights: npt.ArrayLike) -> _Float64Array:
-        """(2#E,) features sum_j c_j F_j."""
+        """(2#E,) features sum_j c_j F_j; a length that negative weights push below half its edge's shortest
+        keyframe length h is bent smoothly (C2) to stay above h / 2 (convex blends are never changed)."""
     def reference_for(self, weights: npt.ArrayLike) -> _Float64Array:
         """(#V, 3) vertex-space blend sum_j c_j X_j."""
     def preview(self, point: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:

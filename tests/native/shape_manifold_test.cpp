@@ -68,6 +68,45 @@ TEST(ShapeManifold, WeightsSumToOneAndFeaturesAreTheirBlend) {
   EXPECT_LE(max_vertex_distance(blend, expected), 1e-12);
 }
 
+// A bar, the same bar three times larger and the bar twisted: blends with negative weights shrink
+// lengths through zero (x = (1 - 2t) l for weights (1 + t, -t, 0)).
+RowMatrix scaled_and_twisted_keyframes(const Bar& bar) {
+  return stack_poses({bar.mesh.positions, Points(3.0 * bar.mesh.positions), twisted(bar, 1.5)});
+}
+
+TEST(ShapeManifold, ConvexBlendsKeepTheirLengthsAndNegativeWeightsNeverReachZero) {
+  const Bar bar = box_bar(10, 1.0, 0.1);
+  const ShapeManifold manifold(bar.mesh.topology(), scaled_and_twisted_keyframes(bar));
+  const Eigen::Index E = manifold.features().cols() / 2;
+  const Eigen::RowVectorXd shortest = manifold.features().rightCols(E).colwise().minCoeff();
+  const Eigen::VectorXd convex = Eigen::Vector3d(0.2, 0.5, 0.3);
+  EXPECT_EQ(manifold.features_for(convex), Eigen::VectorXd(manifold.features().transpose() * convex));
+  for (double t : {0.4, 0.5, 1.0, 3.0, 100.0}) {
+    const Eigen::VectorXd lengths = manifold.features_for(Eigen::Vector3d(1.0 + t, -t, 0.0)).tail(E);
+    EXPECT_GE((lengths.transpose() - 0.25 * shortest).minCoeff(), 0.0) << "t " << t;
+  }
+}
+
+TEST(ShapeManifold, FlooredLengthsStayC2AcrossTheFloor) {
+  const Bar bar = box_bar(10, 1.0, 0.1);
+  const ShapeManifold manifold(bar.mesh.topology(), scaled_and_twisted_keyframes(bar));
+  const Eigen::Index E = manifold.features().cols() / 2;
+  // Largest |second difference| / h^2 of every length along weights (1 + t, -t, 0), t in [0, 0.6]:
+  // it converges as h halves for a C2 map and doubles at a kink.
+  auto largest_second_derivative = [&](int steps) {
+    const double h = 0.6 / steps;
+    auto lengths = [&](int i) { return Eigen::VectorXd(manifold.features_for(Eigen::Vector3d(1.0 + i * h, -i * h, 0.0)).tail(E)); };
+    double largest = 0.0;
+    for (int i = 1; i < steps; ++i) {
+      largest = std::max(largest, (lengths(i + 1) - 2.0 * lengths(i) + lengths(i - 1)).cwiseAbs().maxCoeff() / (h * h));
+    }
+    return largest;
+  };
+  const double coarse = largest_second_derivative(600), fine = largest_second_derivative(1200);
+  EXPECT_GT(coarse, 0.0);  // the floor bends the lengths
+  EXPECT_LT(fine / coarse, 1.1);
+}
+
 TEST(ShapeManifold, ThreeKeyframesWork) {
   const TwistSet set = twist_set({0, 150, 300});
   const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);

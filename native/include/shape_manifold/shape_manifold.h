@@ -71,7 +71,12 @@ class ShapeManifold {
   /// n weights (sum 1) over the keyframes of the domain point nearest to `point` (points outside
   /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
   Eigen::VectorXd weights_at(const Eigen::Vector2d& point) const;
-  /// 2#E features sum_j c_j F_j for n weights. @throws std::invalid_argument on a wrong size.
+  /// 2#E features sum_j c_j F_j for n weights. A blend with negative weights (outside the keyframes'
+  /// convex hull, as an interpolating surface has between keyframes) can push an edge's length towards
+  /// zero or below, which no triangle has: below half of the edge's shortest keyframe length h, a
+  /// length x becomes h (1 + tanh(2 (x - h) / h) / 2), which stays above h / 2 and meets x with its
+  /// first two derivatives at x = h, so shapes stay C2 over the domain. Convex blends (keyframes
+  /// included) are never floored. @throws std::invalid_argument on a wrong size.
   Eigen::VectorXd features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
   /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size.
   Points reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
@@ -88,6 +93,7 @@ class ShapeManifold {
  private:
   RowMatrix keyframes_;
   RowMatrix features_;
+  Eigen::RowVectorXd length_floor_;  // per edge: half its shortest keyframe length
   Points2 keyframe_points_;
   ShapeManifoldOptions options_;
   std::unique_ptr<LoopSurface> surface_;
