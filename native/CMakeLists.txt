@@ -11,6 +11,13 @@ function(shape_manifold_library name)
 endfunction()
 
 # The core (paper sections 3 and 4.3.2): topology, features, reconstruction.
+# METIS 5 (nested dissection for the sparse Cholesky) ships no CMake config in Debian 12: import it.
+find_library(METIS_LIBRARY metis REQUIRED)
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+add_library(METIS::metis SHARED IMPORTED)
+set_target_properties(METIS::metis PROPERTIES
+  IMPORTED_LOCATION "${METIS_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
 shape_manifold_library(shape_manifold_core
   SOURCES
     src/mesh_topology.cpp
@@ -20,10 +27,13 @@ shape_manifold_library(shape_manifold_core
     src/shell_energy.cpp
     src/shell_solver.cpp
     src/local_triangles.cpp
+    src/fill_reducing_order.cpp
+    src/block_pattern.cpp
+    src/strip_product.cpp
     src/block_cholesky.cpp
     src/frame_solver.cpp
     src/mesh_reconstruction.cpp
-  PRIVATE Threads::Threads)
+  PRIVATE Threads::Threads METIS::metis)
 
 # Shape space (paper sections 3 to 4.3.1): layout of keyframes, control mesh, Loop surface, domain,
 # paths, and the manifold object tying them to the core.

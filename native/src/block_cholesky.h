@@ -1,33 +1,19 @@
 #pragma once
 // Sparse Cholesky factorisation A = L L^T of a symmetric positive definite matrix made of 3 x 3 blocks,
-// for the frame solve: working on whole blocks with fixed-size kernels is several times faster than a
-// scalar simplicial factorisation of the same matrix. The pattern (fill-reducing order, elimination
-// tree, structure of L) is analysed once and shared; each factorize() only redoes the numbers. Internal.
+// for the frame and shell solves. Supernodal and left-looking: each supernode of L is a dense panel,
+// gathers the updates of the supernodes below it in the tree as dense products, and is factored by a
+// dense Cholesky and a triangular solve; these dense kernels run several times faster than the 3 x 3
+// block-by-block updates they replace. The pattern (BlockPattern) is analysed once and shared; each
+// factorize() only redoes the numbers. Internal.
+
+#include "block_pattern.h"
 
 #include <Eigen/Core>
 
 #include <memory>
-#include <utility>
 #include <vector>
 
 namespace shape_manifold::detail {
-
-// The symbolic analysis: which order the block rows are eliminated in and where L has blocks.
-struct BlockPattern {
-  // `neighbours`: for each of n block rows, the other block columns it couples to (symmetric lists).
-  // The order is approximate minimum degree (a level-set nested dissection was tried: on these dual
-  // graphs its separators are long and it needed five times the operations).
-  explicit BlockPattern(const std::vector<std::vector<int>>& neighbours);
-
-  int size() const { return static_cast<int>(position.size()); }
-  // Slot of block A(i, j) for neighbours i != j, and whether it is stored transposed (as A(j, i)).
-  std::pair<int, bool> off_diagonal_slot(int i, int j) const;
-
-  std::vector<int> position;                  // elimination step of each original block row
-  std::vector<int> a_offsets, a_rows;         // lower triangle of the permuted A by columns (CSC)
-  std::vector<int> diagonal_slot;             // slot of each original row's diagonal block in A
-  std::vector<int> l_offsets, l_rows;         // structure of L by columns, diagonal block first
-};
 
 class BlockCholesky {
  public:
@@ -48,9 +34,25 @@ class BlockCholesky {
   Rhs solve(const Rhs& rhs) const;
 
  private:
+  using Panel = Eigen::Map<Eigen::MatrixXd>;
+  using ConstPanel = Eigen::Map<const Eigen::MatrixXd>;
+  // Scratch of one factorising thread: local row of each block row in the current supernode, and
+  // room for one update product.
+  struct Scratch {
+    std::vector<int> local;
+    std::vector<double> product;  // one strip: rows x 3
+  };
+
+  Panel panel(int s);
+  ConstPanel panel(int s) const;
+  bool factorize_supernode(int s, Scratch& scratch);
+  bool factor_panel(Panel l, Scratch& scratch);
+  void assemble(int s, const std::vector<int>& local);
+  void apply(const BlockPattern::Update& update, int s, Scratch& scratch);
+
   std::shared_ptr<const BlockPattern> pattern_;
   std::vector<Block> values_;
-  std::vector<Block> l_values_;
+  std::vector<double> factor_;
 };
 
 }  // namespace shape_manifold::detail

@@ -9,8 +9,14 @@ add_executable(shape_manifold_tests
   rigid_alignment_test.cpp
   shell_energy_test.cpp
   mesh_reconstruction_test.cpp
+  block_graphs.cpp
+  fill_reducing_order_test.cpp
+  block_pattern_test.cpp
+  strip_product_test.cpp
+  block_cholesky_test.cpp
 )
-target_include_directories(shape_manifold_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The sparse Cholesky's tests reach its internal headers.
+target_include_directories(shape_manifold_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/native/src)
 target_link_libraries(shape_manifold_tests PRIVATE shape_manifold_core GTest::gtest_main)
 target_compile_definitions(shape_manifold_tests PRIVATE
   SHAPE_MANIFOLD_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")

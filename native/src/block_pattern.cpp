@@ -1,0 +1,224 @@
+#include "block_pattern.h"
+
+#include "fill_reducing_order.h"
+
+#include <algorithm>
+
+namespace shape_manifold::detail {
+namespace {
+
+using Graph = std::vector<std::vector<int>>;
+
+std::vector<int> positions_of(const std::vector<int>& order) {
+  std::vector<int> position(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) position[order[k]] = static_cast<int>(k);
+  return position;
+}
+
+// Elimination tree of the graph eliminated in `order` (Liu's algorithm, with path compression):
+// parent[k] is the first row below the diagonal in column k of L, -1 at roots.
+std::vector<int> elimination_tree(const Graph& graph, const std::vector<int>& order) {
+  const std::vector<int> position = positions_of(order);
+  const int n = static_cast<int>(order.size());
+  std::vector<int> parent(n, -1), ancestor(n, -1);
+  for (int k = 0; k < n; ++k) {
+    for (int j : graph[order[k]]) {
+      for (int r = position[j]; r >= 0 && r < k;) {
+        const int next = ancestor[r];
+        ancestor[r] = k;
+        if (next < 0) parent[r] = k;
+        r = next;
+      }
+    }
+  }
+  return parent;
+}
+
+// Depth-first postorder of a forest. Same fill, and each subtree becomes a run of consecutive
+// columns, which is what lets supernodes be contiguous panels.
+std::vector<int> postorder(const std::vector<int>& parent) {
+  const int n = static_cast<int>(parent.size());
+  std::vector<int> first_child(n, -1), next_sibling(n, -1);
+  for (int k = n - 1; k >= 0; --k) {
+    if (parent[k] >= 0) {
+      next_sibling[k] = first_child[parent[k]];
+      first_child[parent[k]] = k;
+    }
+  }
+  std::vector<int> post, stack;
+  post.reserve(n);
+  for (int root = 0; root < n; ++root) {
+    if (parent[root] >= 0) continue;
+    stack.push_back(root);
+    while (!stack.empty()) {
+      const int k = stack.back();
+      if (first_child[k] >= 0) {  // descend; the child is unlinked so that k is finished next time
+        const int child = first_child[k];
+        first_child[k] = next_sibling[child];
+        stack.push_back(child);
+      } else {
+        post.push_back(k);
+        stack.pop_back();
+      }
+    }
+  }
+  return post;
+}
+
+// Structure of L by columns, diagonal first: column k holds the rows of A's column k and of its
+// children's columns in the elimination tree, below k.
+struct Columns {
+  std::vector<int> offsets, rows;
+  int count(int k) const { return offsets[k + 1] - offsets[k]; }
+  int parent(int k) const { return count(k) > 1 ? rows[offsets[k] + 1] : -1; }
+};
+
+Columns column_structure(const std::vector<int>& a_offsets, const std::vector<int>& a_rows) {
+  const int n = static_cast<int>(a_offsets.size()) - 1;
+  Columns l;
+  std::vector<std::vector<int>> children(n);
+  std::vector<int> mark(n, -1), column;
+  l.offsets.assign(1, 0);
+  for (int k = 0; k < n; ++k) {
+    column.assign(1, k);
+    mark[k] = k;
+    auto take = [&](int r) {
+      if (r > k && mark[r] != k) {
+        mark[r] = k;
+        column.push_back(r);
+      }
+    };
+    for (int p = a_offsets[k] + 1; p < a_offsets[k + 1]; ++p) take(a_rows[p]);
+    for (int c : children[k]) {
+      for (int p = l.offsets[c] + 1; p < l.offsets[c + 1]; ++p) take(l.rows[p]);
+    }
+    std::sort(column.begin() + 1, column.end());
+    if (column.size() > 1) children[column[1]].push_back(k);
+    l.rows.insert(l.rows.end(), column.begin(), column.end());
+    l.offsets.push_back(static_cast<int>(l.rows.size()));
+    std::vector<int>().swap(children[k]);
+  }
+  return l;
+}
+
+// Fundamental supernodes: column k + 1 joins column k when it is k's parent and has k's structure
+// without k. Returns the first column of each, and n at the end. (CHOLMOD-style relaxed
+// amalgamation, merging supernodes at the price of explicit zeros, measured no faster with the strip
+// kernel on the horse at 8k and 135k vertices and took 14% more memory.)
+std::vector<int> fundamental_supernodes(const Columns& l) {
+  const int n = static_cast<int>(l.offsets.size()) - 1;
+  std::vector<int> starts;
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || l.parent(k - 1) != k || l.count(k - 1) != l.count(k) + 1) starts.push_back(k);
+  }
+  starts.push_back(n);
+  return starts;
+}
+
+// One candidate order, postordered, with the lower triangle of the permuted A by columns (the
+// diagonal block first in each) and the structure of L.
+struct Analysis {
+  std::vector<int> position, a_offsets, a_rows;
+  Columns l;
+  double operations() const {  // of the factorisation, up to a constant: sum of squared column counts
+    double sum = 0.0;
+    for (std::size_t k = 0; k + 1 < l.offsets.size(); ++k) sum += static_cast<double>(l.count(static_cast<int>(k))) * l.count(static_cast<int>(k));
+    return sum;
+  }
+};
+
+Analysis analyse(const Graph& graph, const std::vector<int>& fill_order) {
+  const int n = static_cast<int>(graph.size());
+  const std::vector<int> post = postorder(elimination_tree(graph, fill_order));
+  std::vector<int> order(n);
+  for (int k = 0; k < n; ++k) order[k] = fill_order[post[k]];
+  Analysis a;
+  a.position = positions_of(order);
+  std::vector<std::vector<int>> lower(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j : graph[i]) {
+      const int r = a.position[i], c = a.position[j];
+      if (r > c) lower[c].push_back(r);
+    }
+  }
+  a.a_offsets.assign(1, 0);
+  for (int k = 0; k < n; ++k) {
+    std::sort(lower[k].begin(), lower[k].end());
+    lower[k].erase(std::unique(lower[k].begin(), lower[k].end()), lower[k].end());
+    a.a_rows.push_back(k);
+    a.a_rows.insert(a.a_rows.end(), lower[k].begin(), lower[k].end());
+    a.a_offsets.push_back(static_cast<int>(a.a_rows.size()));
+  }
+  a.l = column_structure(a.a_offsets, a.a_rows);
+  return a;
+}
+
+// The panels: supernode [starts[s], starts[s + 1]) has its columns and then the rows of its last
+// column below them.
+void build_panels(const Columns& l, const std::vector<int>& starts, BlockPattern& p) {
+  const int count = static_cast<int>(starts.size()) - 1;
+  std::size_t values = 0;
+  for (int s = 0; s < count; ++s) {
+    BlockPattern::Supernode node{starts[s], starts[s + 1], static_cast<int>(p.rows.size()), 0, values, 0, 0};
+    for (int k = node.first_column; k < node.end_column; ++k) p.rows.push_back(k);
+    const int last = node.end_column - 1;
+    p.rows.insert(p.rows.end(), l.rows.begin() + l.offsets[last] + 1, l.rows.begin() + l.offsets[last + 1]);
+    node.rows_end = static_cast<int>(p.rows.size());
+    values += 9 * static_cast<std::size_t>(node.row_count()) * node.column_count();
+    p.supernodes.push_back(node);
+  }
+  p.factor_size = values;
+}
+
+// Which supernodes update which: the rows of a supernode below its columns, in runs that fall in
+// the columns of one later supernode, its ancestors in the supernodal tree.
+void collect_updates(BlockPattern& p) {
+  const int count = static_cast<int>(p.supernodes.size());
+  std::vector<int> of_column(p.size());
+  for (int s = 0; s < count; ++s) {
+    std::fill(of_column.begin() + p.supernodes[s].first_column, of_column.begin() + p.supernodes[s].end_column, s);
+  }
+  std::vector<std::vector<BlockPattern::Update>> received(count);
+  for (int s = 0; s < count; ++s) {
+    const BlockPattern::Supernode& node = p.supernodes[s];
+    for (int q = node.rows_begin + node.column_count(); q < node.rows_end;) {
+      const int target = of_column[p.rows[q]];
+      int end = q;
+      while (end < node.rows_end && of_column[p.rows[end]] == target) ++end;
+      received[target].push_back({s, q, end});
+      q = end;
+    }
+  }
+  for (int s = 0; s < count; ++s) {
+    p.supernodes[s].updates_begin = static_cast<int>(p.updates.size());
+    p.updates.insert(p.updates.end(), received[s].begin(), received[s].end());
+    p.supernodes[s].updates_end = static_cast<int>(p.updates.size());
+  }
+}
+
+}  // namespace
+
+BlockPattern::BlockPattern(const Graph& neighbours) {
+  // Both orders are analysed and the cheaper kept (see fill_reducing_order.h): a few hundred
+  // milliseconds of setup at 135k vertices, once per topology.
+  Analysis best = analyse(neighbours, nested_dissection_order(neighbours));
+  Analysis other = analyse(neighbours, minimum_degree_order(neighbours));
+  if (other.operations() < best.operations()) best = std::move(other);
+  position = std::move(best.position);
+  a_offsets = std::move(best.a_offsets);
+  a_rows = std::move(best.a_rows);
+  diagonal_slot.assign(position.size(), 0);
+  for (std::size_t i = 0; i < position.size(); ++i) diagonal_slot[i] = a_offsets[position[i]];
+  build_panels(best.l, fundamental_supernodes(best.l), *this);
+  collect_updates(*this);
+}
+
+std::pair<int, bool> BlockPattern::off_diagonal_slot(int i, int j) const {
+  int r = position[i], c = position[j];
+  const bool transposed = r < c;
+  if (transposed) std::swap(r, c);
+  const auto begin = a_rows.begin() + a_offsets[c] + 1, end = a_rows.begin() + a_offsets[c + 1];
+  return {static_cast<int>(std::lower_bound(begin, end, r) - a_rows.begin()), transposed};
+}
+
+}  // namespace shape_manifold::detail

@@ -1,0 +1,55 @@
+#include "fill_reducing_order.h"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <metis.h>
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+namespace shape_manifold::detail {
+
+std::vector<int> minimum_degree_order(const std::vector<std::vector<int>>& neighbours) {
+  const int n = static_cast<int>(neighbours.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    entries.emplace_back(i, i, 1.0);
+    for (int j : neighbours[i]) entries.emplace_back(i, j, 1.0);
+  }
+  Eigen::SparseMatrix<double> pattern(n, n);
+  pattern.setFromTriplets(entries.begin(), entries.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation;
+  Eigen::AMDOrdering<int>()(pattern, permutation);
+  return std::vector<int>(permutation.indices().data(), permutation.indices().data() + n);
+}
+
+std::vector<int> nested_dissection_order(const std::vector<std::vector<int>>& neighbours) {
+  const idx_t n = static_cast<idx_t>(neighbours.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (n < 2) return order;
+  // METIS wants a simple graph in CSR form: no loops, no repeated edges.
+  std::vector<idx_t> offsets{0}, adjacent, list;
+  for (idx_t i = 0; i < n; ++i) {
+    list.assign(neighbours[i].begin(), neighbours[i].end());
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    list.erase(std::remove(list.begin(), list.end(), i), list.end());
+    adjacent.insert(adjacent.end(), list.begin(), list.end());
+    offsets.push_back(static_cast<idx_t>(adjacent.size()));
+  }
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_NUMBERING] = 0;
+  std::vector<idx_t> permutation(n), inverse(n);
+  idx_t count = n;
+  if (METIS_NodeND(&count, offsets.data(), adjacent.data(), nullptr, options, permutation.data(), inverse.data()) != METIS_OK) {
+    throw std::runtime_error("nested dissection: METIS_NodeND failed");
+  }
+  // permutation[k] is the vertex eliminated k-th (row k of the permuted matrix is its row).
+  std::copy(permutation.begin(), permutation.end(), order.begin());
+  return order;
+}
+
+}  // namespace shape_manifold::detail

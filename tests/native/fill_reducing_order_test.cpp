@@ -1,0 +1,39 @@
+#include "fill_reducing_order.h"
+
+#include "block_graphs.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace shape_manifold::test {
+namespace {
+
+TEST(FillReducingOrder, OrdersEveryVertexOnceAndTheSameWayEachTime) {
+  for (const NamedGraph& family : block_graph_families()) {
+    for (auto method : {detail::minimum_degree_order, detail::nested_dissection_order}) {
+      std::vector<int> order = method(family.graph);
+      EXPECT_EQ(order, method(family.graph)) << family.name;
+      std::sort(order.begin(), order.end());
+      std::vector<int> identity(family.graph.size());
+      std::iota(identity.begin(), identity.end(), 0);
+      EXPECT_EQ(order, identity) << family.name;
+    }
+  }
+}
+
+// A chain split in the middle: its last vertex eliminated is an inner one, not an end (natural order).
+TEST(FillReducingOrder, NestedDissectionEliminatesASeparatorLast) {
+  Graph chain(31);
+  for (int i = 0; i + 1 < 31; ++i) {
+    chain[i].push_back(i + 1);
+    chain[i + 1].push_back(i);
+  }
+  const int last = detail::nested_dissection_order(chain).back();
+  EXPECT_GT(last, 4);
+  EXPECT_LT(last, 26);
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
