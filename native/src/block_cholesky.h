@@ -34,21 +34,24 @@ class BlockCholesky {
   Rhs solve(const Rhs& rhs) const;
 
  private:
-  using Panel = Eigen::Map<Eigen::MatrixXd>;
-  using ConstPanel = Eigen::Map<const Eigen::MatrixXd>;
-  // Scratch of one factorising thread: local row of each block row in the current supernode, and
-  // room for one update product.
+  using BlockMap = Eigen::Map<Block, 0, Eigen::OuterStride<>>;
+  using ConstBlockMap = Eigen::Map<const Block, 0, Eigen::OuterStride<>>;
+  // Scratch of one factorisation: the local row of each block row in the current supernode, a strip's
+  // column pointers, and one strip product.
   struct Scratch {
     std::vector<int> local;
-    std::vector<double> product;  // one strip: rows x 3
+    std::vector<const double*> columns;
+    std::vector<double> product;
   };
 
-  Panel panel(int s);
-  ConstPanel panel(int s) const;
+  // Block column c of supernode s: its block rows from the c-th down, column-major (the panels are
+  // packed: the zero blocks above each diagonal are not stored).
+  double* column(int s, int c);
+  const double* column(int s, int c) const;
   bool factorize_supernode(int s, Scratch& scratch);
-  bool factor_panel(Panel l, Scratch& scratch);
   void assemble(int s, const std::vector<int>& local);
   void apply(const BlockPattern::Update& update, int s, Scratch& scratch);
+  bool factor_columns(int s, Scratch& scratch);
 
   std::shared_ptr<const BlockPattern> pattern_;
   std::vector<Block> values_;

@@ -164,7 +164,8 @@ void build_panels(const Columns& l, const std::vector<int>& starts, BlockPattern
     const int last = node.end_column - 1;
     p.rows.insert(p.rows.end(), l.rows.begin() + l.offsets[last] + 1, l.rows.begin() + l.offsets[last + 1]);
     node.rows_end = static_cast<int>(p.rows.size());
-    values += 9 * static_cast<std::size_t>(node.row_count()) * node.column_count();
+    const std::size_t r = node.row_count(), c = node.column_count();
+    values += 9 * (c * r - c * (c - 1) / 2);  // the lower trapezoid of blocks
     p.supernodes.push_back(node);
   }
   p.factor_size = values;

@@ -18,10 +18,18 @@ struct BlockPattern {
   int size() const { return static_cast<int>(position.size()); }
   // Slot of block A(i, j) for neighbours i != j, and whether it is stored transposed (as A(j, i)).
   std::pair<int, bool> off_diagonal_slot(int i, int j) const;
+  // First scalar of block column c of supernode s in the factor: before it, block columns 0 .. c - 1
+  // of 3 (row count - c') x 3 scalars each.
+  std::size_t column_offset(int s, int c) const {
+    const Supernode& node = supernodes[s];
+    const std::size_t r = node.rows_end - node.rows_begin, k = c;
+    return node.values_begin + 9 * (k * r - k * (k - 1) / 2);
+  }
 
   // Columns [first_column, end_column) of L (in elimination order) with the block rows
-  // rows[rows_begin, rows_end), its own columns first; stored column-major, 3 * row count high, from
-  // scalar values_begin of the factor. It receives updates[updates_begin, updates_end).
+  // rows[rows_begin, rows_end), its own columns first; stored from scalar values_begin of the factor
+  // by block columns, each column-major from its diagonal block down (see column_offset). It receives
+  // updates[updates_begin, updates_end).
   struct Supernode {
     int first_column, end_column;
     int rows_begin, rows_end;

@@ -1,6 +1,5 @@
 #include "strip_product.h"
 
-#include <cstddef>
 #include <cstring>
 
 namespace shape_manifold::detail {
@@ -11,19 +10,17 @@ namespace {
 typedef double Vec __attribute__((vector_size(32)));
 
 // Eight rows of A at a time, their three products held in six accumulators across the depth.
-__attribute__((always_inline)) inline void strip_product_body(const double* a, int lda, int rows, int depth, const double* b,
-                                                              double* out) {
-  const std::size_t ld = static_cast<std::size_t>(lda);
+__attribute__((always_inline)) inline void strip_product_body(const double* const* columns, int rows, int depth, double* out) {
   int i = 0;
   for (; i + 8 <= rows; i += 8) {
     Vec c[6] = {};
     for (int p = 0; p < depth; ++p) {
+      const double* column = columns[p];
       Vec x0, x1;
-      std::memcpy(&x0, a + p * ld + i, sizeof x0);
-      std::memcpy(&x1, a + p * ld + i + 4, sizeof x1);
-      const double* bp = b + p * ld;
-      c[0] += x0 * bp[0], c[1] += x0 * bp[1], c[2] += x0 * bp[2];
-      c[3] += x1 * bp[0], c[4] += x1 * bp[1], c[5] += x1 * bp[2];
+      std::memcpy(&x0, column + i, sizeof x0);
+      std::memcpy(&x1, column + i + 4, sizeof x1);
+      c[0] += x0 * column[0], c[1] += x0 * column[1], c[2] += x0 * column[2];
+      c[3] += x1 * column[0], c[4] += x1 * column[1], c[5] += x1 * column[2];
     }
     for (int k = 0; k < 3; ++k) {
       std::memcpy(out + k * rows + i, &c[k], sizeof c[k]);
@@ -33,28 +30,26 @@ __attribute__((always_inline)) inline void strip_product_body(const double* a, i
   for (; i < rows; ++i) {
     double c0 = 0.0, c1 = 0.0, c2 = 0.0;
     for (int p = 0; p < depth; ++p) {
-      const double x = a[p * ld + i];
-      const double* bp = b + p * ld;
-      c0 += x * bp[0], c1 += x * bp[1], c2 += x * bp[2];
+      const double* column = columns[p];
+      c0 += column[i] * column[0], c1 += column[i] * column[1], c2 += column[i] * column[2];
     }
     out[i] = c0, out[rows + i] = c1, out[2 * rows + i] = c2;
   }
 }
 
-__attribute__((target("avx2,fma"))) void strip_product_avx2(const double* a, int lda, int rows, int depth, const double* b,
-                                                             double* out) {
-  strip_product_body(a, lda, rows, depth, b, out);
+__attribute__((target("avx2,fma"))) void strip_product_avx2(const double* const* columns, int rows, int depth, double* out) {
+  strip_product_body(columns, rows, depth, out);
 }
 
-void strip_product_baseline(const double* a, int lda, int rows, int depth, const double* b, double* out) {
-  strip_product_body(a, lda, rows, depth, b, out);
+void strip_product_baseline(const double* const* columns, int rows, int depth, double* out) {
+  strip_product_body(columns, rows, depth, out);
 }
 
 }  // namespace
 
-void strip_product(const double* a, int lda, int rows, int depth, const double* b, double* out) {
+void strip_product(const double* const* columns, int rows, int depth, double* out) {
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  (avx2 ? strip_product_avx2 : strip_product_baseline)(a, lda, rows, depth, b, out);
+  (avx2 ? strip_product_avx2 : strip_product_baseline)(columns, rows, depth, out);
 }
 
 }  // namespace shape_manifold::detail

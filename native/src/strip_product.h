@@ -6,8 +6,9 @@
 
 namespace shape_manifold::detail {
 
-// out = A B^T. A: rows x depth, column-major with leading dimension lda; B: 3 x depth with the same
-// leading dimension (three rows of the same panel). out: rows x 3, column-major, leading dimension rows.
-void strip_product(const double* a, int lda, int rows, int depth, const double* b, double* out);
+// out = A A(0:3, :)^T for a strip A of `rows` rows (at least 3) and `depth` columns, column p
+// starting at columns[p] (the panels are packed by block columns, so the columns have no common
+// stride). out: rows x 3, column-major, leading dimension rows.
+void strip_product(const double* const* columns, int rows, int depth, double* out);
 
 }  // namespace shape_manifold::detail

@@ -13,7 +13,8 @@ namespace {
 
 using detail::BlockPattern;
 
-// The supernodes tile the columns in order, each with its own columns as its first rows.
+// The supernodes tile the columns in order, each with its own columns as its first rows, and their
+// packed panels tile the factor.
 TEST(BlockPattern, SupernodesTileTheColumns) {
   for (const NamedGraph& family : block_graph_families()) {
     const BlockPattern pattern(family.graph);
@@ -25,7 +26,8 @@ TEST(BlockPattern, SupernodesTileTheColumns) {
       for (int k = 0; k < node.column_count(); ++k) EXPECT_EQ(pattern.rows[node.rows_begin + k], node.first_column + k);
       EXPECT_TRUE(std::is_sorted(pattern.rows.begin() + node.rows_begin, pattern.rows.begin() + node.rows_end));
       next = node.end_column;
-      values += 9 * static_cast<std::size_t>(node.row_count()) * node.column_count();
+      const std::size_t w = node.column_count(), r = node.row_count();
+      values += 9 * (w * r - w * (w - 1) / 2);  // the lower trapezoid of blocks, packed
     }
     EXPECT_EQ(next, pattern.size()) << family.name;
     EXPECT_EQ(values, pattern.factor_size) << family.name;

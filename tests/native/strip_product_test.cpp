@@ -4,21 +4,27 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace shape_manifold::detail {
 namespace {
 
-// Against Eigen's product, over heights around the kernel's 8-row steps and depths from one block.
+// Against Eigen's product, over heights around the kernel's 8-row steps and depths from one block,
+// the columns taken at scattered places of a matrix as in the packed panels.
 TEST(StripProduct, MatchesTheDenseProduct) {
   std::srand(7);
-  for (int rows : {1, 3, 7, 8, 9, 16, 21, 45}) {
+  for (int rows : {3, 7, 8, 9, 16, 21, 45}) {
     for (int depth : {1, 3, 6, 13}) {
-      const int lda = rows + 5;
-      const Eigen::MatrixXd panel = Eigen::MatrixXd::Random(lda, depth);
-      const int top = 2;  // B: rows top .. top + 2 of the panel, A: rows from top
-      const int height = std::min(rows, lda - top);
-      Eigen::MatrixXd out(height, 3);
-      strip_product(panel.data() + top, lda, height, depth, panel.data() + top, out.data());
-      const Eigen::MatrixXd expected = panel.middleRows(top, height) * panel.middleRows(top, 3).transpose();
+      const Eigen::MatrixXd source = Eigen::MatrixXd::Random(rows + 2 * depth, depth);
+      Eigen::MatrixXd a(rows, depth);
+      std::vector<const double*> columns(depth);
+      for (int p = 0; p < depth; ++p) {
+        columns[p] = source.col(p).data() + 2 * p;  // each column at its own offset
+        a.col(p) = source.col(p).segment(2 * p, rows);
+      }
+      Eigen::MatrixXd out(rows, 3);
+      strip_product(columns.data(), rows, depth, out.data());
+      const Eigen::MatrixXd expected = a * a.topRows(3).transpose();
       EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-13) << rows << " rows, depth " << depth;
     }
   }
