@@ -5,6 +5,7 @@
 #include <metis.h>
 
 #include <algorithm>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 
@@ -44,6 +45,11 @@ std::vector<int> nested_dissection_order(const std::vector<std::vector<int>>& ne
   options[METIS_OPTION_NUMBERING] = 0;
   std::vector<idx_t> permutation(n), inverse(n);
   idx_t count = n;
+  // METIS keeps its random generator in global state (GKlib) and reseeds it on each call: concurrent
+  // calls (the shell solvers of reconstruct_sequence's workers) would perturb each other's orders and,
+  // through them, the rounding of the results, so they take turns.
+  static std::mutex metis;
+  const std::lock_guard<std::mutex> turn(metis);
   if (METIS_NodeND(&count, offsets.data(), adjacent.data(), nullptr, options, permutation.data(), inverse.data()) != METIS_OK) {
     throw std::runtime_error("nested dissection: METIS_NodeND failed");
   }

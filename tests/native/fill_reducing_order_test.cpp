@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <thread>
 
 namespace shape_manifold::test {
 namespace {
@@ -21,6 +22,21 @@ TEST(FillReducingOrder, OrdersEveryVertexOnceAndTheSameWayEachTime) {
       EXPECT_EQ(order, identity) << family.name;
     }
   }
+}
+
+// METIS's random generator is global: calls from two threads at once must still give the serial order.
+TEST(FillReducingOrder, NestedDissectionIsTheSameFromConcurrentThreads) {
+  const Graph graph = block_graph_families()[4].graph;  // the triangle dual
+  const std::vector<int> serial = detail::nested_dissection_order(graph);
+  std::vector<std::vector<int>> orders(2 * 20);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = t; k < static_cast<int>(orders.size()); k += 2) orders[k] = detail::nested_dissection_order(graph);
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (const auto& order : orders) EXPECT_EQ(order, serial);
 }
 
 // A chain split in the middle: its last vertex eliminated is an inner one, not an end (natural order).
