@@ -5,28 +5,39 @@
 namespace shape_manifold::detail {
 namespace {
 
-// Four doubles: one AVX register, two SSE2 ones in the baseline build. GCC's vector extensions let
-// one source serve both instruction sets.
-typedef double Vec __attribute__((vector_size(32)));
+// GCC vector extensions let one source serve both instruction sets: four doubles fill an AVX
+// register, two an SSE2 one (wider vectors than the target has are split into scalars, not halves).
+typedef double Avx __attribute__((vector_size(32)));
+typedef double Sse __attribute__((vector_size(16)));
 
-// Eight rows of A at a time, their three products held in six accumulators across the depth.
-__attribute__((always_inline)) inline void strip_product_body(const double* const* columns, int rows, int depth, double* out) {
-  int i = 0;
-  for (; i + 8 <= rows; i += 8) {
-    Vec c[6] = {};
-    for (int p = 0; p < depth; ++p) {
-      const double* column = columns[p];
-      Vec x0, x1;
-      std::memcpy(&x0, column + i, sizeof x0);
-      std::memcpy(&x1, column + i + 4, sizeof x1);
-      c[0] += x0 * column[0], c[1] += x0 * column[1], c[2] += x0 * column[2];
-      c[3] += x1 * column[0], c[4] += x1 * column[1], c[5] += x1 * column[2];
-    }
-    for (int k = 0; k < 3; ++k) {
-      std::memcpy(out + k * rows + i, &c[k], sizeof c[k]);
-      std::memcpy(out + k * rows + i + 4, &c[k + 3], sizeof c[k]);
+// Rows i .. i + Vectors * lanes - 1: their three products held in 3 * Vectors accumulators across the
+// depth.
+template <typename Vec, int Vectors>
+__attribute__((always_inline)) inline void strip_rows(const double* const* columns, int rows, int i, int depth, double* out) {
+  constexpr int lanes = sizeof(Vec) / sizeof(double);
+  Vec c[3 * Vectors] = {};
+  for (int p = 0; p < depth; ++p) {
+    const double* column = columns[p];
+    for (int v = 0; v < Vectors; ++v) {
+      Vec x;
+      std::memcpy(&x, column + i + lanes * v, sizeof x);
+      c[3 * v] += x * column[0], c[3 * v + 1] += x * column[1], c[3 * v + 2] += x * column[2];
     }
   }
+  for (int v = 0; v < Vectors; ++v) {
+    for (int k = 0; k < 3; ++k) std::memcpy(out + k * rows + i + lanes * v, &c[3 * v + k], sizeof c[0]);
+  }
+}
+
+// Tiles of Vectors registers' rows, then one register's, then single rows. With AVX2 twelve-row
+// tiles (nine accumulators) measured 15% faster than eight-row ones on the 135k-vertex horse: the
+// loads, not the arithmetic, bound the smaller tile.
+template <typename Vec, int Vectors>
+__attribute__((always_inline)) inline void strip_product_body(const double* const* columns, int rows, int depth, double* out) {
+  constexpr int lanes = sizeof(Vec) / sizeof(double);
+  int i = 0;
+  for (; i + lanes * Vectors <= rows; i += lanes * Vectors) strip_rows<Vec, Vectors>(columns, rows, i, depth, out);
+  for (; i + lanes <= rows; i += lanes) strip_rows<Vec, 1>(columns, rows, i, depth, out);
   for (; i < rows; ++i) {
     double c0 = 0.0, c1 = 0.0, c2 = 0.0;
     for (int p = 0; p < depth; ++p) {
@@ -38,11 +49,11 @@ __attribute__((always_inline)) inline void strip_product_body(const double* cons
 }
 
 __attribute__((target("avx2,fma"))) void strip_product_avx2(const double* const* columns, int rows, int depth, double* out) {
-  strip_product_body(columns, rows, depth, out);
+  strip_product_body<Avx, 3>(columns, rows, depth, out);
 }
 
 void strip_product_baseline(const double* const* columns, int rows, int depth, double* out) {
-  strip_product_body(columns, rows, depth, out);
+  strip_product_body<Sse, 4>(columns, rows, depth, out);  // eight rows: twelve of the sixteen registers
 }
 
 }  // namespace
