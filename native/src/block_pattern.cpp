@@ -3,6 +3,7 @@
 #include "fill_reducing_order.h"
 
 #include <algorithm>
+#include <future>
 
 namespace shape_manifold::detail {
 namespace {
@@ -200,10 +201,12 @@ void collect_updates(BlockPattern& p) {
 }  // namespace
 
 BlockPattern::BlockPattern(const Graph& neighbours) {
-  // Both orders are analysed and the cheaper kept (see fill_reducing_order.h): a few hundred
-  // milliseconds of setup at 135k vertices, once per topology.
+  // Both orders are analysed and the cheaper kept (see fill_reducing_order.h), side by side: setup
+  // happens once per topology, but the user waits for it.
+  std::future<Analysis> minimum_degree =
+      std::async(std::launch::async, [&neighbours] { return analyse(neighbours, minimum_degree_order(neighbours)); });
   Analysis best = analyse(neighbours, nested_dissection_order(neighbours));
-  Analysis other = analyse(neighbours, minimum_degree_order(neighbours));
+  Analysis other = minimum_degree.get();
   if (other.operations() < best.operations()) best = std::move(other);
   position = std::move(best.position);
   a_offsets = std::move(best.a_offsets);
