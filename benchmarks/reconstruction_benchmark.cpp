@@ -5,7 +5,10 @@
 // FOLDER holds the poses of one character (../shared/datasets/<set>); --refine splits every triangle
 // into four N times (one shared topology) for larger meshes. The sequence blends the features of the
 // first two poses over --frames frames, each placed on the vertex-space blend: the situation of a bake.
-// Run one set per process so that the peak memory printed belongs to that set.
+// Run one set per process so that the peak memory printed belongs to that set. "Frame by frame" is
+// the live preview (one frame at a time; its sparse factorisations use both cores when free),
+// "frames on all cores" a bake (frames side by side; a factorisation takes a second core only while
+// no other is running).
 
 #include "benchmark_meshes.h"
 
@@ -118,12 +121,12 @@ int main(int argc, char** argv) try {
     repaired = std::max(repaired, result.report.repaired_triangles);
     fast_frames.push_back(std::move(result.positions));
   }
-  std::printf("  fast, one thread: median %.1f ms, max %.1f ms per frame (%d frames; repaired triangles <= %d)\n",
+  std::printf("  fast, frame by frame: median %.1f ms, max %.1f ms per frame (%d frames; repaired triangles <= %d)\n",
               median(times), *std::max_element(times.begin(), times.end()), args.frames, repaired);
   start = std::chrono::steady_clock::now();
   const SequenceResult parallel = reconstruct_sequence(fast, features, references);
   const double parallel_ms = milliseconds_since(start);
-  std::printf("  fast, all cores: %d frames in %.0f ms = %.1f ms per frame\n", args.frames, parallel_ms, parallel_ms / args.frames);
+  std::printf("  fast, frames on all cores: %d frames in %.0f ms = %.1f ms per frame\n", args.frames, parallel_ms, parallel_ms / args.frames);
 
   if (args.accurate_frames > 0) {
     ReconstructionOptions options;
@@ -142,7 +145,7 @@ int main(int argc, char** argv) try {
       std::printf("  frame %2d: shell energy fast %.4g, accurate %.4g; fast-accurate max vertex distance / diagonal %.3g\n",
                   f, energies_fast[f], result.report.energy, distances.back());
     }
-    std::printf("  accurate, one thread: median %.0f ms per frame, <= %d Levenberg-Marquardt iterations, %d of %d not converged\n",
+    std::printf("  accurate, frame by frame: median %.0f ms per frame, <= %d Levenberg-Marquardt iterations, %d of %d not converged\n",
                 median(accurate_times), iterations, unconverged, args.accurate_frames);
   }
   std::printf("  peak memory (VmHWM) %.0f MB\n", peak_memory_megabytes());

@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <utility>
 
 namespace shape_manifold::detail {
@@ -27,16 +29,49 @@ double* BlockCholesky::column(int s, int c) { return factor_.data() + pattern_->
 
 const double* BlockCholesky::column(int s, int c) const { return factor_.data() + pattern_->column_offset(s, c); }
 
-bool BlockCholesky::factorize() {
+BlockCholesky::Scratch BlockCholesky::scratch() const {
   int tallest = 0, widest = 0;
   for (const Supernode& node : pattern_->supernodes) {
     tallest = std::max(tallest, node.row_count());
     widest = std::max(widest, node.column_count());
   }
-  Scratch scratch{std::vector<int>(pattern_->size()), std::vector<const double*>(3 * static_cast<std::size_t>(widest)),
-                  std::vector<double>(9 * static_cast<std::size_t>(tallest))};
-  for (std::size_t s = 0; s < pattern_->supernodes.size(); ++s) {
-    if (!factorize_supernode(static_cast<int>(s), scratch)) return false;
+  return Scratch{std::vector<int>(pattern_->size()), std::vector<const double*>(3 * static_cast<std::size_t>(widest)),
+                 std::vector<double>(9 * static_cast<std::size_t>(tallest))};
+}
+
+bool BlockCholesky::factorize(int threads) {
+  static std::atomic<int> running{0};  // factorisations in progress in the process
+  const int others = running.fetch_add(1);
+  const struct Done {
+    ~Done() { running.fetch_sub(1); }
+  } done;
+  const BlockPattern& p = *pattern_;
+  if (threads == 0) threads = others == 0 && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  if (threads == 1 || p.subtrees[1].empty()) {
+    Scratch serial = scratch();
+    return factorize_run(0, static_cast<int>(p.supernodes.size()), serial);
+  }
+  std::atomic<bool> definite{true};
+  auto subtrees = [&](int bin) {
+    Scratch own = scratch();
+    for (const auto& [first, end] : p.subtrees[bin]) {
+      if (!definite || !factorize_run(first, end, own)) definite = false;
+    }
+  };
+  std::thread helper(subtrees, 1);
+  subtrees(0);
+  helper.join();
+  if (!definite) return false;
+  Scratch serial = scratch();
+  for (int s : p.ancestors) {
+    if (!factorize_supernode(s, serial)) return false;
+  }
+  return true;
+}
+
+bool BlockCholesky::factorize_run(int first, int end, Scratch& scratch) {
+  for (int s = first; s < end; ++s) {
+    if (!factorize_supernode(s, scratch)) return false;
   }
   return true;
 }

@@ -30,7 +30,11 @@ class BlockCholesky {
   void clear();
 
   // Numeric factorisation of the values now in place. Returns false if A is not positive definite.
-  bool factorize();
+  // threads: 1 or 2 (the pattern's two subtree sets side by side, then their ancestors); 0 for two
+  // when the machine has two cores and no other factorisation is running in the process, as when
+  // reconstruct_sequence's workers already keep the cores busy. The result is the same to the bit:
+  // every supernode takes its updates in the same order.
+  bool factorize(int threads = 0);
   // Solves A X = B for 3n x 3 right-hand sides (block row i in rows 3i .. 3i + 2).
   Rhs solve(const Rhs& rhs) const;
 
@@ -49,6 +53,8 @@ class BlockCholesky {
   // packed: the zero blocks above each diagonal are not stored).
   double* column(int s, int c);
   const double* column(int s, int c) const;
+  Scratch scratch() const;  // sized for the pattern's largest supernode
+  bool factorize_run(int first, int end, Scratch& scratch);
   bool factorize_supernode(int s, Scratch& scratch);
   void assemble(int s, const std::vector<int>& local);
   void apply(const BlockPattern::Update& update, int s, Scratch& scratch);

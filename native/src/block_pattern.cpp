@@ -198,6 +198,79 @@ void collect_updates(BlockPattern& p) {
   }
 }
 
+// Multiply-adds of each supernode's own factorisation and of the updates it receives, and its parent
+// (the first supernode it updates).
+void supernode_work(const BlockPattern& p, std::vector<double>& work, std::vector<int>& parent) {
+  const int count = static_cast<int>(p.supernodes.size());
+  work.assign(count, 0.0);
+  parent.assign(count, -1);
+  for (int s = 0; s < count; ++s) {
+    const BlockPattern::Supernode& node = p.supernodes[s];
+    const double columns = 3.0 * node.column_count(), rows = 3.0 * node.row_count();
+    work[s] += columns * (rows * rows - rows * columns + columns * columns / 3.0);
+    for (int u = node.updates_begin; u < node.updates_end; ++u) {
+      const BlockPattern::Update& update = p.updates[u];
+      const BlockPattern::Supernode& source = p.supernodes[update.source];
+      work[s] += 27.0 * (source.rows_end - update.rows_begin) * (update.rows_end - update.rows_begin) * source.column_count();
+      if (parent[update.source] < 0) parent[update.source] = s;
+    }
+  }
+}
+
+// Proportional mapping onto two threads: starting from the roots, the heaviest subtree is replaced by
+// its children (its root joining the ancestors) while that shortens the estimated time, the larger
+// of the two greedily filled bins plus the ancestors; at most 64 steps (the separators near the top
+// are few and heavy: on the 135k-vertex horse the best split leaves about a tenth of the work serial).
+void split_tree(BlockPattern& p) {
+  const int count = static_cast<int>(p.supernodes.size());
+  std::vector<double> work, subtree;
+  std::vector<int> parent;
+  supernode_work(p, work, parent);
+  subtree = work;
+  std::vector<int> first(count);
+  std::vector<std::vector<int>> children(count);
+  std::vector<int> front;
+  for (int s = 0; s < count; ++s) first[s] = s;
+  for (int s = 0; s < count; ++s) {  // children come before their parents in postorder
+    if (parent[s] < 0) {
+      front.push_back(s);
+      continue;
+    }
+    subtree[parent[s]] += subtree[s];
+    first[parent[s]] = std::min(first[parent[s]], first[s]);
+    children[parent[s]].push_back(s);
+  }
+  auto by_work = [&](int a, int b) { return subtree[a] > subtree[b] || (subtree[a] == subtree[b] && a < b); };
+  std::vector<int> top, best_front = front, best_top;
+  double serial = 0.0, best = -1.0;
+  for (int step = 0; step < 64 && !front.empty(); ++step) {
+    std::sort(front.begin(), front.end(), by_work);
+    std::array<double, 2> bins{0.0, 0.0};
+    for (int s : front) bins[bins[0] <= bins[1] ? 0 : 1] += subtree[s];
+    const double estimate = serial + std::max(bins[0], bins[1]);
+    if (best < 0.0 || estimate < best) {
+      best = estimate;
+      best_front = front;
+      best_top = top;
+    }
+    const int heaviest = front.front();
+    front.erase(front.begin());
+    top.push_back(heaviest);
+    serial += work[heaviest];
+    front.insert(front.end(), children[heaviest].begin(), children[heaviest].end());
+  }
+  std::sort(best_front.begin(), best_front.end(), by_work);
+  std::array<double, 2> bins{0.0, 0.0};
+  for (int s : best_front) {
+    const int bin = bins[0] <= bins[1] ? 0 : 1;
+    bins[bin] += subtree[s];
+    p.subtrees[bin].emplace_back(first[s], s + 1);
+  }
+  for (auto& runs : p.subtrees) std::sort(runs.begin(), runs.end());
+  std::sort(best_top.begin(), best_top.end());
+  p.ancestors = std::move(best_top);
+}
+
 }  // namespace
 
 BlockPattern::BlockPattern(const Graph& neighbours) {
@@ -215,6 +288,7 @@ BlockPattern::BlockPattern(const Graph& neighbours) {
   for (std::size_t i = 0; i < position.size(); ++i) diagonal_slot[i] = a_offsets[position[i]];
   build_panels(best.l, fundamental_supernodes(best.l), *this);
   collect_updates(*this);
+  split_tree(*this);
 }
 
 std::pair<int, bool> BlockPattern::off_diagonal_slot(int i, int j) const {

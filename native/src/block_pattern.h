@@ -5,6 +5,7 @@
 // factorisation runs on dense kernels). Depends on the pattern only: analysed once per topology and
 // shared by every factorisation of matrices with that pattern. Internal.
 
+#include <array>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -51,6 +52,11 @@ struct BlockPattern {
   std::vector<int> rows;               // block rows of the supernodes
   std::vector<Update> updates;         // grouped by receiving supernode, sources in order
   std::size_t factor_size = 0;         // scalars of all panels
+  // Two sets of disjoint subtrees of the supernodal tree (runs [first, end) of supernodes, a subtree
+  // being a run in postorder), of about equal work, that two threads can factor independently; and
+  // the remaining supernodes, their ancestors, in order, to factor after them.
+  std::array<std::vector<std::pair<int, int>>, 2> subtrees;
+  std::vector<int> ancestors;
 };
 
 }  // namespace shape_manifold::detail

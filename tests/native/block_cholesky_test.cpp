@@ -44,6 +44,21 @@ TEST(BlockCholesky, SolvesLikeTheDenseFactorisation) {
   }
 }
 
+// The two subtree sets factored side by side give the serial factor's bits.
+TEST(BlockCholesky, TwoThreadsGiveTheSameBitsAsOne) {
+  std::mt19937 random(13);
+  for (const NamedGraph& family : block_graph_families()) {
+    const Eigen::MatrixXd a = random_spd_blocks(family.graph, random);
+    const auto pattern = std::make_shared<const BlockPattern>(family.graph);
+    BlockCholesky one(pattern), two(pattern);
+    fill(family.graph, a, one);
+    fill(family.graph, a, two);
+    ASSERT_TRUE(one.factorize(1) && two.factorize(2)) << family.name;
+    const BlockCholesky::Rhs b = BlockCholesky::Rhs::Random(a.rows(), 3);
+    EXPECT_TRUE(one.solve(b) == two.solve(b)) << family.name;
+  }
+}
+
 TEST(BlockCholesky, RejectsAnIndefiniteMatrix) {
   std::mt19937 random(9);
   for (const NamedGraph& family : block_graph_families()) {
@@ -52,7 +67,8 @@ TEST(BlockCholesky, RejectsAnIndefiniteMatrix) {
     a(last, last) = -a(last, last);
     BlockCholesky cholesky(std::make_shared<const BlockPattern>(family.graph));
     fill(family.graph, a, cholesky);
-    EXPECT_FALSE(cholesky.factorize()) << family.name;
+    EXPECT_FALSE(cholesky.factorize(1)) << family.name;
+    EXPECT_FALSE(cholesky.factorize(2)) << family.name;
   }
 }
 

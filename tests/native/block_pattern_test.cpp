@@ -76,5 +76,36 @@ TEST(BlockPattern, UpdatesFallInTheirTargets) {
   }
 }
 
+// The two subtree sets and the ancestors cover every supernode once; an ancestor comes after
+// everything below it, and the subtrees of one set are independent of the other's.
+TEST(BlockPattern, SplitsTheTreeForTwoThreads) {
+  for (const NamedGraph& family : block_graph_families()) {
+    const BlockPattern pattern(family.graph);
+    const int count = static_cast<int>(pattern.supernodes.size());
+    std::vector<int> owner(count, -1);  // 0, 1: subtree set; 2: ancestor
+    for (int bin = 0; bin < 2; ++bin) {
+      for (const auto& [first, end] : pattern.subtrees[bin]) {
+        for (int s = first; s < end; ++s) {
+          EXPECT_EQ(owner[s], -1) << family.name;
+          owner[s] = bin;
+        }
+      }
+    }
+    if (family.name == "grid" || family.name == "triangle_dual") EXPECT_FALSE(pattern.subtrees[1].empty()) << family.name;
+    for (int s : pattern.ancestors) {
+      EXPECT_EQ(owner[s], -1) << family.name;
+      owner[s] = 2;
+    }
+    for (int s = 0; s < count; ++s) {
+      ASSERT_NE(owner[s], -1) << family.name << " supernode " << s;
+      const BlockPattern::Supernode& node = pattern.supernodes[s];
+      for (int u = node.updates_begin; u < node.updates_end; ++u) {
+        const int source = owner[pattern.updates[u].source];
+        EXPECT_TRUE(owner[s] == 2 || source == owner[s]) << family.name << ": a subtree set updated from elsewhere";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace shape_manifold::test
