@@ -1,33 +1,20 @@
 #pragma once
 // Sparse Cholesky factorisation A = L L^T of a symmetric positive definite matrix made of 3 x 3 blocks,
-// for the frame solve: working on whole blocks with fixed-size kernels is several times faster than a
-// scalar simplicial factorisation of the same matrix. The pattern (fill-reducing order, elimination
-// tree, structure of L) is analysed once and shared; each factorize() only redoes the numbers. Internal.
+// for the frame and shell solves. Supernodal and left-looking: each supernode of L is a dense panel
+// that gathers the updates of the supernodes below it in the tree and then factors itself, all
+// through one dense kernel (strip_product.h). On the 135k-vertex horse this takes 0.75 s where the
+// block-by-block left-looking factorisation it replaces took 3.1 s (on a minimum degree order with
+// 25% more operations). The pattern (BlockPattern) is analysed once and shared; each factorize()
+// only redoes the numbers. Internal.
+
+#include "block_pattern.h"
 
 #include <Eigen/Core>
 
 #include <memory>
-#include <utility>
 #include <vector>
 
 namespace shape_manifold::detail {
-
-// The symbolic analysis: which order the block rows are eliminated in and where L has blocks.
-struct BlockPattern {
-  // `neighbours`: for each of n block rows, the other block columns it couples to (symmetric lists).
-  // The order is approximate minimum degree (a level-set nested dissection was tried: on these dual
-  // graphs its separators are long and it needed five times the operations).
-  explicit BlockPattern(const std::vector<std::vector<int>>& neighbours);
-
-  int size() const { return static_cast<int>(position.size()); }
-  // Slot of block A(i, j) for neighbours i != j, and whether it is stored transposed (as A(j, i)).
-  std::pair<int, bool> off_diagonal_slot(int i, int j) const;
-
-  std::vector<int> position;                  // elimination step of each original block row
-  std::vector<int> a_offsets, a_rows;         // lower triangle of the permuted A by columns (CSC)
-  std::vector<int> diagonal_slot;             // slot of each original row's diagonal block in A
-  std::vector<int> l_offsets, l_rows;         // structure of L by columns, diagonal block first
-};
 
 class BlockCholesky {
  public:
@@ -43,14 +30,39 @@ class BlockCholesky {
   void clear();
 
   // Numeric factorisation of the values now in place. Returns false if A is not positive definite.
-  bool factorize();
+  // threads: 1 or 2 (the pattern's two subtree sets side by side, then their ancestors); 0 for two
+  // when the machine has two cores and no other factorisation is running in the process, as when
+  // reconstruct_sequence's workers already keep the cores busy. The result is the same to the bit:
+  // every supernode takes its updates in the same order.
+  bool factorize(int threads = 0);
   // Solves A X = B for 3n x 3 right-hand sides (block row i in rows 3i .. 3i + 2).
   Rhs solve(const Rhs& rhs) const;
 
  private:
+  using BlockMap = Eigen::Map<Block, 0, Eigen::OuterStride<>>;
+  using ConstBlockMap = Eigen::Map<const Block, 0, Eigen::OuterStride<>>;
+  // Scratch of one factorisation: the local row of each block row in the current supernode, a strip's
+  // column pointers, and one strip product.
+  struct Scratch {
+    std::vector<int> local;
+    std::vector<const double*> columns;
+    std::vector<double> product;
+  };
+
+  // Block column c of supernode s: its block rows from the c-th down, column-major (the panels are
+  // packed: the zero blocks above each diagonal are not stored).
+  double* column(int s, int c);
+  const double* column(int s, int c) const;
+  Scratch scratch() const;  // sized for the pattern's largest supernode
+  bool factorize_run(int first, int end, Scratch& scratch);
+  bool factorize_supernode(int s, Scratch& scratch);
+  void assemble(int s, const std::vector<int>& local);
+  void apply(const BlockPattern::Update& update, int s, Scratch& scratch);
+  bool factor_columns(int s, Scratch& scratch);
+
   std::shared_ptr<const BlockPattern> pattern_;
   std::vector<Block> values_;
-  std::vector<Block> l_values_;
+  std::vector<double> factor_;
 };
 
 }  // namespace shape_manifold::detail

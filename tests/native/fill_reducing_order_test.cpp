@@ -1,0 +1,55 @@
+#include "fill_reducing_order.h"
+
+#include "block_graphs.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <thread>
+
+namespace shape_manifold::test {
+namespace {
+
+TEST(FillReducingOrder, OrdersEveryVertexOnceAndTheSameWayEachTime) {
+  for (const NamedGraph& family : block_graph_families()) {
+    for (auto method : {detail::minimum_degree_order, detail::nested_dissection_order}) {
+      std::vector<int> order = method(family.graph);
+      EXPECT_EQ(order, method(family.graph)) << family.name;
+      std::sort(order.begin(), order.end());
+      std::vector<int> identity(family.graph.size());
+      std::iota(identity.begin(), identity.end(), 0);
+      EXPECT_EQ(order, identity) << family.name;
+    }
+  }
+}
+
+// METIS's random generator is global: calls from two threads at once must still give the serial order.
+TEST(FillReducingOrder, NestedDissectionIsTheSameFromConcurrentThreads) {
+  const Graph graph = block_graph_families()[4].graph;  // the triangle dual
+  const std::vector<int> serial = detail::nested_dissection_order(graph);
+  std::vector<std::vector<int>> orders(2 * 20);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = t; k < static_cast<int>(orders.size()); k += 2) orders[k] = detail::nested_dissection_order(graph);
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  for (const auto& order : orders) EXPECT_EQ(order, serial);
+}
+
+// A chain split in the middle: its last vertex eliminated is an inner one, not an end (natural order).
+TEST(FillReducingOrder, NestedDissectionEliminatesASeparatorLast) {
+  Graph chain(31);
+  for (int i = 0; i + 1 < 31; ++i) {
+    chain[i].push_back(i + 1);
+    chain[i + 1].push_back(i);
+  }
+  const int last = detail::nested_dissection_order(chain).back();
+  EXPECT_GT(last, 4);
+  EXPECT_LT(last, 26);
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
