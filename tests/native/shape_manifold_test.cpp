@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
+#include <string>
 
 namespace shape_manifold::test {
 namespace {
@@ -220,13 +222,20 @@ TEST(ShapeManifold, RejectsTooFewKeyframesIdenticalShapesAndBadPoints) {
 // Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.
 class SharedSetManifoldTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(SharedSetManifoldTest, KeyframesAreReproducedEndToEnd) {
-  SKIP_WITHOUT_DATASET(GetParam());
-  const PoseSet set = load_pose_set(GetParam());
+/// The manifold of a shared pose set (every pose a keyframe), with fast reconstruction.
+std::unique_ptr<ShapeManifold> shared_set_manifold(const std::string& name) {
+  const PoseSet set = load_pose_set(name);
   ShapeManifoldOptions options;
   options.reconstruction.mode = ReconstructionMode::Fast;
-  const ShapeManifold manifold(set.topology(), stack_poses(set.poses), options);
-  EXPECT_EQ(manifold.keyframe_count(), static_cast<int>(set.poses.size()));
+  auto manifold = std::make_unique<ShapeManifold>(set.topology(), stack_poses(set.poses), options);
+  EXPECT_EQ(manifold->keyframe_count(), static_cast<int>(set.poses.size()));
+  return manifold;
+}
+
+TEST_P(SharedSetManifoldTest, KeyframesAreReproducedEndToEnd) {
+  SKIP_WITHOUT_DATASET(GetParam());
+  const auto manifold_pointer = shared_set_manifold(GetParam());
+  const ShapeManifold& manifold = *manifold_pointer;
   EXPECT_LE(worst_keyframe_error(manifold, manifold.sample(manifold.keyframe_points())), 1e-6);
 }
 
@@ -245,10 +254,8 @@ class SharedSetDomainTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SharedSetDomainTest, RelaxedDomainIsUnfoldedAndContinuous) {
   SKIP_WITHOUT_DATASET(GetParam());
-  const PoseSet set = load_pose_set(GetParam());
-  ShapeManifoldOptions options;
-  options.reconstruction.mode = ReconstructionMode::Fast;
-  const ShapeManifold manifold(set.topology(), stack_poses(set.poses), options);
+  const auto manifold_pointer = shared_set_manifold(GetParam());
+  const ShapeManifold& manifold = *manifold_pointer;
   EXPECT_EQ(manifold.domain().folded_triangle_count(), 0);
   const Points2& points = manifold.keyframe_points();
   const double step = 1e-3 * (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
