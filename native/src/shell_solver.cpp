@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace shape_manifold::detail {
 
@@ -65,6 +66,11 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   double current = residuals.squaredNorm();
   double damping = 1e-6;
   const int V = static_cast<int>(positions.rows());
+  // A Gauss-Newton step (little damping) this small, against the mesh's size, means the shape no
+  // longer changes: stop there. The relative decrease alone never triggers on an energy that is
+  // already ~0 (a realisable blend such as a keyframe), which halves at every iteration.
+  const double negligible_step = 1e-12 * (positions.colwise().maxCoeff() - positions.colwise().minCoeff()).norm();
+  double step_size = 0.0;
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
   while (report.iterations < max_iterations) {
     ++report.iterations;
@@ -91,6 +97,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
       next = energy.value(candidate);
       if (std::isfinite(next) && next < current) {
         improved = true;
+        step_size = damping < 1e-3 ? step.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
         damping = std::max(damping / 3.0, 1e-12);
         break;
       }
@@ -104,7 +111,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
     positions = candidate;
     current = next;
     energy.linearize(positions, residuals, &gradients);
-    if (decrease <= tolerance * current || current <= 1e-28) {
+    if (decrease <= tolerance * current || current <= 1e-28 || step_size <= negligible_step) {
       report.converged = true;
       break;
     }
