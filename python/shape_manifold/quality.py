@@ -1,9 +1,9 @@
 """The reconstruction mode a bake gets when the user leaves the choice to the tool.
 
-Accurate mode (Levenberg-Marquardt on the shell energy after the fast solve) costs about a second per
-frame per thousand vertices on the shared pose sets and grows faster than linearly: lion (5,000
-vertices) 4.7 s per frame, horse (8,431) 7.8 s, face (29,299) 600 s. Above the limit a 120-frame bake
-would take hours, so automatic mode falls back to fast mode there, the live preview's solver.
+Accurate mode (Levenberg-Marquardt on the shell energy after the fast solve) costs about half a second
+per frame per thousand vertices on blends of the shared pose sets and grows faster than linearly: lion
+(5,000 vertices) 2.3 s per frame, horse (8,431) 4.4 s, face (29,299) 109 s. Above the limit a 120-frame
+bake would take hours, so automatic mode falls back to fast mode there, the live preview's solver.
 """
 
 from shape_manifold._native import ReconstructionMode
