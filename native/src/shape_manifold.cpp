@@ -38,20 +38,27 @@ void floor_lengths(RowMatrix& features, const Eigen::RowVectorXd& floor) {
   }
 }
 
+/// The domain over `points`, or null where it folds or has a flipped or degenerate control triangle
+/// (which ShapeDomain refuses).
+std::unique_ptr<ShapeDomain> unfolded_domain(const LoopSurface& surface, const Points2& points, int tessellation) {
+  try {
+    auto domain = std::make_unique<ShapeDomain>(surface, points, tessellation);
+    if (domain->folded_triangle_count() == 0) return domain;
+  } catch (const std::invalid_argument&) {
+  }
+  return nullptr;
+}
+
 /// The domain over (1 - a) layout + a relax_layout(layout) for the smallest a in {0, 1/4, 1/2, 3/4, 1}
 /// whose domain does not fold: the paper's drawing where it works, the least departure from it where
 /// not. An in-between drawing may flip a control triangle (ShapeDomain refuses it): the next a is tried.
 std::unique_ptr<ShapeDomain> least_relaxed_domain(const LoopSurface& surface, const Points2& layout, int tessellation) {
-  const Points2 relaxed = relax_layout(layout, surface.triangles());
+  if (auto domain = unfolded_domain(surface, layout, tessellation)) return domain;
+  const Points2 relaxed = relax_layout(layout, surface.triangles());  // only where the paper's drawing folds
   constexpr int kSteps = 4;
-  for (int step = 0; step < kSteps; ++step) {
+  for (int step = 1; step < kSteps; ++step) {
     const double amount = static_cast<double>(step) / kSteps;
-    try {
-      auto domain = std::make_unique<ShapeDomain>(surface, (1.0 - amount) * layout + amount * relaxed, tessellation);
-      if (domain->folded_triangle_count() == 0) return domain;
-    } catch (const std::invalid_argument&) {
-      // a flipped or degenerate control triangle at this blend: relax further
-    }
+    if (auto domain = unfolded_domain(surface, (1.0 - amount) * layout + amount * relaxed, tessellation)) return domain;
   }
   return std::make_unique<ShapeDomain>(surface, relaxed, tessellation);
 }
