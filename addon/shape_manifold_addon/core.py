@@ -159,13 +159,6 @@ def _settings_key(obj, names):
             settings.progressive_steps, settings.domain_tessellation, overrides, len(obj.data.vertices))
 
 
-def _reconstruction_mode(sm, settings, vertex_count):
-    chosen = {'ACCURATE': sm.ReconstructionMode.Accurate, 'FAST': sm.ReconstructionMode.Fast}
-    if settings.reconstruction in chosen:
-        return chosen[settings.reconstruction]
-    return sm.automatic_mode(vertex_count)
-
-
 def _options(sm, settings, vertex_count):
     method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
@@ -174,7 +167,7 @@ def _options(sm, settings, vertex_count):
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
-        reconstruction=sm.ReconstructionOptions(mode=_reconstruction_mode(sm, settings, vertex_count)),
+        reconstruction=sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count)),
         domain_tessellation=settings.domain_tessellation)
 
 

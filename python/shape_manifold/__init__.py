@@ -102,7 +102,7 @@ try:
 except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
-from shape_manifold.quality import ACCURATE_VERTEX_LIMIT, automatic_mode  # noqa: E402  (needs _native)
+from shape_manifold.quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
 
 __all__ = [
     "ACCURATE_VERTEX_LIMIT",
@@ -137,6 +137,7 @@ __all__ = [
     "read_mesh",
     "reconstruct_mesh",
     "reconstruct_sequence",
+    "reconstruction_mode",
     "relax_layout",
     "shell_energy",
     "write_obj",

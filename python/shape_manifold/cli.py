@@ -95,11 +95,6 @@ def read_keyframes(sm, paths):
     return topology, np.stack(keyframes), corners, sizes
 
 
-def reconstruction_mode(sm, args, vertex_count):
-    chosen = {"accurate": sm.ReconstructionMode.Accurate, "fast": sm.ReconstructionMode.Fast}
-    return chosen[args.mode] if args.mode in chosen else sm.automatic_mode(vertex_count)
-
-
 def manifold_options(sm, args, mode):
     layout = {"lle": sm.LayoutMethod.LLE, "isomap": sm.LayoutMethod.Isomap, "ltsa": sm.LayoutMethod.LTSA}[args.layout]
     interpolation = sm.InterpolationMode.Exact if args.interpolation == "exact" else sm.InterpolationMode.Progressive
@@ -162,7 +157,7 @@ def main(argv=None):
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
         topology, keyframes, corners, sizes = read_keyframes(sm, paths)
-        mode = reconstruction_mode(sm, args, topology.vertex_count)
+        mode = sm.reconstruction_mode(args.mode, topology.vertex_count)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode))

@@ -20,3 +20,17 @@ def automatic_mode(vertex_count: int) -> ReconstructionMode:
     if vertex_count < 0:
         raise ValueError(f"vertex_count must be >= 0, got {vertex_count}")
     return ReconstructionMode.Accurate if vertex_count <= ACCURATE_VERTEX_LIMIT else ReconstructionMode.Fast
+
+
+def reconstruction_mode(choice: str, vertex_count: int) -> ReconstructionMode:
+    """The mode for a user's choice 'auto', 'accurate' or 'fast' (any letter case): auto is automatic_mode().
+
+    Raises ValueError for another choice or a negative vertex count.
+    """
+    chosen = {"accurate": ReconstructionMode.Accurate, "fast": ReconstructionMode.Fast}
+    key = choice.lower()
+    if key == "auto":
+        return automatic_mode(vertex_count)
+    if key not in chosen:
+        raise ValueError(f"reconstruction mode must be 'auto', 'accurate' or 'fast', got {choice!r}")
+    return chosen[key]

@@ -82,7 +82,7 @@ def test_build_for_another_python_names_the_python_it_was_built_for(tmp_path):
 
 def test_package_reexports_the_whole_native_api_and_its_python_helpers():
     from shape_manifold import quality
-    python_names = {"ACCURATE_VERTEX_LIMIT", "automatic_mode"}
+    python_names = {"ACCURATE_VERTEX_LIMIT", "automatic_mode", "reconstruction_mode"}
     assert public_names(native) == set(shape_manifold.__all__) - python_names
     for name in public_names(native):
         assert getattr(shape_manifold, name) is getattr(native, name)

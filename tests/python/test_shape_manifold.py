@@ -95,3 +95,12 @@ def test_automatic_mode_is_accurate_up_to_the_limit_and_fast_above():
     assert sm.automatic_mode(sm.ACCURATE_VERTEX_LIMIT + 1) == sm.ReconstructionMode.Fast
     with pytest.raises(ValueError, match="vertex_count must be >= 0"):
         sm.automatic_mode(-1)
+
+
+def test_reconstruction_mode_follows_a_choice_or_the_size():
+    assert sm.reconstruction_mode("FAST", 10) == sm.ReconstructionMode.Fast
+    assert sm.reconstruction_mode("accurate", 10**6) == sm.ReconstructionMode.Accurate
+    assert sm.reconstruction_mode("AUTO", 10**6) == sm.automatic_mode(10**6)
+    assert sm.reconstruction_mode("auto", 10) == sm.automatic_mode(10)
+    with pytest.raises(ValueError, match="must be 'auto', 'accurate' or 'fast', got 'best'"):
+        sm.reconstruction_mode("best", 10)
