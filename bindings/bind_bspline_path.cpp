@@ -49,7 +49,10 @@ void bind_path_spacing(py::module_& module) {
   py::enum_<PathSpacing>(module, "PathSpacing", "How InterpolatingSpline.sample() places its samples.")
       .value("Parameter", PathSpacing::Parameter,
              "equal steps of the curve parameter s: every segment gets the same share of samples")
-      .value("ArcLength", PathSpacing::ArcLength, "equal steps of arc length: constant speed along the curve");
+      .value("ArcLength", PathSpacing::ArcLength, "equal steps of arc length: constant speed along the curve")
+      .value("ShapeChange", PathSpacing::ShapeChange,
+             "equal steps of shape change (ShapeManifold.path_parameters / sequence_parameters only): equal keyframe "
+             "gaps give even motion");
 }
 
 void bind_spline_edits(py::class_<InterpolatingSpline>& spline) {

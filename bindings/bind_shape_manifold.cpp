@@ -56,6 +56,35 @@ py::tuple sample(const ShapeManifold& manifold, const ArrayLike& points, int thr
   return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
 }
 
+py::tuple sample_weights(const ShapeManifold& manifold, const ArrayLike& weights, int threads) {
+  if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
+  const auto rows = stack_view(weights, "weights", {{"m", -1}, {"n", manifold.keyframe_count()}});
+  SequenceResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.sample_weights(rows.map, threads);
+  }
+  const py::ssize_t frames = rows.map.rows();
+  py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
+  return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
+}
+
+py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
+  const Eigen::VectorXd c = vector_view(weights, "weights", {"n", manifold.keyframe_count()}).map;
+  ReconstructionResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.preview_weights(c);
+  }
+  const py::ssize_t rows = result.positions.rows();
+  return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
+}
+
+py::array parameter_array(std::vector<double> parameters) {
+  const auto size = static_cast<py::ssize_t>(parameters.size());
+  return owning_array(std::move(parameters), {size});
+}
+
 void bind_options(py::module_& module) {
   py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
       .def(py::init([](const LayoutOptions& layout, bool relax_layout, const LoopSurfaceOptions& surface,
@@ -125,7 +154,31 @@ void bind_manifold(py::module_& module) {
            "Fast, warm-started shape at a 2D domain point: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
       .def("sample", &sample, py::arg("points"), py::arg("threads") = 0,
            "Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all). "
-           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.");
+           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.")
+      .def("sample_weights", &sample_weights, py::arg("weights"), py::arg("threads") = 0,
+           "Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample(): "
+           "shapes sum_j c_j F_j placed on sum_j c_j X_j. Releases the GIL.")
+      .def("preview_weights", &preview_weights, py::arg("weights"),
+           "Fast, warm-started shape of (n,) weights: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
+      .def_property_readonly(
+          "shape_metric", [](const ShapeManifold& m) { return owning_array(Eigen::MatrixXd(m.shape_metric()),
+                                                                         {m.keyframe_count(), m.keyframe_count()}); },
+          "(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a weight step d")
+      .def(
+          "sequence_parameters",
+          [](const ShapeManifold& m, const KeyframeSequence& sequence, int count, PathSpacing spacing) {
+            return parameter_array(m.sequence_parameters(sequence, count, spacing));
+          },
+          py::arg("sequence"), py::arg("count"), py::arg("spacing") = PathSpacing::Parameter,
+          "(count,) parameters of a KeyframeSequence in equal steps of s, of its drawn domain curve (ArcLength) "
+          "or of shape change (ShapeChange).")
+      .def(
+          "path_parameters",
+          [](const ShapeManifold& m, const InterpolatingSpline& path, int count, PathSpacing spacing) {
+            return parameter_array(m.path_parameters(path, count, spacing));
+          },
+          py::arg("path"), py::arg("count"), py::arg("spacing") = PathSpacing::Parameter,
+          "(count,) parameters of a domain path as InterpolatingSpline.sample_parameters(), also by ShapeChange.");
 }
 
 }  // namespace

@@ -26,6 +26,8 @@ void bind_shape_layout(pybind11::module_& module);
 void bind_loop_surface(pybind11::module_& module);
 /// InterpolatingSpline (paths through user points).
 void bind_bspline_path(pybind11::module_& module);
+/// KeyframeSequence (keyframes visited in order).
+void bind_keyframe_sequence(pybind11::module_& module);
 /// ShapeManifoldOptions and ShapeManifold.
 void bind_shape_manifold(pybind11::module_& module);
 

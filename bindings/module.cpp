@@ -22,5 +22,6 @@ PYBIND11_MODULE(_native, module) {
   bind_shape_layout(module);
   bind_loop_surface(module);
   bind_bspline_path(module);
+  bind_keyframe_sequence(module);
   bind_shape_manifold(module);
 }

@@ -56,7 +56,7 @@ shape_manifold_library(shape_manifold_surface
   PUBLIC shape_manifold_core
   PRIVATE OpenSubdiv::osdCPU)
 shape_manifold_library(shape_manifold_path
-  SOURCES src/bspline_path.cpp
+  SOURCES src/bspline_path.cpp src/keyframe_sequence.cpp
   PUBLIC shape_manifold_core)
 shape_manifold_library(shape_manifold
   SOURCES src/shape_manifold.cpp

@@ -315,6 +315,9 @@ Points2 InterpolatingSpline::sample(int count, PathSpacing spacing) const {
 std::vector<double> InterpolatingSpline::sample_parameters(int count, PathSpacing spacing) const {
   require_points();
   require_at_least_one(count, "sample count");
+  if (spacing == PathSpacing::ShapeChange) {
+    throw std::invalid_argument("ShapeChange spacing needs the keyframes' shapes: use ShapeManifold.path_parameters()");
+  }
   // A closed path's end is its start again, so its loop is divided into `count` steps, not count - 1.
   const int steps = closed_ ? count : std::max(count - 1, 1);
   const bool by_length = spacing == PathSpacing::ArcLength && length() > 0.0;

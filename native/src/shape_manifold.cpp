@@ -63,6 +63,15 @@ std::unique_ptr<ShapeDomain> least_relaxed_domain(const LoopSurface& surface, co
   return std::make_unique<ShapeDomain>(surface, relaxed, tessellation);
 }
 
+/// n x n Gram matrix of the rows of `features` about their mean.
+Eigen::MatrixXd gram_matrix(const RowMatrix& features) {
+  const RowMatrix centred = features.rowwise() - features.colwise().mean();
+  return centred * centred.transpose();
+}
+
+// Chords per segment over which path_parameters() measures shape change.
+constexpr int kShapeChangeResolution = 64;
+
 }  // namespace
 
 RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
@@ -77,6 +86,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
                              const ShapeManifoldOptions& options, const Points2& keyframe_points)
     : keyframes_(keyframes),
       features_(pose_features(checked(topology, keyframes), keyframes)),
+      shape_metric_(gram_matrix(layout_features(features_))),
       options_(options),
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
@@ -132,14 +142,57 @@ ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) {
   return preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
 }
 
+ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
+  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
+  return preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
+}
+
 SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, int threads) const {
   require_finite(points, "path samples");
   RowMatrix weights(points.rows(), keyframe_count());
   for (Eigen::Index f = 0; f < points.rows(); ++f) weights.row(f) = weights_at(points.row(f).transpose()).transpose();
+  return sample_weights(weights, threads);
+}
+
+SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads) const {
+  if (weights.cols() != keyframe_count()) {
+    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + ") in each row, got " +
+                                std::to_string(weights.cols()));
+  }
+  require_finite(weights, "weights");
   RowMatrix features = weights * features_;
   floor_lengths(features, length_floor_);
   const RowMatrix references = weights * keyframes_;
   return reconstruct_sequence(reconstructor_, features, references, threads);
+}
+
+std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,
+                                                       PathSpacing spacing) const {
+  if (sequence.keyframe_count() != keyframe_count()) {
+    throw std::invalid_argument("the sequence runs over " + std::to_string(sequence.keyframe_count()) +
+                                " keyframes, the manifold has " + std::to_string(keyframe_count()));
+  }
+  switch (spacing) {
+    case PathSpacing::Parameter: return sequence.sample_parameters(count);
+    case PathSpacing::ArcLength: return sequence.sample_parameters(count, keyframe_points_ * keyframe_points_.transpose());
+    case PathSpacing::ShapeChange: return sequence.sample_parameters(count, shape_metric_);
+  }
+  throw std::invalid_argument("unknown path spacing");
+}
+
+std::vector<double> ShapeManifold::path_parameters(const InterpolatingSpline& path, int count, PathSpacing spacing) const {
+  if (spacing != PathSpacing::ShapeChange || path.segment_count() == 0) {
+    return path.sample_parameters(count, spacing == PathSpacing::ShapeChange ? PathSpacing::Parameter : spacing);
+  }
+  std::vector<double> knots;
+  for (int j = 0; j <= path.segment_count() * kShapeChangeResolution; ++j) {
+    knots.push_back(static_cast<double>(j) / kShapeChangeResolution);
+  }
+  RowMatrix weights(static_cast<Eigen::Index>(knots.size()), keyframe_count());
+  for (std::size_t j = 0; j < knots.size(); ++j) {
+    weights.row(static_cast<Eigen::Index>(j)) = weights_at(path.evaluate(knots[j])).transpose();
+  }
+  return equal_length_parameters(knots, weights, shape_metric_, count, !path.closed());
 }
 
 }  // namespace shape_manifold

@@ -361,6 +361,8 @@ class PathSpacing:
     """Equal steps of the curve parameter s: every segment gets the same share of samples."""
     ArcLength: ClassVar[PathSpacing]
     """Equal steps of arc length: the samples move at constant speed along the curve."""
+    ShapeChange: ClassVar[PathSpacing]
+    """Equal steps of shape change (ShapeManifold.path_parameters / sequence_parameters only)."""
     __members__: ClassVar[dict[str, PathSpacing]]
 
     def __init__(self, value: int) -> None:
@@ -454,6 +456,33 @@ class InterpolatingSpline:
         Point i is exactly row i * frames_per_segment. Raises ValueError if the path has no points
         or frames_per_segment < 1.
         """
+
+# Keyframes visited in order (keyframe_sequence.h) -------------------------------------------------
+
+class KeyframeSequence:
+    """Keyframes visited in a given order, open or closed. Between keys order[i] and order[i+1] only
+    order[i-1] .. order[i+2] carry weight (a quintic Hermite blend with Catmull-Rom velocities and central
+    second differences: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i."""
+
+    def __init__(self, keyframe_count: int, order: npt.ArrayLike, closed: bool = False) -> None:
+        """keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n), none twice
+        in a row). Raises ValueError naming the offending entry."""
+    @property
+    def keyframe_count(self) -> int: ...
+    @property
+    def order(self) -> list[int]: ...
+    @property
+    def closed(self) -> bool: ...
+    @property
+    def segment_count(self) -> int: ...
+    def weights_at(self, parameter: float) -> _Float64Array:
+        """(n,) weights (sum 1) at s. Raises ValueError outside [0, segment_count]."""
+    def weights_along(self, parameters: npt.ArrayLike) -> _Float64Array:
+        """(m, n) weights at (m,) parameters."""
+    def parameters_per_segment(self, frames_per_segment: int) -> _Float64Array:
+        """(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is entry i * m."""
+    def sample_parameters(self, count: int) -> _Float64Array:
+        """(count,) parameters in equal steps of s (closed: one step short of the start)."""
 
 # Keyframes in the plane (shape_layout.h, control_mesh.h, paper sections 3 and 4.1) -----------------
 
@@ -726,3 +755,14 @@ class ShapeManifold:
         """Fast, warm-started shape at a 2D domain point. Releases the GIL."""
     def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
         """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all)."""
+    def sample_weights(self, weights: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
+        """Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample()."""
+    def preview_weights(self, weights: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
+        """Fast, warm-started shape of (n,) weights. Releases the GIL."""
+    @property
+    def shape_metric(self) -> _Float64Array:
+        """(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a step d."""
+    def sequence_parameters(self, sequence: KeyframeSequence, count: int, spacing: PathSpacing = ...) -> _Float64Array:
+        """(count,) parameters of a KeyframeSequence in equal steps of s, of its drawn curve or of shape change."""
+    def path_parameters(self, path: InterpolatingSpline, count: int, spacing: PathSpacing = ...) -> _Float64Array:
+        """(count,) parameters of a domain path as InterpolatingSpline.sample_parameters(), also by ShapeChange."""

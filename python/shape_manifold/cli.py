@@ -3,9 +3,11 @@
     python3 -m shape_manifold KEYFRAMES... --through A B C --frames 60 -o out/
 
 KEYFRAMES are mesh files (.obj, .off, .ply) with one shared connectivity, or one folder holding them.
-The path goes through 2D domain points (--path "x,y" ...) or through named keyframes (--through, names
-are the file names without extension). Writes the frames (OBJ files or one .npz) and a PNG of the
-domain with the labelled keyframes, the path and its samples.
+The path goes through 2D domain points (--path "x,y" ...), blending whatever keyframes the manifold
+gives there, or through named keyframes in order (--through, names are the file names without
+extension), where each in-between blends only the two keys around it and their neighbours in the
+order. Writes the frames (OBJ files or one .npz) and a PNG of the domain with the labelled keyframes,
+the path and its samples.
 """
 
 import argparse
@@ -16,6 +18,7 @@ import time
 import numpy as np
 
 MESH_SUFFIXES = (".obj", ".off", ".ply")
+SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
 
 
 def parse_arguments(argv):
@@ -31,8 +34,10 @@ def parse_arguments(argv):
     count.add_argument("--frames", type=positive_int, default=60, help="frames along the whole path (default 60)")
     count.add_argument("--frames-per-segment", type=positive_int,
                        help="frames per path segment; every path point is then exactly a frame")
-    parser.add_argument("--spacing", choices=["parameter", "arc-length"], default="parameter",
-                        help="sample uniformly in the curve parameter (default) or in arc length")
+    parser.add_argument("--spacing", choices=list(SPACINGS), default="parameter",
+                        help="frames in equal steps of the path parameter (default: each segment between two keys or "
+                             "points gets the same number), of the drawn path's arc length, or of shape change "
+                             "(equal keyframe gaps give even motion)")
     parser.add_argument("--layout", choices=["lle", "isomap", "ltsa"], default="lle", help="keyframe layout (default lle)")
     parser.add_argument("--raw-layout", action="store_true",
                         help="keep the raw layout as the paper draws it (default: relaxed where its domain folds)")
@@ -105,32 +110,45 @@ def manifold_options(sm, args, mode):
         reconstruction=sm.ReconstructionOptions(mode=mode))
 
 
-def path_points(manifold, names, args):
-    if args.path:
-        return np.array(args.path, dtype=float)
-    unknown = [name for name in args.through if name not in names]
+def keyframe_order(names, through):
+    """Indices of the --through names in the keyframe list; ValueError for unknown names."""
+    unknown = [name for name in through if name not in names]
     if unknown:
         raise ValueError(f"--through names unknown keyframes: {', '.join(unknown)} (known: {', '.join(names)})")
-    return manifold.keyframe_points[[names.index(name) for name in args.through]]
+    return [names.index(name) for name in through]
 
 
-def samples_along(sm, spline, args):
-    if args.frames_per_segment:
-        return spline.sample_per_segment(args.frames_per_segment)
-    spacing = sm.PathSpacing.ArcLength if args.spacing == "arc-length" else sm.PathSpacing.Parameter
-    return spline.sample(args.frames, spacing)
+def frame_weights(sm, manifold, names, args):
+    """((m, n) weights of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
+    from shape_manifold import sampling
+    count = {"frames": args.frames, "frames_per_segment": args.frames_per_segment,
+             "spacing": getattr(sm.PathSpacing, SPACINGS[args.spacing])}
+    if args.through:
+        sequence = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed)
+        weights = sampling.sequence_weights(manifold, sequence, **count)
+        return (weights, sampling.sequence_curve(manifold, sequence), weights @ manifold.keyframe_points,
+                manifold.keyframe_points[sequence.order])
+    spline = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
+    samples = sampling.path_samples(manifold, spline, **count)
+    outside = sampling.samples_outside(manifold, samples)
+    if outside:
+        print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
+              "the shape at the nearest point of its outline", file=sys.stderr)
+    curve = spline.sample(sampling.DRAWN_STEPS_PER_SEGMENT * max(spline.segment_count, 1) + 1)
+    weights = np.array([manifold.weights_at(point) for point in samples])
+    return weights, curve, samples, spline.points
 
 
-def reconstruct_with_progress(manifold, samples, threads):
+def reconstruct_with_progress(manifold, weights, threads):
     """Frames in chunks, printing progress; each chunk runs on all threads."""
     chunk = 16
     frames = []
     start = time.monotonic()
-    for begin in range(0, len(samples), chunk):
-        positions, _ = manifold.sample(samples[begin:begin + chunk], threads)
+    for begin in range(0, len(weights), chunk):
+        positions, _ = manifold.sample_weights(weights[begin:begin + chunk], threads)
         frames.append(positions)
         done = begin + len(positions)
-        print(f"\rframes {done}/{len(samples)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
+        print(f"\rframes {done}/{len(weights)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     return np.concatenate(frames)
 
@@ -161,12 +179,11 @@ def main(argv=None):
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode))
-        spline = sm.InterpolatingSpline(path_points(manifold, names, args), args.closed)
-        samples = samples_along(sm, spline, args)
-        frames = reconstruct_with_progress(manifold, samples, args.threads)
+        weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
+        frames = reconstruct_with_progress(manifold, weights, args.threads)
         written = write_frames(sm, frames, corners, sizes, args)
         picture = args.png or args.out / "domain.png"
-        draw_domain(manifold, names, spline, samples, picture)
+        draw_domain(manifold, names, curve, args.closed, path_points, samples, picture)
     except (ValueError, RuntimeError, OSError) as error:
         print(f"shape_manifold: error: {error}", file=sys.stderr)
         return 2

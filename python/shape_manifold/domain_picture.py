@@ -4,8 +4,9 @@ with their names, a path and its samples. Uses matplotlib without a display (Agg
 import numpy as np
 
 
-def draw_domain(manifold, names, spline, samples, path, size_inches=6.0):
-    """Writes a PNG to `path`: domain, keyframe points with `names`, the spline and the `samples` (m, 2)."""
+def draw_domain(manifold, names, curve, closed, path_points, samples, path, size_inches=6.0):
+    """Writes a PNG to `path`: domain, keyframe points with `names`, the path's (k, 2) drawing `curve`
+    (closed: joined back to its start), its (p, 2) points and the (m, 2) frame `samples`."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -22,13 +23,12 @@ def draw_domain(manifold, names, spline, samples, path, size_inches=6.0):
     for a, b, c in manifold.control_triangles:
         corner = keyframe_points[[a, b, c, a]]
         axes.plot(corner[:, 0], corner[:, 1], color="0.75", linewidth=0.6, linestyle="--")
-    if spline.point_count > 0:
-        curve = spline.sample(max(200, 20 * spline.segment_count))
-        if spline.closed:
+    if len(curve) > 0:
+        if closed:
             curve = np.vstack([curve, curve[:1]])
         axes.plot(curve[:, 0], curve[:, 1], color="#e0a000", linewidth=2.0, label="path")
         axes.plot(samples[:, 0], samples[:, 1], "o", color="#e0a000", markersize=3, label="frames")
-        axes.plot(spline.points[:, 0], spline.points[:, 1], "o", color="#d05000", markersize=7, label="path points")
+        axes.plot(path_points[:, 0], path_points[:, 1], "o", color="#d05000", markersize=7, label="path points")
     axes.plot(keyframe_points[:, 0], keyframe_points[:, 1], "s", color="#2060c0", markersize=6, label="keyframes")
     for name, (x, y) in zip(names, keyframe_points):
         axes.annotate(name, (x, y), textcoords="offset points", xytext=(5, 5), fontsize=9, color="#2060c0")

@@ -4,7 +4,9 @@
 /// the Delaunay control mesh over it, the interpolating Loop surface in shape space and its 2D
 /// domain; any domain point is a shape sum_j c_j F_j, reconstructed into a mesh.
 
+#include "shape_manifold/bspline_path.h"
 #include "shape_manifold/control_mesh.h"
+#include "shape_manifold/keyframe_sequence.h"
 #include "shape_manifold/loop_surface.h"
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/shape_domain.h"
@@ -84,17 +86,39 @@ class ShapeManifold {
   /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
   /// display under a moving cursor.
   ReconstructionResult preview(const Eigen::Vector2d& point);
+  /// The shape of n weights over the keyframes (for example a KeyframeSequence's), as preview().
+  /// @throws std::invalid_argument on a wrong size or a non-finite weight.
+  ReconstructionResult preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights);
 
   /// Frames at m domain points (m x 2), reconstructed with the options' mode on `threads` threads
   /// (0: all hardware threads), each thread warm-starting along its run of frames.
   /// @returns positions m x 3#V (row f: frame f's #V x 3 flattened) and a report per frame.
   SequenceResult sample(const Eigen::Ref<const Points2>& points, int threads = 0) const;
+  /// Frames of m x n weights over the keyframes (row f: frame f's weights, each summing to 1), as
+  /// sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j, so a KeyframeSequence's frames blend and
+  /// are placed on the sequence's neighbouring keys only.
+  /// @throws std::invalid_argument on a wrong number of columns or a non-finite weight.
+  SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;
+
+  /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features(), centred on
+  /// their mean): sqrt(d^T G d) is the shape change of a step d of the weights, in the units of the
+  /// layout features (radians, lengths over their mean).
+  const Eigen::MatrixXd& shape_metric() const { return shape_metric_; }
+  /// `count` parameters of `sequence` (whose keyframe_count() must be n) in equal steps of s
+  /// (Parameter), of the drawn domain curve sum_j c_j p_j (ArcLength) or of shape change (ShapeChange).
+  /// @throws std::invalid_argument on a sequence over another number of keyframes or count < 1.
+  std::vector<double> sequence_parameters(const KeyframeSequence& sequence, int count, PathSpacing spacing) const;
+  /// `count` parameters of a domain path as InterpolatingSpline::sample_parameters(), and also by
+  /// ShapeChange: equal steps of the shape change of the weights along it (measured over 64 chords
+  /// per segment). @throws std::invalid_argument as InterpolatingSpline::sample_parameters().
+  std::vector<double> path_parameters(const InterpolatingSpline& path, int count, PathSpacing spacing) const;
 
  private:
   RowMatrix keyframes_;
   RowMatrix features_;
   Eigen::RowVectorXd length_floor_;  // per edge: half its shortest keyframe length
   Points2 keyframe_points_;
+  Eigen::MatrixXd shape_metric_;
   ShapeManifoldOptions options_;
   std::unique_ptr<LoopSurface> surface_;
   std::unique_ptr<ShapeDomain> domain_;

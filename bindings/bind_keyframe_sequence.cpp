@@ -1,0 +1,90 @@
+/// @file bind_keyframe_sequence.cpp
+/// KeyframeSequence: keyframes visited in the artist's order, with C2 weights of local support.
+
+#include "bindings.h"
+#include "numpy_conversion.h"
+
+#include "shape_manifold/keyframe_sequence.h"
+
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace shape_manifold::bindings {
+namespace {
+
+py::array parameter_array(std::vector<double> parameters) {
+  const auto size = static_cast<py::ssize_t>(parameters.size());
+  return owning_array(std::move(parameters), {size});
+}
+
+std::vector<double> parameters_from(const ArrayLike& input) {
+  const auto view = vector_view(input, "parameters", {"m", -1});
+  return {view.map.data(), view.map.data() + view.map.size()};
+}
+
+KeyframeSequence sequence_from(int keyframe_count, const py::object& order, bool closed) {
+  const py::array indices = py::array::ensure(order);
+  if (!indices || indices.ndim() != 1) throw py::value_error("order must be a 1-D sequence of keyframe indices");
+  return KeyframeSequence(keyframe_count, index_vector(indices, "order"), closed);
+}
+
+std::string sequence_repr(const KeyframeSequence& sequence) {
+  std::ostringstream text;
+  text << "KeyframeSequence(keyframe_count=" << sequence.keyframe_count() << ", order=[";
+  for (std::size_t i = 0; i < sequence.order().size(); ++i) text << (i ? ", " : "") << sequence.order()[i];
+  text << "], closed=" << (sequence.closed() ? "True" : "False") << ")";
+  return text.str();
+}
+
+}  // namespace
+
+void bind_keyframe_sequence(py::module_& module) {
+  py::class_<KeyframeSequence>(
+      module, "KeyframeSequence",
+      "Keyframes visited in a given order, open or closed. Between keys order[i] and order[i+1] only "
+      "order[i-1] .. order[i+2] carry weight (a quintic Hermite blend with Catmull-Rom velocities and central "
+      "second differences: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i.")
+      .def(py::init(&sequence_from), py::arg("keyframe_count"), py::arg("order"), py::arg("closed") = false,
+           "keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n), none twice "
+           "in a row). Raises ValueError naming the offending entry.")
+      .def_property_readonly("keyframe_count", &KeyframeSequence::keyframe_count, "number of keyframes n")
+      .def_property_readonly(
+          "order", [](const KeyframeSequence& s) { return std::vector<int>(s.order()); }, "keyframe indices in order")
+      .def_property_readonly("closed", &KeyframeSequence::closed, "whether the last key runs back to the first")
+      .def_property_readonly("segment_count", &KeyframeSequence::segment_count,
+                             "segments: len(order) - 1 open, len(order) closed")
+      .def(
+          "weights_at",
+          [](const KeyframeSequence& s, double parameter) {
+            Eigen::VectorXd weights = s.weights(parameter);
+            const py::ssize_t n = weights.size();
+            return owning_array(std::move(weights), {n});
+          },
+          py::arg("parameter"), "(n,) weights (sum 1) at s. Raises ValueError outside [0, segment_count].")
+      .def(
+          "weights_along",
+          [](const KeyframeSequence& s, const ArrayLike& parameters) {
+            RowMatrix weights = s.weights(parameters_from(parameters));
+            const py::ssize_t rows = weights.rows(), cols = weights.cols();
+            return owning_array(std::move(weights), {rows, cols});
+          },
+          py::arg("parameters"), "(m, n) weights at (m,) parameters. Raises ValueError as weights_at().")
+      .def(
+          "parameters_per_segment",
+          [](const KeyframeSequence& s, int frames_per_segment) {
+            return parameter_array(s.parameters_per_segment(frames_per_segment));
+          },
+          py::arg("frames_per_segment"),
+          "(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is exactly entry i * m.")
+      .def(
+          "sample_parameters",
+          [](const KeyframeSequence& s, int count) { return parameter_array(s.sample_parameters(count)); },
+          py::arg("count"),
+          "(count,) parameters in equal steps of s (closed: one step short of the start, to loop cleanly). For "
+          "equal steps of shape change or of the drawn curve use ShapeManifold.sequence_parameters().")
+      .def("__repr__", &sequence_repr);
+}
+
+}  // namespace shape_manifold::bindings

@@ -1,0 +1,82 @@
+#pragma once
+/// @file keyframe_sequence.h
+/// Keyframes visited in an order the artist gives (rest, contact, passing, ...): the in-between of
+/// two consecutive keys is made from those two keys and their neighbours in the sequence only, never
+/// from keys elsewhere in the list, whatever the 2D layout of the keys. The weights over the keyframes
+/// are a C2 interpolating scheme with local support: on segment i (from key order[i] to
+/// order[i + 1]) a quintic Hermite curve whose first derivatives at the keys are the central
+/// differences of Catmull-Rom and whose second derivatives are the central second differences, so
+/// only order[i - 1] .. order[i + 2] carry weight and value, velocity and acceleration agree at every
+/// key from both sides.
+
+#include "shape_manifold/mesh_features.h"  // RowMatrix
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace shape_manifold {
+
+/// An ordered visit of keyframes, open or closed (a cycle such as a walk).
+///
+/// Parameter: s in [0, segment_count()]; key order[i] sits at s = i (its weight there is exactly 1),
+/// segment i covers [i, i + 1]. Open sequences have natural ends (no acceleration at the first and last
+/// key: the missing neighbour is extrapolated linearly); closed ones run from the last key back to the
+/// first and are C2 at the seam too. A key may appear several times (not twice in a row).
+class KeyframeSequence {
+ public:
+  /// @param keyframe_count n, the number of keyframes the weights run over (n >= 1).
+  /// @param order indices into the keyframes in visiting order, at least 2, each in [0, n), no index
+  ///        twice in a row (nor, when closed, last equal to first).
+  /// @throws std::invalid_argument naming the offending entry.
+  KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed = false);
+
+  /// Number of keyframes n the weights run over.
+  int keyframe_count() const { return keyframe_count_; }
+  /// The keyframe indices in visiting order.
+  const std::vector<int>& order() const { return order_; }
+  /// Whether the sequence runs from its last key back to its first.
+  bool closed() const { return closed_; }
+  /// Number of segments: order().size() - 1 when open, order().size() when closed.
+  int segment_count() const;
+
+  /// n weights (sum 1) at parameter s: non-zero only on order[i - 1] .. order[i + 2] for s in segment i.
+  /// @throws std::invalid_argument if s is not a finite number in [0, segment_count()].
+  Eigen::VectorXd weights(double parameter) const;
+  /// m x n weights, row f at parameters[f]. @throws std::invalid_argument as weights().
+  RowMatrix weights(const std::vector<double>& parameters) const;
+
+  /// `frames_per_segment` equal steps per segment (plus the last key of an open sequence): key order[i]
+  /// is exactly sample i * frames_per_segment. @throws std::invalid_argument if frames_per_segment < 1.
+  std::vector<double> parameters_per_segment(int frames_per_segment) const;
+  /// `count` parameters from the first key to the end (open: the last key included; closed: one step
+  /// short of the first key, so that the samples loop cleanly), in equal steps of s.
+  /// @throws std::invalid_argument if count < 1.
+  std::vector<double> sample_parameters(int count) const;
+  /// As sample_parameters(count), in equal steps of the length of the weight curve under `metric`:
+  /// integral of sqrt(c'(s)^T G c'(s)) ds, measured over `resolution` chords per segment. With G the
+  /// Gram matrix of the keyframes' features, equal steps of shape change; with G = P P^T of their
+  /// domain points, equal steps of the drawn curve's arc length. A curve of length 0 falls back to
+  /// equal steps of s.
+  /// @param metric n x n symmetric positive semi-definite. @throws std::invalid_argument on a wrong
+  ///        size, a non-finite entry, count < 1 or resolution < 1.
+  std::vector<double> sample_parameters(int count, const Eigen::Ref<const Eigen::MatrixXd>& metric,
+                                        int resolution = 64) const;
+
+ private:
+  int keyframe_count_;
+  std::vector<int> order_;
+  bool closed_;
+};
+
+/// `count` parameters in [0, end] in equal steps of the length of a tabulated weight curve: `knots`
+/// (k, increasing from 0 to end) with `weights` (k x n, row j the weights at knots[j]), length
+/// measured along the chords as sqrt(d^T G d) of each step d between rows, inverted linearly within
+/// a chord. include_end: the last parameter is `end` (open paths) or one step short of it (closed).
+/// A curve of length 0 gives equal steps of the parameter.
+/// @throws std::invalid_argument on mismatched sizes, a non-finite entry, fewer than 2 knots or count < 1.
+std::vector<double> equal_length_parameters(const std::vector<double>& knots, const Eigen::Ref<const RowMatrix>& weights,
+                                            const Eigen::Ref<const Eigen::MatrixXd>& metric, int count,
+                                            bool include_end);
+
+}  // namespace shape_manifold

@@ -1,0 +1,162 @@
+#include "shape_manifold/keyframe_sequence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace shape_manifold {
+namespace {
+
+/// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i: the quintic Hermite basis
+/// H0 .. H5 (value, first and second derivative at both ends) with p'_i = (p_{i+1} - p_{i-1}) / 2 and
+/// p''_i = p_{i+1} - 2 p_i + p_{i-1}, collected per key.
+Eigen::Vector4d local_weights(double t) {
+  const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+  const double h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5;  // value at 0
+  const double h1 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5;        // value at 1
+  const double h2 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5;      // first derivative at 0
+  const double h3 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;         // first derivative at 1
+  const double h4 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5);   // second derivative at 0
+  const double h5 = 0.5 * (t3 - 2.0 * t4 + t5);              // second derivative at 1
+  return {-0.5 * h2 + h4, h0 - 0.5 * h3 - 2.0 * h4 + h5, h1 + 0.5 * h2 + h4 - 2.0 * h5, 0.5 * h3 + h5};
+}
+
+void require_count(int value, const char* name) {
+  if (value < 1) throw std::invalid_argument(std::string(name) + " must be at least 1, got " + std::to_string(value));
+}
+
+}  // namespace
+
+KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed)
+    : keyframe_count_(keyframe_count), order_(std::move(order)), closed_(closed) {
+  require_count(keyframe_count_, "keyframe_count");
+  if (order_.size() < 2) {
+    throw std::invalid_argument("a keyframe sequence needs at least 2 keys, got " + std::to_string(order_.size()));
+  }
+  for (std::size_t i = 0; i < order_.size(); ++i) {
+    if (order_[i] < 0 || order_[i] >= keyframe_count_) {
+      throw std::invalid_argument("sequence entry " + std::to_string(i) + " is keyframe " + std::to_string(order_[i]) +
+                                  ", outside [0, " + std::to_string(keyframe_count_) + ")");
+    }
+    if (i > 0 && order_[i] == order_[i - 1]) {
+      throw std::invalid_argument("sequence entries " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                                  " are the same keyframe " + std::to_string(order_[i]) + " (a segment needs two keys)");
+    }
+  }
+  if (closed_ && order_.front() == order_.back()) {
+    throw std::invalid_argument("a closed sequence returns to its first key by itself: do not repeat keyframe " +
+                                std::to_string(order_.front()) + " at its end");
+  }
+}
+
+int KeyframeSequence::segment_count() const {
+  const int keys = static_cast<int>(order_.size());
+  return closed_ ? keys : keys - 1;
+}
+
+Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
+  const int segments = segment_count();
+  if (!std::isfinite(parameter) || parameter < 0.0 || parameter > segments) {
+    throw std::invalid_argument("sequence parameter " + std::to_string(parameter) + " is outside [0, " +
+                                std::to_string(segments) + "]");
+  }
+  const int segment = std::min(static_cast<int>(std::floor(parameter)), segments - 1);
+  const Eigen::Vector4d local = local_weights(parameter - segment);
+  const int keys = static_cast<int>(order_.size());
+  Eigen::VectorXd weights = Eigen::VectorXd::Zero(keyframe_count_);
+  for (int offset = -1; offset <= 2; ++offset) {
+    const double w = local[offset + 1];
+    const int position = segment + offset;
+    if (closed_) {
+      weights[order_[((position % keys) + keys) % keys]] += w;
+    } else if (position < 0) {  // p_{-1} = 2 p_0 - p_1: a natural end
+      weights[order_[0]] += 2.0 * w;
+      weights[order_[1]] -= w;
+    } else if (position >= keys) {  // p_keys = 2 p_{keys-1} - p_{keys-2}
+      weights[order_[keys - 1]] += 2.0 * w;
+      weights[order_[keys - 2]] -= w;
+    } else {
+      weights[order_[position]] += w;
+    }
+  }
+  return weights;
+}
+
+RowMatrix KeyframeSequence::weights(const std::vector<double>& parameters) const {
+  RowMatrix rows(static_cast<Eigen::Index>(parameters.size()), keyframe_count_);
+  for (std::size_t f = 0; f < parameters.size(); ++f) rows.row(static_cast<Eigen::Index>(f)) = weights(parameters[f]).transpose();
+  return rows;
+}
+
+std::vector<double> KeyframeSequence::parameters_per_segment(int frames_per_segment) const {
+  require_count(frames_per_segment, "frames_per_segment");
+  std::vector<double> parameters;
+  for (int segment = 0; segment < segment_count(); ++segment) {
+    for (int k = 0; k < frames_per_segment; ++k) parameters.push_back(segment + static_cast<double>(k) / frames_per_segment);
+  }
+  if (!closed_) parameters.push_back(segment_count());
+  return parameters;
+}
+
+std::vector<double> KeyframeSequence::sample_parameters(int count) const {
+  require_count(count, "count");
+  const double end = segment_count();
+  const int steps = closed_ ? count : count - 1;
+  std::vector<double> parameters(count, 0.0);
+  for (int f = 1; f < count; ++f) parameters[f] = std::min(end, end * f / steps);
+  return parameters;
+}
+
+std::vector<double> KeyframeSequence::sample_parameters(int count, const Eigen::Ref<const Eigen::MatrixXd>& metric,
+                                                        int resolution) const {
+  require_count(count, "count");
+  require_count(resolution, "resolution");
+  std::vector<double> knots;
+  for (int segment = 0; segment < segment_count(); ++segment) {
+    for (int k = 0; k < resolution; ++k) knots.push_back(segment + static_cast<double>(k) / resolution);
+  }
+  knots.push_back(segment_count());
+  return equal_length_parameters(knots, weights(knots), metric, count, !closed_);
+}
+
+std::vector<double> equal_length_parameters(const std::vector<double>& knots, const Eigen::Ref<const RowMatrix>& weights,
+                                            const Eigen::Ref<const Eigen::MatrixXd>& metric, int count,
+                                            bool include_end) {
+  require_count(count, "count");
+  const Eigen::Index n = weights.cols();
+  if (knots.size() < 2 || weights.rows() != static_cast<Eigen::Index>(knots.size())) {
+    throw std::invalid_argument("need at least 2 knots and one weight row per knot, got " + std::to_string(knots.size()) +
+                                " knots and " + std::to_string(weights.rows()) + " rows");
+  }
+  if (metric.rows() != n || metric.cols() != n) {
+    throw std::invalid_argument("metric must be " + std::to_string(n) + " x " + std::to_string(n) + ", got " +
+                                std::to_string(metric.rows()) + " x " + std::to_string(metric.cols()));
+  }
+  if (!metric.allFinite() || !weights.allFinite()) throw std::invalid_argument("metric or weights hold NaN or infinity");
+  std::vector<double> cumulative(knots.size(), 0.0);
+  for (std::size_t j = 1; j < knots.size(); ++j) {
+    const Eigen::RowVectorXd step = weights.row(static_cast<Eigen::Index>(j)) - weights.row(static_cast<Eigen::Index>(j - 1));
+    cumulative[j] = cumulative[j - 1] + std::sqrt(std::max(0.0, step.dot(step * metric)));
+  }
+  const double start = knots.front(), end = knots.back(), total = cumulative.back();
+  const int steps = include_end ? count - 1 : count;
+  std::vector<double> parameters(count, start);
+  for (int f = 1; f < count; ++f) {
+    const double fraction = static_cast<double>(f) / steps;
+    if (!(total > 0.0)) {
+      parameters[f] = start + fraction * (end - start);
+      continue;
+    }
+    const double target = fraction * total;
+    const auto above = std::lower_bound(cumulative.begin(), cumulative.end(), target);
+    const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(above - cumulative.begin()), 1, knots.size() - 1);
+    const double chord = cumulative[j] - cumulative[j - 1];
+    const double within = chord > 0.0 ? (target - cumulative[j - 1]) / chord : 0.0;
+    parameters[f] = std::min(end, knots[j - 1] + std::clamp(within, 0.0, 1.0) * (knots[j] - knots[j - 1]));
+  }
+  return parameters;
+}
+
+}  // namespace shape_manifold

@@ -1,0 +1,46 @@
+"""The frames of a path, in one place for the command line, the add-on and scripts, so that the same
+keys, order and settings give the same frames everywhere.
+
+Two kinds of path:
+  a keyframe sequence  keys visited in order (KeyframeSequence): frames blend only the two keys around
+                       them and their neighbours in the sequence; drawn in the domain as sum_j c_j p_j
+  a domain path        an InterpolatingSpline through 2D points: frames blend whatever the Loop surface
+                       gives where the curve passes (paper section 4.3.1)
+"""
+
+import numpy as np
+
+from shape_manifold._native import PathSpacing
+
+DRAWN_STEPS_PER_SEGMENT = 24
+"""Points per segment of a path's drawing in the domain."""
+
+
+def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+    """(m, n) weights of a KeyframeSequence's frames: frames_per_segment equal steps a segment (each key is
+    then exactly a frame), or `frames` frames spaced by `spacing`. Raises ValueError as the core does."""
+    if frames_per_segment:
+        parameters = sequence.parameters_per_segment(frames_per_segment)
+    else:
+        parameters = manifold.sequence_parameters(sequence, frames, spacing)
+    return sequence.weights_along(parameters)
+
+
+def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+    """(m, 2) domain points of a domain path's frames, as sequence_weights() counts them."""
+    if frames_per_segment:
+        return np.asarray(spline.sample_per_segment(frames_per_segment))
+    parameters = manifold.path_parameters(spline, frames, spacing)
+    return np.array([spline.evaluate(parameter) for parameter in parameters]).reshape(-1, 2)
+
+
+def sequence_curve(manifold, sequence, steps_per_segment=DRAWN_STEPS_PER_SEGMENT):
+    """(k, 2) drawing of a sequence in the domain: sum_j c_j(s) p_j over the keyframe points p_j, closed
+    sequences ending where they start."""
+    parameters = np.linspace(0.0, sequence.segment_count, sequence.segment_count * steps_per_segment + 1)
+    return sequence.weights_along(parameters) @ np.asarray(manifold.keyframe_points)
+
+
+def samples_outside(manifold, points):
+    """How many (m, 2) domain points lie outside the domain (their shape is the nearest outline point's)."""
+    return sum(not manifold.domain.locate(point).inside for point in np.asarray(points, dtype=np.float64))

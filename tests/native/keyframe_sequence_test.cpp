@@ -1,0 +1,195 @@
+#include "shape_manifold/keyframe_sequence.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// A random visit of `keys` keys among n, revisiting some but never one twice in a row (nor, when
+// closed, ending on the first).
+std::vector<int> random_order(int n, int keys, bool closed, unsigned seed) {
+  std::mt19937 generator(seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  std::vector<int> order;
+  while (static_cast<int>(order.size()) < keys) {
+    const int key = pick(generator);
+    const bool repeats = !order.empty() && key == order.back();
+    const bool closes_on_first = closed && static_cast<int>(order.size()) == keys - 1 && key == order.front();
+    if (!repeats && !closes_on_first) order.push_back(key);
+  }
+  return order;
+}
+
+struct Family {
+  int n;
+  int keys;
+  bool closed;
+};
+
+class KeyframeSequenceFamily : public ::testing::TestWithParam<Family> {
+ protected:
+  std::vector<KeyframeSequence> sequences() const {
+    std::vector<KeyframeSequence> all;
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+      all.emplace_back(GetParam().n, random_order(GetParam().n, GetParam().keys, GetParam().closed, seed),
+                       GetParam().closed);
+    }
+    return all;
+  }
+};
+
+// The keys a frame on `segment` may draw on: the segment's two keys and their neighbours in the order.
+std::set<int> neighbourhood(const KeyframeSequence& sequence, int segment) {
+  const int keys = static_cast<int>(sequence.order().size());
+  std::set<int> allowed;
+  for (int offset = -1; offset <= 2; ++offset) {
+    int position = segment + offset;
+    position = sequence.closed() ? ((position % keys) + keys) % keys : std::clamp(position, 0, keys - 1);
+    allowed.insert(sequence.order()[position]);
+  }
+  return allowed;
+}
+
+TEST_P(KeyframeSequenceFamily, WeightsSumToOneAndHitEveryKeyExactly) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    for (double s = 0.0; s <= sequence.segment_count(); s += 0.0625) {
+      EXPECT_NEAR(sequence.weights(s).sum(), 1.0, 1e-14);
+    }
+    for (int i = 0; i < sequence.segment_count(); ++i) {
+      Eigen::VectorXd expected = Eigen::VectorXd::Zero(sequence.keyframe_count());
+      expected[sequence.order()[i]] = 1.0;
+      EXPECT_EQ(sequence.weights(i), expected) << "key " << i;
+    }
+  }
+}
+
+TEST_P(KeyframeSequenceFamily, OnlyTheSegmentsKeysAndTheirNeighboursInTheOrderCarryWeight) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    for (int segment = 0; segment < sequence.segment_count(); ++segment) {
+      const std::set<int> allowed = neighbourhood(sequence, segment);
+      for (double t = 0.03125; t < 1.0; t += 0.0625) {
+        const Eigen::VectorXd weights = sequence.weights(segment + t);
+        for (int key = 0; key < sequence.keyframe_count(); ++key) {
+          if (!allowed.count(key)) EXPECT_EQ(weights[key], 0.0) << "key " << key << " on segment " << segment;
+        }
+      }
+    }
+  }
+}
+
+// Values, first and second derivatives of a scalar curve sum_j c_j(s) v_j agree from both sides of every
+// interior key (one-sided differences of step h: the mismatch shrinks with h only where the curve is C2).
+TEST_P(KeyframeSequenceFamily, CurvesThroughTheKeysAreC2AtEveryKey) {
+  std::mt19937 generator(7);
+  std::normal_distribution<double> value;
+  for (const KeyframeSequence& sequence : sequences()) {
+    Eigen::VectorXd values(sequence.keyframe_count());
+    for (auto& v : values) v = value(generator);
+    const auto f = [&](double s) { return sequence.weights(s).dot(values); };
+    const int first = sequence.closed() ? 0 : 1;
+    for (int key = first; key < sequence.segment_count(); ++key) {
+      const double h = 1e-3;
+      const double s = key;
+      const double left = key == 0 ? sequence.segment_count() : s;  // a closed sequence's seam
+      const double right_slope = (-3.0 * f(s) + 4.0 * f(s + h) - f(s + 2 * h)) / (2 * h);
+      const double left_slope = (3.0 * f(left) - 4.0 * f(left - h) + f(left - 2 * h)) / (2 * h);
+      EXPECT_NEAR(right_slope, left_slope, 1e-4) << "first derivative at key " << key;
+      const double right_curvature = (2.0 * f(s) - 5.0 * f(s + h) + 4.0 * f(s + 2 * h) - f(s + 3 * h)) / (h * h);
+      const double left_curvature = (2.0 * f(left) - 5.0 * f(left - h) + 4.0 * f(left - 2 * h) - f(left - 3 * h)) / (h * h);
+      EXPECT_NEAR(right_curvature, left_curvature, 1e-3) << "second derivative at key " << key;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, KeyframeSequenceFamily,
+                         ::testing::Values(Family{2, 2, false}, Family{3, 2, true}, Family{4, 4, false},
+                                           Family{6, 6, true}, Family{12, 20, false}, Family{9, 15, true}));
+
+TEST(KeyframeSequence, ReproducesQuadraticMotionAwayFromTheEnds) {
+  const KeyframeSequence sequence(7, {0, 1, 2, 3, 4, 5, 6});
+  const auto quadratic = [](double s) { return 0.3 - 1.2 * s + 0.7 * s * s; };
+  Eigen::VectorXd values(7);
+  for (int k = 0; k < 7; ++k) values[k] = quadratic(k);
+  for (double s = 1.0; s <= 5.0; s += 0.125) EXPECT_NEAR(sequence.weights(s).dot(values), quadratic(s), 1e-12) << s;
+}
+
+TEST(KeyframeSequence, OpenEndsAreNatural) {
+  const KeyframeSequence sequence(4, {0, 1, 2, 3});
+  const Eigen::Vector4d values(0.0, 1.0, 3.0, 2.0);
+  const double h = 1e-3;
+  const auto f = [&](double s) { return sequence.weights(s).dot(values); };
+  EXPECT_NEAR((2.0 * f(0.0) - 5.0 * f(h) + 4.0 * f(2 * h) - f(3 * h)) / (h * h), 0.0, 1e-3);
+  EXPECT_NEAR((2.0 * f(3.0) - 5.0 * f(3.0 - h) + 4.0 * f(3.0 - 2 * h) - f(3.0 - 3 * h)) / (h * h), 0.0, 1e-3);
+}
+
+TEST(KeyframeSequence, PerSegmentParametersPutEveryKeyOnAFrame) {
+  for (bool closed : {false, true}) {
+    const KeyframeSequence sequence(5, {3, 1, 4, 0}, closed);
+    const std::vector<double> parameters = sequence.parameters_per_segment(6);
+    ASSERT_EQ(parameters.size(), closed ? 24u : 19u);
+    for (int i = 0; i < sequence.segment_count(); ++i) EXPECT_EQ(parameters[6 * i], i);
+    const std::vector<double> uniform = sequence.sample_parameters(closed ? 24 : 19);
+    for (std::size_t f = 0; f < uniform.size(); ++f) EXPECT_NEAR(uniform[f], parameters[f], 1e-14);
+  }
+}
+
+// Equal steps of metric length: the length between consecutive samples, measured on a far finer chord
+// polygon (another route), is the same everywhere.
+TEST(KeyframeSequence, MetricSpacingMakesEqualSteps) {
+  std::mt19937 generator(3);
+  std::normal_distribution<double> entry;
+  Eigen::MatrixXd factor(5, 3);
+  for (auto& x : factor.reshaped()) x = entry(generator);
+  const Eigen::MatrixXd metric = factor * factor.transpose();
+  for (bool closed : {false, true}) {
+    const KeyframeSequence sequence(5, {0, 2, 1, 4, 3}, closed);
+    const int count = 17;
+    std::vector<double> parameters = sequence.sample_parameters(count, metric, 256);
+    parameters.push_back(sequence.segment_count());
+    const auto length = [&](double a, double b) {
+      double total = 0.0;
+      const int steps = 2000;
+      for (int k = 0; k < steps; ++k) {
+        const Eigen::VectorXd d = sequence.weights(a + (b - a) * (k + 1) / steps) - sequence.weights(a + (b - a) * k / steps);
+        total += std::sqrt(d.dot(metric * d));
+      }
+      return total;
+    };
+    const double whole = length(0.0, sequence.segment_count());
+    const int steps = closed ? count : count - 1;
+    for (int f = 0; f < steps; ++f) {
+      EXPECT_NEAR(length(parameters[f], parameters[f + 1]), whole / steps, 2e-3 * whole / steps) << "step " << f;
+    }
+  }
+}
+
+TEST(KeyframeSequence, ZeroMetricFallsBackToEqualParameterSteps) {
+  const KeyframeSequence sequence(3, {0, 1, 2});
+  const std::vector<double> parameters = sequence.sample_parameters(5, Eigen::MatrixXd::Zero(3, 3));
+  const std::vector<double> uniform = sequence.sample_parameters(5);
+  for (std::size_t f = 0; f < uniform.size(); ++f) EXPECT_NEAR(parameters[f], uniform[f], 1e-14);
+}
+
+TEST(KeyframeSequence, RefusesBadInput) {
+  EXPECT_THROW(KeyframeSequence(3, {0}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {0, 0, 1}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {0, 3}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {-1, 2}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 0}, true), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(0, {0, 1}), std::invalid_argument);
+  const KeyframeSequence sequence(3, {0, 1, 2});
+  EXPECT_THROW(sequence.weights(2.5), std::invalid_argument);
+  EXPECT_THROW(sequence.weights(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(sequence.parameters_per_segment(0), std::invalid_argument);
+  EXPECT_THROW(sequence.sample_parameters(0), std::invalid_argument);
+  EXPECT_THROW(sequence.sample_parameters(4, Eigen::MatrixXd::Identity(2, 2)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
