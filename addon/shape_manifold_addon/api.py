@@ -57,7 +57,8 @@ def set_path(obj, points, closed=False):
 
 
 def path_through_keyframes(obj, names=None, closed=False):
-    """Sets the path through the named keyframes' points, in the order given (default: all)."""
+    """Sets the path through the named keyframes in the order given (default: all): each in-between blends
+    only the two keys around it and their neighbours in that order."""
     core.check_object(obj)
     core.path_through_keyframes(obj, names, closed)
 
@@ -72,12 +73,14 @@ def preview(obj, position):
 def sample(obj, points):
     """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
     core.check_object(obj)
-    return core.sample_frames(obj, np.asarray(points, dtype=np.float64).reshape(-1, 2))
+    entry = core.build(obj)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return core.sample_frames(obj, np.array([entry.manifold.weights_at(point) for point in points]).reshape(-1, len(entry.names)))
 
 
 def bake(obj, **settings):
     """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
-    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH', reconstruction 'AUTO'|'ACCURATE'|'FAST',
+    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', reconstruction 'AUTO'|'ACCURATE'|'FAST',
     output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). Returns (frame count, start frame)."""
     core.check_object(obj)
     _apply(obj, _BAKE_SETTINGS, settings)

@@ -36,6 +36,7 @@ class Entry:
         self.keyframe_points = np.asarray(manifold.keyframe_points, dtype=np.float64)
         self.control_triangles = np.asarray(manifold.control_triangles, dtype=np.int64)
         self.frame_points = None
+        self.samples_outside = 0   # frames of the last free path sampled outside the domain (shown at its outline)
         self.picture_icon = 0
         self.picture_name = None
         self.message = ""
@@ -327,10 +328,15 @@ def path_array(obj):
 
 
 def set_path(obj, points, closed=None):
+    """Sets a free path through (p, 2) domain points; a path through keyframes stays one while its points
+    and closing are unchanged (the path editor confirming it as it was)."""
     settings = settings_of(obj)
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if not np.all(np.isfinite(points)):
         raise UserError("A path point is NaN or infinite")
+    unchanged = np.array_equal(points, path_array(obj)) and (closed is None or bool(closed) == settings.path_closed)
+    if not unchanged:
+        settings.path_keys.clear()
     settings.path_points.clear()
     for point in points:
         settings.path_points.add().co = (float(point[0]), float(point[1]))
@@ -340,14 +346,24 @@ def set_path(obj, points, closed=None):
 
 
 def path_through_keyframes(obj, names=None, closed=False):
-    """Sets the path through the domain points of the named keyframes (default: all, in key order)."""
+    """Sets the path through the named keyframes in order (default: all, in key order): its frames blend
+    only consecutive keys and their neighbours in that order."""
     entry = build(obj)
     names = list(entry.names if names is None else names)
     unknown = [name for name in names if name not in entry.names]
     if unknown:
         raise UserError(f"Not keyframes: {', '.join(repr(n) for n in unknown)}")
-    index = {name: i for i, name in enumerate(entry.names)}
-    set_path(obj, entry.keyframe_points[[index[name] for name in names]], closed)
+    sm = _native()
+    try:
+        sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
+    except ValueError as error:
+        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {error}") from None
+    set_path(obj, entry.keyframe_points[[entry.names.index(name) for name in names]], closed)
+    settings = settings_of(obj)
+    settings.path_keys.clear()
+    for name in names:
+        settings.path_keys.add().name = name
+    update_picture(obj)
 
 
 def spline(obj):
@@ -355,29 +371,59 @@ def spline(obj):
     return sm.InterpolatingSpline(path_array(obj), closed=settings_of(obj).path_closed)
 
 
-def position_point(obj, position=None):
-    """Domain point at a path position in [0, 1] (default: the setting); None without a path."""
+def keyframe_sequence(obj, entry):
+    """The KeyframeSequence of a path through keyframes, or None for a free path."""
+    settings = settings_of(obj)
+    names = [item.name for item in settings.path_keys]
+    if not names:
+        return None
+    gone = [name for name in names if name not in entry.names]
+    if gone:
+        raise UserError(f"The path visits {', '.join(repr(n) for n in gone)}, no longer a keyframe: "
+                        "use Through Keyframes again, or Edit Path")
+    try:
+        return _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names],
+                                          settings.path_closed)
+    except ValueError as error:
+        raise UserError(f"The path through {', '.join(repr(n) for n in names)}: {error}") from None
+
+
+def position_weights(obj, entry, position=None):
+    """(n,) weights at a path position in [0, 1] (default: the setting) and its domain point; None without a path."""
+    position = float(np.clip(settings_of(obj).path_position if position is None else position, 0.0, 1.0))
+    sequence = keyframe_sequence(obj, entry)
+    if sequence is not None:
+        weights = sequence.weights_at(position * sequence.segment_count)
+        return weights, weights @ entry.keyframe_points
     curve = spline(obj)
     if curve.point_count == 0:
         return None
-    position = settings_of(obj).path_position if position is None else position
-    return np.asarray(curve.evaluate(float(np.clip(position, 0.0, 1.0)) * curve.segment_count))
+    point = np.asarray(curve.evaluate(position * curve.segment_count))
+    return entry.manifold.weights_at(point), point
 
 
-def sample_points(obj):
-    """(m, 2) domain points of the frames to bake, and the start frame."""
+def _spacing(sm, settings):
+    return {'PARAMETER': sm.PathSpacing.Parameter, 'ARC_LENGTH': sm.PathSpacing.ArcLength,
+            'SHAPE_CHANGE': sm.PathSpacing.ShapeChange}[settings.spacing]
+
+
+def frame_weights(obj, entry):
+    """((m, n) weights of the frames to bake, (m, 2) their domain points, start frame)."""
+    from shape_manifold import sampling
     settings = settings_of(obj)
     sm = _native()
-    curve = spline(obj)
-    if curve.point_count < 2:
-        raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     start, count = frame_range(obj)
-    if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM':
-        points = curve.sample_per_segment(settings.frames_per_segment)
-    else:
-        spacing = sm.PathSpacing.ArcLength if settings.spacing == 'ARC_LENGTH' else sm.PathSpacing.Parameter
-        points = curve.sample(count, spacing)
-    return np.asarray(points, dtype=np.float64), start
+    per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
+    frames = {"frames": count, "frames_per_segment": per_segment, "spacing": _spacing(sm, settings)}
+    sequence = keyframe_sequence(obj, entry)
+    if sequence is not None:
+        entry.samples_outside = 0
+        weights = sampling.sequence_weights(entry.manifold, sequence, **frames)
+        return weights, weights @ entry.keyframe_points, start
+    curve = spline(obj)
+    points = sampling.path_samples(entry.manifold, curve, **frames)
+    entry.samples_outside = sampling.samples_outside(entry.manifold, points)
+    return np.array([entry.manifold.weights_at(point) for point in points]), points, start
 
 
 def frame_range(obj, scene=None):
@@ -423,10 +469,13 @@ def preview_at(obj, point, entry=None):
 def preview_position(obj, position=None):
     if current_entry(obj) is None:
         validate(obj)
-    point = position_point(obj, position)
-    if point is None:
+    if len(settings_of(obj).path_points) == 0:
         raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
-    return preview_at(obj, point)
+    entry = build(obj)
+    at = position_weights(obj, entry, position)
+    positions, report = entry.manifold.preview_weights(at[0])
+    write_preview(obj, positions)
+    return report
 
 
 _quiet = False
@@ -463,15 +512,15 @@ def path_position_changed(obj):
 
 # -- bake -------------------------------------------------------------------------------------------
 
-def sample_frames(obj, points, progress=None, chunk=None):
-    """(m, #V, 3) frames at (m, 2) domain points with the bake's solver, in chunks for progress."""
+def sample_frames(obj, weights, progress=None, chunk=None):
+    """(m, #V, 3) frames of (m, n) weights over the keyframes with the bake's solver, in chunks for progress."""
     entry = build(obj)
-    count = len(points)
+    count = len(weights)
     chunk = chunk or max(8, (count + 9) // 10)
     frames = []
     for begin in range(0, count, chunk):
         try:
-            part, _ = entry.manifold.sample(points[begin:begin + chunk])
+            part, _ = entry.manifold.sample_weights(weights[begin:begin + chunk])
         except (ValueError, RuntimeError) as error:
             raise UserError(f"Reconstruction failed: {error}") from None
         frames.append(np.asarray(part))
@@ -500,9 +549,11 @@ def bake(obj, progress=None, scene=None):
     from . import baking
     check_bake(obj)
     validate(obj)
-    points, start = sample_points(obj)
+    if len(settings_of(obj).path_points) < 2:
+        raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
-    frames = sample_frames(obj, points, progress=None if progress is None else lambda done: progress(done, 2 * len(points)))
+    weights, points, start = frame_weights(obj, entry)
+    frames = sample_frames(obj, weights, progress=None if progress is None else lambda done: progress(done, 2 * len(points)))
     settings = settings_of(obj)
     baking.remove_bake(obj)
     baking.remove_preview_key(obj)
@@ -516,6 +567,9 @@ def bake(obj, progress=None, scene=None):
         names = baking.write_keys(obj, frames, start, None if progress is None else
                                   lambda done: progress(count + done, 2 * count))
         written = f"{len(names)} shape keys {names[0]} .. {names[-1]}"
+    if entry.samples_outside:
+        written += (f"; {entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
+                    "nearest outline point: keep the path inside, or use Through Keyframes")
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
         scene = scene or bpy.context.scene
@@ -550,10 +604,8 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
     curve = marker = None
     if len(path) > 0:
         try:
-            sm = native.module()
-            line = sm.InterpolatingSpline(path, closed=settings.path_closed)
-            curve = np.asarray(line.sample(max(64, 24 * line.segment_count)))
-            marker = np.asarray(line.evaluate(settings.path_position * line.segment_count))
+            curve = path_drawing(obj, entry)
+            marker = position_weights(obj, entry)[1]
         except Exception:  # a picture must never fail an operator
             curve = marker = None
     items = {item.name: item for item in settings.keyframes}
@@ -562,6 +614,16 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
                                   entry.control_triangles, overridden, curve, settings.path_closed, path,
                                   entry.frame_points, marker)
     return rgba
+
+
+def path_drawing(obj, entry):
+    """(k, 2) drawing of the path in the domain: a sequence's curve sum_j c_j p_j, or the spline."""
+    from shape_manifold import sampling
+    sequence = keyframe_sequence(obj, entry)
+    if sequence is not None:
+        return sampling.sequence_curve(entry.manifold, sequence)
+    line = spline(obj)
+    return np.asarray(line.sample(sampling.DRAWN_STEPS_PER_SEGMENT * max(line.segment_count, 1) + 1))
 
 
 def update_picture(obj):

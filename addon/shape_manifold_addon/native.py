@@ -12,7 +12,7 @@ BUNDLED_DIR = pathlib.Path(__file__).resolve().parent / "lib"
 # Names the add-on calls; a package without them is too old for this add-on.
 REQUIRED_NAMES = ("MeshTopology", "ShapeManifold", "ShapeManifoldOptions", "LayoutOptions", "LayoutMethod",
                   "LoopSurfaceOptions", "InterpolationMode", "ReconstructionOptions", "ReconstructionMode",
-                  "InterpolatingSpline", "PathSpacing", "reconstruction_mode")
+                  "InterpolatingSpline", "PathSpacing", "KeyframeSequence", "reconstruction_mode")
 
 _module = None
 _error = None

@@ -28,6 +28,7 @@ FRAME_MODES = (
 SPACINGS = (
     ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames"),
     ('ARC_LENGTH', "Arc Length", "Equal steps of length along the path: constant speed through the domain"),
+    ('SHAPE_CHANGE', "Shape Change", "Equal steps of shape change: keyframe gaps of equal size give even motion"),
 )
 OUTPUTS = (
     ('SHAPE_KEYS', "Shape Keys", "One shape key per frame, keyed to show at its frame"),
@@ -61,6 +62,10 @@ class ShapeManifoldPathPoint(bpy.types.PropertyGroup):
     co: FloatVectorProperty(name="Point", description="Position in the 2D domain", size=2, default=(0.0, 0.0))
 
 
+class ShapeManifoldPathKey(bpy.types.PropertyGroup):
+    """A keyframe the path visits (`name` is the shape key's name)."""
+
+
 class ShapeManifoldSettings(bpy.types.PropertyGroup):
     """Everything the add-on keeps on an object."""
 
@@ -85,6 +90,10 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
 
     path_points: CollectionProperty(type=ShapeManifoldPathPoint, name="Path",
                                     description="The path through the domain (an interpolating spline)")
+    path_keys: CollectionProperty(type=ShapeManifoldPathKey, name="Path Keyframes",
+                                  description="The keyframes a Through Keyframes path visits, in order: its frames "
+                                  "blend only the two keys around them and their neighbours in this order "
+                                  "(empty: a free path through its points)")
     path_closed: BoolProperty(name="Closed Path", description="The path returns to its first point (cycles)",
                               default=False)
     path_position: FloatProperty(name="Path Position", description="Show the shape at this point along the "
@@ -121,6 +130,7 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
 classes = (
     ShapeManifoldKeyframe,
     ShapeManifoldPathPoint,
+    ShapeManifoldPathKey,
     ShapeManifoldSettings,
 )
 

@@ -80,7 +80,7 @@ assert "Build to see the domain" in labels_before, labels_before
 entry = core.build(obj)
 core.path_through_keyframes(obj, ["Basis", "Bend Left", "S Curve"])
 labels_after = draw_all(obj)
-assert "Build to see the domain" not in labels_after and "3 points" in labels_after, labels_after
+assert "Build to see the domain" not in labels_after and "Through 3 keyframes" in labels_after, labels_after
 preview = core.picture_preview(obj)
 assert preview is not None and tuple(preview.image_size) == (core.PICTURE_SIZE, core.PICTURE_SIZE), "no picture"
 rgba = core.render_picture(obj, 128)
