@@ -4,11 +4,13 @@ the paper's measures, in one run:
     python3 -m shape_manifold.evidence --out results/evidence [--quick] [--accurate]
 
 For every case (evidence_cases.py) every method (evidence_methods.py) makes the same frames from the
-same keyframes in the same order; measures.py scores them. Writes into --out:
+same keyframes in the same order; measures.py scores them (closed cases, cycles, round the seam too).
+The targets (issue 9) hold ours_sequence, the product's default for keys in order, against Blender's
+Catmull-Rom keys. Writes into --out:
 
   evidence.json        every figure: per-frame curves and per-sequence summaries of every method and
                        case, the targets and whether they are met, the timing rows
-  summary.md           the summary table and the targets, as the README shows them
+  summary.md           the summary table and the targets
   curves_<case>.png    per-frame edge-length deviation, smoothness (and volume, ground truth) per method
   strip_<case>.png     key frames and halfway frames of every method, for the cases where a part turns by
                        more than 180 degrees (or those named by --strip)
@@ -29,7 +31,17 @@ from shape_manifold import evidence_cases, evidence_methods, evidence_plots, evi
 
 DATASETS = pathlib.Path(__file__).resolve().parents[3] / "shared" / "datasets"
 REFERENCE_METHOD = "blender_linear"
+CATMULL_ROM = "blender_catmull_rom"
 OURS_EXACT = "ours_exact"
+OURS_SEQUENCE = evidence_methods.OURS_SEQUENCE
+# Targets of ours_sequence: the largest multiple of Catmull-Rom's figure it may reach, and the keyframe error.
+TRUTH_FACTORS = {evidence_cases.gallop_name(3): 1.0, evidence_cases.gallop_name(4): 0.85,
+                 evidence_cases.gallop_name(6): 1.0}
+ORDER_FACTORS = {"smooth_max": 1.5, "length_deviation_mean": 0.5}
+KEYFRAME_ERROR = 1e-6
+LARGE_TURN_LENGTH_DEVIATION = 0.015
+SEQUENCE_REDUCTIONS = {"volume_change": np.max, "truth_distance_max": np.max, "truth_distance_mean": np.mean,
+                       "truth_distance_rms": lambda rms: np.sqrt(np.mean(np.square(rms)))}
 
 
 def parse_arguments(argv):
@@ -39,11 +51,13 @@ def parse_arguments(argv):
     parser.add_argument("--out", type=pathlib.Path, required=True, help="results folder")
     parser.add_argument("--datasets", type=pathlib.Path, default=DATASETS, help=f"pose sets (default {DATASETS})")
     parser.add_argument("--quick", action="store_true",
-                        help="the smallest dataset, the examples and the captured motions; timing without refinement")
+                        help="the smallest dataset, the gallop with a keyframe every 4th frame, the examples and the "
+                             "analytic captured motions; timing without refinement")
     parser.add_argument("--accurate", action="store_true",
                         help="accurate (Levenberg-Marquardt) reconstruction: far slower above ~10k vertices")
     parser.add_argument("--frames-per-segment", type=int, default=8, help="frames per step between keyframes (default 8)")
-    parser.add_argument("--capture-step", type=int, default=8, help="captured motions: keyframe every k-th frame (default 8)")
+    parser.add_argument("--capture-step", type=int, default=8, help="analytic captured motions: keyframe every k-th frame (default 8; "
+                             "the gallop: every 3rd, 4th and 6th)")
     parser.add_argument("--cases", nargs="+", metavar="NAME", help="only these cases (default: all)")
     parser.add_argument("--strip", nargs="*", help="cases to draw picture strips of (default: those turning > 180 degrees)")
     parser.add_argument("--no-timing", action="store_true", help="skip the time-against-vertex-count measurement")
@@ -59,33 +73,35 @@ def finite_or_none(values):
     return [None if not math.isfinite(v) else float(v) for v in np.asarray(values, dtype=np.float64)]
 
 
-def per_frame_measures(case, frames, topology, diagonal, closed):
-    """{measure: (F,) array} of one method's frames (see measures.py)."""
+def per_frame_measures(case, frames, topology, diagonal, closed_surface):
+    """{measure: (F,) array} of one method's frames (see measures.py); volume only of a closed surface."""
     keys = case.path_keyframes
     curves = {}
     curves["length_deviation_max"], curves["length_deviation_mean"] = measures.length_deviation(
-        frames, keys, case.key_frames, topology.edges)
-    curves["smoothness_mean"], curves["smoothness_max"] = measures.smoothness(frames, diagonal)
-    if closed:
-        curves["volume_change"] = measures.volume_change(frames, keys, case.key_frames, topology.triangles)
+        frames, keys, case.key_frames, topology.edges, case.closed)
+    curves["smoothness_mean"], curves["smoothness_max"] = measures.smoothness(frames, diagonal, case.closed)
+    if closed_surface:
+        curves["volume_change"] = measures.volume_change(frames, keys, case.key_frames, topology.triangles, case.closed)
     if case.truth is not None:
-        curves["truth_distance_max"], curves["truth_distance_mean"] = measures.ground_truth_distance(
-            frames, case.truth, diagonal)
+        curves["truth_distance_max"], curves["truth_distance_mean"], curves["truth_distance_rms"] = \
+            measures.ground_truth_distance(frames, case.truth, diagonal)
     return curves
 
 
 def sequence_summary(case, frames, curves, diagonal):
-    """Per-sequence figures: means and maxima of the curves, keyframe error, jumps at interior keyframes."""
+    """Per-sequence figures: means and maxima of the curves, the RMS distance to the truth, keyframe
+    error, jumps at interior keyframes (every keyframe of a closed case)."""
     summary = {"length_deviation_mean": float(np.mean(curves["length_deviation_mean"])),
                "length_deviation_max": float(np.max(curves["length_deviation_max"])),
                "smooth_mean": float(np.nanmean(curves["smoothness_mean"])),
                "smooth_max": float(np.nanmax(curves["smoothness_max"])),
-               "keyframe_error": float(measures.keyframe_error(frames, case.path_keyframes, case.key_frames, diagonal).max())}
-    if len(case.path) > 2:
-        summary["keyframe_jump_max"] = float(measures.keyframe_jumps(frames, case.key_frames, diagonal).max())
-    for name in ("volume_change", "truth_distance_max", "truth_distance_mean"):
+               "keyframe_error": float(measures.keyframe_error(frames, case.path_keyframes, case.key_frames, diagonal,
+                                                               case.closed).max())}
+    if case.closed or len(case.path) > 2:
+        summary["keyframe_jump_max"] = float(measures.keyframe_jumps(frames, case.key_frames, diagonal, case.closed).max())
+    for name, reduce in SEQUENCE_REDUCTIONS.items():
         if name in curves:
-            summary[name] = float(np.max(curves[name]) if name != "truth_distance_mean" else np.mean(curves[name]))
+            summary[name] = float(reduce(curves[name]))
     return summary
 
 
@@ -93,17 +109,17 @@ def evaluate_case(case, accurate, threads):
     """(report of the case, {method: frames}) with every method's curves, summary and timings."""
     topology = evidence_methods.topology_of(case)
     diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
-    closed = measures.is_closed(topology.triangles)
+    closed_surface = measures.is_closed(topology.triangles)
     report = {"description": case.description, "vertices": int(case.keyframes.shape[1]),
               "keyframes": list(case.keyframe_names), "path": [case.keyframe_names[i] for i in case.path],
-              "frames": case.frame_count, "key_frames": case.key_frames.tolist(), "closed": closed,
-              "diagonal": diagonal, "methods": {}}
+              "frames": case.frame_count, "key_frames": case.key_frames.tolist(), "closed": case.closed,
+              "closed_surface": closed_surface, "diagonal": diagonal, "methods": {}}
     frames_of = {}
     for method, result in evidence_methods.all_frames(case, accurate, threads).items():
         if "error" in result:
             report["methods"][method] = {"error": result["error"]}
             continue
-        curves = per_frame_measures(case, result["frames"], topology, diagonal, closed)
+        curves = per_frame_measures(case, result["frames"], topology, diagonal, closed_surface)
         report["methods"][method] = {
             "summary": sequence_summary(case, result["frames"], curves, diagonal),
             "seconds_per_frame": result["seconds_per_frame"], "build_seconds": result["build_seconds"],
@@ -122,25 +138,44 @@ def _target(name, case, value, threshold, met, why=""):
     return {"target": name, "case": case, "value": value, "threshold": threshold, "met": bool(met), "note": why}
 
 
+def _within_factor(case, measure, ours, catmull, factor):
+    """Target row: ours' figure at most factor x Catmull-Rom's."""
+    threshold = factor * catmull[measure]
+    ratio = ours[measure] / catmull[measure] if catmull[measure] > 0.0 else math.inf
+    return _target(f"{measure} <= {factor:g} x Catmull-Rom", case, ours[measure], threshold,
+                   ours[measure] <= threshold, f"(ratio {ratio:.3g})")
+
+
+def order_targets(report, case, truth_factor=None):
+    """Rows of ours_sequence against Blender's Catmull-Rom keys on one case of keys in order: distance to
+    the truth (when truth_factor is given), smoothness and length deviation within ORDER_FACTORS, and
+    the keyframe error."""
+    ours, catmull = _summary(report, case, OURS_SEQUENCE), _summary(report, case, CATMULL_ROM)
+    if ours is None or catmull is None:
+        return [_target("all measures", case, None, None, False, "a method failed on this case")]
+    factors = ({"truth_distance_rms": truth_factor} if truth_factor is not None else {}) | ORDER_FACTORS
+    rows = [_within_factor(case, measure, ours, catmull, factor) for measure, factor in factors.items()]
+    rows.append(_target("keyframe_error / diagonal", case, ours["keyframe_error"], KEYFRAME_ERROR,
+                        ours["keyframe_error"] <= KEYFRAME_ERROR))
+    return rows
+
+
 def targets(report, dataset_names, large_turn_cases):
-    """The issue's targets, one entry per (target, case): value, threshold, met."""
+    """The issue's targets, one entry per (target, case): value, threshold, met. The gallop cases of the
+    report (TRUTH_FACTORS) and the dataset cases by order_targets(); the large turns: ours_sequence's
+    largest length deviation, and Blender's linear keys losing volume (their collapse)."""
     rows = []
+    for case, factor in TRUTH_FACTORS.items():
+        if case in report["cases"]:
+            rows += order_targets(report, case, factor)
     for case in dataset_names:
-        ours, linear, catmull = (_summary(report, case, m) for m in (OURS_EXACT, REFERENCE_METHOD, "blender_catmull_rom"))
-        if ours is None or linear is None or catmull is None:
-            rows.append(_target("all measures", case, None, None, False, "a method failed on this case"))
-            continue
-        ratio = ours["length_deviation_mean"] / linear["length_deviation_mean"]
-        rows.append(_target("mean length deviation / Blender linear", case, ratio, 0.1, ratio <= 0.1))
-        rows.append(_target("smooth_max / Catmull-Rom smooth_max", case, ours["smooth_max"] / catmull["smooth_max"],
-                            1.0, ours["smooth_max"] <= catmull["smooth_max"]))
-        rows.append(_target("keyframe error / diagonal", case, ours["keyframe_error"], 1e-6, ours["keyframe_error"] <= 1e-6))
+        rows += order_targets(report, case)
     for case in large_turn_cases:
-        ours, linear = _summary(report, case, OURS_EXACT), _summary(report, case, REFERENCE_METHOD)
+        ours, linear = _summary(report, case, OURS_SEQUENCE), _summary(report, case, REFERENCE_METHOD)
         if ours is None or linear is None:
             continue
-        rows.append(_target("> 180 deg: max length deviation (ours)", case, ours["length_deviation_max"], 0.01,
-                            ours["length_deviation_max"] <= 0.01))
+        rows.append(_target(f"> 180 deg: max length deviation ({OURS_SEQUENCE})", case, ours["length_deviation_max"],
+                            LARGE_TURN_LENGTH_DEVIATION, ours["length_deviation_max"] <= LARGE_TURN_LENGTH_DEVIATION))
         if "volume_change" in linear:
             rows.append(_target("> 180 deg: Blender linear volume loss (collapse)", case, linear["volume_change"], 0.1,
                                 linear["volume_change"] >= 0.1, "met when Blender's blend loses >= 10 % volume"))
@@ -150,7 +185,7 @@ def targets(report, dataset_names, large_turn_cases):
 def summary_markdown(report):
     """The summary table (one row per case and method) and the targets, as Markdown."""
     columns = ["length_deviation_mean", "length_deviation_max", "smooth_mean", "smooth_max", "keyframe_jump_max",
-               "keyframe_error", "volume_change", "truth_distance_mean"]
+               "keyframe_error", "volume_change", "truth_distance_mean", "truth_distance_rms"]
     lines = ["| case | method | " + " | ".join(columns) + " | ms / frame |", "|---|---|" + "---|" * (len(columns) + 1)]
     for name, case in report["cases"].items():
         for method, result in case["methods"].items():
@@ -170,7 +205,8 @@ def summary_markdown(report):
     lines += ["", "| target | case | value | threshold | met |", "|---|---|---|---|---|"]
     for row in report["targets"]:
         value = "" if row["value"] is None else f"{row['value']:.3g}"
-        lines.append(f"| {row['target']} | {row['case']} | {value} | {row['threshold']} | "
+        threshold = "" if row["threshold"] is None else f"{row['threshold']:.3g}"
+        lines.append(f"| {row['target']} | {row['case']} | {value} | {threshold} | "
                      f"{'yes' if row['met'] else 'NO'} {row['note']} |")
     if report.get("timing"):
         stages = [k for k in report["timing"][0] if k not in ("mesh", "vertices", "keyframes")]

@@ -3,10 +3,15 @@
   blender_linear, blender_catmull_rom, blender_bspline   Blender's own shape keys (blender_baselines.py)
   piecewise_linear      lengths and angles blended linearly between consecutive keyframes, reconstructed
                         with our Reconstructor on the linear vertex blend (C0 at the keyframes)
-  ours_exact            the shape manifold, exact interpolation, a cubic B-spline path through the keyframes
+  ours_sequence         the shape manifold's frames of the keys in order (KeyframeSequence): C2 weights
+                        of each step's two keys and their neighbours in the path only (the default for
+                        keys in order)
+  ours_exact            the shape manifold, exact interpolation, a cubic B-spline path through the keyframes'
+                        domain points
   ours_progressive5     the same with the paper's five steps of progressive interpolation
 
-Each returns {"frames": (F, #V, 3), "seconds_per_frame": float, "build_seconds": float} (ours also
+Closed cases loop: the last step runs from the last path key back to the first. Each returns {"frames":
+(F, #V, 3), "seconds_per_frame": float, "build_seconds": float} (ours_exact and ours_progressive5 also
 "domain": domain_diagnostics()); frame i m is the path's i-th keyframe for every method that interpolates.
 """
 
@@ -19,7 +24,8 @@ from shape_manifold import blender_baselines
 from shape_manifold.measures import interpolate_between_keys
 
 OURS = {"ours_exact": (sm.InterpolationMode.Exact, 0), "ours_progressive5": (sm.InterpolationMode.Progressive, 5)}
-METHODS = blender_baselines.METHODS + ("piecewise_linear",) + tuple(OURS)
+OURS_SEQUENCE = "ours_sequence"
+METHODS = blender_baselines.METHODS + ("piecewise_linear", OURS_SEQUENCE) + tuple(OURS)
 
 
 def reconstruction_options(accurate):
@@ -34,17 +40,32 @@ def topology_of(case):
 
 def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, threads=0):
     """Ours: a ShapeManifold over every keyframe, an interpolating spline through the path's keyframe
-    points, frames_per_segment samples per segment (so every path keyframe is exactly a sample)."""
+    points (closed for a closed case), frames_per_segment samples per segment (so every path keyframe is
+    exactly a sample)."""
     started = time.perf_counter()
     options = sm.ShapeManifoldOptions(surface=sm.LoopSurfaceOptions(interpolation=interpolation, progressive_steps=steps),
                                       reconstruction=reconstruction_options(accurate))
     manifold = sm.ShapeManifold(topology, case.keyframes, options)
-    spline = sm.InterpolatingSpline(manifold.keyframe_points[case.path])
+    spline = sm.InterpolatingSpline(manifold.keyframe_points[case.path], case.closed)
     points = spline.sample_per_segment(case.frames_per_segment)
     built = time.perf_counter()
     frames, _ = manifold.sample(points, threads)
     return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(points),
             "build_seconds": built - started, "domain": domain_diagnostics(manifold, points)}
+
+
+def keyframe_sequence_frames(case, topology, accurate=False, threads=0):
+    """Ours for keys in order: a ShapeManifold over every keyframe sampled at the KeyframeSequence weights
+    of the path (closed for a closed case), frames_per_segment samples per segment."""
+    started = time.perf_counter()
+    manifold = sm.ShapeManifold(topology, case.keyframes,
+                                sm.ShapeManifoldOptions(reconstruction=reconstruction_options(accurate)))
+    sequence = sm.KeyframeSequence(len(case.keyframes), case.path.tolist(), case.closed)
+    weights = sequence.weights_along(sequence.parameters_per_segment(case.frames_per_segment))
+    built = time.perf_counter()
+    frames, _ = manifold.sample_weights(weights, threads)
+    return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(weights),
+            "build_seconds": built - started}
 
 
 def domain_diagnostics(manifold, points):
@@ -58,11 +79,13 @@ def domain_diagnostics(manifold, points):
 
 
 def piecewise_linear_frames(case, topology, accurate=False, threads=0):
-    """Features blended linearly between consecutive path keyframes, reconstructed on the vertex blend."""
+    """Features blended linearly between consecutive path keyframes (closed: the last back to the first too),
+    reconstructed on the vertex blend."""
     started = time.perf_counter()
+    period = case.frame_count if case.closed else None
     features = sm.pose_features(topology, case.keyframes)[case.path]
-    blended = interpolate_between_keys(features, case.key_frames)
-    references = interpolate_between_keys(case.path_keyframes, case.key_frames)
+    blended = interpolate_between_keys(features, case.key_frames, period)
+    references = interpolate_between_keys(case.path_keyframes, case.key_frames, period)
     reconstructor = sm.Reconstructor(topology, reconstruction_options(accurate))
     built = time.perf_counter()
     frames, _ = sm.reconstruct_sequence(reconstructor, blended, references, threads)
@@ -73,7 +96,7 @@ def piecewise_linear_frames(case, topology, accurate=False, threads=0):
 def blender_frames(case):
     """Blender's three key interpolations of the case ({method: result} for blender_baselines.METHODS)."""
     evaluated = blender_baselines.evaluate_in_blender(case.keyframes, case.corner_vertices, case.polygon_sizes,
-                                                      case.path, case.frames_per_segment)
+                                                      case.path, case.frames_per_segment, closed=case.closed)
     return {method: {"frames": evaluated[method]["frames"], "seconds_per_frame": float(np.median(evaluated[method]["seconds"])),
                      "build_seconds": 0.0} for method in blender_baselines.METHODS}
 
@@ -87,7 +110,8 @@ def all_frames(case, accurate=False, threads=0):
         results.update(blender_frames(case))
     except RuntimeError as error:
         results.update({method: {"error": str(error)} for method in blender_baselines.METHODS})
-    runs = {"piecewise_linear": lambda: piecewise_linear_frames(case, topology, accurate, threads)}
+    runs = {"piecewise_linear": lambda: piecewise_linear_frames(case, topology, accurate, threads),
+            OURS_SEQUENCE: lambda: keyframe_sequence_frames(case, topology, accurate, threads)}
     for method, (interpolation, steps) in OURS.items():
         runs[method] = lambda i=interpolation, s=steps: shape_manifold_frames(case, topology, i, s, accurate, threads)
     for method, run in runs.items():

@@ -1,5 +1,7 @@
 """shape_manifold/blender_baselines.py returns Blender's own frames: the keys at their frames, the
-vertex average halfway along a linear relative-key blend, and the spline settings in effect."""
+vertex average halfway along a linear relative-key blend, and the spline settings in effect; on a
+closed path the loop: the seam's step blends the last key into the first, and the splines are the
+uniform cyclic ones."""
 
 import importlib.util
 
@@ -22,16 +24,45 @@ make_examples = load("make_examples", REPOSITORY / "blend_examples" / "make_exam
 M = 4
 
 
-@pytest.fixture(scope="module")
-def evaluated():
+def twisted_bar_in_blender(path, closed):
+    """(keys (4, #V, 3), path, Blender's result) of the twisted bar's four keys along path."""
     if BLENDER is None:
         pytest.skip("blender is not installed")
     positions, polygons, poses = make_examples.twisted_bar()
     keys = np.stack([positions] + list(poses.values()))
     corners = np.array([v for polygon in polygons for v in polygon])
     sizes = np.array([len(polygon) for polygon in polygons])
-    path = np.array([1, 0, 2, 0, 3])          # starts off the first key and revisits it
-    return keys, path, baselines.evaluate_in_blender(keys, corners, sizes, path, M)
+    return keys, path, baselines.evaluate_in_blender(keys, corners, sizes, path, M, closed=closed)
+
+
+@pytest.fixture(scope="module")
+def evaluated():
+    return twisted_bar_in_blender(np.array([1, 0, 2, 0, 3]), closed=False)   # starts off the first key, revisits it
+
+
+@pytest.fixture(scope="module")
+def evaluated_closed():
+    return twisted_bar_in_blender(np.array([2, 0, 3, 1]), closed=True)
+
+
+def cyclic_spline(keys, path, weights):
+    """(P M, #V, 3) the uniform cubic spline with the given (M, 4) weights of the four keys around each
+    step, on the cycle path[0] .. path[-1], path[0]: step i blends path[i - 1], .. path[i + 2] (wrapped)."""
+    frames = []
+    for step in range(len(path)):
+        around = keys[path[np.arange(step - 1, step + 3) % len(path)]]
+        frames.extend(np.tensordot(weights, around, axes=1))
+    return np.array(frames)
+
+
+def catmull_rom_weights(t):
+    """(len(t), 4) uniform Catmull-Rom weights of p0 .. p3 on the segment p1 -> p2."""
+    return 0.5 * np.column_stack([-t + 2 * t**2 - t**3, 2 - 5 * t**2 + 3 * t**3, t + 4 * t**2 - 3 * t**3, -t**2 + t**3])
+
+
+def bspline_weights(t):
+    """(len(t), 4) uniform cubic B-spline weights of p0 .. p3 on the segment between p1 and p2."""
+    return np.column_stack([(1 - t)**3, 3 * t**3 - 6 * t**2 + 4, -3 * t**3 + 3 * t**2 + 3 * t + 1, t**3]) / 6.0
 
 
 def test_every_method_has_every_frame(evaluated):
@@ -66,3 +97,32 @@ def test_the_spline_interpolations_are_in_effect(evaluated):
     assert np.abs(result["blender_catmull_rom"]["frames"][halfway] - linear).max() > 1e-3
     # Blender's B-spline approximates: it misses the interior keys.
     assert np.abs(result["blender_bspline"]["frames"][2 * M] - keys[path[2]]).max() > 1e-3
+
+
+def test_a_closed_path_has_one_frame_per_step_and_key(evaluated_closed):
+    keys, path, result = evaluated_closed
+    for method in baselines.METHODS:
+        assert result[method]["frames"].shape == (len(path) * M,) + keys.shape[1:]
+
+
+@pytest.mark.parametrize("method", ["blender_linear", "blender_catmull_rom"])
+def test_key_frames_of_a_closed_path_show_the_keys(evaluated_closed, method):
+    keys, path, result = evaluated_closed
+    float32 = 1e-6 * np.abs(keys).max()
+    for step, key in enumerate(path):
+        np.testing.assert_allclose(result[method]["frames"][step * M], keys[key], atol=float32)
+
+
+def test_the_seam_of_linear_keys_blends_the_last_key_into_the_first(evaluated_closed):
+    keys, path, result = evaluated_closed
+    float32 = 1e-6 * np.abs(keys).max()
+    np.testing.assert_allclose(result["blender_linear"]["frames"][-M // 2], 0.5 * (keys[path[-1]] + keys[path[0]]),
+                               atol=float32)
+
+
+@pytest.mark.parametrize("method, weights", [("blender_catmull_rom", catmull_rom_weights),
+                                             ("blender_bspline", bspline_weights)])
+def test_closed_splines_are_the_uniform_cyclic_ones(evaluated_closed, method, weights):
+    keys, path, result = evaluated_closed
+    expected = cyclic_spline(keys, path, weights(np.arange(M) / M))
+    np.testing.assert_allclose(result[method]["frames"], expected, atol=1e-6 * np.abs(keys).max())   # float32

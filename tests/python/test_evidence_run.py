@@ -1,5 +1,5 @@
-"""The evidence runner end to end on two procedural cases (an example and a captured motion, both turning by more
-than 180 degrees), no datasets, no timing, two frames a step: seconds."""
+"""The evidence runner end to end on three procedural cases (an example and a captured motion, both turning by more
+than 180 degrees, and a closed captured cycle), no datasets, no timing, two frames a step: seconds."""
 
 import json
 import shutil
@@ -16,14 +16,14 @@ def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("evidence")
     no_datasets = tmp_path_factory.mktemp("no_datasets")
     assert evidence.main(["--out", str(out), "--datasets", str(no_datasets), "--frames-per-segment", "2",
-                          "--capture-step", "2", "--no-timing", "--cases", "twisted_bar", "bar_twist",
+                          "--capture-step", "2", "--no-timing", "--cases", "twisted_bar", "bar_twist", "column_loop",
                           "--strip", "twisted_bar"]) == 0
     return out, json.loads((out / "evidence.json").read_text())
 
 
 def test_every_case_has_every_method_measured(report):
     _, data = report
-    assert set(data["cases"]) == {"twisted_bar", "bar_twist"}
+    assert set(data["cases"]) == {"twisted_bar", "bar_twist", "column_loop"}
     for name, case in data["cases"].items():
         assert set(case["methods"]) == set(evidence_methods.METHODS), name
         for method, result in case["methods"].items():
@@ -34,8 +34,19 @@ def test_every_case_has_every_method_measured(report):
 def test_ours_hits_the_keyframes(report):
     _, data = report
     for name, case in data["cases"].items():
-        assert case["methods"]["ours_exact"]["summary"]["keyframe_error"] <= 1e-6, name
-        assert case["methods"]["piecewise_linear"]["summary"]["keyframe_error"] <= 1e-6, name
+        for method in ("ours_sequence", "ours_exact", "piecewise_linear"):
+            assert case["methods"][method]["summary"]["keyframe_error"] <= 1e-6, (name, method)
+
+
+def test_a_closed_case_loops(report):
+    _, data = report
+    case = data["cases"]["column_loop"]
+    assert case["closed"] and case["frames"] == 4 * 2 and case["key_frames"] == [0, 2, 4, 6]
+    for method, result in case["methods"].items():
+        assert None not in result["per_frame"]["smoothness_max"], method    # the seam's frames have neighbours
+        assert result["summary"]["keyframe_jump_max"] >= result["per_frame"]["smoothness_max"][0], method
+    linear = case["methods"]["piecewise_linear"]["per_frame"]["length_deviation_max"]
+    assert max(linear) <= 0.05                    # the last step blends the last key into the first, not away
 
 
 def test_captured_cases_are_scored_against_their_truth(report):
@@ -50,8 +61,19 @@ def test_captured_cases_are_scored_against_their_truth(report):
 
 def test_targets_cover_the_sets_and_the_large_turns(report):
     _, data = report
-    assert {row["case"] for row in data["targets"]} == {"twisted_bar", "bar_twist"}   # no datasets here
+    assert {row["case"] for row in data["targets"]} == {"twisted_bar", "bar_twist"}   # no datasets, no gallop here
     assert all(isinstance(row["met"], bool) for row in data["targets"])
+    assert {row["target"] for row in data["targets"]} == {"> 180 deg: max length deviation (ours_sequence)",
+                                                          "> 180 deg: Blender linear volume loss (collapse)"}
+
+
+def test_captured_cases_have_an_rms_distance_to_their_truth(report):
+    _, data = report
+    for name in ("bar_twist", "column_loop"):
+        for method, result in data["cases"][name]["methods"].items():
+            summary = result["summary"]
+            assert summary["truth_distance_mean"] <= summary["truth_distance_rms"] <= summary["truth_distance_max"], \
+                (name, method)
 
 
 def test_pictures_and_summary_are_written(report):

@@ -114,9 +114,82 @@ def test_open_and_non_manifold_meshes_are_not_closed(cloth, non_manifold_fin, tw
 
 def test_ground_truth_distance_of_a_shifted_sequence(icosphere):
     truth = rigid_sequence(icosphere.positions, 4, 9)
-    worst, mean = measures.ground_truth_distance(truth + [0.0, 0.6, 0.8], truth, 4.0)
+    worst, mean, rms = measures.ground_truth_distance(truth + [0.0, 0.6, 0.8], truth, 4.0)
     np.testing.assert_allclose(worst, 0.25)
     np.testing.assert_allclose(mean, 0.25)
+    np.testing.assert_allclose(rms, 0.25)
+
+
+def test_rms_distance_to_truth_weighs_the_far_vertices_more():
+    truth = np.zeros((2, 2, 3))
+    frames = truth.copy()
+    frames[0, 0, 0], frames[1, 1, 1] = 3.0, 4.0             # frame 0: distances 3, 0; frame 1: 0, 4
+    worst, mean, rms = measures.ground_truth_distance(frames, truth, 2.0)
+    np.testing.assert_allclose(worst, [1.5, 2.0])
+    np.testing.assert_allclose(mean, [0.75, 1.0])
+    np.testing.assert_allclose(rms, [np.sqrt(4.5) / 2, np.sqrt(8.0) / 2])
+    np.testing.assert_allclose(np.sqrt(np.mean(rms**2)), np.sqrt((9 + 16) / 4) / 2)   # the sequence's RMS
+
+
+def trajectory(xs):
+    """(F, 1, 3): one vertex moving along x through the positions xs."""
+    return np.array([[[x, 0.0, 0.0]] for x in xs], dtype=np.float64)
+
+
+def segment(lengths):
+    """(F, 2, 3): an edge from the origin along x of each length."""
+    return np.array([[[0.0, 0.0, 0.0], [length, 0.0, 0.0]] for length in lengths], dtype=np.float64)
+
+
+def test_cycle_padding_continues_round_the_cycle():
+    values = np.arange(4)
+    np.testing.assert_array_equal(measures.cycle_padded(values), [0, 1, 2, 3, 0])
+    np.testing.assert_array_equal(measures.cycle_padded(values, before=1, after=1), [3, 0, 1, 2, 3, 0])
+    with pytest.raises(ValueError, match="before"):
+        measures.cycle_padded(values, before=5)
+
+
+def test_closed_interpolation_runs_from_the_last_key_back_to_the_first():
+    interpolated = measures.interpolate_between_keys([0.0, 4.0, 2.0], [0, 2, 4], period=6)
+    np.testing.assert_allclose(interpolated, [0, 2, 4, 3, 2, 1])
+
+
+def test_closed_second_differences_wrap_round_the_seam():
+    frames = trajectory([0.0, 1.0, 3.0, 6.0])             # followed by frame 0 again
+    differences = measures.second_differences(frames, 1.0, closed=True)
+    np.testing.assert_allclose(differences[:, 0], [7.0, 1.0, 1.0, 9.0])   # 1 - 0 + 6, 3 - 2 + 0, 6 - 6 + 1, 0 - 12 + 3
+    mean, worst = measures.smoothness(frames, 2.0, closed=True)
+    np.testing.assert_allclose(worst, [3.5, 0.5, 0.5, 4.5])                # no frame without neighbours
+    np.testing.assert_allclose(mean, worst)
+
+
+def test_every_key_of_a_cycle_has_a_jump():
+    frames = trajectory([0.0, 1.0, 3.0, 6.0])
+    np.testing.assert_allclose(measures.keyframe_jumps(frames, [0, 2], 1.0, closed=True), [7.0, 1.0])
+    assert measures.keyframe_jumps(frames, [0, 1, 3], 1.0).shape == (1,)   # open: interior keys only
+
+
+def test_closed_length_deviation_measures_the_seam_against_last_and_first_key():
+    keys = segment([1.0, 3.0])                            # key frames 0 and 2 of 4: 1 -> 3 -> 1
+    frames = segment([1.0, 2.0, 3.0, 3.0])                # the linear lengths are 1, 2, 3, 2
+    worst, mean = measures.length_deviation(frames, keys, [0, 2], np.array([[0, 1]]), closed=True)
+    np.testing.assert_allclose(worst, [0.0, 0.0, 0.0, 0.5])
+    np.testing.assert_allclose(mean, worst)
+
+
+def test_closed_volume_change_measures_the_seam_against_last_and_first_key():
+    cube = procedural_meshes.cube()
+    triangles = cube.topology().triangles
+    keys = np.stack([cube.positions, 2.0 * cube.positions])          # volumes 1 and 8
+    frames = np.stack([cube.positions, 2.0 * cube.positions, 2.0 * cube.positions])
+    change = measures.volume_change(frames, keys, [0, 1], triangles, closed=True)
+    np.testing.assert_allclose(change, [0.0, 0.0, abs(8.0 - 4.5) / 4.5], atol=1e-12)   # frame 2: halfway 8 -> 1
+
+
+def test_closed_keyframe_error_has_one_entry_per_key():
+    frames = trajectory([0.0, 1.0, 3.0, 6.0])
+    error = measures.keyframe_error(frames, trajectory([0.0, 2.0]), [0, 2], 0.5, closed=True)
+    np.testing.assert_allclose(error, [0.0, 2.0])
 
 
 @pytest.mark.parametrize("call, message", [
@@ -131,6 +204,9 @@ def test_ground_truth_distance_of_a_shifted_sequence(icosphere):
     (lambda f, k, e: measures.keyframe_error(np.where(np.ones_like(f, bool), np.nan, f), k, [0, 2], 1.0), "NaN"),
     (lambda f, k, e: measures.ground_truth_distance(f, f[:2], 1.0), "shape of frames"),
     (lambda f, k, e: measures.interpolate_between_keys(k, [0, 1, 2]), "2 key values for 3 key frames"),
+    (lambda f, k, e: measures.interpolate_between_keys(k, [0, 3], period=3), "below 3"),
+    (lambda f, k, e: measures.length_deviation(f, k, [0, 3], e, closed=True), "key_frames must increase"),
+    (lambda f, k, e: measures.keyframe_jumps(f, [1, 2], 1.0, closed=True), "key_frames must increase"),
 ])
 def test_bad_input_names_the_problem(icosphere, call, message):
     frames = rigid_sequence(icosphere.positions, 3, 1)
