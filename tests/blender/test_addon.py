@@ -3,10 +3,14 @@
 with the add-on installed from its zip, and checks what the script reports."""
 
 import json
+import pathlib
 import shutil
+import subprocess
 
 import numpy as np
 import pytest
+
+REPOSITORY = pathlib.Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -98,3 +102,22 @@ def test_live_preview_on_the_horse_shows_the_solver_shape(blender, tmp_path):
     print(f"horse live preview: {result}")
     assert result["vertices"] == 8431 and result["keyframes"] == 11 and result["updates"] == 40
     assert result["preview_error"] < 1e-6, result  # float32 storage of the key
+
+
+def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
+    """Through Keyframes in the add-on and --through on the command line, same keys, order, count and spacing."""
+    blender("addon_matches_cli.py", "--out", tmp_path / "match.json", "--dir", tmp_path)
+    result = json.loads((tmp_path / "match.json").read_text())
+    keys = [tmp_path / f"{name}.obj" for name in result["keys"]]
+    out = tmp_path / "cli"
+    process = subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, keys), "--through", *result["order"],
+                              "--closed", "--frames", str(result["count"]), "--spacing", "shape", "--mode", "fast",
+                              "--format", "npz", "-o", str(out)],
+                             env={"PYTHONPATH": str(REPOSITORY / "python"), "PATH": "/usr/bin:/bin"},
+                             capture_output=True, text=True, timeout=300)
+    assert process.returncode == 0, process.stderr
+    addon = np.load(tmp_path / "addon_frames.npy")
+    with np.load(out / "frames.npz") as data:
+        cli = data["frames"]
+    assert addon.shape == cli.shape == (20, addon.shape[1], 3)
+    assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max()   # float32 shape keys

@@ -79,3 +79,26 @@ def test_keyframes_of_another_mesh_are_refused(keyframe_files, tmp_path):
     result = run_cli(*keyframe_files, other, "--through", "straight", "half", "-o", tmp_path / "x", cwd=tmp_path)
     assert result.returncode == 2
     assert "share one connectivity" in result.stderr
+
+
+@pytest.mark.parametrize("spacing", ["parameter", "arc-length", "shape"])
+def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path, spacing):
+    out = tmp_path / spacing
+    result = run_cli(*keyframe_files, "--through", "half", "straight", "most", "--closed", "--frames", "10",
+                     "--spacing", spacing, "--format", "npz", "--mode", "fast", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    from shape_manifold import cli, sampling
+    topology, keyframes, _, _ = cli.read_keyframes(sm, keyframe_files)
+    manifold = sm.ShapeManifold(topology, keyframes)
+    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
+    weights = sampling.sequence_weights(manifold, sequence, frames=10, spacing=getattr(sm.PathSpacing, cli.SPACINGS[spacing]))
+    expected, _ = manifold.sample_weights(weights)
+    with np.load(out / "frames.npz") as data:
+        np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
+
+
+def test_a_path_leaving_the_domain_is_reported(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--path", "0,0", "50,50", "--frames", "4", "--mode", "fast",
+                     "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "path samples lie outside the domain" in result.stderr

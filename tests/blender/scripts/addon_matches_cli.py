@@ -1,0 +1,35 @@
+"""The add-on's Through Keyframes bake, the Python API of the package and the command line make the same
+frames from the same keys in the same order. Writes the twisted bar's shape keys as OBJ files for the
+command line (run by the test outside Blender) and the baked frames as .npy.
+
+    blender -b --factory-startup --python-exit-code 1 --python addon_matches_cli.py -- --out R.json --dir DIR
+"""
+
+import pathlib
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import common  # noqa: E402
+
+args = common.arguments(("--dir", {"required": True}))
+obj = common.new_example("twisted_bar")
+from shape_manifold_addon import api, blender_mesh, native  # noqa: E402
+
+sm = native.module()   # the add-on's bundled package
+
+ORDER = ["Twist 270", "Basis", "Bend 90", "Twist Bend"]
+folder = pathlib.Path(args.dir)
+folder.mkdir(parents=True, exist_ok=True)
+corners, sizes = blender_mesh.polygons(obj.data)
+for block in obj.data.shape_keys.key_blocks:
+    sm.write_obj(str(folder / f"{block.name}.obj"), common.key_coordinates(obj, block.name).astype(np.float64),
+                 corners, sizes)
+
+api.build(obj)
+api.path_through_keyframes(obj, ORDER, closed=True)
+count, _ = api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST')
+baked = np.stack([blender_mesh.key_positions(obj.data.shape_keys.key_blocks[name]) for name in api.baked_key_names(obj)])
+np.save(folder / "addon_frames.npy", baked)
+common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4])

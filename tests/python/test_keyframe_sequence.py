@@ -1,0 +1,129 @@
+"""Keyframes in order (KeyframeSequence through ShapeManifold.sample_weights): each in-between is made
+from the two keys around it and their neighbours in the order, whatever the domain layout; placement
+follows the same keys; the frames never leave the keys' shapes for the domain's outline."""
+
+import numpy as np
+import pytest
+
+import procedural_meshes as pm
+import shape_manifold as sm
+from shape_manifold import sampling
+
+SEGMENTS = 10
+TWISTS = (0, 60, 150, 240, 330, 400)
+
+
+@pytest.fixture(scope="module")
+def bar():
+    """(topology, keyframes (6, #V, 3)): a bar twisting further at every key, travelling along y."""
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    topology = sm.MeshTopology.from_polygons((SEGMENTS + 1) * 4, triangles.ravel(), np.full(len(triangles), 3))
+    keys = np.stack([pm.twisted_bar(SEGMENTS, degrees) + [0.0, 0.7 * k * k, 0.0] for k, degrees in enumerate(TWISTS)])
+    return topology, keys
+
+
+def sequence_frames(topology, keys, order, closed, keyframe_points=None, steps=6):
+    manifold = sm.ShapeManifold(topology, keys, sm.ShapeManifoldOptions(), keyframe_points)
+    sequence = sm.KeyframeSequence(len(keys), order, closed)
+    weights = sampling.sequence_weights(manifold, sequence, frames_per_segment=steps)
+    frames, _ = manifold.sample_weights(weights)
+    return manifold, weights, frames
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_frames_do_not_depend_on_the_layout(bar, closed):
+    topology, keys = bar
+    order = [0, 2, 1, 3, 5, 4]
+    _, _, computed = sequence_frames(topology, keys, order, closed)
+    for seed in range(3):
+        points = np.random.default_rng(seed).normal(size=(len(keys), 2))
+        _, _, shuffled = sequence_frames(topology, keys, order, closed, points)
+        np.testing.assert_allclose(shuffled, computed, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_between_two_keys_only_they_and_their_neighbours_in_the_order_count(bar, closed):
+    """Replacing a key that is not a neighbour of a segment's keys leaves that segment's frames as they were."""
+    topology, keys = bar
+    order, steps = [0, 1, 2, 3, 4, 5], 6
+    _, weights, frames = sequence_frames(topology, keys, order, closed, steps=steps)
+    changed = keys.copy()
+    changed[3] = pm.twisted_bar(SEGMENTS, 10) + [0.0, 40.0, 3.0]   # far from every other key
+    _, _, other = sequence_frames(topology, changed, order, closed, steps=steps)
+    segment_0 = slice(0, steps + 1)   # keys 0 -> 1: neighbours 5 (closed) or none (open) and 2
+    assert np.all(weights[segment_0, 3] == 0.0) and np.all(weights[segment_0, 4] == 0.0)
+    np.testing.assert_allclose(other[segment_0], frames[segment_0], rtol=0, atol=1e-12)
+    assert np.abs(other[2 * steps + 1] - frames[2 * steps + 1]).max() > 1e-3   # segment 2 -> 3 does change
+
+
+def test_placement_follows_the_c2_curve_of_the_neighbouring_keys(bar):
+    """The rigid fit onto the vertex blend maps centroid to centroid, so each frame's centroid is the
+    sequence's blend of its keys' centroids: a smooth journey, never an average of far keys' places."""
+    topology, keys = bar
+    _, weights, frames = sequence_frames(topology, keys, list(range(len(keys))), False, steps=12)
+    np.testing.assert_allclose(frames.mean(axis=1), weights @ keys.mean(axis=1), rtol=0, atol=1e-9)
+    far = np.abs(np.arange(len(keys))[None, :] - np.arange(len(weights))[:, None] / 12.0) > 2.0
+    assert np.all(weights[far] == 0.0)   # no frame's place draws on a key more than two steps away
+
+
+def test_keys_are_frames_exactly_and_the_frames_never_stand_still(bar):
+    """A path through keys on the rim of the domain is snapped to its outline in places; the sequence's
+    frames are the keys at the keys and move evenly in between."""
+    topology, keys = bar
+    order, steps = [0, 1, 2, 3, 4, 5], 8
+    manifold, _, frames = sequence_frames(topology, keys, order, False, steps=steps)
+    diagonal = sm.bounding_box_diagonal(keys.reshape(-1, 3))
+    for i, key in enumerate(order):
+        assert np.abs(frames[i * steps] - keys[key]).max() <= 1e-9 * diagonal
+    step = np.linalg.norm(np.diff(frames, axis=0), axis=2).max(axis=1)
+    assert step.min() > 0.1 * np.median(step)
+    domain_path = sm.InterpolatingSpline(manifold.keyframe_points[order]).sample_per_segment(steps)
+    assert sampling.samples_outside(manifold, domain_path) > 0   # what the domain path would have done
+
+
+def test_shape_change_spacing_gives_even_motion_over_uneven_key_gaps(bar):
+    topology, keys = bar
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))))
+    metric = manifold.shape_metric
+    even = manifold.sequence_parameters(sequence, 41, sm.PathSpacing.ShapeChange)
+    fine = np.linspace(0.0, sequence.segment_count, 4001)
+    fine_weights = sequence.weights_along(fine)
+    steps = np.diff(fine_weights, axis=0)
+    length = np.concatenate([[0.0], np.cumsum(np.sqrt(np.einsum("ij,jk,ik->i", steps, metric, steps)))])
+    gaps = np.diff(np.interp(even, fine, length))
+    np.testing.assert_allclose(gaps, gaps.mean(), rtol=0.01)
+    uniform = np.diff(np.interp(manifold.sequence_parameters(sequence, 41, sm.PathSpacing.Parameter), fine, length))
+    assert uniform.max() / uniform.min() > 1.5   # the key gaps are uneven, so uniform steps are not
+
+
+def test_free_paths_can_be_spaced_by_shape_change(bar):
+    topology, keys = bar
+    manifold = sm.ShapeManifold(topology, keys)
+    path = sm.InterpolatingSpline(0.5 * manifold.keyframe_points[[0, 2, 4]])
+    parameters = manifold.path_parameters(path, 9, sm.PathSpacing.ShapeChange)
+    assert parameters[0] == 0.0 and parameters[-1] == path.segment_count and np.all(np.diff(parameters) > 0)
+    with pytest.raises(ValueError, match="ShapeChange"):
+        path.sample(9, sm.PathSpacing.ShapeChange)
+
+
+@pytest.mark.parametrize("order, closed, message", [
+    ([0], False, "at least 2 keys"),
+    ([0, 0, 1], False, "same keyframe"),
+    ([0, 9], False, "outside"),
+    ([0, 1, 0], True, "do not repeat"),
+])
+def test_bad_orders_are_refused_by_name(order, closed, message):
+    with pytest.raises(ValueError, match=message):
+        sm.KeyframeSequence(6, order, closed)
+
+
+def test_weights_must_fit_the_manifold(bar):
+    topology, keys = bar
+    manifold = sm.ShapeManifold(topology, keys)
+    with pytest.raises(ValueError, match="n"):
+        manifold.sample_weights(np.ones((2, 5)) / 5)
+    with pytest.raises(ValueError, match="NaN"):
+        manifold.sample_weights(np.full((1, 6), np.nan))
+    with pytest.raises(ValueError, match="keyframes"):
+        manifold.sequence_parameters(sm.KeyframeSequence(4, [0, 1]), 5)
