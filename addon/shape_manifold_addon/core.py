@@ -37,6 +37,7 @@ class Entry:
         self.control_triangles = np.asarray(manifold.control_triangles, dtype=np.int64)
         self.frame_points = None
         self.samples_outside = 0   # frames of the last free path sampled outside the domain (shown at its outline)
+        self.path_outside = False  # the drawn free path leaves the domain
         self.picture_icon = 0
         self.picture_name = None
         self.message = ""
@@ -266,6 +267,14 @@ def build(obj, force=False):
     _entries[obj.name] = entry
     update_picture(obj)
     return entry
+
+
+def outside_warning(entry):
+    """A sentence for the artist when the free path leaves the domain (frames there show its outline), else None."""
+    if not entry.path_outside:
+        return None
+    return ("Part of the path lies outside the domain: frames there show the shape at its edge. Keep the path "
+            "inside, or use Through Keyframes.")
 
 
 def fold_warning(entry):
@@ -602,10 +611,14 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
     settings = settings_of(obj)
     path = path_array(obj)
     curve = marker = None
+    entry.path_outside = False
     if len(path) > 0:
         try:
             curve = path_drawing(obj, entry)
             marker = position_weights(obj, entry)[1]
+            if len(settings.path_keys) == 0:
+                from shape_manifold import sampling
+                entry.path_outside = sampling.samples_outside(entry.manifold, curve) > 0
         except Exception:  # a picture must never fail an operator
             curve = marker = None
     items = {item.name: item for item in settings.keyframes}

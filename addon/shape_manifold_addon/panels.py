@@ -131,9 +131,9 @@ class VIEW3D_PT_shape_manifold_domain(_SubPanel, bpy.types.Panel):
             layout.template_icon(icon_value=entry.picture_icon, scale=scale)
         if entry.message:
             _wrapped(layout.column(align=True), entry.message, context.region.width, icon='ERROR')
-        warning = core.fold_warning(entry)
-        if warning:
-            _wrapped(layout.column(align=True), warning, context.region.width, icon='ERROR')
+        for warning in (core.fold_warning(entry), core.outside_warning(entry)):
+            if warning:
+                _wrapped(layout.column(align=True), warning, context.region.width, icon='ERROR')
         row = layout.row(align=True)
         row.operator("object.shape_manifold_reset_layout", icon='LOOP_BACK')
         row.operator("object.shape_manifold_save_picture", text="", icon='IMAGE_DATA')

@@ -159,5 +159,10 @@ assert core.fold_warning(core.current_entry(bar)) is not None
 api.build(bar, relax_layout=True)
 assert "folds over itself" not in " ".join(draw_all(bar))
 assert core.fold_warning(core.current_entry(bar)) is None
+# A free path that leaves the domain is pointed out; a path through keyframes is not (it never uses the domain).
+api.set_path(bar, [(0.0, 0.0), (50.0, 50.0)])
+assert "outside the domain" in " ".join(draw_all(bar))
+api.path_through_keyframes(bar)
+assert "outside the domain" not in " ".join(draw_all(bar))
 common.write_result(args.out, labels=labels_after, points=state.path_points().tolist())
 print("PANEL_AND_PATH_STATE_OK")
