@@ -16,8 +16,8 @@ INTERPOLATION_MODES = (
     ('PROGRESSIVE', "Progressive", "The paper's progressive interpolation (smoother, keyframes nearly reproduced)"),
 )
 RECONSTRUCTION_MODES = (
-    ('AUTO', "Automatic", "Accurate up to 10,000 vertices, fast above (accurate takes minutes per frame "
-     "on large meshes)"),
+    ('AUTO', "Automatic", "Accurate up to 2,000 vertices, fast above (accurate takes seconds to minutes per "
+     "frame on large meshes)"),
     ('ACCURATE', "Accurate", "Refine every frame on the shell energy (slower, best quality)"),
     ('FAST', "Fast", "The live preview's solver (quick)"),
 )

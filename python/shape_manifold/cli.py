@@ -47,7 +47,7 @@ def parse_arguments(argv):
     parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
     parser.add_argument("--mode", choices=["auto", "fast", "accurate"], default="auto",
                         help="reconstruction: accurate, fast, or auto (default: accurate up to "
-                             "10,000 vertices, fast above, where accurate takes minutes per frame)")
+                             "2,000 vertices, fast above, where accurate takes seconds to minutes per frame)")
     parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")

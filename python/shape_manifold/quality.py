@@ -1,14 +1,16 @@
 """The reconstruction mode a bake gets when the user leaves the choice to the tool.
 
-Accurate mode (Levenberg-Marquardt on the shell energy after the fast solve) costs about half a second
-per frame per thousand vertices on blends of the shared pose sets and grows faster than linearly: lion
-(5,000 vertices) 2.3 s per frame, horse (8,431) 4.4 s, face (29,299) 109 s. Above the limit a 120-frame
-bake would take hours, so automatic mode falls back to fast mode there, the live preview's solver.
+Accurate mode (Levenberg-Marquardt on the shell energy after the fast solve) costs seconds a frame from a
+few thousand vertices on and grows faster than linearly (the README's figures), and on captured motion
+it brings the frames no closer to the true in-betweens than fast mode does: it lowers the energy against
+the blended features, which no real pose matches exactly. So automatic mode keeps it for small meshes,
+where it is cheap and removes the fast solve's small length errors, and uses fast mode, the live
+preview's solver, above.
 """
 
 from shape_manifold._native import ReconstructionMode
 
-ACCURATE_VERTEX_LIMIT = 10_000
+ACCURATE_VERTEX_LIMIT = 2_000
 """Meshes with at most this many vertices are baked in accurate mode by automatic choice."""
 
 
