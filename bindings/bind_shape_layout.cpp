@@ -14,11 +14,14 @@
 namespace shape_manifold::bindings {
 namespace {
 
-LayoutOptions make_options(LayoutMethod method, int neighbours, double regularization) {
+LayoutOptions make_options(LayoutMethod method, int neighbours, double regularization, std::vector<int> order,
+                           bool closed) {
   LayoutOptions options;
   options.method = method;
   options.neighbours = neighbours;
   options.regularization = regularization;
+  options.order = std::move(order);
+  options.closed = closed;
   return options;
 }
 
@@ -61,7 +64,10 @@ void bind_method(py::module_& module) {
   py::enum_<LayoutMethod>(module, "LayoutMethod", "Dimension reduction placing the keyframes in the plane.")
       .value("LLE", LayoutMethod::LLE, "locally linear embedding, the paper's choice (eqs (1)-(2))")
       .value("Isomap", LayoutMethod::Isomap, "geodesic distances in the neighbour graph, then classical MDS")
-      .value("LTSA", LayoutMethod::LTSA, "local tangent space alignment");
+      .value("LTSA", LayoutMethod::LTSA, "local tangent space alignment")
+      .value("Sequence", LayoutMethod::Sequence,
+             "keyframes in LayoutOptions.order at equal steps round a circle (closed) or along three quarters of it: a "
+             "sequence through them runs along the domain's rim in order");
 }
 
 void bind_options(py::module_& module) {
@@ -69,6 +75,7 @@ void bind_options(py::module_& module) {
   py::class_<LayoutOptions>(module, "LayoutOptions", "Settings of compute_layout().")
       .def(py::init(&make_options), py::kw_only(), py::arg("method") = defaults.method,
            py::arg("neighbours") = defaults.neighbours, py::arg("regularization") = defaults.regularization,
+           py::arg("order") = defaults.order, py::arg("closed") = defaults.closed,
            "Options from keywords; every field defaults to the core's default.")
       .def_readwrite("method", &LayoutOptions::method, "LayoutMethod: LLE (the paper's), Isomap or LTSA")
       .def_readwrite("neighbours", &LayoutOptions::neighbours,
@@ -76,6 +83,9 @@ void bind_options(py::module_& module) {
                      "grown until the neighbour graph is connected")
       .def_readwrite("regularization", &LayoutOptions::regularization,
                      "LLE: fraction of its trace added to each local Gram matrix's diagonal")
+      .def_readwrite("order", &LayoutOptions::order,
+                     "Sequence: keyframe indices in visiting order, each exactly once (empty: index order)")
+      .def_readwrite("closed", &LayoutOptions::closed, "Sequence: the order closes into a cycle (a full circle)")
       .def("__repr__", &options_repr);
 }
 

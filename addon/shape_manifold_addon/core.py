@@ -157,15 +157,29 @@ def _settings_key(obj, names):
     settings = settings_of(obj)
     overrides = tuple((item.name, round(item.point[0], 12), round(item.point[1], 12))
                       for item in settings.keyframes if item.override and item.name in names)
-    return (tuple(names), settings.layout_method, settings.neighbours, settings.relax_layout, settings.interpolation,
-            settings.progressive_steps, settings.domain_tessellation, overrides, len(obj.data.vertices))
+    return (tuple(names), settings.layout_method, _layout_order(settings, names), settings.neighbours,
+            settings.relax_layout, settings.interpolation, settings.progressive_steps, settings.domain_tessellation,
+            overrides, len(obj.data.vertices))
 
 
-def _options(sm, settings, vertex_count):
-    method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA}
+def _layout_order(settings, names):
+    """(order, closed) of a Keyframe Order layout: the path's keyframes when it visits each keyframe once,
+    else the list order; () for the other layouts."""
+    if settings.layout_method != 'SEQUENCE':
+        return ()
+    visits = [item.name for item in settings.path_keys]
+    order = visits if sorted(visits) == sorted(names) else list(names)
+    return tuple(names.index(name) for name in order), settings.path_closed
+
+
+def _options(sm, settings, names, vertex_count):
+    method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA,
+              'SEQUENCE': sm.LayoutMethod.Sequence}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
+    order, closed = _layout_order(settings, names) or ((), False)
     return sm.ShapeManifoldOptions(
-        layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours),
+        layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours,
+                                order=list(order), closed=closed),
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
@@ -246,7 +260,7 @@ def build(obj, force=False):
             and entry.reconstruction == settings.reconstruction):
         return entry
     topology = _topology(sm, obj, keyframes, corners, sizes, names)
-    options = _options(sm, settings, len(obj.data.vertices))
+    options = _options(sm, settings, names, len(obj.data.vertices))
     items = {item.name: item for item in settings.keyframes}
     overridden = [name in items and items[name].override for name in names]
     points = None
@@ -346,33 +360,47 @@ def set_path(obj, points, closed=None):
     unchanged = np.array_equal(points, path_array(obj)) and (closed is None or bool(closed) == settings.path_closed)
     if not unchanged:
         settings.path_keys.clear()
+    _store_path(settings, points, closed)
+    update_picture(obj)
+
+
+def _store_path(settings, points, closed):
     settings.path_points.clear()
     for point in points:
         settings.path_points.add().co = (float(point[0]), float(point[1]))
     if closed is not None:
         settings.path_closed = bool(closed)
-    update_picture(obj)
 
 
 def path_through_keyframes(obj, names=None, closed=False):
     """Sets the path through the named keyframes in order (default: all, in key order): its frames blend
-    only consecutive keys and their neighbours in that order."""
+    only consecutive keys and their neighbours in that order. A Keyframe Order layout follows the path."""
     entry = build(obj)
     names = list(entry.names if names is None else names)
     unknown = [name for name in names if name not in entry.names]
     if unknown:
         raise UserError(f"Not keyframes: {', '.join(repr(n) for n in unknown)}")
-    sm = _native()
     try:
-        sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
+        _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
     except ValueError as error:
         raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {error}") from None
-    set_path(obj, entry.keyframe_points[[entry.names.index(name) for name in names]], closed)
     settings = settings_of(obj)
+    before = ([item.name for item in settings.path_keys], settings.path_closed)
+    _store_visits(settings, names, closed)
+    try:
+        entry = build(obj)   # a Keyframe Order layout is drawn anew for this order
+    except UserError:
+        _store_visits(settings, *before)
+        raise
+    _store_path(settings, entry.keyframe_points[[entry.names.index(name) for name in names]], closed)
+    update_picture(obj)
+
+
+def _store_visits(settings, names, closed):
     settings.path_keys.clear()
     for name in names:
         settings.path_keys.add().name = name
-    update_picture(obj)
+    settings.path_closed = bool(closed)
 
 
 def spline(obj):

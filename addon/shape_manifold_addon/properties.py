@@ -10,6 +10,8 @@ LAYOUT_METHODS = (
     ('LLE', "LLE", "Locally linear embedding (the paper's choice)"),
     ('ISOMAP', "Isomap", "Geodesic distances in the neighbour graph, then classical MDS"),
     ('LTSA', "LTSA", "Local tangent space alignment"),
+    ('SEQUENCE', "Keyframe Order", "The keyframes round a circle (Closed Path) or along an arc, in the order of "
+     "the path through them (else of the list): a path through keyframes runs along the domain's rim"),
 )
 INTERPOLATION_MODES = (
     ('EXACT', "Exact", "The domain passes exactly through every keyframe"),

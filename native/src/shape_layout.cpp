@@ -257,6 +257,8 @@ Points2 embedding(const MatrixXd& distances, const LayoutOptions& options) {
       return classical_mds(graph_distances(distances, neighbours));
     case LayoutMethod::LTSA:
       return bottom_coordinates(tangent_alignment(squared, neighbours));
+    case LayoutMethod::Sequence:  // placed by sequence_points(), never embedded
+      break;
   }
   throw std::invalid_argument("LayoutOptions.method is not a LayoutMethod");
 }
@@ -321,6 +323,30 @@ std::optional<std::pair<Eigen::Index, Eigen::Index>> coincident_pair(const Point
   return std::nullopt;
 }
 
+/// The Sequence method's points (see compute_layout()).
+Points2 sequence_points(Eigen::Index n, std::vector<int> order, bool closed) {
+  if (order.empty()) {
+    for (int i = 0; i < n; ++i) order.push_back(i);
+  }
+  std::vector<bool> seen(static_cast<std::size_t>(n), false);
+  for (int key : order) {
+    if (key < 0 || key >= n || seen[static_cast<std::size_t>(key)] || static_cast<Eigen::Index>(order.size()) != n) {
+      throw std::invalid_argument("a Sequence layout needs an order listing each of the " + std::to_string(n) +
+                                  " keyframes exactly once (a key visited twice or not at all has no single place)");
+    }
+    seen[static_cast<std::size_t>(key)] = true;
+  }
+  constexpr double kPi = 3.14159265358979323846;
+  const double step = closed ? 2.0 * kPi / static_cast<double>(n) : 1.5 * kPi / static_cast<double>(n - 1);
+  Points2 points(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double angle = step * static_cast<double>(i);
+    points.row(order[static_cast<std::size_t>(i)]) << std::cos(angle), std::sin(angle);
+  }
+  points.rowwise() -= points.colwise().mean();
+  return points;
+}
+
 }  // namespace
 
 Points2 compute_layout(const Eigen::Ref<const RowMatrix>& features, const LayoutOptions& options) {
@@ -329,6 +355,7 @@ Points2 compute_layout(const Eigen::Ref<const RowMatrix>& features, const Layout
   const RowMatrix scaled = rescaled(features);
   const MatrixXd distances = pairwise_distances(scaled);
   require_distinct(distances, scaled);
+  if (options.method == LayoutMethod::Sequence) return sequence_points(features.rows(), options.order, options.closed);
   // PCA of the features: the fallback, and the test of whether any layout can be triangulated. (The
   // whitened LLE and LTSA embeddings never lie on a line, even for keyframes that do.)
   const Points2 principal = classical_mds(distances);

@@ -495,6 +495,8 @@ class LayoutMethod:
     """1: geodesic distances in the neighbour graph, then classical MDS."""
     LTSA: ClassVar[LayoutMethod]
     """2: local tangent space alignment."""
+    Sequence: ClassVar[LayoutMethod]
+    """3: keyframes in LayoutOptions.order at equal steps round a circle (closed) or three quarters of it."""
     __members__: ClassVar[dict[str, LayoutMethod]]
 
     def __init__(self, value: int) -> None:
@@ -518,8 +520,13 @@ class LayoutOptions:
     for LTSA) and grown until the neighbour graph is connected. Negative values are refused."""
     regularization: float
     """LLE: fraction of its trace added to each local Gram matrix's diagonal (finite, >= 0)."""
+    order: list[int]
+    """Sequence: keyframe indices in visiting order, each exactly once (empty: index order)."""
+    closed: bool
+    """Sequence: the order closes into a cycle (a full circle) rather than an open arc."""
 
-    def __init__(self, *, method: LayoutMethod = ..., neighbours: int = 0, regularization: float = 1e-3) -> None:
+    def __init__(self, *, method: LayoutMethod = ..., neighbours: int = 0, regularization: float = 1e-3,
+                 order: list[int] = ..., closed: bool = False) -> None:
         """Options from keywords; each omitted field keeps the core's default (LayoutOptions in shape_layout.h)."""
 
 def compute_layout(features: npt.ArrayLike, options: LayoutOptions = ...) -> _Float64Array:

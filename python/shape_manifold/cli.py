@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 MESH_SUFFIXES = (".obj", ".off", ".ply")
+LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
 
 
@@ -38,7 +39,10 @@ def parse_arguments(argv):
                         help="frames in equal steps of the path parameter (default: each segment between two keys or "
                              "points gets the same number), of the drawn path's arc length, or of shape change "
                              "(equal keyframe gaps give even motion)")
-    parser.add_argument("--layout", choices=["lle", "isomap", "ltsa"], default="lle", help="keyframe layout (default lle)")
+    parser.add_argument("--layout", choices=list(LAYOUTS), default="lle",
+                        help="keyframe layout (default lle, the paper's); sequence: the keyframes round a circle "
+                             "(--closed) or an arc in the order of --through (or of the files), so that the "
+                             "sequence runs along the domain's rim")
     parser.add_argument("--raw-layout", action="store_true",
                         help="keep the raw layout as the paper draws it (default: relaxed where its domain folds)")
     parser.add_argument("--neighbours", type=positive_int, default=0, help="layout neighbours k (default ceil(n/2))")
@@ -100,11 +104,12 @@ def read_keyframes(sm, paths):
     return topology, np.stack(keyframes), corners, sizes
 
 
-def manifold_options(sm, args, mode):
-    layout = {"lle": sm.LayoutMethod.LLE, "isomap": sm.LayoutMethod.Isomap, "ltsa": sm.LayoutMethod.LTSA}[args.layout]
+def manifold_options(sm, args, mode, names):
+    layout = getattr(sm.LayoutMethod, LAYOUTS[args.layout])
+    order = keyframe_order(names, args.through) if args.through and args.layout == "sequence" else []
     interpolation = sm.InterpolationMode.Exact if args.interpolation == "exact" else sm.InterpolationMode.Progressive
     return sm.ShapeManifoldOptions(
-        layout=sm.LayoutOptions(method=layout, neighbours=args.neighbours),
+        layout=sm.LayoutOptions(method=layout, neighbours=args.neighbours, order=order, closed=args.closed),
         relax_layout=not args.raw_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation, progressive_steps=args.steps),
         reconstruction=sm.ReconstructionOptions(mode=mode))
@@ -178,7 +183,7 @@ def main(argv=None):
         mode = sm.reconstruction_mode(args.mode, topology.vertex_count)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
-        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode))
+        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
         weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
         frames = reconstruct_with_progress(manifold, weights, args.threads)
         written = write_frames(sm, frames, corners, sizes, args)

@@ -312,3 +312,54 @@ TEST(LayoutTest, ExtremeFeatureScalesGiveTheSameLayout) {
 
 }  // namespace
 }  // namespace shape_manifold
+
+namespace shape_manifold::test {
+namespace {
+
+// The Sequence layout puts the keys on a circle in their visiting order at equal chords, turning the same
+// way at every key (closed: the last chord back to the first key is as long as the others).
+TEST(SequenceLayoutTest, PlacesTheKeysInTheirOrderAtEqualStepsOfACircle) {
+  const RowMatrix features = gaussian(7, 12, 4);
+  for (bool closed : {false, true}) {
+    LayoutOptions options;
+    options.method = LayoutMethod::Sequence;
+    options.order = {3, 0, 6, 2, 5, 1, 4};
+    options.closed = closed;
+    const Points2 points = compute_layout(features, options);
+    ASSERT_EQ(points.rows(), 7);
+    EXPECT_LT(points.colwise().mean().norm(), 1e-12);
+    std::vector<int> walk = options.order;
+    if (closed) walk.push_back(walk.front());
+    const double chord = (points.row(walk[1]) - points.row(walk[0])).norm();
+    for (std::size_t i = 0; i + 1 < walk.size(); ++i) {
+      const Eigen::RowVector2d a = points.row(walk[i]), b = points.row(walk[i + 1]);
+      EXPECT_NEAR((b - a).norm(), chord, 1e-12) << "chord " << i;
+      if (i + 2 < walk.size()) {
+        const Eigen::RowVector2d c = points.row(walk[i + 2]);
+        EXPECT_GT((b - a).x() * (c - b).y() - (b - a).y() * (c - b).x(), 0.0) << "turns left at " << i + 1;
+      }
+    }
+    EXPECT_NEAR(chord, closed ? 2.0 * std::sin(3.14159265358979323846 / 7) : 2.0 * std::sin(0.125 * 3.14159265358979323846),
+                1e-12);
+  }
+}
+
+TEST(SequenceLayoutTest, AnEmptyOrderIsTheIndexOrder) {
+  LayoutOptions options;
+  options.method = LayoutMethod::Sequence;
+  const Points2 implicit = compute_layout(gaussian(5, 8, 2), options);
+  options.order = {0, 1, 2, 3, 4};
+  EXPECT_EQ(compute_layout(gaussian(5, 8, 2), options), implicit);
+}
+
+TEST(SequenceLayoutTest, AnOrderMissingOrRepeatingAKeyframeIsRefused) {
+  LayoutOptions options;
+  options.method = LayoutMethod::Sequence;
+  for (const std::vector<int>& order : {std::vector<int>{0, 1, 2}, {0, 1, 2, 3, 3}, {0, 1, 2, 3, 5}, {0, 1, 2, 3, -1}}) {
+    options.order = order;
+    EXPECT_THROW(compute_layout(gaussian(5, 8, 2), options), std::invalid_argument);
+  }
+}
+
+}  // namespace
+}  // namespace shape_manifold::test

@@ -66,6 +66,7 @@ def test_default_mode_is_chosen_by_size_and_said(keyframe_files, tmp_path):
     (["--through", "straight", "nowhere"], "unknown keyframes: nowhere"),
     (["--path", "1;2"], "not a 2D point"),
     (["--through", "straight", "half", "--frames", "0"], "must be at least 1"),
+    (["--through", "straight", "half", "--layout", "sequence"], "exactly once"),
 ])
 def test_bad_arguments_say_what_is_wrong(keyframe_files, tmp_path, arguments, message):
     result = run_cli(*keyframe_files, *arguments, "-o", tmp_path / "x", cwd=tmp_path)

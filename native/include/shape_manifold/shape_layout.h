@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace shape_manifold {
 
 /// Row-major n x 2 positions in the plane, one keyframe per row.
@@ -18,6 +20,9 @@ enum class LayoutMethod {
   LLE,     ///< locally linear embedding (Roweis and Saul 2000), paper eqs (1)-(2)
   Isomap,  ///< geodesic distances in the neighbour graph, then classical MDS (Tenenbaum et al. 2000)
   LTSA,    ///< local tangent space alignment (Zhang and Zha 2002)
+  /// keyframes in a visiting order (LayoutOptions::order) at equal steps round a circle, or along three
+  /// quarters of it when the order is open: a sequence through them runs along the domain's rim in order
+  Sequence,
 };
 
 /// Settings of compute_layout().
@@ -32,6 +37,10 @@ struct LayoutOptions {
   /// LLE: added to the diagonal of each local Gram matrix as this fraction of its trace, so that the
   /// weights stay unique when k exceeds the dimension the neighbours span.
   double regularization = 1e-3;
+  /// Sequence: the visiting order, every keyframe index exactly once (empty: 0, 1, .., n - 1).
+  std::vector<int> order;
+  /// Sequence: the order closes into a cycle (a full circle) rather than an open arc.
+  bool closed = false;
 };
 
 /// Positions in the plane of n keyframes, rows of `features` (n x d, e.g. from pose_features()).
@@ -54,9 +63,12 @@ struct LayoutOptions {
 /// only degenerate triangles in shape space. When the method's embedding collapses (its points lie on
 /// a line by the same test, or two of them coincide within 1e-9 of the RMS radius), the layout falls
 /// back to classical MDS (PCA) of the feature vectors themselves.
+/// The Sequence method uses no distances: it puts keyframe order[i] at angle 2 pi i / n (closed) or
+/// 3 pi i / (2 (n - 1)) (open) on the unit circle, centred as above.
 /// @throws std::invalid_argument if n < 3; a feature is NaN or infinite; two keyframes are equal
 ///         within 1e-12 of the largest feature vector norm (the message names both); options has
-///         neighbours < 0, a negative or non-finite regularization or an unknown method; the keyframes
+///         neighbours < 0, a negative or non-finite regularization, an unknown method, or (Sequence) an
+///         order that does not list every keyframe exactly once; the keyframes
 ///         lie on a line in shape space; or the fallback puts two keyframes at one point (they differ
 ///         only in directions no 2D layout keeps; the message names both). The last two ask for the 2D
 ///         positions to be given explicitly.

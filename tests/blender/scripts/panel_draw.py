@@ -145,6 +145,14 @@ for method in ('LLE', 'ISOMAP', 'LTSA'):
         points = api.build(obj, layout_method=method, interpolation=interpolation, neighbours=3)
         layouts[f"{method} {interpolation}"] = points
         assert core.current_entry(obj) is not None and len(points) == 5
+# Keyframe Order: the keys on a circle in the order of the path through them.
+order = [entry.names[i] for i in (2, 0, 4, 1, 3)]
+api.build(obj, layout_method='SEQUENCE')
+api.path_through_keyframes(obj, order, closed=True)
+circle = np.array([api.keyframe_points(obj)[name] for name in order])
+angles = np.unwrap(np.arctan2(circle[:, 1], circle[:, 0]))
+assert np.allclose(np.diff(angles), 2 * np.pi / 5) and np.allclose(np.linalg.norm(circle, axis=1), 1.0), circle
+assert np.abs(core.path_array(obj) - circle).max() < 1e-6   # (float32 settings) the path sits on the keys' new places
 api.build(obj, layout_method='LLE', interpolation='EXACT', neighbours=0)
 
 # A bar twisted in six steps: its raw layout's domain folds, and the panel says so; relaxed, it does not.
