@@ -9,6 +9,8 @@ Errors raise ShapeManifoldError with the message the panel would show. (Installe
 package is bl_ext.<repository>.shape_manifold_addon instead.)
 """
 
+import warnings
+
 import numpy as np
 
 from . import core
@@ -85,6 +87,10 @@ def bake(obj, **settings):
     core.check_object(obj)
     _apply(obj, _BAKE_SETTINGS, settings)
     count, start, _ = core.bake(obj)
+    outside = core.build(obj).samples_outside
+    if outside:
+        warnings.warn(f"{outside} of {count} frames lie outside the domain and show the shape at its nearest outline "
+                      "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
     return count, start
 
 

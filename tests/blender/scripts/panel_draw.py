@@ -170,6 +170,11 @@ assert core.fold_warning(core.current_entry(bar)) is None
 # A free path that leaves the domain is pointed out; a path through keyframes is not (it never uses the domain).
 api.set_path(bar, [(0.0, 0.0), (50.0, 50.0)])
 assert "outside the domain" in " ".join(draw_all(bar))
+import warnings  # noqa: E402
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    api.bake(bar, frame_count=6, reconstruction='FAST')
+assert any("outside the domain" in str(w.message) for w in caught), [str(w.message) for w in caught]
 api.path_through_keyframes(bar)
 assert "outside the domain" not in " ".join(draw_all(bar))
 common.write_result(args.out, labels=labels_after, points=state.path_points().tolist())
