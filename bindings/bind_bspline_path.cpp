@@ -111,9 +111,7 @@ void bind_spline_queries(py::class_<InterpolatingSpline>& spline) {
       .def(
           "sample_parameters",
           [](const InterpolatingSpline& s, int count, PathSpacing spacing) {
-            std::vector<double> parameters = s.sample_parameters(count, spacing);
-            const auto size = static_cast<py::ssize_t>(parameters.size());
-            return owning_array(std::move(parameters), {size});
+            return vector_array(s.sample_parameters(count, spacing));
           },
           py::arg("count"), py::arg("spacing") = PathSpacing::Parameter,
           "(count,) float64 parameters s of sample(count, spacing). Same failures as sample().")

@@ -14,11 +14,6 @@
 namespace shape_manifold::bindings {
 namespace {
 
-py::array parameter_array(std::vector<double> parameters) {
-  const auto size = static_cast<py::ssize_t>(parameters.size());
-  return owning_array(std::move(parameters), {size});
-}
-
 std::vector<double> parameters_from(const ArrayLike& input) {
   const auto view = vector_view(input, "parameters", {"m", -1});
   return {view.map.data(), view.map.data() + view.map.size()};
@@ -74,13 +69,13 @@ void bind_keyframe_sequence(py::module_& module) {
       .def(
           "parameters_per_segment",
           [](const KeyframeSequence& s, int frames_per_segment) {
-            return parameter_array(s.parameters_per_segment(frames_per_segment));
+            return vector_array(s.parameters_per_segment(frames_per_segment));
           },
           py::arg("frames_per_segment"),
           "(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is exactly entry i * m.")
       .def(
           "sample_parameters",
-          [](const KeyframeSequence& s, int count) { return parameter_array(s.sample_parameters(count)); },
+          [](const KeyframeSequence& s, int count) { return vector_array(s.sample_parameters(count)); },
           py::arg("count"),
           "(count,) parameters in equal steps of s (closed: one step short of the start, to loop cleanly). For "
           "equal steps of shape change or of the drawn curve use ShapeManifold.sequence_parameters().")

@@ -80,11 +80,6 @@ py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
   return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
 }
 
-py::array parameter_array(std::vector<double> parameters) {
-  const auto size = static_cast<py::ssize_t>(parameters.size());
-  return owning_array(std::move(parameters), {size});
-}
-
 void bind_options(py::module_& module) {
   py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
       .def(py::init([](const LayoutOptions& layout, bool relax_layout, const LoopSurfaceOptions& surface,
@@ -167,7 +162,7 @@ void bind_manifold(py::module_& module) {
       .def(
           "sequence_parameters",
           [](const ShapeManifold& m, const KeyframeSequence& sequence, int count, PathSpacing spacing) {
-            return parameter_array(m.sequence_parameters(sequence, count, spacing));
+            return vector_array(m.sequence_parameters(sequence, count, spacing));
           },
           py::arg("sequence"), py::arg("count"), py::arg("spacing") = PathSpacing::Parameter,
           "(count,) parameters of a KeyframeSequence in equal steps of s, of its drawn domain curve (ArcLength) "
@@ -175,7 +170,7 @@ void bind_manifold(py::module_& module) {
       .def(
           "path_parameters",
           [](const ShapeManifold& m, const InterpolatingSpline& path, int count, PathSpacing spacing) {
-            return parameter_array(m.path_parameters(path, count, spacing));
+            return vector_array(m.path_parameters(path, count, spacing));
           },
           py::arg("path"), py::arg("count"), py::arg("spacing") = PathSpacing::Parameter,
           "(count,) parameters of a domain path as InterpolatingSpline.sample_parameters(), also by ShapeChange.");

@@ -179,6 +179,12 @@ py::array owning_array(Container values, std::vector<py::ssize_t> shape) {
   return py::array_t<Element>(std::move(shape), owned->data(), free_with_array);
 }
 
+/// (n,) float64 numpy array taking over a vector of n values (curve parameters and the like).
+inline py::array vector_array(std::vector<double> values) {
+  const auto size = static_cast<py::ssize_t>(values.size());
+  return owning_array(std::move(values), {size});
+}
+
 }  // namespace shape_manifold::bindings
 
 namespace pybind11::detail {

@@ -74,9 +74,10 @@ def test_every_method_has_every_frame(evaluated):
         assert np.isfinite(result[method]["frames"]).all()
 
 
+@pytest.mark.parametrize("run", ["evaluated", "evaluated_closed"])
 @pytest.mark.parametrize("method", ["blender_linear", "blender_catmull_rom"])
-def test_key_frames_show_the_keys(evaluated, method):
-    keys, path, result = evaluated
+def test_key_frames_show_the_keys(request, run, method):
+    keys, path, result = request.getfixturevalue(run)
     float32 = 1e-6 * np.abs(keys).max()
     for step, key in enumerate(path):
         np.testing.assert_allclose(result[method]["frames"][step * M], keys[key], atol=float32)
@@ -103,14 +104,6 @@ def test_a_closed_path_has_one_frame_per_step_and_key(evaluated_closed):
     keys, path, result = evaluated_closed
     for method in baselines.METHODS:
         assert result[method]["frames"].shape == (len(path) * M,) + keys.shape[1:]
-
-
-@pytest.mark.parametrize("method", ["blender_linear", "blender_catmull_rom"])
-def test_key_frames_of_a_closed_path_show_the_keys(evaluated_closed, method):
-    keys, path, result = evaluated_closed
-    float32 = 1e-6 * np.abs(keys).max()
-    for step, key in enumerate(path):
-        np.testing.assert_allclose(result[method]["frames"][step * M], keys[key], atol=float32)
 
 
 def test_the_seam_of_linear_keys_blends_the_last_key_into_the_first(evaluated_closed):
