@@ -75,9 +75,9 @@ def preview(obj, position):
 def sample(obj, points):
     """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
     core.check_object(obj)
-    entry = core.build(obj)
-    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    return core.sample_frames(obj, np.array([entry.manifold.weights_at(point) for point in points]).reshape(-1, len(entry.names)))
+    manifold = core.build(obj).manifold   # loads the bundled shape_manifold package
+    from shape_manifold import sampling
+    return core.sample_frames(obj, sampling.point_weights(manifold, points))
 
 
 def bake(obj, **settings):

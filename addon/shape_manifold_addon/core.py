@@ -460,7 +460,7 @@ def frame_weights(obj, entry):
     curve = spline(obj)
     points = sampling.path_samples(entry.manifold, curve, **frames)
     entry.samples_outside = sampling.samples_outside(entry.manifold, points)
-    return np.array([entry.manifold.weights_at(point) for point in points]), points, start
+    return sampling.point_weights(entry.manifold, points), points, start
 
 
 def frame_range(obj, scene=None):
@@ -663,8 +663,7 @@ def path_drawing(obj, entry):
     sequence = keyframe_sequence(obj, entry)
     if sequence is not None:
         return sampling.sequence_curve(entry.manifold, sequence)
-    line = spline(obj)
-    return np.asarray(line.sample(sampling.DRAWN_STEPS_PER_SEGMENT * max(line.segment_count, 1) + 1))
+    return sampling.path_curve(spline(obj))
 
 
 def update_picture(obj):

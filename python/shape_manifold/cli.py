@@ -139,9 +139,7 @@ def frame_weights(sm, manifold, names, args):
     if outside:
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
-    curve = spline.sample(sampling.DRAWN_STEPS_PER_SEGMENT * max(spline.segment_count, 1) + 1)
-    weights = np.array([manifold.weights_at(point) for point in samples])
-    return weights, curve, samples, spline.points
+    return sampling.point_weights(manifold, samples), sampling.path_curve(spline), samples, spline.points
 
 
 def reconstruct_with_progress(manifold, weights, threads):

@@ -41,6 +41,17 @@ def sequence_curve(manifold, sequence, steps_per_segment=DRAWN_STEPS_PER_SEGMENT
     return sequence.weights_along(parameters) @ np.asarray(manifold.keyframe_points)
 
 
+def path_curve(spline, steps_per_segment=DRAWN_STEPS_PER_SEGMENT):
+    """(k, 2) drawing of a domain path (a closed one stops one step short of its start)."""
+    return np.asarray(spline.sample(steps_per_segment * max(spline.segment_count, 1) + 1))
+
+
+def point_weights(manifold, points):
+    """(m, n) weights over the keyframes of (m, 2) domain points (outside points: their outline point's)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return np.array([manifold.weights_at(point) for point in points]).reshape(len(points), manifold.keyframe_count)
+
+
 def samples_outside(manifold, points):
     """How many (m, 2) domain points lie outside the domain (their shape is the nearest outline point's)."""
     return sum(not manifold.domain.locate(point).inside for point in np.asarray(points, dtype=np.float64))
