@@ -9,6 +9,7 @@ Errors raise ShapeManifoldError with the message the panel would show. (Installe
 package is bl_ext.<repository>.shape_manifold_addon instead.)
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -23,13 +24,39 @@ _BUILD_SETTINGS = ("layout_method", "neighbours", "relax_layout", "interpolation
                    "domain_tessellation")
 
 
-def _apply(obj, names, values):
-    settings = obj.shape_manifold
+def _checked(obj, names, values):
+    """{setting: value} of the given (not None) values, each checked against its property before anything
+    changes: TypeError for an unknown setting, ShapeManifoldError for a value it does not take."""
+    properties = obj.shape_manifold.bl_rna.properties
+    checked = {}
     for name, value in values.items():
         if name not in names:
             raise TypeError(f"unknown setting {name!r}; expected one of {', '.join(names)}")
-        if value is not None:
-            setattr(settings, name, value)
+        if value is None:
+            continue
+        prop = properties[name]
+        if prop.type == 'ENUM':
+            allowed = [item.identifier for item in prop.enum_items]
+            if value not in allowed:
+                raise ShapeManifoldError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+        elif prop.type in ('INT', 'FLOAT'):
+            number = value if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+            if number is None or not math.isfinite(number) or not prop.hard_min <= number <= prop.hard_max:
+                raise ShapeManifoldError(f"{name} must be a number in [{prop.hard_min:g}, {prop.hard_max:g}], "
+                                         f"got {value!r}")
+            if prop.type == 'INT' and number != int(number):
+                raise ShapeManifoldError(f"{name} must be a whole number, got {value!r}")
+        elif prop.type == 'BOOLEAN' and not isinstance(value, bool):
+            raise ShapeManifoldError(f"{name} must be True or False, got {value!r}")
+        elif prop.type == 'STRING' and not isinstance(value, str):
+            raise ShapeManifoldError(f"{name} must be a string, got {value!r}")
+        checked[name] = int(value) if prop.type == 'INT' else value
+    return checked
+
+
+def _apply(obj, values):
+    for name, value in values.items():
+        setattr(obj.shape_manifold, name, value)
 
 
 def set_keyframes(obj, names):
@@ -41,7 +68,7 @@ def build(obj, **settings):
     """Builds the manifold (settings: layout_method 'LLE'|'ISOMAP'|'LTSA', neighbours, relax_layout, interpolation
     'EXACT'|'PROGRESSIVE', progressive_steps, domain_tessellation). Returns {keyframe name: (x, y)}."""
     core.check_object(obj)
-    _apply(obj, _BUILD_SETTINGS, settings)
+    _apply(obj, _checked(obj, _BUILD_SETTINGS, settings))
     entry = core.build(obj)
     return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
 
@@ -68,6 +95,8 @@ def path_through_keyframes(obj, names=None, closed=False):
 def preview(obj, position):
     """Shows the shape at a path position in [0, 1] through the preview shape key."""
     core.check_object(obj)
+    if isinstance(position, bool) or not isinstance(position, (int, float)) or not 0.0 <= position <= 1.0:
+        raise ShapeManifoldError(f"position must be a number in [0, 1], got {position!r}")
     core.preview_position(obj, position)
     core.set_path_position_quietly(obj, position)
 
@@ -83,11 +112,17 @@ def sample(obj, points):
 def bake(obj, **settings):
     """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
     frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', reconstruction 'AUTO'|'ACCURATE'|'FAST',
-    output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). Returns (frame count, start frame)."""
+    output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). The settings hold for this bake only: the
+    object's own stay as they were. Returns (frame count, start frame)."""
     core.check_object(obj)
-    _apply(obj, _BAKE_SETTINGS, settings)
-    count, start, _ = core.bake(obj)
-    outside = core.build(obj).samples_outside
+    one_off = _checked(obj, _BAKE_SETTINGS, settings)
+    kept = {name: getattr(obj.shape_manifold, name) for name in one_off}
+    _apply(obj, one_off)
+    try:
+        count, start, _ = core.bake(obj)
+        outside = core.build(obj).samples_outside   # the bake's manifold, before its options are restored
+    finally:
+        _apply(obj, kept)
     if outside:
         warnings.warn(f"{outside} of {count} frames lie outside the domain and show the shape at its nearest outline "
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)

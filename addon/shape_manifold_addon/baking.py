@@ -1,6 +1,7 @@
 """Writes baked frames into Blender: one shape key per frame keyed 0 / 1 / 0, or a PC2 file played by a
-Mesh Cache modifier. Touches only the add-on's own keys (SM_bake_*, the preview key), their F-curves
-and its own modifier; the user's shape keys and their values never change."""
+Mesh Cache modifier. Touches only the add-on's own keys, their F-curves and its own modifier; the user's
+shape keys and their values never change. The add-on's keys are the ones it recorded when it added them
+(Object.shape_manifold.bake_keys and .preview_key), never recognised by their names."""
 
 import os
 
@@ -23,34 +24,57 @@ def _restore_active(obj, name):
 
 
 def bake_key_names(obj):
-    """Names of the add-on's bake keys on the object, in key order."""
+    """Names of the add-on's bake keys on the object (those the last bake recorded and still there), in key order."""
     key = obj.data.shape_keys
-    return [block.name for block in key.key_blocks if block.name.startswith(blender_mesh.BAKE_PREFIX)] if key else []
+    recorded = {item.name for item in obj.shape_manifold.bake_keys}
+    return [block.name for block in key.key_blocks if block.name in recorded] if key else []
+
+
+def preview_block(obj):
+    """The add-on's preview shape key, or None."""
+    key = obj.data.shape_keys
+    name = obj.shape_manifold.preview_key
+    return key.key_blocks.get(name) if key is not None and name else None
+
+
+def own_key_names(obj):
+    """Names of every shape key the add-on wrote on the object (bake and preview): never keyframes."""
+    preview = preview_block(obj)
+    return set(bake_key_names(obj)) | ({preview.name} if preview is not None else set())
+
+
+def ensure_preview_block(obj):
+    """The add-on's preview shape key, added from the Basis (and recorded) if it has none."""
+    block = preview_block(obj)
+    if block is None:
+        block = obj.shape_key_add(name=blender_mesh.PREVIEW_KEY, from_mix=False)
+        obj.shape_manifold.preview_key = block.name
+    return block
 
 
 def remove_bake(obj):
     """Removes the bake keys with their F-curves and the add-on's Mesh Cache modifier; returns the number
     of keys removed."""
     active = _remember_active(obj)
-    removed = 0
+    names = bake_key_names(obj)
     key = obj.data.shape_keys
-    if key is not None:
-        ours = 'key_blocks["' + blender_mesh.BAKE_PREFIX
-        animation.remove_fcurves(key, lambda path: path.startswith(ours))
-        for name in bake_key_names(obj):
+    if key is not None and names:
+        ours = {animation.value_path(name) for name in names}
+        animation.remove_fcurves(key, lambda path: path in ours)
+        for name in names:
             obj.shape_key_remove(key.key_blocks[name])
-            removed += 1
+    obj.shape_manifold.bake_keys.clear()
     modifier = obj.modifiers.get(blender_mesh.CACHE_MODIFIER)
     if modifier is not None:
         obj.modifiers.remove(modifier)
     _restore_active(obj, active)
-    return removed
+    return len(names)
 
 
 def remove_preview_key(obj):
-    """Removes the preview key (the add-on's); returns whether there was one."""
-    key = obj.data.shape_keys
-    block = key.key_blocks.get(blender_mesh.PREVIEW_KEY) if key else None
+    """Removes the add-on's preview key; returns whether there was one."""
+    block = preview_block(obj)
+    obj.shape_manifold.preview_key = ""
     if block is None:
         return False
     active = _remember_active(obj)
@@ -64,11 +88,13 @@ def write_keys(obj, frames, start_frame, progress=None):
     frames (m, #V, 3); progress(done) is called as keys are written. Returns the key names."""
     active = _remember_active(obj)
     names = []
+    recorded = obj.shape_manifold.bake_keys
     for index, positions in enumerate(frames):
         block = obj.shape_key_add(name=blender_mesh.bake_key_name(index), from_mix=False)
         blender_mesh.set_key_positions(block, positions)
         block.value = 0.0
         names.append(block.name)
+        recorded.add().name = block.name
         if progress is not None:
             progress(index + 1)
     animation.key_pulses(obj.data.shape_keys, names, [start_frame + i for i in range(len(names))])
@@ -86,14 +112,29 @@ def resolve_cache_path(filepath):
     folder = os.path.dirname(path) or "."
     if not os.path.isdir(folder):
         raise ValueError(f"The folder of the PC2 file does not exist: {folder}")
+    if os.path.exists(path) and not os.path.isfile(path):
+        raise ValueError(f"The PC2 path is not a file: {path}")
     return path
 
 
-def write_cache(obj, frames, start_frame, filepath):
-    """Writes frames to a PC2 file and plays it with a Mesh Cache modifier from start_frame; returns the
-    absolute path."""
+def write_cache_file(frames, filepath):
+    """Writes frames to the PC2 file of a setting, in full or not at all (a temporary file beside it takes
+    the frames, then replaces it): a failed write leaves an earlier cache as it was. Returns the absolute
+    path; raises OSError or ValueError."""
     path = resolve_cache_path(filepath)
-    pc2.write(path, np.asarray(frames), start_frame=0.0, sampling=1.0)
+    partial = f"{path}.partial"
+    try:
+        pc2.write(partial, np.asarray(frames), start_frame=0.0, sampling=1.0)
+        os.replace(partial, path)
+    except BaseException:
+        if os.path.exists(partial):
+            os.remove(partial)
+        raise
+    return path
+
+
+def add_cache_modifier(obj, start_frame, filepath):
+    """Plays the PC2 file of a setting with the add-on's Mesh Cache modifier from start_frame."""
     modifier = obj.modifiers.new(blender_mesh.CACHE_MODIFIER, 'MESH_CACHE')
     modifier.cache_format = 'PC2'
     modifier.filepath = filepath
@@ -104,4 +145,3 @@ def write_cache(obj, frames, start_frame, filepath):
     modifier.interpolation = 'LINEAR'
     modifier.deform_mode = 'OVERWRITE'
     obj.data.update()
-    return path

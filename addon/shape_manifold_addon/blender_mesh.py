@@ -2,20 +2,17 @@
 
 import numpy as np
 
-# The add-on's own shape keys: the live preview, and one key per baked frame (SM_bake_0001, ...).
+# Names the add-on asks for when it adds its own shape keys: the live preview, and one key per baked frame
+# (SM_bake_0001, ...). Blender appends .001 where a user's key already has the name; the add-on records
+# the names it got (baking.py), and never takes a key for its own by its name.
 PREVIEW_KEY = "Shape Manifold Preview"
 BAKE_PREFIX = "SM_bake_"
 # The Mesh Cache modifier the PC2 option adds.
 CACHE_MODIFIER = "Shape Manifold Cache"
 
 
-def is_addon_key(name):
-    """Whether a shape key belongs to the add-on (never a keyframe, removed or rewritten by it)."""
-    return name == PREVIEW_KEY or name.startswith(BAKE_PREFIX)
-
-
 def bake_key_name(index):
-    """Name of the bake key of frame `index` (0-based): SM_bake_0001 for the first."""
+    """Name asked for the bake key of frame `index` (0-based): SM_bake_0001 for the first."""
     return f"{BAKE_PREFIX}{index + 1:04d}"
 
 

@@ -103,7 +103,9 @@ def check_object(obj, require_keys=True):
 def candidate_keys(obj):
     """Names of the object's shape keys that may be keyframes (not the add-on's own), in key order."""
     key = obj.data.shape_keys
-    return [block.name for block in key.key_blocks if not blender_mesh.is_addon_key(block.name)] if key else []
+    from . import baking
+    own = baking.own_key_names(obj)
+    return [block.name for block in key.key_blocks if block.name not in own] if key else []
 
 
 def keyframes_in_sync(obj):
@@ -427,7 +429,10 @@ def keyframe_sequence(obj, entry):
 
 def position_weights(obj, entry, position=None):
     """(n,) weights at a path position in [0, 1] (default: the setting) and its domain point; None without a path."""
-    position = float(np.clip(settings_of(obj).path_position if position is None else position, 0.0, 1.0))
+    position = settings_of(obj).path_position if position is None else position
+    if not np.isfinite(position):
+        raise UserError(f"The path position must be a number in [0, 1], got {position}")
+    position = float(np.clip(position, 0.0, 1.0))
     sequence = keyframe_sequence(obj, entry)
     if sequence is not None:
         weights = sequence.weights_at(position * sequence.segment_count)
@@ -487,8 +492,9 @@ def planned_range(obj, scene=None):
 
 def write_preview(obj, positions):
     """Shows (#V, 3) positions through the preview shape key (value 1)."""
+    from . import baking
     active = obj.active_shape_key_index
-    block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+    block = baking.ensure_preview_block(obj)
     obj.active_shape_key_index = active
     blender_mesh.set_key_positions(block, positions)
     block.value = 1.0
@@ -570,6 +576,11 @@ def check_bake(obj):
     """Every check of a bake that needs no solving (raises UserError)."""
     check_object(obj)
     settings = settings_of(obj)
+    sharing = [other.name for other in bpy.data.objects if other.data == obj.data and other != obj]
+    if sharing:
+        raise UserError(f"'{obj.name}' shares its mesh '{obj.data.name}' with {', '.join(repr(n) for n in sharing)}: "
+                        "shape keys belong to the mesh, so a bake would change them all. Make it single-user first "
+                        "(Object > Relations > Make Single User > Object & Data)")
     if settings.output == 'SHAPE_KEYS' and not obj.data.shape_keys.use_relative:
         raise UserError("The shape keys are absolute (Relative is off): bake to PC2, or turn Relative on")
     if settings.output == 'PC2':
@@ -592,14 +603,16 @@ def bake(obj, progress=None, scene=None):
     weights, points, start = frame_weights(obj, entry)
     frames = sample_frames(obj, weights, progress=None if progress is None else lambda done: progress(done, 2 * len(points)))
     settings = settings_of(obj)
-    baking.remove_bake(obj)
-    baking.remove_preview_key(obj)
     count = len(frames)
     if settings.output == 'PC2':
-        try:
-            written = baking.write_cache(obj, frames, start, settings.cache_filepath)
+        try:   # before anything is removed: a failed write leaves the earlier bake in place
+            written = baking.write_cache_file(frames, settings.cache_filepath)
         except (OSError, ValueError) as error:
             raise UserError(f"Could not write the PC2 file: {error}") from None
+    baking.remove_bake(obj)
+    baking.remove_preview_key(obj)
+    if settings.output == 'PC2':
+        baking.add_cache_modifier(obj, start, settings.cache_filepath)
     else:
         names = baking.write_keys(obj, frames, start, None if progress is None else
                                   lambda done: progress(count + done, 2 * count))

@@ -45,7 +45,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
 
     # No __init__: state is set up in invoke (Blender 4.4 requires super().__init__ in any __init__).
     def invoke(self, context, event):
-        from . import blender_mesh, core, overlay, path_state
+        from . import baking, blender_mesh, core, overlay, path_state
         obj = bpy.data.objects.get(self.object_name) if self.object_name else context.active_object
         try:
             core.check_object(obj)
@@ -62,7 +62,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             return {'CANCELLED'}
         settings = obj.shape_manifold
         key = obj.data.shape_keys
-        preview = key.key_blocks.get(blender_mesh.PREVIEW_KEY)
+        preview = baking.preview_block(obj)
         self._saved = {
             "overrides": {item.name: (tuple(item.point), item.override, item.has_point) for item in settings.keyframes},
             "show_only": obj.show_only_shape_key,
@@ -70,7 +70,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             "preview": None if preview is None else (blender_mesh.key_positions(preview), preview.value),
         }
         # Show the preview key alone while editing: the user's key values stay as they are.
-        block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+        block = baking.ensure_preview_block(obj)
         obj.active_shape_key_index = key.key_blocks.find(block.name)
         obj.show_only_shape_key = True
         self._entry = entry
@@ -147,7 +147,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         if saved is None:
             baking.remove_preview_key(obj)
         else:
-            block = blender_mesh.ensure_key(obj, blender_mesh.PREVIEW_KEY)
+            block = baking.ensure_preview_block(obj)
             blender_mesh.set_key_positions(block, saved[0])
             block.value = saved[1]
         obj.show_only_shape_key = self._saved["show_only"]

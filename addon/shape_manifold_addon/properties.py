@@ -64,8 +64,8 @@ class ShapeManifoldPathPoint(bpy.types.PropertyGroup):
     co: FloatVectorProperty(name="Point", description="Position in the 2D domain", size=2, default=(0.0, 0.0))
 
 
-class ShapeManifoldPathKey(bpy.types.PropertyGroup):
-    """A keyframe the path visits (`name` is the shape key's name)."""
+class ShapeManifoldKeyName(bpy.types.PropertyGroup):
+    """A shape key, by its `name`: a keyframe a path visits, or a key the add-on wrote."""
 
 
 class ShapeManifoldSettings(bpy.types.PropertyGroup):
@@ -92,7 +92,7 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
 
     path_points: CollectionProperty(type=ShapeManifoldPathPoint, name="Path",
                                     description="The path through the domain (an interpolating spline)")
-    path_keys: CollectionProperty(type=ShapeManifoldPathKey, name="Path Keyframes",
+    path_keys: CollectionProperty(type=ShapeManifoldKeyName, name="Path Keyframes",
                                   description="The keyframes a Through Keyframes path visits, in order: its frames "
                                   "blend only the two keys around them and their neighbours in this order "
                                   "(empty: a free path through its points)")
@@ -124,6 +124,11 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
     set_scene_range: BoolProperty(name="Set Scene Range", description="After baking, set the scene's frame "
                                   "range to the baked frames", default=False)
 
+    bake_keys: CollectionProperty(type=ShapeManifoldKeyName, name="Baked Keys",
+                                  description="The shape keys the last bake wrote: the only keys a bake replaces "
+                                  "or Clear Bake removes")
+    preview_key: StringProperty(name="Preview Key", description="The shape key the add-on shows previews in "
+                                "(empty: none)", default="")
     baked_start: IntProperty(name="Baked Start", description="First frame of the last bake", default=0)
     baked_count: IntProperty(name="Baked Frames", description="Frames written by the last bake (0: none)",
                              default=0, min=0)
@@ -132,7 +137,7 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
 classes = (
     ShapeManifoldKeyframe,
     ShapeManifoldPathPoint,
-    ShapeManifoldPathKey,
+    ShapeManifoldKeyName,
     ShapeManifoldSettings,
 )
 

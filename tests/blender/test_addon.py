@@ -121,3 +121,10 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
         cli = data["frames"]
     assert addon.shape == cli.shape == (20, addon.shape[1], 3)
     assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max()   # float32 shape keys
+
+
+def test_nothing_of_the_artists_is_lost(blender, tmp_path):
+    blender("data_loss.py", "--out", tmp_path / "loss.json", "--dir", tmp_path / "files")
+    cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
+    assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "nan path position",
+                          "pc2 write fails", "pc2 path is a folder", "shared mesh"}

@@ -86,9 +86,10 @@ def snapshot(obj):
 
 def user_keys(obj):
     """(name, value, coordinates) of the shape keys that are not the add-on's."""
-    from shape_manifold_addon import blender_mesh
+    from shape_manifold_addon import baking
+    own = baking.own_key_names(obj)
     return [(b.name, b.value, key_coordinates(obj, b.name).copy()) for b in obj.data.shape_keys.key_blocks
-            if not blender_mesh.is_addon_key(b.name)]
+            if b.name not in own]
 
 
 def evaluated(obj, frame):
