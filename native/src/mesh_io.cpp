@@ -217,6 +217,9 @@ void write_obj(const std::string& path, const Eigen::Ref<const Points>& position
                const std::vector<int>& corner_vertices, const std::vector<int>& polygon_sizes) {
   // Validates sizes and indices the same way a mesh is built (throws std::invalid_argument).
   MeshTopology::from_polygons(static_cast<int>(positions.rows()), corner_vertices, polygon_sizes);
+  if (!positions.allFinite()) {
+    throw std::invalid_argument(path + ": positions hold a NaN or infinite coordinate, which OBJ cannot hold faithfully");
+  }
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write the file");
   out << std::setprecision(std::numeric_limits<double>::max_digits10);
@@ -230,6 +233,7 @@ void write_obj(const std::string& path, const Eigen::Ref<const Points>& position
     out << '\n';
     offset += static_cast<std::size_t>(size);
   }
+  out.close();  // buffered data reaches the file (or fails, a full disk for one) only here
   if (!out) throw std::runtime_error(path + ": writing failed");
 }
 

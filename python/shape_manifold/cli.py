@@ -12,6 +12,7 @@ the path and its samples.
 
 import argparse
 import pathlib
+import re
 import sys
 import time
 
@@ -20,15 +21,28 @@ import numpy as np
 MESH_SUFFIXES = (".obj", ".off", ".ply")
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
+MAX_FRAMES = 1_000_000
+# A domain point whose x is negative ("-0.5,0.3"), which argparse would take for an option.
+NEGATIVE_POINT = re.compile(r"-[0-9.].*,.*")
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """Reports every usage error as one line, `shape_manifold: error: ...`, with exit code 2."""
+
+    def error(self, message):
+        self.exit(2, f"shape_manifold: error: {message}\n")
 
 
 def parse_arguments(argv):
-    parser = argparse.ArgumentParser(prog="python3 -m shape_manifold", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = OneLineParser(prog="python3 -m shape_manifold", description=__doc__,
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("keyframes", nargs="+", type=pathlib.Path, help="keyframe mesh files, or one folder of them")
     parser.add_argument("-o", "--out", type=pathlib.Path, required=True, help="folder for the frames and the PNG")
+    parser.add_argument("--force", action="store_true",
+                        help="replace the frames of an earlier run in OUT (without it such a folder is refused)")
     route = parser.add_mutually_exclusive_group(required=True)
-    route.add_argument("--path", nargs="+", metavar="X,Y", type=domain_point, help="2D domain points to pass through")
+    route.add_argument("--path", nargs="+", action="extend", metavar="X,Y", type=domain_point,
+                       help="2D domain points to pass through (--path=X,Y may repeat)")
     route.add_argument("--through", nargs="+", metavar="NAME", help="keyframe names to pass through, in order")
     parser.add_argument("--closed", action="store_true", help="closed (periodic) path, for cycles such as walks")
     count = parser.add_mutually_exclusive_group()
@@ -55,7 +69,8 @@ def parse_arguments(argv):
     parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
-    return parser.parse_args(argv)
+    # A leading space keeps "-0.5,0.3" a value: float() ignores it, argparse no longer sees an option.
+    return parser.parse_args([f" {a}" if NEGATIVE_POINT.fullmatch(a) else a for a in argv])
 
 
 def domain_point(text):
@@ -69,9 +84,12 @@ def domain_point(text):
 
 
 def positive_int(text):
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text} must be at least 1")
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number")
+    if not 1 <= value <= MAX_FRAMES:
+        raise argparse.ArgumentTypeError(f"{text} must be at least 1 and at most {MAX_FRAMES:,}")
     return value
 
 
@@ -156,6 +174,32 @@ def reconstruct_with_progress(manifold, weights, threads):
     return np.concatenate(frames)
 
 
+def frame_files(out, count, format):
+    """The files a run writes its `count` frames to."""
+    return [out / "frames.npz"] if format == "npz" else [out / f"frame_{index:04d}.obj" for index in range(count)]
+
+
+def earlier_frames(out):
+    """Frame files of earlier runs in the folder `out`."""
+    return sorted(out.glob("frame_[0-9][0-9][0-9][0-9].obj")) + sorted(out.glob("frames.npz")) if out.is_dir() else []
+
+
+def prepare_output(args, keyframe_paths, frame_count):
+    """Checks that the run writes over none of its keyframes and, with --force, clears the frames of an
+    earlier run from OUT (without --force such a folder is refused). Raises ValueError naming the file."""
+    inputs = {path.resolve() for path in keyframe_paths}
+    for path in frame_files(args.out, frame_count, args.format) + [args.png or args.out / "domain.png"]:
+        if path.resolve() in inputs:
+            raise ValueError(f"{path} is a keyframe file: writing the frames there would replace it; choose "
+                             "another folder for -o")
+    earlier = [path for path in earlier_frames(args.out) if path.resolve() not in inputs]
+    if earlier and not args.force:
+        raise ValueError(f"{args.out} holds {len(earlier)} frame file(s) of an earlier run ({earlier[0].name} ...): "
+                         "use --force to replace them, or another folder")
+    for path in earlier:
+        path.unlink()
+
+
 def write_frames(sm, frames, corners, sizes, args):
     args.out.mkdir(parents=True, exist_ok=True)
     if args.format == "npz":
@@ -183,6 +227,7 @@ def main(argv=None):
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
         weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
+        prepare_output(args, paths, len(weights))
         frames = reconstruct_with_progress(manifold, weights, args.threads)
         written = write_frames(sm, frames, corners, sizes, args)
         picture = args.png or args.out / "domain.png"

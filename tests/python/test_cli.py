@@ -103,3 +103,46 @@ def test_a_path_leaving_the_domain_is_reported(keyframe_files, tmp_path):
                      "-o", tmp_path / "out", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert "path samples lie outside the domain" in result.stderr
+
+
+def test_frames_never_replace_keyframes(tmp_path):
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    corners, sizes = triangles.ravel(), np.full(len(triangles), 3)
+    keys = []
+    for index, degrees in enumerate([0, 90, 200, 300]):
+        path = tmp_path / f"frame_{index:04d}.obj"   # named like the frames a run writes
+        sm.write_obj(str(path), pm.twisted_bar(SEGMENTS, degrees), corners, sizes)
+        keys.append(path)
+    before = [path.read_bytes() for path in keys]
+    result = run_cli(tmp_path, "--through", "frame_0000", "frame_0002", "--frames", "3", "--mode", "fast",
+                     "-o", tmp_path, cwd=tmp_path)
+    assert result.returncode == 2 and "is a keyframe file" in result.stderr
+    assert [path.read_bytes() for path in keys] == before
+
+
+def test_frames_of_an_earlier_run_are_replaced_only_with_force(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    common = [*keyframe_files, "--through", "straight", "half", "--mode", "fast", "-o", out]
+    assert run_cli(*common, "--frames", "7", cwd=tmp_path).returncode == 0
+    refused = run_cli(*common, "--frames", "3", cwd=tmp_path)
+    assert refused.returncode == 2 and "--force" in refused.stderr and len(list(out.glob("frame_*.obj"))) == 7
+    assert run_cli(*common, "--frames", "3", "--force", cwd=tmp_path).returncode == 0
+    assert sorted(p.name for p in out.glob("frame_*.obj")) == ["frame_0000.obj", "frame_0001.obj", "frame_0002.obj"]
+
+
+@pytest.mark.parametrize("points", [["--path", "-0.05,0.03", "0.05,-0.02"], ["--path=-0.05,0.03", "--path=-0.02,0.01"]])
+def test_negative_domain_coordinates_are_points(keyframe_files, tmp_path, points):
+    result = run_cli(*keyframe_files, *points, "--frames", "2", "--mode", "fast", "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--through", "straight", "half", "--frames", "99999999999999999999"], "at most 1,000,000"),
+    (["--through", "straight", "half", "--frames", "many"], "not a whole number"),
+    (["--through", "straight", "--bogus"], "unrecognized arguments"),
+])
+def test_usage_errors_are_one_line(keyframe_files, tmp_path, arguments, message):
+    result = run_cli(*keyframe_files, *arguments, "-o", tmp_path / "x", cwd=tmp_path)
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [result.stderr.strip()] and result.stderr.startswith("shape_manifold: error:")
+    assert message in result.stderr

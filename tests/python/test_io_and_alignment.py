@@ -20,6 +20,17 @@ def test_obj_round_trip_is_lossless_and_keeps_order(tmp_path, ngon_prism):
     assert sm.read_mesh(str(path))[0].shape == positions.shape  # str paths too
 
 
+def test_write_obj_refuses_what_it_cannot_write_faithfully(tmp_path, ngon_prism):
+    path = tmp_path / "nan.obj"
+    positions = ngon_prism.positions.copy()
+    positions[3, 1] = np.nan
+    with pytest.raises(ValueError, match="NaN"):
+        sm.write_obj(path, positions, ngon_prism.corner_vertices, ngon_prism.polygon_sizes)
+    assert not path.exists()
+    with pytest.raises(RuntimeError, match="/dev/full: writing failed"):   # a full disk
+        sm.write_obj("/dev/full", ngon_prism.positions, ngon_prism.corner_vertices, ngon_prism.polygon_sizes)
+
+
 def test_reads_off_and_ascii_and_binary_ply(tmp_path):
     positions = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.5], [0.0, 1.0, 0.0]])
     (tmp_path / "quad.off").write_text("OFF\n4 2 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in positions) +

@@ -23,8 +23,9 @@ struct PolygonMesh {
 PolygonMesh read_mesh(const std::string& path);
 
 /// Writes positions (#V x 3) and polygons as a Wavefront OBJ file.
-/// @throws std::invalid_argument if the polygons do not fit the positions (as MeshTopology checks);
-///         std::runtime_error if the file cannot be written.
+/// @throws std::invalid_argument if the polygons do not fit the positions (as MeshTopology checks) or a
+///         coordinate is NaN or infinite; std::runtime_error if the file cannot be written (opening,
+///         writing or closing it fails, a full disk included).
 void write_obj(const std::string& path, const Eigen::Ref<const Points>& positions,
                const std::vector<int>& corner_vertices, const std::vector<int>& polygon_sizes);
 
