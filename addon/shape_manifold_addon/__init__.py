@@ -39,9 +39,11 @@ def register():
     from . import core
     core.register_previews()
     bpy.app.handlers.load_post.append(_forget_manifolds)
+    bpy.types.VIEW3D_MT_object_animation.append(panels.draw_in_object_animation_menu)
 
 
 def unregister():
+    bpy.types.VIEW3D_MT_object_animation.remove(panels.draw_in_object_animation_menu)
     if _forget_manifolds in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_forget_manifolds)
     from . import core

@@ -124,7 +124,6 @@ class VIEW3D_PT_shape_manifold_domain(_SubPanel, bpy.types.Panel):
         entry = core.current_entry(obj)
         if entry is None:
             layout.label(text="Build to see the domain", icon='INFO')
-            layout.operator("object.shape_manifold_build", text="Build Domain", icon='FILE_REFRESH')
             return
         if entry.picture_icon:
             scale = max((context.region.width / context.preferences.system.ui_scale - 30) / 20.0, 4.0)
@@ -184,7 +183,7 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         row = layout.row()
         row.label(text=f"Frames {start} .. {start + count - 1}")
         row.operator("object.shape_manifold_set_scene_range", text="Set Scene Range")
-        layout.prop(settings, "set_scene_range")
+        layout.prop(settings, "set_scene_range", text="Fit Scene Range After Bake")
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator("object.shape_manifold_bake", icon='RENDER_ANIMATION')
@@ -193,7 +192,27 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
             layout.label(text=f"Baked: {settings.baked_count} frames from {settings.baked_start}", icon='CHECKMARK')
 
 
+class VIEW3D_MT_shape_manifold(bpy.types.Menu):
+    """The add-on's operators under Object > Animation, where menu search (F3) finds them"""
+    bl_label = "Shape Manifold"
+
+    OPERATORS = ("object.shape_manifold_build", "view3d.shape_manifold_edit_path",
+                 "object.shape_manifold_path_through_keyframes", "object.shape_manifold_preview",
+                 "object.shape_manifold_bake", "object.shape_manifold_clear_bake",
+                 "object.shape_manifold_set_scene_range", "object.shape_manifold_save_picture")
+
+    def draw(self, context):
+        for idname in self.OPERATORS:
+            self.layout.operator(idname)
+
+
+def draw_in_object_animation_menu(menu, context):
+    """Appended to Object > Animation (VIEW3D_MT_object_animation)."""
+    menu.layout.menu(VIEW3D_MT_shape_manifold.__name__)
+
+
 classes = (
+    VIEW3D_MT_shape_manifold,
     OBJECT_UL_shape_manifold_keyframes,
     VIEW3D_PT_shape_manifold,
     VIEW3D_PT_shape_manifold_keyframes,

@@ -75,6 +75,14 @@ if args.expect_missing:
 
 from shape_manifold_addon import core, path_state  # noqa: E402
 
+# Every operator an artist needs is in Object > Animation > Shape Manifold, so menu search (F3) finds it.
+menu = bpy.types.VIEW3D_MT_shape_manifold
+assert panels.draw_in_object_animation_menu in bpy.types.VIEW3D_MT_object_animation._dyn_ui_initialize()
+recorded = Recorder()
+menu.draw(types.SimpleNamespace(layout=recorded, OPERATORS=menu.OPERATORS), bpy.context)
+assert [call[1][0] for call in recorded.calls if call[0] == "operator"] == list(menu.OPERATORS)
+for idname in menu.OPERATORS:
+    assert hasattr(getattr(bpy.ops, idname.split(".")[0]), idname.split(".")[1]), idname
 labels_before = draw_all(obj)
 assert "Build to see the domain" in labels_before, labels_before
 entry = core.build(obj)
