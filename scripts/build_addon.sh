@@ -7,7 +7,8 @@
 # Usage: scripts/build_addon.sh [--no-build] [build-dir]   (default build dir: build-addon)
 #   --no-build   bundle the compiled module already in python/shape_manifold/ without running CMake
 # The module is built for /usr/bin/python3 (Debian's Blender 3.4 runs it); every _native*.so found in
-# python/shape_manifold/ is bundled, so modules for several Python versions can ship side by side.
+# python/shape_manifold/ is bundled, so modules for several Python versions can ship side by side, with
+# the shared libraries they need (scripts/bundle_libraries.py).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build_native=1
@@ -40,6 +41,9 @@ mkdir -p "$stage/shape_manifold_addon/lib/shape_manifold"
 for file in "$root"/python/shape_manifold/*.py "$root"/python/shape_manifold/_native.pyi "$root"/python/shape_manifold/py.typed "${modules[@]}"; do
   cp "$file" "$stage/shape_manifold_addon/lib/shape_manifold/"
 done
+# The libraries the module needs beyond the C and C++ runtime (OpenSubdiv, METIS, GMP, OpenMP) go beside
+# it, found through $ORIGIN: the add-on loads on a system without the project's Debian packages.
+/usr/bin/python3 "$root/scripts/bundle_libraries.py" "$stage/shape_manifold_addon/lib/shape_manifold"
 
 mkdir -p "$root/dist"
 /usr/bin/python3 - "$stage" "$root/dist" <<'EOF'
