@@ -192,16 +192,26 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
                 self._preview(obj, state.hover)
             result = {'RUNNING_MODAL'} if state.drag is not None else {'PASS_THROUGH'}
         elif kind == 'LEFTMOUSE' and value == 'PRESS':
-            what = state.press(pixel, prefer_keyframe=event.shift)
+            what = state.press(pixel, move_keyframe=event.ctrl)
             if what is None:
                 return {'PASS_THROUGH'}
             if what in ('add', 'insert'):
                 state.hover = state.path_points()[state.drag[1]]
+            if what in ('add', 'insert', 'add_keyframe'):
                 self._preview(obj, state.hover)
         elif kind == 'LEFTMOUSE' and value == 'RELEASE':
             moved = state.release(pixel)
             if moved is not None:
                 self._keyframe_moved(obj, moved[1], moved[2])
+        elif kind == 'Z' and event.ctrl:
+            # Path edits are undone here, never by Blender's global undo while the editor runs.
+            if value == 'PRESS' and event.shift:
+                state.redo()
+            elif value == 'PRESS':
+                state.undo()
+        elif kind in ('RIGHTMOUSE', 'X', 'DEL') and value == 'PRESS':
+            if not state.delete_at(pixel) and not state.inside(pixel):
+                return {'PASS_THROUGH'}
         elif kind == 'BACK_SPACE' and value == 'PRESS':
             state.remove_last()
         elif kind == 'C' and value == 'PRESS':
@@ -210,10 +220,10 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             self._finish(context, obj, cancelled=False)
             self.report({'INFO'}, f"Path of {state.spline.point_count} points stored")
             return {'FINISHED'}
-        elif kind in ('ESC', 'RIGHTMOUSE') and value == 'PRESS':
+        elif kind == 'ESC' and value == 'PRESS':
             self._finish(context, obj, cancelled=True)
             return {'CANCELLED'}
-        elif kind in ('LEFTMOUSE', 'RIGHTMOUSE'):
+        elif kind in ('LEFTMOUSE', 'RIGHTMOUSE', 'X', 'DEL'):
             pass
         elif value == 'PRESS' and not state.inside(pixel):
             return {'PASS_THROUGH'}

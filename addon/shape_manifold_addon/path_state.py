@@ -8,9 +8,9 @@ from .picture import View
 
 POINT_RADIUS = 9.0      # pixels within which a click grabs a path point or a keyframe
 CURVE_RADIUS = 7.0      # pixels within which a click inserts a point on the curve
-HELP = ("Shape Manifold path: click: add point | click on curve: insert | drag: move point | "
-        "drag a keyframe (Shift: under a path point): move it | Backspace: remove last | C: open/close | "
-        "Enter: finish | Esc, right click: cancel")
+HELP = ("Shape Manifold path: click: add point (on a keyframe: exactly there) | click on curve: insert | "
+        "drag: move point | Ctrl+drag a keyframe: move it | right click, X: delete point | Backspace: remove "
+        "last | C: open/close | Ctrl+Z, Ctrl+Shift+Z: undo, redo | Enter: finish | Esc: cancel")
 
 
 def overlay_rect(region_width, region_height):
@@ -33,6 +33,8 @@ class EditorState:
         self.area_pointer = None  # the 3D Viewport area the editor draws in (others show nothing)
         self.set_domain(keyframe_points, outline, tessellation_points, tessellation_triangles, control_triangles)
         self.fit(rect)
+        self.history = [self._snapshot()]   # the path after each finished edit; the last is the current one
+        self.future = []                    # edits undone, for redo
 
     # -- geometry ---------------------------------------------------------------------------------
     static_version = 0   # changes whenever the domain or the view does (the overlay caches its batches)
@@ -88,18 +90,24 @@ class EditorState:
         return float(np.linalg.norm(self.view.to_pixels(self.keyframe_points) - pixel, axis=1).min()) <= POINT_RADIUS
 
     # -- events -----------------------------------------------------------------------------------
-    def press(self, pixel, prefer_keyframe=False):
-        """Left button down. Returns what happened: 'add', 'insert', 'grab_path', 'grab_keyframe' or None."""
-        hit = self.hit(pixel, prefer_keyframe)
+    def press(self, pixel, move_keyframe=False):
+        """Left button down. Returns what happened: 'add', 'add_keyframe' (a point exactly on the keyframe
+        clicked), 'insert', 'grab_path', 'grab_keyframe' (move_keyframe: Ctrl held) or None."""
+        hit = self.hit(pixel, prefer_keyframe=move_keyframe)
         if hit is None:
             return None
         kind, value = hit
         if kind == 'path':
             self.drag = ('path', value)
             return 'grab_path'
-        if kind == 'keyframe':
+        if kind == 'keyframe' and move_keyframe:
             self.drag = ('keyframe', value)
             return 'grab_keyframe'
+        if kind == 'keyframe':
+            self.spline.append(self.keyframe_points[value].copy())
+            self.hover = self.keyframe_points[value].copy()
+            self._record()
+            return 'add_keyframe'
         if kind == 'curve':
             index = int(self.spline.insert_on_curve(value))
             self.drag = ('path', index)
@@ -132,23 +140,75 @@ class EditorState:
         if drag is not None and drag[0] == 'keyframe':
             index = drag[1]
             return ('keyframe_moved', index, self.keyframe_points[index].copy())
+        if drag is not None:
+            self._record()
         return None
 
     def remove_last(self):
         if self.spline.point_count > 0:
             self.spline.remove_last()
             self.drag = None
+            self._record()
             return True
         return False
 
+    def delete_at(self, pixel):
+        """Deletes the path point under the pixel; returns whether there was one."""
+        hit = self.hit(pixel)
+        if hit is None or hit[0] != 'path':
+            return False
+        self._restore((np.delete(self.path_points(), hit[1], axis=0), self.spline.closed))
+        self._record()
+        return True
+
     def toggle_closed(self):
-        points = self.path_points()
         closed = not self.spline.closed
-        self.spline = type(self.spline)(points, closed=closed)
+        self._restore((self.path_points(), closed))
+        self._record()
         return closed
+
+    # -- undo and redo of path edits, inside the editor only ------------------------------------------
+    def undo(self):
+        """Goes back one path edit; returns whether there was one."""
+        if len(self.history) < 2 or self.drag is not None:
+            return False
+        self.future.append(self.history.pop())
+        self._restore(self.history[-1])
+        return True
+
+    def redo(self):
+        """Makes the last undone path edit again; returns whether there was one."""
+        if not self.future or self.drag is not None:
+            return False
+        self.history.append(self.future.pop())
+        self._restore(self.history[-1])
+        return True
+
+    def _snapshot(self):
+        return self.path_points().copy(), bool(self.spline.closed)
+
+    def _record(self):
+        snapshot = self._snapshot()
+        last = self.history[-1]
+        if not (np.array_equal(snapshot[0], last[0]) and snapshot[1] == last[1]):
+            self.history.append(snapshot)
+            self.future.clear()
+
+    def _restore(self, snapshot):
+        points, closed = snapshot
+        self.spline = type(self.spline)(np.asarray(points, dtype=np.float64).reshape(-1, 2), closed=closed)
+
+    def leaves_domain(self):
+        """Whether the drawn path leaves the domain's outline (its frames there show the outline's shapes)."""
+        if self.spline.segment_count == 0 or len(self.outline) < 3:
+            return False
+        curve = np.asarray(self.spline.sample(24 * self.spline.segment_count))
+        return not bool(np.all(inside_polygon(curve, self.outline)))
 
     def header_text(self):
         state = f"{self.spline.point_count} points, {'closed' if self.spline.closed else 'open'}"
+        if self.leaves_domain():
+            state += ", LEAVES THE DOMAIN (frames there show its edge)"
         timing = f" | preview {self.preview_ms:.0f} ms" if self.preview_ms is not None else ""
         return f"{HELP} | {state}{timing}"
 
@@ -200,6 +260,17 @@ class EditorState:
             h = view.to_pixels(np.asarray(self.hover).reshape(1, 2))[0]
             tris.append(((1.0, 1.0, 1.0, 1.0), ring_triangles(h, 7.0, 2.0)))
         return tris
+
+
+def inside_polygon(points, polygon):
+    """(k,) whether each of (k, 2) points lies inside the closed (m, 2) polygon (even-odd rule)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    a, b = np.asarray(polygon, dtype=np.float64), np.roll(np.asarray(polygon, dtype=np.float64), -1, axis=0)
+    x, y = points[:, :1], points[:, 1:]
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (np.count_nonzero(crosses & (x < at), axis=1) % 2) == 1
 
 
 def rectangle(x, y, width, height):

@@ -130,7 +130,21 @@ assert state.remove_last() and state.spline.point_count == 3
 assert state.toggle_closed() and state.spline.closed and state.spline.point_count == 3
 # Dragging a keyframe reports its new place; moving it rebuilds with an override.
 keyframe = view.to_pixels(entry.keyframe_points[4].reshape(1, 2))[0]
-assert state.press(keyframe) == 'grab_keyframe'
+# A plain click on a keyframe adds a path point exactly there; undo and redo step through the edits.
+points_before = state.path_points().copy()
+assert state.press(keyframe) == 'add_keyframe' and state.release(keyframe) is None
+assert np.array_equal(state.path_points()[-1], entry.keyframe_points[4])
+assert state.undo() and np.array_equal(state.path_points(), points_before)
+assert state.redo() and np.array_equal(state.path_points()[-1], entry.keyframe_points[4])
+assert not state.redo()
+# Right click (or X) deletes the point under the cursor, and that too can be undone.
+assert state.delete_at(keyframe) and np.array_equal(state.path_points(), points_before)
+corner = np.array(state.rect[:2]) + 2.0   # inside the overlay, on no path point
+assert state.hit(corner)[0] != 'path' and not state.delete_at(corner)
+assert state.undo() and state.spline.point_count == len(points_before) + 1
+assert state.undo() and np.array_equal(state.path_points(), points_before)
+# Ctrl+drag moves a keyframe.
+assert state.press(keyframe, move_keyframe=True) == 'grab_keyframe'
 state.move(keyframe + (-15.0, 12.0))
 moved = state.release(keyframe + (-15.0, 12.0))
 assert moved[0] == 'keyframe_moved' and moved[1] == 4

@@ -160,7 +160,49 @@ def steps():
     assert np.array_equal(again, stored), "Esc did not restore the path"
     result["steps"].append("cancelled")
 
-    # -- dragging a keyframe moves its place in the layout and rebuilds ---------------------------------
+    # -- click on a keyframe, undo and redo inside the editor, delete a point ---------------------------
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT')
+    yield 0.3
+    state = path_editor.active_state()
+    count = state.spline.point_count
+    ticks = [item.use for item in obj.shape_manifold.keyframes]
+    x, y = window_xy(region, state.view.to_pixels(state.keyframe_points[2].reshape(1, 2))[0])
+
+    def press(kind, **modifiers):
+        window.event_simulate(type=kind, value='PRESS', x=x, y=y, **modifiers)
+        window.event_simulate(type=kind, value='RELEASE', x=x, y=y, **modifiers)
+
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    press('LEFTMOUSE')
+    yield 0.15
+    assert state.spline.point_count == count + 1, "a click on a keyframe added no point"
+    assert np.array_equal(state.path_points()[-1], state.keyframe_points[2]), "the point is not on the keyframe"
+    press('Z', ctrl=True)
+    yield 0.15
+    assert state.spline.point_count == count, "Ctrl+Z did not undo the point"
+    press('Z', ctrl=True, shift=True)
+    yield 0.15
+    assert state.spline.point_count == count + 1, "Ctrl+Shift+Z did not redo the point"
+    press('RIGHTMOUSE')
+    yield 0.15
+    assert state.spline.point_count == count and path_editor.active_state() is state, "right click did not delete"
+    # Ctrl+Z with the cursor away from the overlay: still the editor's, never Blender's global undo.
+    x, y = window_xy(region, (region.width * 0.8, region.height * 0.8))
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    press('Z', ctrl=True)
+    press('Z', ctrl=True)
+    yield 0.3
+    assert path_editor.active_state() is state, "the editor stopped"
+    assert [item.use for item in obj.shape_manifold.keyframes] == ticks, "global undo ran under the editor"
+    bpy.ops.screen.screenshot(filepath=str(shots / "path_editor_undo.png"))
+    press('ESC')
+    yield 0.3
+    assert path_editor.active_state() is None
+    assert np.array_equal(np.array([tuple(p.co) for p in obj.shape_manifold.path_points]), stored)
+    result["steps"].append("keyframe click, undo, redo, delete")
+
+    # -- Ctrl+dragging a keyframe moves its place in the layout and rebuilds -----------------------------
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT')
     yield 0.3
@@ -169,10 +211,10 @@ def steps():
     start_pixel = state.view.to_pixels(state.keyframe_points[3].reshape(1, 2))[0]
     x, y = window_xy(region, start_pixel)
     window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y, ctrl=True)
     for step in range(1, 6):
-        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 5 * step, y=y + 3 * step)
-    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x - 25, y=y + 15)
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 5 * step, y=y + 3 * step, ctrl=True)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x - 25, y=y + 15, ctrl=True)
     yield 0.4
     target = state.view.to_domain(np.array([[x - 25 - region.x, y + 15 - region.y]], dtype=float))[0]
     window.event_simulate(type='RET', value='PRESS', x=x, y=y)
