@@ -46,7 +46,7 @@ count, start = api.bake(obj, start_frame=1, frame_count=FRAMES, spacing='ARC_LEN
 bake_seconds = time.perf_counter() - started
 bpy.context.preferences.filepaths.save_version = 0          # no .blend1 backup in results/
 bpy.ops.wm.save_as_mainfile(filepath=str(out / "blender_twisted_bar.blend"))
-import shape_manifold as sm  # noqa: E402  (the add-on's bundled package, loaded by api.build)
+sm = native.module()   # the add-on's bundled package
 
 mode = sm.automatic_mode(len(obj.data.vertices)).name.lower()  # the bake's default quality, 'AUTO'
 lines.append(f"baked {count} frames from frame {start} in {bake_seconds:.2f} s ({mode} mode), path "

@@ -38,9 +38,13 @@ mkdir -p "$stage/shape_manifold_addon/lib/shape_manifold"
   | while read -r file; do mkdir -p "$stage/shape_manifold_addon/$(dirname "$file")"; cp "$file" "$stage/shape_manifold_addon/$file"; done)
 rm -rf "$stage/shape_manifold_addon/lib/shape_manifold"
 mkdir -p "$stage/shape_manifold_addon/lib/shape_manifold"
-for file in "$root"/python/shape_manifold/*.py "$root"/python/shape_manifold/_native.pyi "$root"/python/shape_manifold/py.typed "${modules[@]}"; do
+# The library only, never the evidence harness: the package's modules the add-on and a script may use.
+library=(__init__.py __main__.py cli.py domain_picture.py quality.py sampling.py _native.pyi py.typed)
+for file in "${library[@]/#/$root/python/shape_manifold/}" "${modules[@]}"; do
   cp "$file" "$stage/shape_manifold_addon/lib/shape_manifold/"
 done
+# lib/ is a package of the add-on: the bundled copy is imported as its subpackage, under no global name.
+echo '"""Packages bundled with the add-on (see native.py)."""' >"$stage/shape_manifold_addon/lib/__init__.py"
 # The libraries the module needs beyond the C and C++ runtime (OpenSubdiv, METIS, GMP, OpenMP) go beside
 # it, found through $ORIGIN: the add-on loads on a system without the project's Debian packages.
 /usr/bin/python3 "$root/scripts/bundle_libraries.py" "$stage/shape_manifold_addon/lib/shape_manifold"

@@ -104,9 +104,8 @@ def preview(obj, position):
 def sample(obj, points):
     """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
     core.check_object(obj)
-    manifold = core.build(obj).manifold   # loads the bundled shape_manifold package
-    from shape_manifold import sampling
-    return core.sample_frames(obj, sampling.point_weights(manifold, points))
+    manifold = core.build(obj).manifold
+    return core.sample_frames(obj, core.native.module().sampling.point_weights(manifold, points))
 
 
 def bake(obj, **settings):

@@ -451,9 +451,9 @@ def _spacing(sm, settings):
 
 def frame_weights(obj, entry):
     """((m, n) weights of the frames to bake, (m, 2) their domain points, start frame)."""
-    from shape_manifold import sampling
     settings = settings_of(obj)
     sm = _native()
+    sampling = sm.sampling
     start, count = frame_range(obj)
     per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
     frames = {"frames": count, "frames_per_segment": per_segment, "spacing": _spacing(sm, settings)}
@@ -658,8 +658,7 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
             curve = path_drawing(obj, entry)
             marker = position_weights(obj, entry)[1]
             if len(settings.path_keys) == 0:
-                from shape_manifold import sampling
-                entry.path_outside = sampling.samples_outside(entry.manifold, curve) > 0
+                entry.path_outside = _native().sampling.samples_outside(entry.manifold, curve) > 0
         except Exception:  # a picture must never fail an operator
             curve = marker = None
     items = {item.name: item for item in settings.keyframes}
@@ -672,7 +671,7 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
 
 def path_drawing(obj, entry):
     """(k, 2) drawing of the path in the domain: a sequence's curve sum_j c_j p_j, or the spline."""
-    from shape_manifold import sampling
+    sampling = _native().sampling
     sequence = keyframe_sequence(obj, entry)
     if sequence is not None:
         return sampling.sequence_curve(entry.manifold, sequence)

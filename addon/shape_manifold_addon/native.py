@@ -1,7 +1,9 @@
 """Finds the shape_manifold package: the copy bundled inside the add-on first (lib/shape_manifold, put
-there by scripts/build_addon.sh), then one on sys.path. The import is attempted once, at the first
-need (a panel drawing or an operator running), never at registration, and a failure becomes a message
-for the panel instead of a traceback.
+there by scripts/build_addon.sh), imported as a subpackage of the add-on (shape_manifold_addon.lib.
+shape_manifold, or bl_ext.<repository>.shape_manifold_addon.lib.shape_manifold as a 4.2+ extension), so
+that it takes no global name another add-on could use; then one on sys.path. The import is attempted
+once, at the first need (a panel drawing or an operator running), never at registration, and a failure
+becomes a message for the panel instead of a traceback.
 """
 
 import importlib
@@ -23,11 +25,6 @@ class NativeModuleError(RuntimeError):
     """The shape_manifold package or its compiled module could not be loaded (message for the user)."""
 
 
-def _package_modules():
-    return {name: module for name, module in sys.modules.items()
-            if name == "shape_manifold" or name.startswith("shape_manifold.")}
-
-
 def _check(module):
     missing = [name for name in REQUIRED_NAMES if not hasattr(module, name)]
     if missing:
@@ -38,23 +35,8 @@ def _check(module):
 
 
 def _import_bundled():
-    """Imports lib/shape_manifold as the top-level package `shape_manifold` (it imports its own _native)."""
-    saved = _package_modules()
-    existing = saved.get("shape_manifold")
-    if existing is not None and pathlib.Path(getattr(existing, "__file__", "")).resolve().is_relative_to(BUNDLED_DIR):
-        return _check(existing)
-    for name in saved:
-        del sys.modules[name]
-    sys.path.insert(0, str(BUNDLED_DIR))
-    try:
-        return _check(importlib.import_module("shape_manifold"))
-    except BaseException:
-        for name in _package_modules():
-            del sys.modules[name]
-        sys.modules.update(saved)
-        raise
-    finally:
-        sys.path.remove(str(BUNDLED_DIR))
+    """lib/shape_manifold as this add-on's own subpackage (it imports its own _native)."""
+    return _check(importlib.import_module(f"{__package__}.lib.shape_manifold"))
 
 
 def _import_from_sys_path():

@@ -64,7 +64,7 @@ except ImportError as error:
                       "run it with /usr/bin/python3 (Debian's python3-numpy) or install numpy.") from error
 
 try:
-    from shape_manifold._native import (
+    from ._native import (
         EdgeKind,
         InterpolatingSpline,
         InterpolationMode,
@@ -103,7 +103,8 @@ try:
 except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
-from shape_manifold.quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
+from .quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
+from . import sampling  # noqa: E402,F401  (shape_manifold.sampling: the frames of a path, for the add-on too)
 
 __all__ = [
     "ACCURATE_VERTEX_LIMIT",

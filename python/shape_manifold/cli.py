@@ -11,6 +11,7 @@ the path and its samples.
 """
 
 import argparse
+import importlib
 import pathlib
 import re
 import sys
@@ -143,7 +144,7 @@ def keyframe_order(names, through):
 
 def frame_weights(sm, manifold, names, args):
     """((m, n) weights of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
-    from shape_manifold import sampling
+    from . import sampling
     count = {"frames": args.frames, "frames_per_segment": args.frames_per_segment,
              "spacing": getattr(sm.PathSpacing, SPACINGS[args.spacing])}
     if args.through:
@@ -216,8 +217,8 @@ def write_frames(sm, frames, corners, sizes, args):
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
-        import shape_manifold as sm
-        from shape_manifold.domain_picture import draw_domain
+        sm = importlib.import_module(__package__)   # the package this command line belongs to
+        from .domain_picture import draw_domain
 
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]

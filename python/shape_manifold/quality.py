@@ -8,7 +8,7 @@ where it is cheap and removes the fast solve's small length errors, and uses fas
 preview's solver, above.
 """
 
-from shape_manifold._native import ReconstructionMode
+from ._native import ReconstructionMode
 
 ACCURATE_VERTEX_LIMIT = 2_000
 """Meshes with at most this many vertices are baked in accurate mode by automatic choice."""

@@ -10,7 +10,7 @@ Two kinds of path:
 
 import numpy as np
 
-from shape_manifold._native import PathSpacing
+from ._native import PathSpacing
 
 DRAWN_STEPS_PER_SEGMENT = 24
 """Points per segment of a path's drawing in the domain."""

@@ -51,6 +51,13 @@ def version_needs(binary):
     return needs
 
 
+def test_the_zip_ships_the_library_without_the_evidence_harness(addon_zip):
+    names = zipfile.ZipFile(addon_zip).namelist()
+    package = sorted(pathlib.PurePosixPath(n).name for n in names if "/lib/shape_manifold/" in n and n.endswith(".py"))
+    assert package == ["__init__.py", "__main__.py", "cli.py", "domain_picture.py", "quality.py", "sampling.py"]
+    assert not [n for n in names if "evidence" in n or "measures" in n or "blender_baselines" in n]
+
+
 def test_every_library_beyond_the_runtime_is_bundled_and_found_through_origin(bundle):
     binaries = shared_objects(bundle)
     bundled = {binary.name for binary in binaries}

@@ -75,6 +75,10 @@ if args.expect_missing:
 
 from shape_manifold_addon import core, path_state  # noqa: E402
 
+# The bundled package is the add-on's own subpackage: it takes no global name another add-on could use.
+assert native.module().__name__ == "shape_manifold_addon.lib.shape_manifold", native.module().__name__
+assert "shape_manifold" not in sys.modules
+
 # Every operator an artist needs is in Object > Animation > Shape Manifold, so menu search (F3) finds it.
 menu = bpy.types.VIEW3D_MT_shape_manifold
 assert panels.draw_in_object_animation_menu in bpy.types.VIEW3D_MT_object_animation._dyn_ui_initialize()
