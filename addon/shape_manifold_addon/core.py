@@ -591,19 +591,46 @@ def check_bake(obj):
             raise UserError(str(error)) from None
 
 
-def bake(obj, progress=None, scene=None):
-    """Samples the path and writes the frames (shape keys or PC2), replacing the previous bake only.
-    Returns (frame count, start frame, what was written)."""
-    from . import baking
+class BakePlan:
+    """What a bake will solve, checked: the object's name and vertex count, the manifold, the frames'
+    weights (m, n), their domain points (m, 2) and the start frame. Holds no Blender data, so that the
+    frames can be solved away from Blender's thread."""
+
+    def __init__(self, obj, entry, weights, points, start):
+        self.object_name = obj.name
+        self.vertex_count = len(obj.data.vertices)
+        self.entry, self.weights, self.points, self.start = entry, weights, points, start
+
+
+def plan_bake(obj):
+    """Every check of a bake and its frames' weights, before anything is solved or written (raises UserError)."""
     check_bake(obj)
     validate(obj)
     if len(settings_of(obj).path_points) < 2:
         raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
     weights, points, start = frame_weights(obj, entry)
-    frames = sample_frames(obj, weights, progress=None if progress is None else lambda done: progress(done, 2 * len(points)))
+    return BakePlan(obj, entry, weights, points, start)
+
+
+def solve_bake(plan, first, last):
+    """(last - first, #V, 3) frames first .. last - 1 of a plan; touches no Blender data (any thread)."""
+    try:
+        frames, _ = plan.entry.manifold.sample_weights(plan.weights[first:last])
+    except (ValueError, RuntimeError) as error:
+        raise UserError(f"Reconstruction failed: {error}") from None
+    return np.asarray(frames)
+
+
+def write_bake(obj, plan, frames, progress=None, scene=None):
+    """Writes a plan's solved frames (shape keys or PC2), replacing the previous bake only. Returns
+    (frame count, start frame, what was written). Raises UserError, changing nothing, if the write fails
+    or the mesh changed since the plan."""
+    from . import baking
+    if obj.name != plan.object_name or len(obj.data.vertices) != plan.vertex_count:
+        raise UserError(f"'{plan.object_name}' changed during the bake: nothing was written; bake again")
     settings = settings_of(obj)
-    count = len(frames)
+    count, start = len(frames), plan.start
     if settings.output == 'PC2':
         try:   # before anything is removed: a failed write leaves the earlier bake in place
             written = baking.write_cache_file(frames, settings.cache_filepath)
@@ -614,19 +641,28 @@ def bake(obj, progress=None, scene=None):
     if settings.output == 'PC2':
         baking.add_cache_modifier(obj, start, settings.cache_filepath)
     else:
-        names = baking.write_keys(obj, frames, start, None if progress is None else
-                                  lambda done: progress(count + done, 2 * count))
+        names = baking.write_keys(obj, frames, start, progress)
         written = f"{len(names)} shape keys {names[0]} .. {names[-1]}"
-    if entry.samples_outside:
-        written += (f"; {entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
+    if plan.entry.samples_outside:
+        written += (f"; {plan.entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
                     "nearest outline point: keep the path inside, or use Through Keyframes")
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
         scene = scene or bpy.context.scene
         scene.frame_start, scene.frame_end = start, start + count - 1
-    entry.frame_points = points
+    plan.entry.frame_points = plan.points
     update_picture(obj)
     return count, start, written
+
+
+def bake(obj, progress=None, scene=None):
+    """Plans, solves and writes a bake in one call (scripts; the panel's Bake runs the solving in the
+    background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
+    plan = plan_bake(obj)
+    total = 2 * len(plan.weights)
+    frames = sample_frames(obj, plan.weights, None if progress is None else lambda done: progress(done, total))
+    return write_bake(obj, plan, frames, None if progress is None else
+                      lambda done: progress(len(frames) + done, total), scene)
 
 
 def clear_bake(obj):

@@ -200,7 +200,9 @@ class OBJECT_OT_shape_manifold_clear_preview(bpy.types.Operator):
 
 
 class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
-    """Bake the path into an animation: one shape key per frame (or a PC2 cache), replacing the previous bake"""
+    """Bake the path into an animation: one shape key per frame (or a PC2 cache), replacing the previous
+    bake. From the panel the frames are solved in the background (progress in the status bar, Esc cancels
+    with nothing changed); from a script the call returns when the bake is written"""
     bl_idname = "object.shape_manifold_bake"
     bl_label = "Bake"
     bl_options = {'REGISTER', 'UNDO'}
@@ -226,6 +228,68 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
         finally:
             if state["begun"]:
                 window_manager.progress_end()
+
+    # No __init__: the job is set up in invoke (Blender 4.4 requires super().__init__ in any __init__).
+    def invoke(self, context, event):
+        from . import bake_job, core
+        if context.window is None:
+            return self.execute(context)
+        try:
+            plan = core.plan_bake(_target(self, context))
+        except core.UserError as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        self._job = bake_job.BakeJob(plan, core.solve_bake)
+        window_manager = context.window_manager
+        window_manager.progress_begin(0, self._job.total)
+        self._timer = window_manager.event_timer_add(0.1, window=context.window)
+        window_manager.modal_handler_add(self)
+        self._show_progress(context)
+        return {'RUNNING_MODAL'}
+
+    def _show_progress(self, context):
+        job = self._job
+        context.window_manager.progress_update(job.done)
+        if context.workspace is not None:
+            context.workspace.status_text_set(f"Shape Manifold: baking, {job.done} of {job.total} frames solved "
+                                              "(Esc cancels, nothing is changed until all are done)")
+
+    def modal(self, context, event):
+        job = self._job
+        if event.type == 'ESC' and event.value == 'PRESS':
+            job.cancel()
+            self._end(context)
+            self.report({'INFO'}, "Bake cancelled: nothing was changed")
+            return {'CANCELLED'}
+        if event.type != 'TIMER':
+            return {'PASS_THROUGH'}
+        self._show_progress(context)
+        if not job.finished:
+            return {'PASS_THROUGH'}
+        self._end(context)
+        return self._write(context, job)
+
+    def _write(self, context, job):
+        from . import core
+        obj = bpy.data.objects.get(job.plan.object_name)
+        try:
+            if job.error is not None:
+                raise job.error
+            if obj is None:
+                raise core.UserError(f"'{job.plan.object_name}' is gone: nothing was written")
+            count, start, written = core.write_bake(obj, job.plan, job.frames, scene=context.scene)
+        except core.UserError as error:
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
+        self.report({'INFO'}, f"Baked {count} frames from frame {start}: {written}")
+        return {'FINISHED'}
+
+    def _end(self, context):
+        window_manager = context.window_manager
+        window_manager.event_timer_remove(self._timer)
+        window_manager.progress_end()
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
 
 
 class OBJECT_OT_shape_manifold_clear_bake(bpy.types.Operator):

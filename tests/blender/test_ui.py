@@ -25,7 +25,7 @@ def test_path_editor_in_a_real_window(blender, results_dir, tmp_path):
     result = json.loads((tmp_path / "ui.json").read_text())
     assert result["ok"], result.get("error")
     assert result["steps"] == ["built", "clicked", "finished", "cancelled", "keyframe click, undo, redo, delete",
-                               "keyframe moved", "undone"]
+                               "keyframe moved", "undone", "long bake responsive, cancelled"]
     assert len(result["path"]) == 4
     assert (results_dir / "path_editor.png").stat().st_size > 10000
     assert (results_dir / "path_editor_undo.png").stat().st_size > 10000

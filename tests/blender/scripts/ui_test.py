@@ -238,7 +238,10 @@ def steps():
     window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
     window.event_simulate(type='F5', value='PRESS', x=x, y=y)
     window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
-    yield 0.5
+    for _ in range(100):   # solved in the background: wait until it is written
+        yield 0.2
+        if len(obj.shape_manifold.bake_keys) == 12:
+            break
     assert len([b for b in obj.data.shape_keys.key_blocks if b.name.startswith("SM_bake_")]) == 12
     bpy.context.scene.frame_set(6)
     yield 0.3
@@ -254,6 +257,30 @@ def steps():
     assert len(obj.shape_manifold.path_points) == 4, "one undo went past the bake"
     assert obj.shape_manifold.keyframes[name].override, "one undo went past the bake"
     result["steps"].append("undone")
+
+    # -- a long bake keeps Blender responsive and Esc cancels it with nothing changed -------------------
+    obj.shape_manifold.frame_count = 400
+    obj.shape_manifold.reconstruction = 'ACCURATE'
+    keys_before = [b.name for b in obj.data.shape_keys.key_blocks]
+    ticks = []
+    import time as _time
+    bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
+    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
+    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+    yield 1.5
+    assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys, "the bake finished too soon"
+    gaps = np.diff(ticks)
+    result["tick_gaps"] = gaps.tolist()
+    # A bake that blocked the interface would run no timer until it ends; software GL redraws take ~0.3 s here.
+    assert len(ticks) >= 3 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} in 1.5 s of baking"
+    result["ticks_while_baking"] = len(ticks)
+    bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
+    window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
+    window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
+    yield 1.0
+    assert [b.name for b in obj.data.shape_keys.key_blocks] == keys_before, "a cancelled bake changed the keys"
+    assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
+    result["steps"].append("long bake responsive, cancelled")
     finish(True)
 
 

@@ -1,0 +1,69 @@
+"""A bake's solving on a worker thread, so that Blender stays responsive: the thread only calls the
+compiled module (which releases the GIL), never Blender's data; the modal operator polls it on a timer
+and writes the frames, in Blender's thread, only when all are solved. Cancelling drops everything."""
+
+import atexit
+import os
+import threading
+import weakref
+
+import numpy as np
+
+FRAMES_PER_STEP = 2   # frames solved between checks for a cancel (and progress updates)
+BACKGROUND_NICENESS = 10   # the solving threads yield the cores to Blender's own (drawing, events)
+
+
+_running = weakref.WeakSet()   # jobs whose thread may still run: cancelled when Blender quits
+
+
+class BakeJob:
+    """Solves a core.BakePlan's frames in the background: done frames so far, finished, error, frames."""
+
+    def __init__(self, plan, solve):
+        self.plan = plan
+        self.total = len(plan.weights)
+        self.done = 0
+        self.error = None
+        self.frames = None
+        self._solve = solve
+        self._cancelled = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="Shape Manifold bake", daemon=True)
+        _running.add(self)
+        self._thread.start()
+
+    @property
+    def finished(self):
+        return not self._thread.is_alive()
+
+    def cancel(self):
+        """Stops after the frames being solved; waits for the thread (a fraction of a second)."""
+        self._cancelled.set()
+        self._thread.join()
+
+    def _run(self):
+        _lower_priority()
+        parts = []
+        try:
+            for first in range(0, self.total, FRAMES_PER_STEP):
+                if self._cancelled.is_set():
+                    return
+                parts.append(self._solve(self.plan, first, first + FRAMES_PER_STEP))
+                self.done = min(first + FRAMES_PER_STEP, self.total)
+            self.frames = np.concatenate(parts)
+        except Exception as error:  # reported by the operator in Blender's thread
+            self.error = error
+
+
+@atexit.register
+def _cancel_running():
+    """Blender is quitting: stop every bake's thread before the interpreter goes."""
+    for job in list(_running):
+        job.cancel()
+
+
+def _lower_priority():
+    """Lowers this thread's scheduling priority (Linux: per thread, inherited by the threads it starts)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), BACKGROUND_NICENESS)
+    except (AttributeError, OSError):   # not on every platform; the bake then just competes for the cores
+        pass
