@@ -14,6 +14,8 @@ bl_info = {
     "description": "Rotation-aware interpolation of pose shape keys through a 2D shape domain, baked to shape keys",
     "category": "Animation",
     "support": "COMMUNITY",
+    "warning": "Its compiled core is built for Python 3.11 on Linux x86_64 (Blender 4.1 to 5.0, or a Blender "
+               "running the system's Python 3.11): see the README",
 }
 
 import bpy  # noqa: E402

@@ -701,7 +701,7 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
     overridden = [bool(items[name].override) if name in items else False for name in entry.names]
     rgba, _ = picture.draw_domain(size, size, entry.outline, entry.keyframe_points, entry.names,
                                   entry.control_triangles, overridden, curve, settings.path_closed, path,
-                                  entry.frame_points, marker)
+                                  entry.frame_points if settings.baked_count else None, marker)  # none once undone
     return rgba
 
 

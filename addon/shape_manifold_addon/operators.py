@@ -9,8 +9,13 @@ from bpy.props import BoolProperty, CollectionProperty, FloatProperty, StringPro
 from .properties import ShapeManifoldPathPoint
 
 
+# Script-facing operator arguments stay out of the Adjust Last Operation panel and are not remembered.
+SCRIPT_ONLY = {'HIDDEN', 'SKIP_SAVE'}
+
+
 def _object_name_property():
-    return StringProperty(name="Object", description="Object to act on (empty: the active object)", default="")
+    return StringProperty(name="Object", description="Object to act on (empty: the active object)", default="",
+                          options=SCRIPT_ONLY)
 
 
 def _target(operator, context):
@@ -63,7 +68,7 @@ class OBJECT_OT_shape_manifold_set_keyframes(bpy.types.Operator):
 
     object_name: _object_name_property()
     keyframes: CollectionProperty(type=bpy.types.PropertyGroup, name="Keyframes",
-                                  description="Shape key names, as [{'name': 'Basis'}, ...]")
+                                  description="Shape key names, as [{'name': 'Basis'}, ...]", options=SCRIPT_ONLY)
 
     def execute(self, context):
         from . import core
@@ -79,7 +84,7 @@ class OBJECT_OT_shape_manifold_build(bpy.types.Operator):
 
     object_name: _object_name_property()
     force: BoolProperty(name="Force", description="Rebuild even if nothing changed since the last build",
-                        default=True)
+                        default=True, options=SCRIPT_ONLY)
 
     def execute(self, context):
         from . import core

@@ -37,7 +37,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
     bl_options = {'REGISTER', 'UNDO'}
 
     object_name: StringProperty(name="Object", description="Object to act on (empty: the active object)",
-                                default="")
+                                default="", options={'HIDDEN', 'SKIP_SAVE'})
 
     @classmethod
     def poll(cls, context):

@@ -87,6 +87,12 @@ menu.draw(types.SimpleNamespace(layout=recorded, OPERATORS=menu.OPERATORS), bpy.
 assert [call[1][0] for call in recorded.calls if call[0] == "operator"] == list(menu.OPERATORS)
 for idname in menu.OPERATORS:
     assert hasattr(getattr(bpy.ops, idname.split(".")[0]), idname.split(".")[1]), idname
+# Script-facing arguments stay out of the Adjust Last Operation panel.
+for operator, names in ((bpy.ops.object.shape_manifold_build, ("object_name", "force")),
+                        (bpy.ops.object.shape_manifold_bake, ("object_name",)),
+                        (bpy.ops.view3d.shape_manifold_edit_path, ("object_name",))):
+    properties = operator.get_rna_type().properties
+    assert all(properties[name].is_hidden and properties[name].is_skip_save for name in names), operator.idname()
 labels_before = draw_all(obj)
 assert "Build to see the domain" in labels_before, labels_before
 entry = core.build(obj)
