@@ -30,11 +30,22 @@ std::string number_text(double value) {
   return text.str();
 }
 
+// Beyond this, squared lengths and the arc-length quadrature overflow double precision.
+constexpr double kLargestCoordinate = 1e100;
+
+void require_computable(const Eigen::Vector2d& point, const std::string& what) {
+  if (point.cwiseAbs().maxCoeff() > kLargestCoordinate) {
+    throw std::invalid_argument(what + " (" + number_text(point.x()) + ", " + number_text(point.y()) +
+                                ") is too large to compute with (|coordinate| above 1e100)");
+  }
+}
+
 void require_finite_point(const Eigen::Vector2d& point, const char* what) {
   if (!point.allFinite()) {
     throw std::invalid_argument(std::string(what) + " (" + number_text(point.x()) + ", " + number_text(point.y()) +
                                 ") is not finite");
   }
+  require_computable(point, what);
 }
 
 void require_finite_rows(const Points2& points) {
@@ -42,6 +53,7 @@ void require_finite_rows(const Points2& points) {
     if (!points.row(row).allFinite()) {
       throw std::invalid_argument("points row " + std::to_string(row) + " holds a NaN or infinite coordinate");
     }
+    require_computable(points.row(row).transpose(), "points row " + std::to_string(row));
   }
 }
 

@@ -20,6 +20,12 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
   for (int v : rows) {
     if (v < 0 || v >= source.rows()) throw std::invalid_argument("fit_rigid_motion: row index " + std::to_string(v) + " out of range");
   }
+  if (!source.allFinite() || !target.allFinite()) {
+    throw std::invalid_argument("fit_rigid_motion: source or target holds a NaN or infinite coordinate");
+  }
+  if (!weights.allFinite() || (weights.array() < 0.0).any()) {
+    throw std::invalid_argument("fit_rigid_motion: weights must be finite and non-negative");
+  }
   const Eigen::Index count = rows.empty() ? source.rows() : static_cast<Eigen::Index>(rows.size());
   auto index = [&](Eigen::Index i) { return rows.empty() ? i : static_cast<Eigen::Index>(rows[i]); };
   auto weight = [&](Eigen::Index v) { return weights.size() == 0 ? 1.0 : weights[v]; };
@@ -55,8 +61,11 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   if (positions.rows() != V || reference.rows() != V) {
     throw std::invalid_argument("align_pieces: positions and reference need " + std::to_string(V) + " rows");
   }
-  if (weights.size() != 0 && (weights.size() != V || (weights.array() < 0.0).any())) {
-    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " non-negative values");
+  if (weights.size() != 0 && (weights.size() != V || !weights.allFinite() || (weights.array() < 0.0).any())) {
+    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
+  }
+  if (!positions.allFinite() || !reference.allFinite()) {
+    throw std::invalid_argument("align_pieces: positions or reference hold a NaN or infinite coordinate");
   }
   std::vector<std::vector<int>> pieces(topology.report().piece_count);
   for (int v = 0; v < V; ++v) {

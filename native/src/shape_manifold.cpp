@@ -119,6 +119,7 @@ Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
 }
 
 Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
+  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
   if (weights.size() != keyframe_count()) {
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
                                 std::to_string(weights.size()));
@@ -129,6 +130,7 @@ Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::Vector
 }
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
+  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
   if (weights.size() != keyframe_count()) {
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
                                 std::to_string(weights.size()));

@@ -230,3 +230,36 @@ def test_core_invalid_argument_becomes_value_error_with_the_core_message():
         sm.MeshTopology.from_polygons(3, [0, 1, 2], [3, 0])
     assert type(raised.value) is ValueError
     assert "polygon 1 has 0 corners" in str(raised.value)
+
+
+def test_huge_path_coordinates_are_refused_instead_of_hanging():
+    with pytest.raises(ValueError, match="too large to compute with"):
+        sm.InterpolatingSpline([[0.0, 0.0], [1e155, 0.0]])
+    spline = sm.InterpolatingSpline([[0.0, 0.0], [1e99, 0.0]])   # large but computable
+    assert np.isfinite(spline.length)
+    with pytest.raises(ValueError, match="too large"):
+        spline.append([0.0, -1e200])
+
+
+def test_non_finite_weights_never_give_nan_shapes(mesh):
+    poses = np.stack([mesh.positions, procedural_meshes.bend(mesh.positions, 0.8),
+                      procedural_meshes.bend(mesh.positions, -0.6)])
+    manifold = sm.ShapeManifold(mesh.topology(), poses)
+    for bad in ([np.nan, 0.5, 0.5], [np.inf, 0.0, 0.0]):
+        with pytest.raises(ValueError, match="NaN or infinite"):
+            manifold.features_for(bad)
+        with pytest.raises(ValueError, match="NaN or infinite"):
+            manifold.reference_for(bad)
+
+
+def test_rigid_fits_refuse_nan_and_negative_weights(mesh, topology):
+    source = mesh.positions.copy()
+    with_nan = source.copy()
+    with_nan[2, 1] = np.nan
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        sm.fit_rigid_motion(with_nan, source)
+    for weights in (np.full(len(source), -1.0), np.full(len(source), np.nan)):
+        with pytest.raises(ValueError, match="finite and non-negative"):
+            sm.fit_rigid_motion(source, source, weights)
+    with pytest.raises(ValueError, match="NaN or infinite"):
+        sm.align_pieces(topology, source.copy(), with_nan)

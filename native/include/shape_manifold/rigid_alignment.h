@@ -22,15 +22,16 @@ struct RigidMotion {
 /// weight returns the identity.
 /// @param source, target #V x 3 positions; @param weights #V non-negative weights, or empty for all 1;
 /// @param rows the row indices that take part (all rows when empty).
-/// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size or a row
-///         index out of range.
+/// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size, a negative
+///         or non-finite weight, a NaN or infinite coordinate, or a row index out of range.
 RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
                              const Eigen::Ref<const Eigen::VectorXd>& weights,
                              const std::vector<int>& rows = {});
 
 /// Moves each connected piece of `positions` (#V x 3) by its own rigid fit onto `reference` (#V x 3);
 /// loose vertices (on no face) take the reference position. @param weights #V or empty (all 1).
-/// @throws std::invalid_argument on mismatched row counts or negative weights.
+/// @throws std::invalid_argument on mismatched row counts, negative or non-finite weights, or a NaN or
+///         infinite coordinate.
 void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
                   const Eigen::Ref<const Points>& reference, const Eigen::Ref<const Eigen::VectorXd>& weights);
 

@@ -78,9 +78,10 @@ class ShapeManifold {
   /// zero or below, which no triangle has: below half of the edge's shortest keyframe length h, a
   /// length x becomes h (1 + tanh(2 (x - h) / h) / 2), which stays above h / 2 and meets x with its
   /// first two derivatives at x = h, so shapes stay C2 over the domain. Convex blends (keyframes
-  /// included) are never floored. @throws std::invalid_argument on a wrong size.
+  /// included) are never floored. @throws std::invalid_argument on a wrong size or a non-finite weight.
   Eigen::VectorXd features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
-  /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size.
+  /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size
+  /// or a non-finite weight.
   Points reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
 
   /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
