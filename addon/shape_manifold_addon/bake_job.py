@@ -9,7 +9,7 @@ import weakref
 
 import numpy as np
 
-FRAMES_PER_STEP = 2   # frames solved between checks for a cancel (and progress updates)
+FRAMES_PER_STEP = 1   # frames solved between checks for a cancel (and progress updates)
 BACKGROUND_NICENESS = 10   # the solving threads yield the cores to Blender's own (drawing, events)
 
 
