@@ -54,6 +54,11 @@ class BakeJob:
             self.error = error
 
 
+def running_jobs():
+    """The bakes being solved now."""
+    return [job for job in list(_running) if not job.finished]
+
+
 @atexit.register
 def _cancel_running():
     """Blender is quitting: stop every bake's thread before the interpreter goes."""

@@ -5,8 +5,11 @@
 
 Opens the sidebar's Shape Manifold tab, builds, opens the path editor over the 3D Viewport, clicks points
 on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview), finishes
-with Enter and checks the stored path; then checks that Esc restores the path, that Ctrl+Z undoes a bake
-in one step, and saves screenshots. Writes R.json and exits (code 1 on a failed check).
+with Enter and checks the stored path; then checks that Esc restores the path; that a click on a
+keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
+global undo) and right click deletes it; that Ctrl+drag moves a keyframe; that Ctrl+Z undoes a bake in
+one step; that a long bake leaves Blender running and Esc cancels it with nothing changed; and saves
+screenshots. Writes R.json and exits (code 1 on a failed check).
 """
 
 import argparse
@@ -259,25 +262,33 @@ def steps():
     result["steps"].append("undone")
 
     # -- a long bake keeps Blender responsive and Esc cancels it with nothing changed -------------------
-    obj.shape_manifold.frame_count = 400
+    obj.shape_manifold.frame_count = 2000
     obj.shape_manifold.reconstruction = 'ACCURATE'
     keys_before = [b.name for b in obj.data.shape_keys.key_blocks]
-    ticks = []
-    import time as _time
-    bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
+    from shape_manifold_addon import bake_job
     window.event_simulate(type='F5', value='PRESS', x=x, y=y)
     window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
-    yield 1.5
-    assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys, "the bake finished too soon"
+    for _ in range(50):   # until the frames are being solved in the background
+        yield 0.1
+        if bake_job.running_jobs():
+            break
+    assert bake_job.running_jobs(), "no bake is running"
+    import time as _time
+    ticks = []
+    bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
+    yield 2.0
+    assert bake_job.running_jobs(), "the bake finished too soon"
+    assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     gaps = np.diff(ticks)
     result["tick_gaps"] = gaps.tolist()
     # A bake that blocked the interface would run no timer until it ends; software GL redraws take ~0.3 s here.
-    assert len(ticks) >= 3 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} in 1.5 s of baking"
+    assert len(ticks) >= 4 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} in 2 s of baking"
     result["ticks_while_baking"] = len(ticks)
     bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
     window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
     window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
     yield 1.0
+    assert not bake_job.running_jobs(), "Esc did not stop the bake"
     assert [b.name for b in obj.data.shape_keys.key_blocks] == keys_before, "a cancelled bake changed the keys"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     result["steps"].append("long bake responsive, cancelled")
