@@ -276,13 +276,14 @@ def steps():
     import time as _time
     ticks = []
     bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
-    yield 2.0
+    yield 3.0
     assert bake_job.running_jobs(), "the bake finished too soon"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     gaps = np.diff(ticks)
     result["tick_gaps"] = gaps.tolist()
-    # A bake that blocked the interface would run no timer until it ends; software GL redraws take ~0.3 s here.
-    assert len(ticks) >= 4 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} in 2 s of baking"
+    # A bake that blocked the interface would run no timer until it ends (minutes); here Blender's loop keeps
+    # going, at the pace of its software-GL redraws under Xvfb (0.3 to 0.7 s with both cores busy).
+    assert len(ticks) >= 3 and gaps.max() < 2.0, f"timer gaps {gaps.round(2).tolist()} in 3 s of baking"
     result["ticks_while_baking"] = len(ticks)
     bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
     window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
