@@ -277,9 +277,10 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
     def _write(self, context, job):
         from . import core
         obj = bpy.data.objects.get(job.plan.object_name)
+        if job.error is not None:   # raised in the worker thread: reported here, never a traceback
+            self.report({'ERROR'}, f"Bake failed, nothing was written: {job.error}")
+            return {'CANCELLED'}
         try:
-            if job.error is not None:
-                raise job.error
             if obj is None:
                 raise core.UserError(f"'{job.plan.object_name}' is gone: nothing was written")
             count, start, written = core.write_bake(obj, job.plan, job.frames, scene=context.scene)
