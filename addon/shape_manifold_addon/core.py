@@ -382,10 +382,7 @@ def path_through_keyframes(obj, names=None, closed=False):
     unknown = [name for name in names if name not in entry.names]
     if unknown:
         raise UserError(f"Not keyframes: {', '.join(repr(n) for n in unknown)}")
-    try:
-        _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
-    except ValueError as error:
-        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {error}") from None
+    _sequence_of(entry, names, closed)   # refuses an order no sequence can take, before anything changes
     settings = settings_of(obj)
     before = ([item.name for item in settings.path_keys], settings.path_closed)
     _store_visits(settings, names, closed)
@@ -420,11 +417,15 @@ def keyframe_sequence(obj, entry):
     if gone:
         raise UserError(f"The path visits {', '.join(repr(n) for n in gone)}, no longer a keyframe: "
                         "use Through Keyframes again, or Edit Path")
+    return _sequence_of(entry, names, settings.path_closed)
+
+
+def _sequence_of(entry, names, closed):
+    """The KeyframeSequence visiting the entry's keyframes `names` in order; UserError if it cannot."""
     try:
-        return _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names],
-                                          settings.path_closed)
+        return _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
     except ValueError as error:
-        raise UserError(f"The path through {', '.join(repr(n) for n in names)}: {error}") from None
+        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {error}") from None
 
 
 def position_weights(obj, entry, position=None):
@@ -453,19 +454,17 @@ def frame_weights(obj, entry):
     """((m, n) weights of the frames to bake, (m, 2) their domain points, start frame)."""
     settings = settings_of(obj)
     sm = _native()
-    sampling = sm.sampling
     start, count = frame_range(obj)
     per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
-    frames = {"frames": count, "frames_per_segment": per_segment, "spacing": _spacing(sm, settings)}
+    weights, points, entry.samples_outside = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count,
+                                                                   per_segment, _spacing(sm, settings))
+    return weights, points, start
+
+
+def current_path(obj, entry):
+    """The object's path: its KeyframeSequence when it goes through keyframes, else its InterpolatingSpline."""
     sequence = keyframe_sequence(obj, entry)
-    if sequence is not None:
-        entry.samples_outside = 0
-        weights = sampling.sequence_weights(entry.manifold, sequence, **frames)
-        return weights, weights @ entry.keyframe_points, start
-    curve = spline(obj)
-    points = sampling.path_samples(entry.manifold, curve, **frames)
-    entry.samples_outside = sampling.samples_outside(entry.manifold, points)
-    return sampling.point_weights(entry.manifold, points), points, start
+    return sequence if sequence is not None else spline(obj)
 
 
 def frame_range(obj, scene=None):
@@ -707,11 +706,7 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
 
 def path_drawing(obj, entry):
     """(k, 2) drawing of the path in the domain: a sequence's curve sum_j c_j p_j, or the spline."""
-    sampling = _native().sampling
-    sequence = keyframe_sequence(obj, entry)
-    if sequence is not None:
-        return sampling.sequence_curve(entry.manifold, sequence)
-    return sampling.path_curve(spline(obj))
+    return _native().sampling.drawing(entry.manifold, current_path(obj, entry))
 
 
 def update_picture(obj):

@@ -145,20 +145,18 @@ def keyframe_order(names, through):
 def frame_weights(sm, manifold, names, args):
     """((m, n) weights of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
     from . import sampling
-    count = {"frames": args.frames, "frames_per_segment": args.frames_per_segment,
-             "spacing": getattr(sm.PathSpacing, SPACINGS[args.spacing])}
     if args.through:
-        sequence = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed)
-        weights = sampling.sequence_weights(manifold, sequence, **count)
-        return (weights, sampling.sequence_curve(manifold, sequence), weights @ manifold.keyframe_points,
-                manifold.keyframe_points[sequence.order])
-    spline = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
-    samples = sampling.path_samples(manifold, spline, **count)
-    outside = sampling.samples_outside(manifold, samples)
+        path = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed)
+        path_points = manifold.keyframe_points[path.order]
+    else:
+        path = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
+        path_points = path.points
+    weights, samples, outside = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
+                                                   getattr(sm.PathSpacing, SPACINGS[args.spacing]))
     if outside:
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
-    return sampling.point_weights(manifold, samples), sampling.path_curve(spline), samples, spline.points
+    return weights, sampling.drawing(manifold, path), samples, path_points
 
 
 def reconstruct_with_progress(manifold, weights, threads):

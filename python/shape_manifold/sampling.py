@@ -10,7 +10,7 @@ Two kinds of path:
 
 import numpy as np
 
-from ._native import PathSpacing
+from ._native import KeyframeSequence, PathSpacing
 
 DRAWN_STEPS_PER_SEGMENT = 24
 """Points per segment of a path's drawing in the domain."""
@@ -50,6 +50,22 @@ def point_weights(manifold, points):
     """(m, n) weights over the keyframes of (m, 2) domain points (outside points: their outline point's)."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     return np.array([manifold.weights_at(point) for point in points]).reshape(len(points), manifold.keyframe_count)
+
+
+def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+    """((m, n) weights, (m, 2) domain points, how many of them lie outside the domain) of the frames of a
+    KeyframeSequence (its points are sum_j c_j p_j, never located) or of a domain InterpolatingSpline."""
+    count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing}
+    if isinstance(path, KeyframeSequence):
+        weights = sequence_weights(manifold, path, **count)
+        return weights, weights @ np.asarray(manifold.keyframe_points), 0
+    points = path_samples(manifold, path, **count)
+    return point_weights(manifold, points), points, samples_outside(manifold, points)
+
+
+def drawing(manifold, path):
+    """(k, 2) drawing in the domain of a KeyframeSequence or an InterpolatingSpline."""
+    return sequence_curve(manifold, path) if isinstance(path, KeyframeSequence) else path_curve(path)
 
 
 def samples_outside(manifold, points):
