@@ -3,7 +3,8 @@
 Up to 4.3 an Action holds its F-curves directly (Action.fcurves); from 4.4 actions are layered (F-curves
 live in a channel bag per slot) and 5.0 removes Action.fcurves. keyframe_insert() creates whatever is
 needed in every version, so it creates the F-curve; the points are then written in bulk
-(keyframe_points.add + foreach_set).
+(keyframe_points.add + foreach_set). An action assigned without a slot (4.4+) animates nothing; before
+keying, the shape keys get the action's first slot suitable for them, or a new one.
 """
 
 import numpy as np
@@ -36,6 +37,16 @@ def fcurves_of(id_data):
     return getattr(action, "fcurves", None)
 
 
+def ensure_slot(id_data):
+    """4.4+: gives `id_data`'s assigned action a slot when it has none (the first suitable one, else a new
+    slot for `id_data`'s type), so that keys inserted into it animate `id_data`. Nothing before 4.4."""
+    anim = id_data.animation_data
+    if anim is None or anim.action is None or not hasattr(anim, "action_slot") or anim.action_slot is not None:
+        return
+    suitable = list(getattr(anim, "action_suitable_slots", ()))
+    anim.action_slot = suitable[0] if suitable else anim.action.slots.new(id_type=id_data.id_type, name=id_data.name)
+
+
 def remove_fcurves(id_data, predicate):
     """Removes the F-curves whose data_path satisfies `predicate`; returns how many."""
     fcurves = fcurves_of(id_data)
@@ -51,6 +62,7 @@ def key_pulses(key, names, frames):
     """Keys each named shape key 0 / 1 / 0 at frame - 1, frame, frame + 1 with LINEAR interpolation, so
     that key i shows alone (value 1) at frames[i]. The keys must not be animated yet."""
     blocks = key.key_blocks
+    ensure_slot(key)
     for name, frame in zip(names, frames):
         block = blocks[name]
         block.value = 0.0
