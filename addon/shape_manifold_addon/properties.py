@@ -18,8 +18,8 @@ INTERPOLATION_MODES = (
     ('PROGRESSIVE', "Progressive", "The paper's progressive interpolation (smoother, keyframes nearly reproduced)"),
 )
 RECONSTRUCTION_MODES = (
-    ('AUTO', "Automatic", "Accurate up to 2,000 vertices, fast above (accurate takes seconds to minutes per "
-     "frame on large meshes)"),
+    ('AUTO', "Automatic", "Accurate for small meshes, fast above (accurate takes seconds to minutes per "
+     "frame on large meshes; the limit is shape_manifold.quality.ACCURATE_VERTEX_LIMIT vertices)"),
     ('ACCURATE', "Accurate", "Refine every frame on the shell energy (slower, best quality)"),
     ('FAST', "Fast", "The live preview's solver (quick)"),
 )

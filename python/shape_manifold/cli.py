@@ -19,6 +19,8 @@ import time
 
 import numpy as np
 
+from . import quality
+
 MESH_SUFFIXES = (".obj", ".off", ".ply")
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
@@ -66,7 +68,8 @@ def parse_arguments(argv):
     parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
     parser.add_argument("--mode", choices=["auto", "fast", "accurate"], default="auto",
                         help="reconstruction: accurate, fast, or auto (default: accurate up to "
-                             "2,000 vertices, fast above, where accurate takes seconds to minutes per frame)")
+                             f"{quality.ACCURATE_VERTEX_LIMIT:,} vertices, fast above, where accurate takes "
+                             "seconds to minutes per frame)")
     parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
