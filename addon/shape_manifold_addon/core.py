@@ -13,7 +13,9 @@ import numpy as np
 
 from . import blender_mesh, native, picture
 
-PICTURE_SIZE = 256
+PICTURE_SIZE = 256       # pixels of a new panel picture, until the panel reports its size on screen
+PICTURE_MIN_SIZE, PICTURE_MAX_SIZE = 128, 1024
+PICTURE_SIZE_STEP = 12   # pixels of difference from the size on screen that make it worth a redraw
 
 
 class UserError(Exception):
@@ -40,6 +42,7 @@ class Entry:
         self.path_outside = False  # the drawn free path leaves the domain
         self.picture_icon = 0
         self.picture_name = None
+        self.picture_size = PICTURE_SIZE  # pixels of the panel picture, drawn 1:1 so its labels keep their size
         self.message = ""
 
 
@@ -709,18 +712,20 @@ def path_drawing(obj, entry):
     return _native().sampling.drawing(entry.manifold, current_path(obj, entry))
 
 
-def update_picture(obj):
-    """Redraws the panel's picture of the object's domain (if it has a built manifold)."""
+def update_picture(obj, size=None):
+    """Redraws the panel's picture of the object's domain (if it has a built manifold), `size` pixels
+    square (default: the size it has)."""
     global _picture_generation
     entry = _entries.get(obj.name)
     if entry is None or _previews is None:
         return
-    rgba = render_picture(obj, entry=entry)
+    entry.picture_size = size or entry.picture_size
+    rgba = render_picture(obj, entry.picture_size, entry)
     _picture_generation += 1
     name = f"{obj.name}:{_picture_generation}"
     old = [key for key in _previews.keys() if key.rsplit(":", 1)[0] == obj.name]
     preview = _previews.new(name)
-    preview.image_size = (PICTURE_SIZE, PICTURE_SIZE)
+    preview.image_size = (entry.picture_size, entry.picture_size)
     preview.image_pixels_float.foreach_set(rgba.ravel())
     entry.picture_icon = preview.icon_id    # 0 in background mode (no icons without a window)
     entry.picture_name = name
@@ -730,6 +735,26 @@ def update_picture(obj):
         for area in window.screen.areas:
             if area.type == 'VIEW_3D':
                 area.tag_redraw()
+
+
+_resizing = set()
+
+
+def fit_picture(obj, pixels):
+    """Asks for the panel picture to be redrawn at `pixels` (its size on screen) when it is drawn at
+    another size: from a timer, since a panel's draw may not change data."""
+    entry = _entries.get(obj.name)
+    pixels = int(min(max(pixels, PICTURE_MIN_SIZE), PICTURE_MAX_SIZE))
+    if entry is None or abs(pixels - entry.picture_size) < PICTURE_SIZE_STEP or obj.name in _resizing:
+        return
+    _resizing.add(obj.name)
+
+    def redraw(name=obj.name):
+        _resizing.discard(name)
+        target = bpy.data.objects.get(name)
+        if target is not None:
+            update_picture(target, pixels)
+    bpy.app.timers.register(redraw, first_interval=0.05)
 
 
 def save_picture(obj, filepath, size=512):

@@ -6,6 +6,8 @@ import textwrap
 import bpy
 
 CATEGORY = "Shape Manifold"
+ICON_UNIT_PX = 20    # template_icon's scale unit (one UI unit) at UI scale 1
+PANEL_MARGIN_PX = 30  # the sub-panel's margins and the region's scroll bar at UI scale 1
 
 
 def _wrapped(layout, text, width_px, icon='NONE'):
@@ -67,10 +69,8 @@ class VIEW3D_PT_shape_manifold(bpy.types.Panel):
         from . import core
         chosen = len(core.chosen_keyframes(obj))
         entry = core.current_entry(obj)
-        row = layout.row()
-        row.label(text=f"{obj.name}: {chosen} keyframes", icon='OUTLINER_OB_MESH')
-        row.label(text="Built" if entry is not None else "Not built",
-                  icon='CHECKMARK' if entry is not None else 'DOT')
+        layout.label(text=f"{chosen} keyframes, {'built' if entry is not None else 'not built'}",
+                     icon='CHECKMARK' if entry is not None else 'DOT')
 
 
 class _SubPanel:
@@ -94,15 +94,15 @@ class VIEW3D_PT_shape_manifold_keyframes(_SubPanel, bpy.types.Panel):
         obj = context.active_object
         settings = obj.shape_manifold
         if not core.keyframes_in_sync(obj):
-            row = layout.row()
-            row.label(text="The shape keys changed" if len(settings.keyframes) else "All shape keys are keyframes",
-                      icon='INFO')
-            row.operator("object.shape_manifold_sync_keys", text="Refresh", icon='FILE_REFRESH')
+            column = layout.column(align=True)
+            column.label(text="Shape keys changed" if len(settings.keyframes) else "All keys are keyframes",
+                         icon='INFO')
+            column.operator("object.shape_manifold_sync_keys", text="Refresh", icon='FILE_REFRESH')
         layout.template_list("OBJECT_UL_shape_manifold_keyframes", "", settings, "keyframes", settings,
                              "active_keyframe", rows=4)
         column = layout.column(align=True)
         column.label(text="Layout")
-        column.row(align=True).prop(settings, "layout_method", expand=True)
+        column.prop(settings, "layout_method", text="")
         column.prop(settings, "neighbours")
         column.prop(settings, "relax_layout")
         column = layout.column(align=True)
@@ -126,8 +126,10 @@ class VIEW3D_PT_shape_manifold_domain(_SubPanel, bpy.types.Panel):
             layout.label(text="Build to see the domain", icon='INFO')
             return
         if entry.picture_icon:
-            scale = max((context.region.width / context.preferences.system.ui_scale - 30) / 20.0, 4.0)
+            ui_scale = context.preferences.system.ui_scale
+            scale = max((context.region.width / ui_scale - PANEL_MARGIN_PX) / ICON_UNIT_PX, 4.0)
             layout.template_icon(icon_value=entry.picture_icon, scale=scale)
+            core.fit_picture(context.active_object, scale * ICON_UNIT_PX * ui_scale)
         if entry.message:
             _wrapped(layout.column(align=True), entry.message, context.region.width, icon='ERROR')
         for warning in (core.fold_warning(entry), core.outside_warning(entry)):
@@ -173,17 +175,20 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         else:
             scene = context.scene
             column.label(text=f"Frames {scene.frame_start} .. {scene.frame_end}")
+        options = layout.column()
+        options.use_property_split = True      # labels in their own column: never cut at narrow widths
+        options.use_property_decorate = False
         if settings.frame_range == 'SCENE' or settings.frame_mode == 'COUNT':
-            layout.prop(settings, "spacing")
-        layout.prop(settings, "reconstruction")
-        layout.prop(settings, "output")
+            options.prop(settings, "spacing")
+        options.prop(settings, "reconstruction")
+        options.prop(settings, "output")
         if settings.output == 'PC2':
-            layout.prop(settings, "cache_filepath")
+            options.prop(settings, "cache_filepath", text="File")
         start, count = core.planned_range(obj, context.scene)
-        row = layout.row()
-        row.label(text=f"Frames {start} .. {start + count - 1}")
-        row.operator("object.shape_manifold_set_scene_range", text="Set Scene Range")
-        layout.prop(settings, "set_scene_range", text="Fit Scene Range After Bake")
+        column = layout.column(align=True)
+        column.label(text=f"Frames {start} .. {start + count - 1}")
+        column.operator("object.shape_manifold_set_scene_range", text="Set Scene Range", icon='TIME')
+        layout.prop(settings, "set_scene_range", text="Fit Scene After Bake")
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator("object.shape_manifold_bake", icon='RENDER_ANIMATION')

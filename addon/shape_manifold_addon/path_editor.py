@@ -123,7 +123,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
                                entry.tessellation_triangles, entry.control_triangles)
 
     def _finish(self, context, obj, cancelled):
-        from . import baking, blender_mesh, core
+        from . import core
         global _active_state
         _active_state = None
         bpy.types.SpaceView3D.draw_handler_remove(self._handle, 'WINDOW')
@@ -142,14 +142,9 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
                     item.point, item.override, item.has_point = self._saved["overrides"][item.name]
         else:
             core.set_path(obj, self._state.path_points(), self._state.spline.closed)
-        # Restore the preview key and the shape-key display as they were before editing.
-        saved = self._saved["preview"]
-        if saved is None:
-            baking.remove_preview_key(obj)
-        else:
-            block = baking.ensure_preview_block(obj)
-            blender_mesh.set_key_positions(block, saved[0])
-            block.value = saved[1]
+        # Enter keeps showing the new path's shape (at the Path Position); Esc restores the preview key.
+        if cancelled or not self._show_path_position(obj):
+            self._restore_preview(obj)
         obj.show_only_shape_key = self._saved["show_only"]
         blocks = obj.data.shape_keys.key_blocks
         if self._saved["active"] in blocks:
@@ -160,6 +155,26 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             core.update_picture(obj)
         except core.UserError:
             pass
+
+    def _show_path_position(self, obj):
+        """Previews the stored path at its Path Position; False when there is nothing to show."""
+        from . import core
+        try:
+            core.preview_position(obj)
+        except (core.UserError, ValueError, RuntimeError):
+            return False
+        return True
+
+    def _restore_preview(self, obj):
+        """The preview key as it was before editing (removed if there was none)."""
+        from . import baking, blender_mesh
+        saved = self._saved["preview"]
+        if saved is None:
+            baking.remove_preview_key(obj)
+            return
+        block = baking.ensure_preview_block(obj)
+        blender_mesh.set_key_positions(block, saved[0])
+        block.value = saved[1]
 
     # -- events ---------------------------------------------------------------------------------------
     def modal(self, context, event):

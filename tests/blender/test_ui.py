@@ -3,7 +3,8 @@
     xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup blend_examples/column.blend \
         --enable-event-simulate --python-exit-code 1 --python tests/blender/scripts/ui_test.py -- ...
 
-Screenshots go to results/blender_tests/ (path_editor.png with the overlay, baked_panel.png with the panel).
+Screenshots go to results/blender_tests/: the panel at the sidebar's default width (panel_*_default_width.png),
+the F3 searches (search_*.png), path_editor.png with the overlay, baked_panel.png after a bake.
 """
 
 import json
@@ -24,9 +25,10 @@ def test_path_editor_in_a_real_window(blender, results_dir, tmp_path):
             timeout=240)
     result = json.loads((tmp_path / "ui.json").read_text())
     assert result["ok"], result.get("error")
-    assert result["steps"] == ["built", "clicked", "finished", "cancelled", "keyframe click, undo, redo, delete",
+    assert result["steps"] == ["built and editor opened from F3", "clicked", "finished", "cancelled", "keyframe click, undo, redo, delete",
                                "keyframe moved", "undone", "long bake responsive, cancelled"]
     assert len(result["path"]) == 4
-    assert (results_dir / "path_editor.png").stat().st_size > 10000
-    assert (results_dir / "path_editor_undo.png").stat().st_size > 10000
-    assert (results_dir / "baked_panel.png").stat().st_size > 10000
+    for picture in ("panel_default_width", "panel_built_default_width", "panel_path_bake_default_width",
+                    "search_manifold_build", "search_manifold_edit_path", "search_manifold_bake", "path_editor",
+                    "path_editor_undo", "baked_panel"):
+        assert (results_dir / f"{picture}.png").stat().st_size > 10000, picture

@@ -3,10 +3,11 @@
     xvfb-run -a -s "-screen 0 1600x900x24" blender --factory-startup blend_examples/column.blend \
         --enable-event-simulate --python-exit-code 1 --python ui_test.py -- --out R.json --screenshots DIR
 
-Opens the sidebar's Shape Manifold tab, builds, opens the path editor over the 3D Viewport, clicks points
+Opens the sidebar's Shape Manifold tab (screenshot at its default width), builds and opens the path
+editor through F3 menu search, opens the path editor over the 3D Viewport, clicks points
 on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview), finishes
-with Enter and checks the stored path; then checks that Esc restores the path; that a click on a
-keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
+with Enter and checks the stored path and that the mesh shows it; then checks that Esc restores the
+path; that a click on a keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
 global undo) and right click deletes it; that Ctrl+drag moves a keyframe; that Ctrl+Z undoes a bake in
 one step; that a long bake leaves Blender running and Esc cancels it with nothing changed; and saves
 screenshots. Writes R.json and exits (code 1 on a failed check).
@@ -31,7 +32,7 @@ shots.mkdir(parents=True, exist_ok=True)
 result = {"steps": []}
 
 addon_utils.enable("shape_manifold_addon", default_set=True, handle_error=None)
-from shape_manifold_addon import blender_mesh, core, path_editor, path_state  # noqa: E402
+from shape_manifold_addon import blender_mesh, core, panels, path_editor, path_state  # noqa: E402
 
 
 def finish(ok, error=None):
@@ -59,6 +60,28 @@ def window_xy(region, pixel):
     return int(round(region.x + pixel[0])), int(round(region.y + pixel[1]))
 
 
+def type_text(window, text, x, y):
+    for char in text:
+        kind = 'SPACE' if char == ' ' else char.upper()
+        window.event_simulate(type=kind, value='PRESS', unicode=char, x=x, y=y)
+        window.event_simulate(type=kind, value='RELEASE', x=x, y=y)
+
+
+def menu_search(window, region, query):
+    """F3 over the 3D Viewport, the query typed, a screenshot of the results, Enter (runs the first)."""
+    x, y = window_xy(region, (region.width * 0.5, region.height * 0.5))
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    window.event_simulate(type='F3', value='PRESS', x=x, y=y)
+    window.event_simulate(type='F3', value='RELEASE', x=x, y=y)
+    yield 0.4
+    type_text(window, query, x, y)
+    yield 0.4
+    bpy.ops.screen.screenshot(filepath=str(shots / f"search_{query.replace(' ', '_')}.png"))
+    window.event_simulate(type='RET', value='PRESS', x=x, y=y)
+    window.event_simulate(type='RET', value='RELEASE', x=x, y=y)
+    yield 0.6
+
+
 def steps():
     """The test, as a generator: each yield waits that many seconds for Blender to process events."""
     window, area, region = view3d()
@@ -77,12 +100,37 @@ def steps():
         for _ in range(3):
             window.event_simulate(type='WHEELDOWNMOUSE', value='PRESS', x=x, y=y, ctrl=True)
             yield 0.1
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        assert bpy.ops.object.shape_manifold_build() == {'FINISHED'}
+    bpy.ops.screen.screenshot(filepath=str(shots / "panel_default_width.png"))
+    result["sidebar_width"] = sidebar.width
+    # -- F3 (menu search) finds Build, Edit Path and Bake, and runs the one chosen ---------------------
+    yield from menu_search(window, region, "manifold build")
     entry = core.current_entry(obj)
-    assert entry is not None and entry.picture_icon != 0, "no picture icon in the UI"
-    result["steps"].append("built")
+    assert entry is not None, "F3 'manifold build' did not build"
+    assert entry.picture_icon != 0, "no picture icon in the UI"
+    yield from menu_search(window, region, "manifold edit path")
+    assert path_editor.active_state() is not None, "F3 'manifold edit path' did not open the path editor"
+    x, y = window_xy(region, (region.width * 0.8, region.height * 0.8))
+    window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
+    window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
+    yield 0.3
+    assert path_editor.active_state() is None
+    result["steps"].append("built and editor opened from F3")
+    bpy.ops.screen.screenshot(filepath=str(shots / "panel_built_default_width.png"))
+    # The domain picture is drawn 1:1 at the panel's width, so its labels are the size they were drawn at.
     yield 0.5
+    ui_scale = bpy.context.preferences.system.ui_scale
+    on_screen = sidebar.width - panels.PANEL_MARGIN_PX * ui_scale
+    shown = core.current_entry(obj).picture_size
+    assert abs(shown - on_screen) < core.PICTURE_SIZE_STEP, (shown, on_screen)
+    x, y = sidebar.x + sidebar.width // 2, sidebar.y + sidebar.height // 2
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    for _ in range(12):    # scroll the sidebar down to the Path and Bake panels
+        window.event_simulate(type='WHEELDOWNMOUSE', value='PRESS', x=x, y=y)
+    yield 0.4
+    bpy.ops.screen.screenshot(filepath=str(shots / "panel_path_bake_default_width.png"))
+    for _ in range(12):
+        window.event_simulate(type='WHEELUPMOUSE', value='PRESS', x=x, y=y)
+    yield 0.3
 
     # -- open the path editor and click -------------------------------------------------------------
     with bpy.context.temp_override(window=window, area=area, region=region):
@@ -135,7 +183,12 @@ def steps():
     assert path_editor.active_state() is None, "Enter did not finish the path editor"
     stored = np.array([tuple(p.co) for p in obj.shape_manifold.path_points])
     assert stored.shape == (4, 2) and np.abs(stored - expected).max() < 1e-5, (stored, expected)
-    assert blender_mesh.PREVIEW_KEY not in obj.data.shape_keys.key_blocks, "the preview key was left behind"
+    # The mesh keeps showing the new path (at its Path Position), not the Basis, with the keys' display as it was.
+    preview = obj.data.shape_keys.key_blocks.get(blender_mesh.PREVIEW_KEY)
+    assert preview is not None and preview.value == 1.0, "Enter left the mesh at its Basis"
+    built = core.current_entry(obj)
+    at_position, _ = built.manifold.preview_weights(core.position_weights(obj, built)[0])
+    assert np.abs(blender_mesh.key_positions(preview) - at_position).max() < 1e-5, "the mesh is not at the Path Position"
     assert not obj.show_only_shape_key
     result["path"] = stored.tolist()
     result["steps"].append("finished")
@@ -230,17 +283,10 @@ def steps():
     assert entry is not None and np.abs(entry.keyframe_points[3] - target).max() < 1e-5, "no rebuild"
     result["steps"].append("keyframe moved")
 
-    # -- a bake run from an event (as a click on Bake is), then one Ctrl+Z ----------------------------
+    # -- a bake run from F3 (from an event, as a click on Bake is), then one Ctrl+Z ----------------------
     # Operators called from Python push no undo step; one run by the window manager from an event does.
-    # A key bound to the operator stands in for the panel button.
     obj.shape_manifold.frame_count = 12
-    keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new(name="3D View", space_type='VIEW_3D')
-    keymap.keymap_items.new("object.shape_manifold_bake", 'F5', 'PRESS')
-    yield 0.2
-    x, y = window_xy(region, (region.width * 0.7, region.height * 0.5))
-    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
-    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+    yield from menu_search(window, region, "manifold bake")
     for _ in range(100):   # solved in the background: wait until it is written
         yield 0.2
         if len(obj.shape_manifold.bake_keys) == 12:
@@ -262,6 +308,10 @@ def steps():
     result["steps"].append("undone")
 
     # -- a long bake keeps Blender responsive and Esc cancels it with nothing changed -------------------
+    # A key bound to the operator stands in for the panel button.
+    keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new(name="3D View", space_type='VIEW_3D')
+    keymap.keymap_items.new("object.shape_manifold_bake", 'F5', 'PRESS')
+    yield 0.2
     obj.shape_manifold.frame_count = 2000
     obj.shape_manifold.reconstruction = 'ACCURATE'
     keys_before = [b.name for b in obj.data.shape_keys.key_blocks]
@@ -276,14 +326,17 @@ def steps():
     import time as _time
     ticks = []
     bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
-    yield 3.0
+    for _ in range(12):    # at least 3 s, and until 3 ticks (another job on the machine slows redraws down)
+        yield 0.5
+        if len(ticks) >= 3 and _time.perf_counter() - ticks[0] >= 3.0:
+            break
     assert bake_job.running_jobs(), "the bake finished too soon"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     gaps = np.diff(ticks)
     result["tick_gaps"] = gaps.tolist()
     # A bake that blocked the interface would run no timer until it ends (minutes); here Blender's loop keeps
     # going, at the pace of its software-GL redraws under Xvfb (0.3 to 0.7 s with both cores busy).
-    assert len(ticks) >= 3 and gaps.max() < 2.0, f"timer gaps {gaps.round(2).tolist()} in 3 s of baking"
+    assert len(ticks) >= 3 and gaps.max() < 2.0, f"timer gaps {gaps.round(2).tolist()} while baking"
     result["ticks_while_baking"] = len(ticks)
     bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
     window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
