@@ -128,3 +128,12 @@ def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
     assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "nan path position",
                           "pc2 write fails", "pc2 path is a folder", "shared mesh"}
+
+
+def test_loads_and_bakes_as_a_4_2_extension_package(blender, user_scripts, tmp_path):
+    """Installed as an extension the add-on is bl_ext.<repository>.shape_manifold_addon: it must import its
+    bundled core under that name, and api must be reachable by the README's import line."""
+    blender("extension_import.py", "--out", tmp_path / "r.json", "--addon", user_scripts / "addons" / "shape_manifold_addon",
+            "--packages", tmp_path / "packages", blend=REPOSITORY / "blend_examples" / "column.blend", user_scripts=None)
+    result = json.loads((tmp_path / "r.json").read_text())
+    assert result["baked"] == 6 and result["native_ok"] and result["clashes"] == []
