@@ -1,6 +1,10 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
+# The real pose sets the tests read when the folder exists (they skip with a message when it does not).
+set(SHAPE_MANIFOLD_DATASETS "${PROJECT_SOURCE_DIR}/../shared/datasets" CACHE PATH
+    "Folder of the real pose sets (lion-poses, horse-gallop, ...) the tests read when it exists")
+
 add_executable(shape_manifold_tests
   test_support.cpp
   mesh_topology_test.cpp
@@ -18,8 +22,7 @@ add_executable(shape_manifold_tests
 # The sparse Cholesky's tests reach its internal headers.
 target_include_directories(shape_manifold_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/native/src)
 target_link_libraries(shape_manifold_tests PRIVATE shape_manifold_core GTest::gtest_main)
-target_compile_definitions(shape_manifold_tests PRIVATE
-  SHAPE_MANIFOLD_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
+target_compile_definitions(shape_manifold_tests PRIVATE SHAPE_MANIFOLD_DATASETS="${SHAPE_MANIFOLD_DATASETS}")
 gtest_discover_tests(shape_manifold_tests DISCOVERY_TIMEOUT 60)
 
 # Shape space: one executable per concept family, so each builds without the others.
@@ -27,7 +30,7 @@ function(shape_manifold_test name library)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE SHAPE_MANIFOLD_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
+  target_compile_definitions(${name} PRIVATE SHAPE_MANIFOLD_DATASETS="${SHAPE_MANIFOLD_DATASETS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

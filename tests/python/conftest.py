@@ -23,7 +23,7 @@ def dataset_pose_files(name):
     """The pose files of one dataset folder, sorted; skips the test when the datasets are absent."""
     folder = DATASETS_DIR / name
     if not folder.is_dir():
-        pytest.skip(f"../shared/datasets not found: {folder} is absent (a clone without the shared datasets)")
+        pytest.skip(f"datasets not found: {folder} is absent (a clone without ../shared/datasets; SHAPE_MANIFOLD_DATASETS names another folder)")
     return sorted(list(folder.glob("*.obj")) + list(folder.glob("*.off")))
 
 
