@@ -17,6 +17,11 @@ Typical use::
     reference = 0.5 * positions_a + 0.5 * positions_b      # places the result in space
     positions, report = sm.Reconstructor(topology).reconstruct(blend, reference)
 
+Keyframes of one connectivity from mesh files (a folder's in name order)::
+
+    topology, keyframes, corners, sizes = sm.read_keyframes(sm.keyframe_files([pathlib.Path("poses")]))
+    manifold = sm.ShapeManifold(topology, keyframes)
+
 Arrays are numpy arrays: positions (#V, 3), features (2#E,) float64 (angles, then lengths), indices
 integers. Bad input raises ValueError naming the argument; a failed solve or file write raises
 RuntimeError. Everything here is implemented in the compiled extension ``shape_manifold._native``,
@@ -103,6 +108,7 @@ try:
 except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
+from .mesh_files import keyframe_files, read_keyframes  # noqa: E402
 from .quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
 from . import sampling  # noqa: E402,F401  (shape_manifold.sampling: the frames of a path, for the add-on too)
 
@@ -134,9 +140,11 @@ __all__ = [
     "delaunay_triangulation",
     "dihedral_angle",
     "fit_rigid_motion",
+    "keyframe_files",
     "max_distance_after_alignment",
     "mesh_features",
     "pose_features",
+    "read_keyframes",
     "read_mesh",
     "reconstruct_mesh",
     "reconstruct_sequence",

@@ -20,8 +20,8 @@ import time
 import numpy as np
 
 from . import quality
+from .mesh_files import keyframe_files, read_keyframes
 
-MESH_SUFFIXES = (".obj", ".off", ".ply")
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
 MAX_FRAMES = 1_000_000
@@ -95,35 +95,6 @@ def positive_int(text):
     if not 1 <= value <= MAX_FRAMES:
         raise argparse.ArgumentTypeError(f"{text} must be at least 1 and at most {MAX_FRAMES:,}")
     return value
-
-
-def keyframe_files(paths):
-    """The keyframe files named on the command line, or the mesh files of one folder in name order."""
-    if len(paths) == 1 and paths[0].is_dir():
-        paths = sorted(p for p in paths[0].iterdir() if p.suffix.lower() in MESH_SUFFIXES)
-        if not paths:
-            raise ValueError(f"folder holds no {', '.join(MESH_SUFFIXES)} files")
-    for path in paths:
-        if not path.is_file():
-            raise ValueError(f"{path}: no such file")
-    names = [p.stem for p in paths]
-    duplicates = sorted({name for name in names if names.count(name) > 1})
-    if duplicates:
-        raise ValueError(f"keyframe names must be unique, repeated: {', '.join(duplicates)}")
-    return paths
-
-
-def read_keyframes(sm, paths):
-    """Topology, keyframes (n, #V, 3), polygons; every file must share the first one's polygons."""
-    positions, corners, sizes = sm.read_mesh(str(paths[0]))
-    keyframes = [positions]
-    for path in paths[1:]:
-        other, other_corners, other_sizes = sm.read_mesh(str(path))
-        if other.shape != positions.shape or not (np.array_equal(other_corners, corners) and np.array_equal(other_sizes, sizes)):
-            raise ValueError(f"{path}: its vertices or faces differ from {paths[0]}; keyframes must share one connectivity")
-        keyframes.append(other)
-    topology = sm.MeshTopology.from_polygons(len(positions), corners, sizes)
-    return topology, np.stack(keyframes), corners, sizes
 
 
 def manifold_options(sm, args, mode, names):
@@ -223,7 +194,7 @@ def main(argv=None):
 
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
-        topology, keyframes, corners, sizes = read_keyframes(sm, paths)
+        topology, keyframes, corners, sizes = read_keyframes(paths)
         mode = sm.reconstruction_mode(args.mode, topology.vertex_count)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)

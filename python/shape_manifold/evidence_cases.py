@@ -18,7 +18,8 @@ import pathlib
 
 import numpy as np
 
-from shape_manifold import cli
+import shape_manifold as sm
+from shape_manifold.mesh_files import MESH_SUFFIXES
 from shape_manifold.blender_baselines import frame_count
 
 EXAMPLES_SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "blend_examples" / "make_examples.py"
@@ -74,11 +75,10 @@ def _polygon_arrays(polygons):
 def dataset_case(folder, frames_per_segment):
     """Case of every mesh file in folder (one shared connectivity), visited in file-name order.
 
-    Raises ValueError as shape_manifold.cli.read_keyframes() for unreadable or mismatched files.
+    Raises ValueError as shape_manifold.read_keyframes() for unreadable or mismatched files.
     """
-    import shape_manifold as sm
-    files = cli.keyframe_files([pathlib.Path(folder)])
-    _, keyframes, corners, sizes = cli.read_keyframes(sm, files)
+    files = sm.keyframe_files([pathlib.Path(folder)])
+    _, keyframes, corners, sizes = sm.read_keyframes(files)
     names = tuple(path.stem for path in files)
     return Case(pathlib.Path(folder).name, "dataset", f"{len(files)} poses of {pathlib.Path(folder).name}, file-name order",
                 keyframes, names, corners, sizes, np.arange(len(files)), frames_per_segment)
@@ -91,7 +91,7 @@ def dataset_cases(root, frames_per_segment):
     if not root.is_dir():
         return []
     folders = sorted(p for p in root.iterdir() if p.is_dir() and p.name not in MOTION_FOLDERS
-                     and any(f.suffix.lower() in cli.MESH_SUFFIXES for f in p.iterdir()))
+                     and any(f.suffix.lower() in MESH_SUFFIXES for f in p.iterdir()))
     return [dataset_case(folder, frames_per_segment) for folder in folders]
 
 
@@ -104,14 +104,13 @@ def gallop_cases(root, steps=GALLOP_STEPS):
     """Captured cases of the horse gallop (root/horse-gallop, one closed cycle of frames in file-name order),
     keyframes every step-th frame for each of steps ([] if the folder is absent).
 
-    Raises ValueError as shape_manifold.cli.read_keyframes(), or if a step does not divide the frame count.
+    Raises ValueError as shape_manifold.read_keyframes(), or if a step does not divide the frame count.
     """
-    import shape_manifold as sm
     folder = pathlib.Path(root) / GALLOP_FOLDER
     if not folder.is_dir():
         return []
-    files = cli.keyframe_files([folder])
-    _, sequence, corners, sizes = cli.read_keyframes(sm, files)
+    files = sm.keyframe_files([folder])
+    _, sequence, corners, sizes = sm.read_keyframes(files)
     names = tuple(path.stem for path in files)
     return [captured_case(gallop_name(step), f"horse gallop, {len(files)} captured frames of one cycle, keyframe every "
                           f"{step}", sequence, corners, sizes, step, closed=True, frame_names=names) for step in steps]

@@ -89,7 +89,7 @@ def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path
                      "--spacing", spacing, "--format", "npz", "--mode", "fast", "-o", out, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     from shape_manifold import cli, sampling
-    topology, keyframes, _, _ = cli.read_keyframes(sm, keyframe_files)
+    topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
     manifold = sm.ShapeManifold(topology, keyframes)
     sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
     weights = sampling.sequence_weights(manifold, sequence, frames=10, spacing=getattr(sm.PathSpacing, cli.SPACINGS[spacing]))

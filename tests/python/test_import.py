@@ -81,13 +81,15 @@ def test_build_for_another_python_names_the_python_it_was_built_for(tmp_path):
 
 
 def test_package_reexports_the_whole_native_api_and_its_python_helpers():
-    from shape_manifold import quality
-    python_names = {"ACCURATE_VERTEX_LIMIT", "automatic_mode", "reconstruction_mode"}
-    assert public_names(native) == set(shape_manifold.__all__) - python_names
+    from shape_manifold import mesh_files, quality
+    python_names = {quality: {"ACCURATE_VERTEX_LIMIT", "automatic_mode", "reconstruction_mode"},
+                    mesh_files: {"keyframe_files", "read_keyframes"}}
+    assert public_names(native) == set(shape_manifold.__all__) - set().union(*python_names.values())
     for name in public_names(native):
         assert getattr(shape_manifold, name) is getattr(native, name)
-    for name in python_names:
-        assert getattr(shape_manifold, name) is getattr(quality, name)
+    for module, names in python_names.items():
+        for name in names:
+            assert getattr(shape_manifold, name) is getattr(module, name)
 
 
 def stub_definitions():
