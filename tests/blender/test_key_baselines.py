@@ -1,4 +1,4 @@
-"""shape_manifold/blender_baselines.py returns Blender's own frames: the keys at their frames, the
+"""evidence/blender_baselines.py returns Blender's own frames: the keys at their frames, the
 vertex average halfway along a linear relative-key blend, and the spline settings in effect; on a
 closed path the loop: the seam's step blends the last key into the first, and the splines are the
 uniform cyclic ones."""
@@ -19,7 +19,7 @@ def load(name, path):
 
 
 # Loaded by path: the baseline script needs only numpy, not the compiled package.
-baselines = load("blender_baselines", REPOSITORY / "python" / "shape_manifold" / "blender_baselines.py")
+baselines = load("blender_baselines", REPOSITORY / "evidence" / "blender_baselines.py")
 make_examples = load("make_examples", REPOSITORY / "blend_examples" / "make_examples.py")
 M = 4
 

@@ -15,7 +15,8 @@ sys.path.insert(0, str(PYTHON_PACKAGE_DIR))
 
 import numpy as np  # noqa: E402  (imports below need the package on sys.path)
 
-import procedural_meshes  # noqa: E402
+from procedural_fixtures import (  # noqa: E402,F401  (fixtures: pytest finds them here)
+    cloth, icosphere, loose_vertex_mesh, ngon_prism, non_manifold_fin, procedural_mesh, quad_torus, two_pieces)
 import shape_manifold as sm  # noqa: E402
 
 
@@ -25,47 +26,6 @@ def dataset_pose_files(name):
     if not folder.is_dir():
         pytest.skip(f"../shared/datasets not found: {folder} is absent (a clone without the shared datasets)")
     return sorted(list(folder.glob("*.obj")) + list(folder.glob("*.off")))
-
-
-@pytest.fixture(params=[mesh.name for mesh in procedural_meshes.all_families()])
-def procedural_mesh(request):
-    """Each procedural family in turn (closed, open, quads, n-gons, pieces, non-manifold, loose vertex)."""
-    return next(mesh for mesh in procedural_meshes.all_families() if mesh.name == request.param)
-
-
-@pytest.fixture
-def icosphere():
-    return procedural_meshes.icosphere()
-
-
-@pytest.fixture
-def cloth():
-    return procedural_meshes.cloth()
-
-
-@pytest.fixture
-def quad_torus():
-    return procedural_meshes.quad_torus()
-
-
-@pytest.fixture
-def ngon_prism():
-    return procedural_meshes.ngon_prism()
-
-
-@pytest.fixture
-def two_pieces():
-    return procedural_meshes.two_pieces()
-
-
-@pytest.fixture
-def non_manifold_fin():
-    return procedural_meshes.non_manifold_fin()
-
-
-@pytest.fixture
-def loose_vertex_mesh():
-    return procedural_meshes.with_loose_vertex()
 
 
 @pytest.fixture(scope="session", params=sorted(DATASET_POSE_COUNTS))

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import procedural_meshes
-from shape_manifold import measures
+from evidence import measures
 
 
 def edges_of(mesh):

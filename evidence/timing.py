@@ -1,5 +1,5 @@
 """Time of each stage against vertex count, with Blender's per-frame shape-key evaluation measured in
-the same run as the reference (part of python3 -m shape_manifold.evidence).
+the same run as the reference (part of python3 -m evidence).
 
 Meshes: a small pose set as it is, and a larger one as it is and midpoint-refined (refinement.py), all
 its poses refined with one shared topology. Stages (seconds):
@@ -20,8 +20,10 @@ import time
 import numpy as np
 
 import shape_manifold as sm
-from shape_manifold import blender_baselines, evidence_cases
-from shape_manifold.refinement import refine_midpoints
+
+from . import blender_baselines
+from .cases import dataset_case
+from .refinement import refine_midpoints
 
 
 def _seconds(function):
@@ -58,10 +60,10 @@ def scaling_meshes(datasets_root, small="lion-poses", large="horse-poses", refin
     root = pathlib.Path(datasets_root)
     meshes = []
     if (root / small).is_dir():
-        case = evidence_cases.dataset_case(root / small, 1)
+        case = dataset_case(root / small, 1)
         meshes.append((small, case.keyframes, case.corner_vertices, case.polygon_sizes))
     if (root / large).is_dir():
-        case = evidence_cases.dataset_case(root / large, 1)
+        case = dataset_case(root / large, 1)
         if np.any(case.polygon_sizes != 3):
             raise ValueError(f"{large} is not a triangle mesh: midpoint refinement needs triangles")
         poses, triangles = case.keyframes, case.corner_vertices.reshape(-1, 3)

@@ -1,4 +1,4 @@
-"""The keyframe sequences the evidence run compares methods on (python3 -m shape_manifold.evidence).
+"""The keyframe sequences the evidence run compares methods on (python3 -m evidence).
 
 A Case is keyframes, their polygons, the order a sequence visits them (its path), the frames per
 step and whether the sequence loops; a captured case also holds the true frames between its keyframes.
@@ -20,9 +20,11 @@ import numpy as np
 
 import shape_manifold as sm
 from shape_manifold.mesh_files import MESH_SUFFIXES
-from shape_manifold.blender_baselines import frame_count
 
-EXAMPLES_SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "blend_examples" / "make_examples.py"
+from . import REPOSITORY
+from .blender_baselines import frame_count
+
+EXAMPLES_SCRIPT = REPOSITORY / "blend_examples" / "make_examples.py"
 GALLOP_FOLDER = "horse-gallop"
 MOTION_FOLDERS = (GALLOP_FOLDER,)
 GALLOP_STEPS = (3, 4, 6)

@@ -1,4 +1,4 @@
-"""The interpolation methods the evidence run compares, all on one Case (evidence_cases.py):
+"""The interpolation methods the evidence run compares, all on one Case (cases.py):
 
   blender_linear, blender_catmull_rom, blender_bspline   Blender's own shape keys (blender_baselines.py)
   piecewise_linear      lengths and angles blended linearly between consecutive keyframes, reconstructed
@@ -20,8 +20,9 @@ import time
 import numpy as np
 
 import shape_manifold as sm
-from shape_manifold import blender_baselines
-from shape_manifold.measures import interpolate_between_keys
+
+from . import blender_baselines
+from .measures import interpolate_between_keys
 
 OURS = {"ours_exact": (sm.InterpolationMode.Exact, 0), "ours_progressive5": (sm.InterpolationMode.Progressive, 5)}
 OURS_SEQUENCE = "ours_sequence"

@@ -1,5 +1,5 @@
 """Pictures of the evidence run (matplotlib, no display needed): per-frame curves of a case, a strip of
-frames of every method, time against vertex count. Inputs are the report dictionaries evidence.py
+frames of every method, time against vertex count. Inputs are the report dictionaries run.py
 writes to evidence.json, so the pictures show exactly the figures of the JSON."""
 
 import matplotlib

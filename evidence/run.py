@@ -1,9 +1,9 @@
 """Evidence: quality and speed of the shape manifold against Blender's own shape-key interpolation and
 the paper's measures, in one run:
 
-    python3 -m shape_manifold.evidence --out results/evidence [--quick] [--accurate]
+    python3 -m evidence --out results/evidence [--datasets PATH] [--quick] [--accurate]
 
-For every case (evidence_cases.py) every method (evidence_methods.py) makes the same frames from the
+For every case (cases.py) every method (methods.py) makes the same frames from the
 same keyframes in the same order; measures.py scores them (closed cases, cycles, round the seam too).
 The targets (issue 9) hold ours_sequence, the product's default for keys in order, against Blender's
 Catmull-Rom keys. Writes into --out:
@@ -27,16 +27,16 @@ import time
 import numpy as np
 
 import shape_manifold as sm
-from shape_manifold import evidence_cases, evidence_methods, evidence_plots, evidence_timing, measures
+from . import REPOSITORY, measures, plots, timing
+from .cases import all_cases, gallop_name
+from .methods import OURS_SEQUENCE, all_frames, topology_of
 
-DATASETS = pathlib.Path(__file__).resolve().parents[3] / "shared" / "datasets"
+DATASETS = REPOSITORY.parent / "shared" / "datasets"
 REFERENCE_METHOD = "blender_linear"
 CATMULL_ROM = "blender_catmull_rom"
 OURS_EXACT = "ours_exact"
-OURS_SEQUENCE = evidence_methods.OURS_SEQUENCE
 # Targets of ours_sequence: the largest multiple of Catmull-Rom's figure it may reach, and the keyframe error.
-TRUTH_FACTORS = {evidence_cases.gallop_name(3): 1.0, evidence_cases.gallop_name(4): 0.85,
-                 evidence_cases.gallop_name(6): 1.0}
+TRUTH_FACTORS = {gallop_name(3): 1.0, gallop_name(4): 0.85, gallop_name(6): 1.0}
 ORDER_FACTORS = {"smooth_max": 1.5, "length_deviation_mean": 0.5}
 KEYFRAME_ERROR = 1e-6
 LARGE_TURN_LENGTH_DEVIATION = 0.015
@@ -46,7 +46,7 @@ SEQUENCE_REDUCTIONS = {"volume_change": np.max, "truth_distance_max": np.max, "t
 
 def parse_arguments(argv):
     """The command line's options (see --help); exits with a usage message on bad ones."""
-    parser = argparse.ArgumentParser(prog="python3 -m shape_manifold.evidence", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python3 -m evidence", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", type=pathlib.Path, required=True, help="results folder")
     parser.add_argument("--datasets", type=pathlib.Path, default=DATASETS, help=f"pose sets (default {DATASETS})")
@@ -107,7 +107,7 @@ def sequence_summary(case, frames, curves, diagonal):
 
 def evaluate_case(case, accurate, threads):
     """(report of the case, {method: frames}) with every method's curves, summary and timings."""
-    topology = evidence_methods.topology_of(case)
+    topology = topology_of(case)
     diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
     closed_surface = measures.is_closed(topology.triangles)
     report = {"description": case.description, "vertices": int(case.keyframes.shape[1]),
@@ -115,7 +115,7 @@ def evaluate_case(case, accurate, threads):
               "frames": case.frame_count, "key_frames": case.key_frames.tolist(), "closed": case.closed,
               "closed_surface": closed_surface, "diagonal": diagonal, "methods": {}}
     frames_of = {}
-    for method, result in evidence_methods.all_frames(case, accurate, threads).items():
+    for method, result in all_frames(case, accurate, threads).items():
         if "error" in result:
             report["methods"][method] = {"error": result["error"]}
             continue
@@ -221,7 +221,7 @@ def run(args):
     """Runs every case and the timing; writes the JSON, the Markdown summary and the plots; returns the report."""
     args.out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    cases = evidence_cases.all_cases(args.datasets, args.frames_per_segment, args.capture_step, args.quick)
+    cases = all_cases(args.datasets, args.frames_per_segment, args.capture_step, args.quick)
     if args.cases:
         unknown = sorted(set(args.cases) - {case.name for case in cases})
         if unknown:
@@ -234,17 +234,17 @@ def run(args):
     for case in cases:
         case_started = time.perf_counter()
         report["cases"][case.name], frames_of = evaluate_case(case, args.accurate, args.threads)
-        evidence_plots.curves(case.name, report["cases"][case.name], args.out / f"curves_{case.name}.png")
+        plots.curves(case.name, report["cases"][case.name], args.out / f"curves_{case.name}.png")
         if (case.name in args.strip if args.strip is not None else case.large_turn) and frames_of:
-            evidence_plots.strip(case, frames_of, report["cases"][case.name], args.out / f"strip_{case.name}.png")
+            plots.strip(case, frames_of, report["cases"][case.name], args.out / f"strip_{case.name}.png")
         print(f"case {case.name}: {case.keyframes.shape[1]} vertices, {case.frame_count} frames, "
               f"{time.perf_counter() - case_started:.1f} s", file=sys.stderr, flush=True)
     dataset_names = [c.name for c in cases if c.kind == "dataset"]
     report["targets"] = targets(report, dataset_names, [c.name for c in cases if c.large_turn])
     if not args.no_timing:
-        report["timing"] = evidence_timing.scaling(args.datasets, refinements=0 if args.quick else 2)
+        report["timing"] = timing.scaling(args.datasets, refinements=0 if args.quick else 2)
         if report["timing"]:
-            evidence_plots.timing(report["timing"], args.out / "timing.png")
+            plots.timing(report["timing"], args.out / "timing.png")
     report["run_seconds"] = time.perf_counter() - started
     (args.out / "evidence.json").write_text(json.dumps(report, indent=1))
     (args.out / "summary.md").write_text(summary_markdown(report))
@@ -257,11 +257,8 @@ def main(argv=None):
     try:
         report = run(args)
     except (ValueError, RuntimeError, OSError) as error:
-        print(f"shape_manifold.evidence: error: {error}", file=sys.stderr)
+        print(f"evidence: error: {error}", file=sys.stderr)
         return 2
     print(f"wrote {args.out}/evidence.json, summary.md and plots in {report['run_seconds']:.0f} s", file=sys.stderr)
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

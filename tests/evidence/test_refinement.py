@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import procedural_meshes
-from shape_manifold import measures
-from shape_manifold.refinement import refine_midpoints
+from evidence import measures
+from evidence.refinement import refine_midpoints
 
 
 def poses_of(mesh):

@@ -1,12 +1,13 @@
-"""The evidence runner end to end on three procedural cases (an example and a captured motion, both turning by more
-than 180 degrees, and a closed captured cycle), no datasets, no timing, two frames a step: seconds."""
+"""run.py: the evidence run end to end on three procedural cases (an example and a captured motion, both
+turning by more than 180 degrees, and a closed captured cycle), no datasets, no timing, two frames a step:
+seconds."""
 
 import json
 import shutil
 
 import pytest
 
-from shape_manifold import evidence, evidence_methods
+from evidence import methods, run
 
 
 @pytest.fixture(scope="module")
@@ -15,7 +16,7 @@ def report(tmp_path_factory):
         pytest.skip("blender is not installed: the baselines run inside Blender")
     out = tmp_path_factory.mktemp("evidence")
     no_datasets = tmp_path_factory.mktemp("no_datasets")
-    assert evidence.main(["--out", str(out), "--datasets", str(no_datasets), "--frames-per-segment", "2",
+    assert run.main(["--out", str(out), "--datasets", str(no_datasets), "--frames-per-segment", "2",
                           "--capture-step", "2", "--no-timing", "--cases", "twisted_bar", "bar_twist", "column_loop",
                           "--strip", "twisted_bar"]) == 0
     return out, json.loads((out / "evidence.json").read_text())
@@ -25,7 +26,7 @@ def test_every_case_has_every_method_measured(report):
     _, data = report
     assert set(data["cases"]) == {"twisted_bar", "bar_twist", "column_loop"}
     for name, case in data["cases"].items():
-        assert set(case["methods"]) == set(evidence_methods.METHODS), name
+        assert set(case["methods"]) == set(methods.METHODS), name
         for method, result in case["methods"].items():
             assert "error" not in result, (name, method, result.get("error"))
             assert len(result["per_frame"]["length_deviation_max"]) == case["frames"]
@@ -86,5 +87,5 @@ def test_pictures_and_summary_are_written(report):
 
 
 def test_an_unknown_case_is_an_error_naming_it(tmp_path, capsys):
-    assert evidence.main(["--out", str(tmp_path), "--datasets", str(tmp_path), "--cases", "no_such_case"]) == 2
+    assert run.main(["--out", str(tmp_path), "--datasets", str(tmp_path), "--cases", "no_such_case"]) == 2
     assert "no_such_case" in capsys.readouterr().err
