@@ -104,8 +104,8 @@ def preview(obj, position):
 def sample(obj, points):
     """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
     core.check_object(obj)
-    manifold = core.build(obj).manifold
-    return core.sample_frames(obj, core.native.module().sampling.point_weights(manifold, points))
+    entry = core.build(obj)
+    return core.sample_frames(entry, core.native.module().sampling.point_weights(entry.manifold, points))
 
 
 def bake(obj, **settings):

@@ -557,9 +557,9 @@ def path_position_changed(obj):
 
 # -- bake -------------------------------------------------------------------------------------------
 
-def sample_frames(obj, weights, progress=None, chunk=None):
-    """(m, #V, 3) frames of (m, n) weights over the keyframes with the bake's solver, in chunks for progress."""
-    entry = build(obj)
+def sample_frames(entry, weights, progress=None, chunk=None):
+    """(m, #V, 3) frames of (m, n) weights over an entry's keyframes with the bake's solver, in chunks for
+    progress."""
     count = len(weights)
     chunk = chunk or max(8, (count + 9) // 10)
     frames = []
@@ -607,7 +607,8 @@ class BakePlan:
 def plan_bake(obj):
     """Every check of a bake and its frames' weights, before anything is solved or written (raises UserError)."""
     check_bake(obj)
-    validate(obj)
+    if current_entry(obj) is None:   # the keyframes' faults come before the path's
+        validate(obj)
     if len(settings_of(obj).path_points) < 2:
         raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
@@ -662,7 +663,7 @@ def bake(obj, progress=None, scene=None):
     background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
     plan = plan_bake(obj)
     total = 2 * len(plan.weights)
-    frames = sample_frames(obj, plan.weights, None if progress is None else lambda done: progress(done, total))
+    frames = sample_frames(plan.entry, plan.weights, None if progress is None else lambda done: progress(done, total))
     return write_bake(obj, plan, frames, None if progress is None else
                       lambda done: progress(len(frames) + done, total), scene)
 
