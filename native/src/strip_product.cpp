@@ -3,10 +3,23 @@
 #include <cstring>
 
 namespace shape_manifold::detail {
+
+void strip_product_scalar(const double* const* columns, int rows, int depth, double* out, int first_row) {
+  for (int i = first_row; i < rows; ++i) {
+    double c0 = 0.0, c1 = 0.0, c2 = 0.0;
+    for (int p = 0; p < depth; ++p) {
+      const double* column = columns[p];
+      c0 += column[i] * column[0], c1 += column[i] * column[1], c2 += column[i] * column[2];
+    }
+    out[i] = c0, out[rows + i] = c1, out[2 * rows + i] = c2;
+  }
+}
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(SHAPE_MANIFOLD_PORTABLE_KERNEL)
 namespace {
 
-// GCC vector extensions let one source serve both instruction sets: four doubles fill an AVX
-// register, two an SSE2 one (wider vectors than the target has are split into scalars, not halves).
+// GCC and Clang vector extensions let one source serve both instruction sets: four doubles fill an
+// AVX register, two an SSE2 one (wider vectors than the target has are split into scalars, not halves).
 typedef double Avx __attribute__((vector_size(32)));
 typedef double Sse __attribute__((vector_size(16)));
 
@@ -29,27 +42,19 @@ __attribute__((always_inline)) inline void strip_rows(const double* const* colum
   }
 }
 
-// Tiles of Vectors registers' rows, then one register's, then single rows. With AVX2 twelve-row
-// tiles (nine accumulators) measured 15% faster than eight-row ones on the 135k-vertex horse: the
-// loads, not the arithmetic, bound the smaller tile.
+// Tiles of Vectors registers' rows, then one register's, then single rows. The tile is as tall as the
+// registers allow: the loads, not the arithmetic, bound a smaller one.
 template <typename Vec, int Vectors>
 __attribute__((always_inline)) inline void strip_product_body(const double* const* columns, int rows, int depth, double* out) {
   constexpr int lanes = sizeof(Vec) / sizeof(double);
   int i = 0;
   for (; i + lanes * Vectors <= rows; i += lanes * Vectors) strip_rows<Vec, Vectors>(columns, rows, i, depth, out);
   for (; i + lanes <= rows; i += lanes) strip_rows<Vec, 1>(columns, rows, i, depth, out);
-  for (; i < rows; ++i) {
-    double c0 = 0.0, c1 = 0.0, c2 = 0.0;
-    for (int p = 0; p < depth; ++p) {
-      const double* column = columns[p];
-      c0 += column[i] * column[0], c1 += column[i] * column[1], c2 += column[i] * column[2];
-    }
-    out[i] = c0, out[rows + i] = c1, out[2 * rows + i] = c2;
-  }
+  strip_product_scalar(columns, rows, depth, out, i);
 }
 
 __attribute__((target("avx2,fma"))) void strip_product_avx2(const double* const* columns, int rows, int depth, double* out) {
-  strip_product_body<Avx, 3>(columns, rows, depth, out);
+  strip_product_body<Avx, 3>(columns, rows, depth, out);  // twelve rows: nine accumulators
 }
 
 void strip_product_baseline(const double* const* columns, int rows, int depth, double* out) {
@@ -62,5 +67,12 @@ void strip_product(const double* const* columns, int rows, int depth, double* ou
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   (avx2 ? strip_product_avx2 : strip_product_baseline)(columns, rows, depth, out);
 }
+#else
+// Compilers without GCC's vector extensions or CPU dispatch (MSVC), other processors, and builds with
+// SHAPE_MANIFOLD_PORTABLE_KERNEL defined: the portable loop, which the compiler may vectorise itself.
+void strip_product(const double* const* columns, int rows, int depth, double* out) {
+  strip_product_scalar(columns, rows, depth, out, 0);
+}
+#endif
 
 }  // namespace shape_manifold::detail

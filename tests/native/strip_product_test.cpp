@@ -9,7 +9,7 @@
 namespace shape_manifold::detail {
 namespace {
 
-// Against Eigen's product, over heights around the kernel's 8-row steps and depths from one block,
+// Both routes (the vector kernel this machine runs and the portable loop) against Eigen's product, over heights around the kernel's 8-row steps and depths from one block,
 // the columns taken at scattered places of a matrix as in the packed panels.
 TEST(StripProduct, MatchesTheDenseProduct) {
   std::srand(7);
@@ -22,10 +22,12 @@ TEST(StripProduct, MatchesTheDenseProduct) {
         columns[p] = source.col(p).data() + 2 * p;  // each column at its own offset
         a.col(p) = source.col(p).segment(2 * p, rows);
       }
-      Eigen::MatrixXd out(rows, 3);
+      Eigen::MatrixXd out(rows, 3), portable(rows, 3);
       strip_product(columns.data(), rows, depth, out.data());
+      strip_product_scalar(columns.data(), rows, depth, portable.data());
       const Eigen::MatrixXd expected = a * a.topRows(3).transpose();
       EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-13) << rows << " rows, depth " << depth;
+      EXPECT_LT((portable - expected).cwiseAbs().maxCoeff(), 1e-13) << "portable: " << rows << " rows, depth " << depth;
     }
   }
 }
