@@ -103,9 +103,8 @@ Columns column_structure(const std::vector<int>& a_offsets, const std::vector<in
 }
 
 // Fundamental supernodes: column k + 1 joins column k when it is k's parent and has k's structure
-// without k. Returns the first column of each, and n at the end. (CHOLMOD-style relaxed
-// amalgamation, merging supernodes at the price of explicit zeros, measured no faster with the strip
-// kernel on the horse at 8k and 135k vertices and took 14% more memory.)
+// without k. Returns the first column of each, and n at the end. (No relaxed amalgamation: merging
+// supernodes at the price of explicit zeros costs memory and does not speed up the strip kernel.)
 std::vector<int> fundamental_supernodes(const Columns& l) {
   const int n = static_cast<int>(l.offsets.size()) - 1;
   std::vector<int> starts;

@@ -1,10 +1,8 @@
 #pragma once
 // Fill-reducing elimination orders of a sparse symmetric graph, for the block Cholesky analysis.
-// Neither wins everywhere on the frame solve's dual graphs: approximate minimum degree needs about
-// 15% fewer operations on meshes of 5k to 8k vertices, METIS nested dissection about 20% fewer at
-// 135k vertices; BlockPattern takes the cheaper. (A level-set nested dissection of our own, tried
-// before, needed five times the operations of minimum degree: its separators are long on these
-// graphs.) METIS stays private to the source. Internal.
+// Neither wins everywhere on the frame solve's dual graphs (minimum degree on small meshes, METIS
+// nested dissection on large ones), so BlockPattern counts the operations of both and takes the
+// cheaper. METIS stays private to the source. Internal.
 
 #include <vector>
 
