@@ -145,6 +145,10 @@ void bind_manifold(py::module_& module) {
              const py::ssize_t rows = p.rows();
              return owning_array(std::move(p), {rows, 3});
            }, py::arg("weights"), "(#V, 3) vertex-space blend sum_j c_j X_j.")
+      .def("set_reconstruction_options", &ShapeManifold::set_reconstruction_options, py::arg("options"),
+           "Changes the reconstruction options of sample() and preview() (preview stays fast) without rebuilding: "
+           "the factorisations are kept, warm starts forgotten. Not while another thread samples or previews. "
+           "Raises ValueError for options the constructor refuses.")
       .def("preview", &preview, py::arg("point"),
            "Fast, warm-started shape at a 2D domain point: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
       .def("sample", &sample, py::arg("points"), py::arg("threads") = 0,

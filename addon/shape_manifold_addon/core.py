@@ -188,8 +188,12 @@ def _options(sm, settings, names, vertex_count):
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
-        reconstruction=sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count)),
+        reconstruction=_reconstruction_options(sm, settings, vertex_count),
         domain_tessellation=settings.domain_tessellation)
+
+
+def _reconstruction_options(sm, settings, vertex_count):
+    return sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count))
 
 
 def _read_input(obj, names):
@@ -261,8 +265,10 @@ def build(obj, force=False):
     settings_key = _settings_key(obj, names)
     entry = _entries.get(obj.name)
     settings = settings_of(obj)
-    if (not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key
-            and entry.reconstruction == settings.reconstruction):
+    if not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key:
+        if entry.reconstruction != settings.reconstruction:   # Quality: the same manifold, another solver
+            entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings, entry.vertex_count))
+            entry.reconstruction = settings.reconstruction
         return entry
     topology = _topology(sm, obj, keyframes, corners, sizes, names)
     options = _options(sm, settings, names, len(obj.data.vertices))

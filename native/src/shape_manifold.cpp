@@ -113,6 +113,14 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   }
 }
 
+void ShapeManifold::set_reconstruction_options(const ReconstructionOptions& options) {
+  Reconstructor sampled = reconstructor_.with_options(options);
+  Reconstructor previewed = reconstructor_.with_options(fast_mode(options));
+  reconstructor_ = std::move(sampled);
+  preview_reconstructor_ = std::move(previewed);
+  options_.reconstruction = options;
+}
+
 Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
   if (!point.allFinite()) throw std::invalid_argument("domain point holds a NaN or infinite coordinate");
   return domain_->weights_at(point);

@@ -758,6 +758,9 @@ class ShapeManifold:
         keyframe length h is bent smoothly (C2) to stay above h / 2 (convex blends are never changed)."""
     def reference_for(self, weights: npt.ArrayLike) -> _Float64Array:
         """(#V, 3) vertex-space blend sum_j c_j X_j."""
+    def set_reconstruction_options(self, options: ReconstructionOptions) -> None:
+        """Changes the reconstruction options of sample() and preview() (preview stays fast) without rebuilding:
+        the factorisations are kept, warm starts forgotten. Raises ValueError for options the constructor refuses."""
     def preview(self, point: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
         """Fast, warm-started shape at a 2D domain point. Releases the GIL."""
     def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:

@@ -137,3 +137,12 @@ def test_loads_and_bakes_as_a_4_2_extension_package(blender, user_scripts, tmp_p
             "--packages", tmp_path / "packages", blend=REPOSITORY / "blend_examples" / "column.blend", user_scripts=None)
     result = json.loads((tmp_path / "r.json").read_text())
     assert result["baked"] == 6 and result["native_ok"] and result["clashes"] == []
+
+
+def test_a_quality_change_keeps_the_manifold(blender, tmp_path):
+    """Build, preview, a fast bake and an accurate bake construct one manifold; the accurate bake's frames
+    are those of a manifold built accurate anew."""
+    blender("build_counts.py", "--out", tmp_path / "counts.json")
+    result = json.loads((tmp_path / "counts.json").read_text())
+    assert result["steps"]["bake accurate"]["constructions"] == 1
+    assert result["accurate_vs_fresh"] < 1e-5 < result["accurate_vs_fast"]

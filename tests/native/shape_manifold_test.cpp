@@ -185,6 +185,34 @@ TEST(ShapeManifold, PreviewMatchesSampleInFastMode) {
   EXPECT_LE(max_vertex_distance(preview.positions, unstack_pose(sampled.positions, 0)), 1e-9 * diagonal);
 }
 
+// Two routes to the accurate frames: a manifold switched from fast to accurate after construction, and
+// one built accurate; and back to fast, against one built fast.
+TEST(ShapeManifold, ReconstructionOptionsChangeWithoutRebuilding) {
+  const TwistSet set = twist_set({0, 60, 130, 200});
+  ShapeManifoldOptions fast, accurate;
+  fast.reconstruction.mode = ReconstructionMode::Fast;
+  accurate.reconstruction.mode = ReconstructionMode::Accurate;
+  const MeshTopology& topology = set.bar.mesh.topology();
+  ShapeManifold switched(topology, set.keyframes, fast);
+  const ShapeManifold built_accurate(topology, set.keyframes, accurate), built_fast(topology, set.keyframes, fast);
+  Points2 points(2, 2);
+  points.row(0) = 0.5 * (switched.keyframe_points().row(0) + switched.keyframe_points().row(1));
+  points.row(1) = (switched.keyframe_points().row(1) + switched.keyframe_points().row(2) + switched.keyframe_points().row(3)) / 3.0;
+  const double diagonal = bounding_box_diagonal(unstack_pose(set.keyframes, 0));
+  const RowMatrix fast_frames = switched.sample(points, 1).positions;
+  switched.set_reconstruction_options(accurate.reconstruction);
+  EXPECT_EQ(switched.options().reconstruction.mode, ReconstructionMode::Accurate);
+  const RowMatrix accurate_frames = switched.sample(points, 1).positions;
+  EXPECT_LE((accurate_frames - built_accurate.sample(points, 1).positions).cwiseAbs().maxCoeff(), 1e-9 * diagonal);
+  EXPECT_GT((accurate_frames - fast_frames).cwiseAbs().maxCoeff(), 1e-6 * diagonal);  // the mode did change
+  switched.set_reconstruction_options(fast.reconstruction);
+  EXPECT_LE((switched.sample(points, 1).positions - built_fast.sample(points, 1).positions).cwiseAbs().maxCoeff(),
+            1e-12 * diagonal);
+  ReconstructionOptions bad = fast.reconstruction;
+  bad.min_relative_height = -1.0;
+  EXPECT_THROW(switched.set_reconstruction_options(bad), std::invalid_argument);
+}
+
 TEST(ShapeManifold, WeightsChangeContinuouslyAlongALine) {
   const TwistSet set = twist_set({0, 70, 140, 210, 280, 350});
   const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);

@@ -69,6 +69,11 @@ class ShapeManifold {
   const MeshTopology& topology() const { return reconstructor_.topology(); }
   /// The options in force.
   const ShapeManifoldOptions& options() const { return options_; }
+  /// Changes the reconstruction options of sample() and preview() (preview stays in fast mode) without
+  /// rebuilding anything: the factorisations' analyses are kept, the warm starts forgotten. Not to be
+  /// called while another thread samples or previews.
+  /// @throws std::invalid_argument as the ReconstructionOptions checks of the constructor do.
+  void set_reconstruction_options(const ReconstructionOptions& options);
 
   /// n weights (sum 1) over the keyframes of the domain point nearest to `point` (points outside
   /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
