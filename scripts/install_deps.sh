@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake
-  libeigen3-dev libcgal-dev libopenmesh-dev libosd-dev libmetis-dev
+  libeigen3-dev libcgal-dev libosd-dev libmetis-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   googletest libgtest-dev libbenchmark-dev
   blender xvfb xauth patchelf
