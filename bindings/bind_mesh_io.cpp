@@ -40,10 +40,11 @@ void write_obj_arrays(const std::filesystem::path& path, const ArrayLike& positi
 
 void bind_mesh_io(py::module_& module) {
   module.def("read_mesh", &read_mesh_arrays, py::arg("path"),
-             "Reads an .obj, .off or .ply (ASCII or binary little-endian) file, keeping vertex and polygon order. "
-             "Returns (positions (#V, 3) float64, corner_vertices int32, polygon_sizes int32), ready for "
-             "MeshTopology.from_polygons(). Raises ValueError naming the file for a missing file, an unknown "
-             "extension or a malformed entry.");
+             "Reads an .obj, .off or .ply (ASCII or binary, either byte order) file, keeping vertex and polygon "
+             "order. Returns (positions (#V, 3) float64, corner_vertices int32, polygon_sizes int32), ready for "
+             "MeshTopology.from_polygons(). Raises ValueError naming the file and the line or element for a "
+             "missing file, an unknown extension, a malformed or truncated entry, a NaN or infinite coordinate, "
+             "a face of fewer than 3 corners or a corner outside the vertices (OBJ corners start at 1).");
   module.def("write_obj", &write_obj_arrays, py::arg("path"), py::arg("positions"), py::arg("corner_vertices"),
              py::arg("polygon_sizes"),
              "Writes (#V, 3) positions and polygons (as for MeshTopology.from_polygons(), which checks them) as a "

@@ -339,11 +339,12 @@ def bounding_box_diagonal(points: npt.ArrayLike) -> float:
     """Length of the diagonal of the axis-aligned bounding box of (n, 3) points (0 for none)."""
 
 def read_mesh(path: _Path) -> tuple[_Float64Array, _Int32Array, _Int32Array]:
-    """Reads an .obj, .off or .ply file (ASCII or binary little-endian), keeping vertex and polygon order.
+    """Reads an .obj, .off or .ply file (ASCII or binary, either byte order), keeping vertex and polygon order.
 
     Returns (positions (#V, 3), corner_vertices, polygon_sizes), ready for
-    MeshTopology.from_polygons(). Raises ValueError naming the file for a missing file, an unknown
-    extension or a malformed entry.
+    MeshTopology.from_polygons(). Raises ValueError naming the file and the line or element for a
+    missing file, an unknown extension, a malformed or truncated entry, a NaN or infinite coordinate,
+    a face of fewer than 3 corners or a corner outside the vertices (OBJ corners start at 1).
     """
 
 def write_obj(path: _Path, positions: npt.ArrayLike, corner_vertices: npt.ArrayLike, polygon_sizes: npt.ArrayLike) -> None:

@@ -1,14 +1,17 @@
 #include "shape_manifold/mesh_io.h"
 
+#include "expect_invalid.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
@@ -128,26 +131,66 @@ TEST(MeshIo, ReadsAsciiPlySkippingOtherProperties) {
 }
 
 template <typename T>
-void append_binary(std::string& out, T value) {
-  out.append(reinterpret_cast<const char*>(&value), sizeof(value));
+void append_binary(std::string& out, T value, bool big_endian) {
+  std::string bytes(reinterpret_cast<const char*>(&value), sizeof(value));
+  if (big_endian) std::reverse(bytes.begin(), bytes.end());  // the test machines are little-endian
+  out += bytes;
 }
 
-TEST(MeshIo, ReadsBinaryLittleEndianPly) {
-  const TempFolder folder;
-  const TestMesh mesh = mixed_polygons();
-  std::string content = ply_header("binary_little_endian", mesh);
+// The mixed polygons as a binary PLY file in either byte order, with the header ply_header() writes.
+std::string binary_ply(const TestMesh& mesh, bool big_endian) {
+  std::string content = ply_header(big_endian ? "binary_big_endian" : "binary_little_endian", mesh);
   for (int v = 0; v < mesh.vertex_count(); ++v) {
-    for (int c = 0; c < 3; ++c) append_binary(content, mesh.positions(v, c));
-    append_binary(content, 0.5f);
-    append_binary(content, std::uint8_t{200});
+    for (int c = 0; c < 3; ++c) append_binary(content, mesh.positions(v, c), big_endian);
+    append_binary(content, 0.5f, big_endian);
+    append_binary(content, std::uint8_t{200}, big_endian);
   }
   std::size_t offset = 0;
   for (int size : mesh.sizes) {
-    append_binary(content, static_cast<std::uint8_t>(size));
-    for (int k = 0; k < size; ++k) append_binary(content, static_cast<std::int32_t>(mesh.corners[offset + k]));
+    append_binary(content, static_cast<std::uint8_t>(size), big_endian);
+    for (int k = 0; k < size; ++k) append_binary(content, static_cast<std::int32_t>(mesh.corners[offset + k]), big_endian);
     offset += size;
   }
-  expect_same_mesh(read_mesh(folder.write("binary.ply", content)), mesh);
+  return content;
+}
+
+TEST(MeshIo, ReadsBinaryPlyInBothByteOrders) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  expect_same_mesh(read_mesh(folder.write("little.ply", binary_ply(mesh, false))), mesh);
+  expect_same_mesh(read_mesh(folder.write("big.ply", binary_ply(mesh, true))), mesh);
+}
+
+TEST(MeshIo, RefusesBinaryPlyWithNanPositionInBothByteOrders) {
+  const TempFolder folder;
+  TestMesh mesh = mixed_polygons();
+  mesh.positions(4, 1) = std::numeric_limits<double>::quiet_NaN();
+  for (bool big_endian : {false, true}) {
+    const std::string path = folder.write("nan.ply", binary_ply(mesh, big_endian));
+    expect_invalid([&] { read_mesh(path); }, {"nan.ply", "vertex 4", "NaN or infinite"});
+  }
+}
+
+TEST(MeshIo, RefusesEveryTruncationOfABinaryPly) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  const std::string whole = binary_ply(mesh, false);
+  const std::size_t body = ply_header("binary_little_endian", mesh).size();
+  for (std::size_t length = body; length < whole.size(); ++length) {
+    const std::string path = folder.write("cut.ply", whole.substr(0, length));
+    expect_invalid([&] { read_mesh(path); }, {"cut.ply", "cut short"});
+  }
+}
+
+TEST(MeshIo, TakesOnlyTheVertexIndexListOfAPlyFace) {
+  const TempFolder folder;
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar float texcoord\nproperty list uchar int vertex_index\n"
+      "property list uchar uint flags\nend_header\n0 0 0\n1 0 0\n0 1 0\n6 0 0 1 0 0 1 3 0 1 2 2 7 7\n";
+  const PolygonMesh read = read_mesh(folder.write("lists.ply", ply));
+  EXPECT_EQ(read.corner_vertices, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(read.polygon_sizes, (std::vector<int>{3}));
 }
 
 TEST(MeshIo, WriteObjThrowsRuntimeErrorWhereItCannotWrite) {
@@ -159,6 +202,7 @@ struct BadFile {
   std::string name;
   std::string file;     // file name written in the temp folder
   std::string content;  // empty: the file is not created
+  std::string says;     // besides the file name, the message holds this (if not empty)
 };
 
 class BadFileTest : public ::testing::TestWithParam<BadFile> {};
@@ -172,6 +216,7 @@ TEST_P(BadFileTest, ThrowsInvalidArgumentNamingTheFile) {
     ADD_FAILURE() << "read_mesh accepted " << bad.file;
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find(bad.file), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find(bad.says), std::string::npos) << error.what();
   }
 }
 
@@ -185,18 +230,48 @@ INSTANTIATE_TEST_SUITE_P(
     BadFiles, BadFileTest,
     ::testing::Values(BadFile{"missing_file", "missing.obj", ""},
                       BadFile{"unknown_extension", "mesh.stl", "solid mesh\n"},
-                      BadFile{"obj_index_out_of_range", "range.obj", kTriangleVertices + "f 1 2 4\n"},
-                      BadFile{"obj_index_zero", "zero.obj", kTriangleVertices + "f 0 1 2\n"},
+                      BadFile{"obj_index_out_of_range", "range.obj", kTriangleVertices + "f 1 2 4\n",
+                              "line 4: face uses vertex 3, outside [0, 3)"},
+                      BadFile{"obj_index_zero", "zero.obj", kTriangleVertices + "f 0 1 2\n",
+                              "line 4: face corner '0' uses vertex 0, which OBJ does not have (indices start at 1"},
+                      BadFile{"obj_two_corners", "two.obj", kTriangleVertices + "f 2 4\n",
+                              "line 4: a face needs at least 3 corners, got 2"},
+                      BadFile{"obj_relative_before_first", "relative.obj", kTriangleVertices + "f -1 -2 -4\n",
+                              "line 4: face corner '-4' counts back past the first vertex"},
+                      BadFile{"obj_fractional_corner", "fraction.obj", kTriangleVertices + "f 1 2.5 3\n",
+                              "line 4: bad face corner '2.5'"},
                       BadFile{"obj_short_vertex", "short.obj", "v 0 0\n"},
                       BadFile{"obj_bad_corner", "corner.obj", kTriangleVertices + "f 1 x 3\n"},
                       BadFile{"obj_without_vertices", "empty.obj", "# nothing here\n"},
                       BadFile{"off_without_header", "header.off", "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
-                      BadFile{"off_index_out_of_range", "range.off", kOffTriangle + "3 0 1 3\n"},
+                      BadFile{"off_index_out_of_range", "range.off", kOffTriangle + "3 0 1 3\n",
+                              "face 0: face uses vertex 3, outside [0, 3)"},
+                      BadFile{"off_negative_face_size", "negative.off", kOffTriangle + "-3 0 1 2\n",
+                              "face 0: a face needs at least 3 corners, got -3"},
+                      BadFile{"off_two_corner_face", "two.off", kOffTriangle + "2 0 1\n",
+                              "face 0: a face needs at least 3 corners, got 2"},
                       BadFile{"off_missing_vertex", "vertex.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n"},
                       BadFile{"off_missing_face", "face.off", kOffTriangle},
-                      BadFile{"ply_index_out_of_range", "range.ply", kPlyTriangleHeader + "3 0 1 5\n"},
-                      BadFile{"ply_missing_face", "face.ply", kPlyTriangleHeader},
-                      BadFile{"ply_big_endian", "endian.ply", "ply\nformat binary_big_endian 1.0\nend_header\n"}),
+                      BadFile{"ply_index_out_of_range", "range.ply", kPlyTriangleHeader + "3 0 1 5\n",
+                              "face 0: face uses vertex 5, outside [0, 3)"},
+                      BadFile{"ply_negative_face_size", "negative.ply", kPlyTriangleHeader + "-3 0 1 2\n",
+                              "face 0: bad list length -3"},
+                      BadFile{"ply_two_corner_face", "two.ply", kPlyTriangleHeader + "2 0 1\n",
+                              "face 0: a face needs at least 3 corners, got 2"},
+                      BadFile{"ply_missing_face", "face.ply", kPlyTriangleHeader, "face 0 is missing"},
+                      BadFile{"ply_without_z", "noz.ply",
+                              "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                              "end_header\n0 0\n",
+                              "the PLY vertex element has no 'z' property"},
+                      BadFile{"ply_face_without_vertex_list", "nolist.ply",
+                              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                              "property float z\nelement face 1\nproperty list uchar int corners\nend_header\n"
+                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                              "no 'vertex_indices' (or 'vertex_index') list property"},
+                      BadFile{"ply_without_end_header", "open.ply", "ply\nformat ascii 1.0\nelement vertex 1\n",
+                              "no end_header"},
+                      BadFile{"ply_unknown_format", "format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n",
+                              "PLY format 'binary_middle_endian' is not supported"}),
     param_name<BadFile>);
 
 }  // namespace

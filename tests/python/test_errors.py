@@ -205,8 +205,12 @@ def test_reading_bad_files(tmp_path):
         sm.read_mesh(tmp_path / "mesh.stl")
     bad_face = tmp_path / "bad_face.obj"
     bad_face.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")
-    with raises_value_error(f"{bad_face}: face uses vertex 3 of 3"):
+    with raises_value_error(f"{bad_face}: line 4: face uses vertex 3, outside [0, 3)"):
         sm.read_mesh(bad_face)
+    zero = tmp_path / "zero.obj"
+    zero.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")
+    with raises_value_error(f"{zero}: line 4: face corner '0' uses vertex 0, which OBJ does not have (indices start at 1"):
+        sm.read_mesh(zero)
 
 
 def test_writing_bad_polygons_is_refused_before_writing(tmp_path, mesh):

@@ -1,7 +1,8 @@
 #pragma once
 /// @file mesh_io.h
-/// Reading and writing keyframe files: Wavefront OBJ, OFF and PLY (ASCII or binary little-endian).
-/// Only positions and polygons are read; vertex order and polygon order are kept exactly.
+/// Reading and writing keyframe files: Wavefront OBJ, OFF and PLY (ASCII or binary, either byte order).
+/// Only positions and polygons are read; vertex order and polygon order are kept exactly. A file is read
+/// whole or refused: nothing is guessed (no zero for a missing coordinate, no half-read binary body).
 
 #include "shape_manifold/mesh_topology.h"
 
@@ -18,8 +19,13 @@ struct PolygonMesh {
 };
 
 /// Reads a mesh, choosing the format by the file's extension (.obj, .off, .ply; any case).
-/// @throws std::invalid_argument naming the file and line for an unknown extension, a missing file or
-///         a malformed entry (a face index out of range among them).
+/// OBJ corners are 1-based, negative ones relative to the last vertex read; OFF and PLY ones 0-based.
+/// A PLY vertex element must have x, y and z properties (others are skipped); a PLY face takes its
+/// corners from the `vertex_indices` (or `vertex_index`) list only.
+/// @throws std::invalid_argument naming the file and the line (OBJ, OFF) or element (PLY, as "vertex 4"
+///         or "face 2") for an unknown extension, a missing file, a malformed or truncated entry, a NaN or
+///         infinite coordinate, a face of fewer than 3 corners, an OBJ corner 0 or a corner index
+///         outside the vertices, a PLY without x, y or z or without a vertex index list, or no vertices.
 PolygonMesh read_mesh(const std::string& path);
 
 /// Writes positions (#V x 3) and polygons as a Wavefront OBJ file.
