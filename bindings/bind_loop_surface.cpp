@@ -127,7 +127,8 @@ void bind_domain(py::module_& module) {
   domain
       .def(py::init(&make_domain), py::arg("surface"), py::arg("keyframe_points"), py::arg("tessellation_rate") = 16,
            "Builds over the surface (whose data it shares) and (n, 2) keyframe points; tessellation_rate in [1, 256] "
-           "segments per control edge. Raises ValueError on a wrong shape, non-finite points, a degenerate or "
+           "segments per control edge. Raises ValueError on a wrong shape, non-finite points or ones above 1e30 in "
+           "magnitude, a degenerate or "
            "clockwise control triangle, or a control mesh that is not a disk.")
       .def_property_readonly("surface", &ShapeDomain::surface, py::return_value_policy::reference_internal,
                              "the LoopSurface this domain inverts")
@@ -151,7 +152,8 @@ void bind_domain(py::module_& module) {
           },
           py::arg("point"),
           "ShapeDomain.Location (face, u, v, inside, point) of a (2,) point, a named tuple. Outside points snap to "
-          "the nearest point of the outline (inside False).")
+          "the nearest point of the outline (inside False). Raises ValueError for a NaN or infinite coordinate, or "
+          "a point more than 1e6 domain sizes from the domain (too far to tell its nearest outline point).")
       .def(
           "weights_at",
           [](const ShapeDomain& d, const ArrayLike& point) { return vector_array(d.weights_at(domain_point(point))); },

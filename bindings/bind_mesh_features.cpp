@@ -43,13 +43,16 @@ void bind_mesh_features(py::module_& module) {
   module.def("dihedral_angle", &checked_dihedral_angle, py::arg("topology"), py::arg("positions"), py::arg("edge"),
              "Signed dihedral angle (radians, in (-pi, pi]) of one edge at (#V, 3) positions: the angle turning the "
              "normal of edge_triangles[edge, 0] into that of edge_triangles[edge, 1] about the edge; convex folds "
-             "are positive, 0 is flat. Edges that are not Interior return 0.");
+             "are positive, 0 is flat. Edges that are not Interior return 0. Raises ValueError for an edge outside "
+             "[0, #E) or a NaN, infinite or too large coordinate (magnitude above 1e30).");
   module.def("mesh_features", &features_of_pose, py::arg("topology"), py::arg("positions"),
              "Feature vector (2#E,) float64 of one pose, (#V, 3) positions: the dihedral angles of edges 0..#E-1, "
-             "then their lengths. Raises ValueError on a wrong shape or a NaN or infinite coordinate.");
+             "then their lengths. Raises ValueError on a wrong shape or a NaN, infinite or too large coordinate "
+             "(magnitude above 1e30).");
   module.def("pose_features", &features_of_poses, py::arg("topology"), py::arg("poses"),
              "Feature vectors (n, 2#E) float64 of a stack of poses (n, #V, 3), each edge's angle unwrapped across "
-             "the poses onto the shortest arc holding them, so that blends never jump by 2 pi. Releases the GIL.");
+             "the poses onto the shortest arc holding them, so that blends never jump by 2 pi. Raises ValueError "
+             "naming the pose for a NaN, infinite or too large coordinate (magnitude above 1e30). Releases the GIL.");
 }
 
 }  // namespace shape_manifold::bindings

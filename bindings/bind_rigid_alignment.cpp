@@ -100,7 +100,8 @@ void bind_rigid_alignment(py::module_& module) {
              "Largest vertex distance between (n, 3) arrays a and b after the best rigid fit of a onto b: the error "
              "measure of a reconstruction.");
   module.def("bounding_box_diagonal", &box_diagonal, py::arg("points"),
-             "Length of the diagonal of the axis-aligned bounding box of (n, 3) points (0 for none).");
+             "Length of the diagonal of the axis-aligned bounding box of (n, 3) points (0 for none). Raises "
+             "ValueError on a NaN or infinite coordinate or one above 1e30 in magnitude.");
 }
 
 }  // namespace shape_manifold::bindings

@@ -102,8 +102,9 @@ void bind_shape_layout(py::module_& module) {
              "keyframes (naming both), bad options, or keyframes on a line in shape space. Releases the GIL.");
   module.def("delaunay_triangulation", &triangulation_of, py::arg("points"),
              "(#T, 3) int32 counter-clockwise Delaunay triangles over (n, 2) points, each starting at its lowest "
-             "index, rows sorted. Raises ValueError for fewer than 3 points, NaN or infinite coordinates, "
-             "coincident points (naming both) or collinear points.");
+             "index, rows sorted. Raises ValueError for fewer than 3 points, NaN or infinite coordinates or ones "
+             "above 1e30 in magnitude, points spanning less than 1e-100 (too small a scale), coincident points "
+             "(naming both) or collinear points.");
   module.def("relax_layout", &relaxed_layout_of, py::arg("points"), py::arg("triangles"),
              "(n, 2) float64 new positions of the n points of a counter-clockwise triangulated disk (#T, 3), e.g. "
              "delaunay_triangulation(points): its triangles as close to equilateral as the connectivity allows "

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,12 +22,21 @@ using Triangle = std::array<int, 3>;
 // Below this fraction of the squared bounding box diagonal, twice the largest triangle's area means
 // the points lie on a line up to rounding: every triangle would be a sliver.
 constexpr double kCollinearTolerance = 1e-12;
+// Below this side of the bounding box, squared lengths and areas underflow towards subnormal numbers.
+constexpr double kSmallestSpread = 1e-100;
 
 void check_points(const Eigen::Ref<const Points2>& points) {
   if (points.rows() < 3) {
     throw std::invalid_argument("a triangulation needs at least 3 points, got " + std::to_string(points.rows()));
   }
-  require_finite(points, "points");
+  require_computable(points, "points");
+  const double spread = (points.colwise().maxCoeff() - points.colwise().minCoeff()).maxCoeff();
+  if (spread > 0.0 && spread < kSmallestSpread) {
+    std::ostringstream message;
+    message << "the points span only " << spread << " (the longer side of their bounding box), a scale too small to compute with "
+            << "(below " << kSmallestSpread << "): scale the layout up";
+    throw std::invalid_argument(message.str());
+  }
 }
 
 /// Inserts the points in index order, so that a point equal to an earlier one is caught with that one's index.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,9 +16,45 @@ constexpr double kTwoPi = 2.0 * M_PI;
 
 Eigen::Vector3d row(const Eigen::Ref<const Points>& positions, int v) { return positions.row(v).transpose(); }
 
-Eigen::Vector3d scaled_normal(const Eigen::Ref<const Points>& positions, const Triangles& triangles, int t) {
+// A power of two that brings `largest` (> 0) to [1, 2): multiplying by it is exact, so products of
+// values scaled by it neither overflow nor underflow and elsewhere give the same bits as unscaled.
+// Clamped so that the factor itself stays finite for subnormal values.
+double unit_scale(double largest) { return std::ldexp(1.0, std::min(-std::ilogb(largest), 1000)); }
+
+// |d|, without the underflow of squaring tiny coordinates.
+double edge_length(const Eigen::Vector3d& d) {
+  const double largest = d.cwiseAbs().maxCoeff();
+  if (largest == 0.0) return 0.0;
+  const double scale = unit_scale(largest);
+  return (d * scale).norm() / scale;
+}
+
+// Two sides of triangle t from its first corner.
+Eigen::Matrix<double, 3, 2> triangle_sides(const Eigen::Ref<const Points>& positions, const Triangles& triangles, int t) {
   const Eigen::Vector3d a = row(positions, triangles(t, 0));
-  return (row(positions, triangles(t, 1)) - a).cross(row(positions, triangles(t, 2)) - a);
+  Eigen::Matrix<double, 3, 2> sides;
+  sides << row(positions, triangles(t, 1)) - a, row(positions, triangles(t, 2)) - a;
+  return sides;
+}
+
+// The signed angle of interior edge `edge` (see dihedral_angle()); positions are checked by the caller.
+// The sides are scaled by unit_scale() of the largest coordinate difference.
+double interior_dihedral(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge) {
+  const auto& edges = topology.edges();
+  Eigen::Matrix<double, 3, 2> sides1 = triangle_sides(positions, topology.triangles(), topology.edge_triangles()(edge, 0));
+  Eigen::Matrix<double, 3, 2> sides2 = triangle_sides(positions, topology.triangles(), topology.edge_triangles()(edge, 1));
+  Eigen::Vector3d direction = row(positions, edges(edge, 1)) - row(positions, edges(edge, 0));
+  const double largest = std::max({sides1.cwiseAbs().maxCoeff(), sides2.cwiseAbs().maxCoeff(), direction.cwiseAbs().maxCoeff()});
+  if (largest == 0.0) return 0.0;
+  const double scale = unit_scale(largest);
+  sides1 *= scale;
+  sides2 *= scale;
+  direction *= scale;
+  const Eigen::Vector3d n1 = sides1.col(0).cross(sides1.col(1)), n2 = sides2.col(0).cross(sides2.col(1));
+  const double length = direction.norm();
+  if (length == 0.0) return 0.0;
+  // theta = atan2(e . (n1 x n2), n1 . n2) (paper section 3); unnormalised normals scale both alike.
+  return std::atan2(direction.dot(n1.cross(n2)) / length, n1.dot(n2));
 }
 
 void check_positions(const MeshTopology& topology, const Eigen::Ref<const Points>& positions) {
@@ -26,7 +63,7 @@ void check_positions(const MeshTopology& topology, const Eigen::Ref<const Points
                                 " rows but the mesh has " + std::to_string(topology.vertex_count()) +
                                 " vertices");
   }
-  require_finite(positions, "positions");
+  require_computable(positions, "positions");
 }
 
 }  // namespace
@@ -42,23 +79,26 @@ void require_finite(const Eigen::Ref<const RowMatrix>& values, const char* what)
   }
 }
 
+void require_computable(const Eigen::Ref<const RowMatrix>& values, const char* what) {
+  require_finite(values, what);
+  for (Eigen::Index i = 0; i < values.rows(); ++i) {
+    Eigen::Index column = 0;
+    const double largest = values.row(i).size() == 0 ? 0.0 : values.row(i).cwiseAbs().maxCoeff(&column);
+    if (largest > kLargestCoordinate) {
+      std::ostringstream message;
+      message << what << " row " << i << " holds " << values(i, column)
+              << ", too large to compute with (magnitude above " << kLargestCoordinate << ")";
+      throw std::invalid_argument(message.str());
+    }
+  }
+}
+
 double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge) {
   if (edge < 0 || edge >= topology.edge_count()) {
     throw std::invalid_argument("edge " + std::to_string(edge) + " is outside [0, " + std::to_string(topology.edge_count()) + ")");
   }
-  if (positions.rows() != topology.vertex_count()) {
-    throw std::invalid_argument("positions have " + std::to_string(positions.rows()) + " rows but the mesh has " +
-                                std::to_string(topology.vertex_count()) + " vertices");
-  }
-  if (topology.edge_kinds()[edge] != EdgeKind::Interior) return 0.0;
-  const auto& edges = topology.edges();
-  const Eigen::Vector3d n1 = scaled_normal(positions, topology.triangles(), topology.edge_triangles()(edge, 0));
-  const Eigen::Vector3d n2 = scaled_normal(positions, topology.triangles(), topology.edge_triangles()(edge, 1));
-  const Eigen::Vector3d direction = row(positions, edges(edge, 1)) - row(positions, edges(edge, 0));
-  const double length = direction.norm();
-  if (length == 0.0) return 0.0;
-  // theta = atan2(e . (n1 x n2), n1 . n2) (paper section 3); unnormalised normals scale both alike.
-  return std::atan2(direction.dot(n1.cross(n2)) / length, n1.dot(n2));
+  check_positions(topology, positions);
+  return topology.edge_kinds()[edge] == EdgeKind::Interior ? interior_dihedral(topology, positions, edge) : 0.0;
 }
 
 Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<const Points>& positions) {
@@ -67,8 +107,8 @@ Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<con
   Eigen::VectorXd features = Eigen::VectorXd::Zero(2 * E);
   const auto& edges = topology.edges();
   for (int e = 0; e < E; ++e) {
-    features[e] = dihedral_angle(topology, positions, e);
-    features[E + e] = (positions.row(edges(e, 1)) - positions.row(edges(e, 0))).norm();
+    if (topology.edge_kinds()[e] == EdgeKind::Interior) features[e] = interior_dihedral(topology, positions, e);
+    features[E + e] = edge_length(row(positions, edges(e, 1)) - row(positions, edges(e, 0)));
   }
   return features;
 }
@@ -109,10 +149,10 @@ RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const Row
   }
   RowMatrix features(poses.rows(), 2 * E);
   for (Eigen::Index j = 0; j < poses.rows(); ++j) {
-    if (!poses.row(j).allFinite()) {
-      throw std::invalid_argument("pose " + std::to_string(j) + " holds a NaN or infinite coordinate");
-    }
+    const std::string pose = "pose " + std::to_string(j);
+    if (!poses.row(j).allFinite()) throw std::invalid_argument(pose + " holds a NaN or infinite coordinate");
     Eigen::Map<const Points> positions(poses.row(j).data(), V, 3);
+    require_computable(positions, (pose + " positions").c_str());
     features.row(j) = mesh_features(topology, positions).transpose();
   }
   unwrap_angles_across_rows(features.leftCols(E));

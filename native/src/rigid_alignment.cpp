@@ -1,5 +1,7 @@
 #include "shape_manifold/rigid_alignment.h"
 
+#include "shape_manifold/mesh_features.h"
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -98,7 +100,7 @@ double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eig
 
 double bounding_box_diagonal(const Eigen::Ref<const Points>& positions) {
   if (positions.rows() == 0) return 0.0;
-  if (!positions.allFinite()) throw std::invalid_argument("bounding_box_diagonal: NaN or infinite coordinate");
+  require_computable(positions, "bounding_box_diagonal: points");
   return (positions.colwise().maxCoeff() - positions.colwise().minCoeff()).norm();
 }
 

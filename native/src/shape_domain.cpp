@@ -4,6 +4,8 @@
 
 #include "shape_manifold/shape_domain.h"
 
+#include "shape_manifold/mesh_features.h"
+
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -55,6 +58,7 @@ struct ShapeDomainData {
   Points2 keyframe_points;
   int rate = 0;
   double scale = 1.0;                               // diagonal of the domain's bounding box, for tolerances
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // of the domain's bounding box
   std::vector<std::array<FaceSide, 3>> neighbours;  // across each side of each face; face -1 on the boundary
   std::vector<FaceSide> boundary;                   // boundary sides in counter-clockwise order
   Points2 tessellation_points;
@@ -84,6 +88,9 @@ constexpr int kMaxNewtonIterations = 40;
 constexpr int kMaxFaceCrossings = 32;
 constexpr int kMaxBoundaryIterations = 100;
 constexpr int kMaxBracketWidening = 4;
+/// Farthest a point to locate may lie from the domain's centre, in domain sizes: beyond it the squared
+/// distances that pick the nearest outline point can no longer tell the outline's points apart.
+constexpr double kFarthestLocate = 1e6;
 
 /// Parameter (u, v) at position t along side `side` (Bfr::Parameterization TRI, counter-clockwise).
 Eigen::Vector2d side_coordinate(int side, double t) {
@@ -134,6 +141,7 @@ void check_keyframe_points(const LoopSurface& surface, const Eigen::Ref<const Po
                                 " rows (one per control vertex), got " + std::to_string(points.rows()));
   }
   if (!points.allFinite()) throw std::invalid_argument("keyframe_points holds a NaN or infinite coordinate");
+  require_computable(points, "keyframe_points");
   if (rate < 1 || rate > 256) {
     throw std::invalid_argument("tessellation_rate must lie in [1, 256], got " + std::to_string(rate));
   }
@@ -586,6 +594,7 @@ ShapeDomain::ShapeDomain(const LoopSurface& surface, const Eigen::Ref<const Poin
   tessellate(*data);
   const Points2& points = data->tessellation_points;
   data->scale = (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
+  data->centre = 0.5 * (points.colwise().maxCoeff() + points.colwise().minCoeff()).transpose();
   data->grid = build_grid(points, data->tessellation_triangles);
   data->folded_triangle_count = count_folded_triangles(points, data->tessellation_triangles);
   data_ = std::move(data);
@@ -608,6 +617,12 @@ Eigen::Vector2d ShapeDomain::point(int face, double u, double v) const {
 ShapeDomain::Location ShapeDomain::locate(const Eigen::Vector2d& point) const {
   if (!point.allFinite()) throw std::invalid_argument("the point to locate must be finite");
   const Data& data = *data_;
+  if ((point - data.centre).norm() > kFarthestLocate * data.scale) {
+    std::ostringstream message;
+    message << "the point to locate (" << point.x() << ", " << point.y() << ") lies more than " << kFarthestLocate
+            << " domain sizes (" << data.scale << " each) from the domain: too far to snap to its outline";
+    throw std::invalid_argument(message.str());
+  }
   Scratch scratch;
   const auto solved_inside = [&](const SearchStart& start) -> std::optional<Location> {
     const NewtonResult solved = solve_in_faces(data, point, start, scratch);

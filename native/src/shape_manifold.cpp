@@ -22,6 +22,7 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
     throw std::invalid_argument("each keyframe must hold 3 x " + std::to_string(topology.vertex_count()) +
                                 " coordinates, got " + std::to_string(keyframes.cols()));
   }
+  require_computable(keyframes, "keyframes");
   return topology;
 }
 
@@ -99,7 +100,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
                                 "), got " + std::to_string(keyframe_points.rows()));
   } else {
-    require_finite(keyframe_points, "keyframe_points");
+    require_computable(keyframe_points, "keyframe_points");
     keyframe_points_ = keyframe_points;
   }
   // Paper section 3 step 2: the Delaunay triangulation of the layout is the control mesh.

@@ -144,14 +144,15 @@ def dihedral_angle(topology: MeshTopology, positions: npt.ArrayLike, edge: int) 
 
     The angle turning the normal of edge_triangles[edge, 0] into that of edge_triangles[edge, 1]
     about the edge direction: 0 is flat, convex folds are positive. Edges that are not Interior, and
-    degenerate triangles, give 0. Raises ValueError for an edge outside [0, #E).
+    degenerate triangles, give 0. Raises ValueError for an edge outside [0, #E) or a NaN, infinite
+    or too large coordinate (magnitude above 1e30).
     """
 
 def mesh_features(topology: MeshTopology, positions: npt.ArrayLike) -> _Float64Array:
     """(2#E,) feature vector of one pose of (#V, 3) positions: angles of edges 0..#E-1, then lengths.
 
-    Edges without an angle hold 0 there. Raises ValueError on a wrong shape or a NaN or infinite
-    coordinate.
+    Edges without an angle hold 0 there. Raises ValueError on a wrong shape or a NaN, infinite or
+    too large coordinate (magnitude above 1e30).
     """
 
 def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array:
@@ -159,7 +160,8 @@ def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array
 
     Each edge's n angles are shifted by multiples of 2 pi onto the shortest arc holding them all, so
     that no blend of them jumps by 2 pi. Use this rather than mesh_features() per pose for keyframes
-    that will be blended. Releases the GIL.
+    that will be blended. Raises ValueError naming the pose for a NaN, infinite or too large
+    coordinate (magnitude above 1e30). Releases the GIL.
     """
 
 class ReconstructionMode:
@@ -336,7 +338,10 @@ def max_distance_after_alignment(a: npt.ArrayLike, b: npt.ArrayLike) -> float:
     """Largest vertex distance between (n, 3) arrays a and b after the best rigid fit of a onto b."""
 
 def bounding_box_diagonal(points: npt.ArrayLike) -> float:
-    """Length of the diagonal of the axis-aligned bounding box of (n, 3) points (0 for none)."""
+    """Length of the diagonal of the axis-aligned bounding box of (n, 3) points (0 for none).
+
+    Raises ValueError on a NaN or infinite coordinate or one above 1e30 in magnitude.
+    """
 
 def read_mesh(path: _Path) -> tuple[_Float64Array, _Int32Array, _Int32Array]:
     """Reads an .obj, .off or .ply file (ASCII or binary, either byte order), keeping vertex and polygon order.
@@ -547,7 +552,8 @@ def delaunay_triangulation(points: npt.ArrayLike) -> _Int32Array:
     """(#T, 3) counter-clockwise Delaunay triangles over (n, 2) points, #T = 2n - 2 - (points on the hull).
 
     Each triangle starts at its lowest index; rows are sorted. Raises ValueError for fewer than 3
-    points, NaN or infinite coordinates, two equal points (naming both) or collinear points.
+    points, NaN or infinite coordinates or ones above 1e30 in magnitude, points spanning less than
+    1e-100 (too small a scale), two equal points (naming both) or collinear points.
     """
 
 def relax_layout(points: npt.ArrayLike, triangles: npt.ArrayLike) -> _Float64Array:
@@ -663,7 +669,7 @@ class ShapeDomain:
         """Builds over the surface (whose data it shares) and (n, 2) keyframe points.
 
         tessellation_rate: segments per control edge, in [1, 256]. Raises ValueError on a wrong shape,
-        a NaN or infinite point, a rate out of range, a degenerate or clockwise control triangle, or a
+        a NaN or infinite point or one above 1e30 in magnitude, a rate out of range, a degenerate or clockwise control triangle, or a
         control mesh that is not a disk.
         """
     @property
@@ -680,7 +686,8 @@ class ShapeDomain:
     def locate(self, point: npt.ArrayLike) -> _ShapeDomainLocation:
         """ShapeDomain.Location of a (2,) point; outside points snap to the nearest outline point (inside False).
 
-        Raises ValueError for a wrong shape or a NaN or infinite coordinate.
+        Raises ValueError for a wrong shape, a NaN or infinite coordinate, or a point more than 1e6
+        domain sizes from the domain (too far to tell its nearest outline point).
         """
     def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
         """(n,) keyframe weights (sum 1) at a (2,) point; keyframe j's point gives e_j in exact mode.
@@ -734,7 +741,8 @@ class ShapeManifold:
     def __init__(self, topology: MeshTopology, keyframes: npt.ArrayLike, options: ShapeManifoldOptions = ...,
                  keyframe_points: npt.ArrayLike | None = None) -> None:
         """keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError
-        for fewer than 3 keyframes, wrong shapes, NaN, keyframes of identical shape, or a degenerate layout."""
+        for fewer than 3 keyframes, wrong shapes, NaN or coordinates above 1e30 in magnitude (naming the
+        keyframes row), keyframes of identical shape, or a degenerate layout."""
     @property
     def keyframe_count(self) -> int: ...
     @property

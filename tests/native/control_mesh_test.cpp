@@ -167,6 +167,15 @@ TEST(DelaunayTest, NonFinitePointsAreRefused) {
   }
 }
 
+TEST(DelaunayTest, ACleanTriangleOutOfScaleIsRefusedAsSuchNotAsCollinear) {
+  Points2 triangle(3, 2);
+  triangle << 0, 0, 1, 0, 0, 1;
+  expect_invalid([&] { delaunay_triangulation(1e-300 * triangle); }, {"a scale too small to compute with"});
+  expect_invalid([&] { delaunay_triangulation(1e300 * triangle); }, {"points row 1", "too large to compute with"});
+  EXPECT_EQ(delaunay_triangulation(1e-90 * triangle).rows(), 1);
+  EXPECT_EQ(delaunay_triangulation(1e29 * triangle).rows(), 1);
+}
+
 TEST(DelaunayTest, CoincidentPointsAreRefusedByIndex) {
   Points2 points = random_points(6, 42);
   points.row(4) = points.row(1);

@@ -1,5 +1,6 @@
 #include "shape_manifold/mesh_features.h"
 
+#include "expect_invalid.h"
 #include "test_support.h"
 
 #include <Eigen/Geometry>
@@ -273,6 +274,33 @@ TEST(MeshFeatures, RejectsWrongSizesAndNonFiniteCoordinates) {
   }
   EXPECT_THROW(require_finite(bad_second, "poses"), std::invalid_argument);
   EXPECT_NO_THROW(require_finite(poses, "poses"));
+}
+
+TEST(MeshFeatures, RefusesCoordinatesTooLargeToComputeWithNamingTheRow) {
+  const TestMesh sphere = icosphere(1);
+  const MeshTopology topology = sphere.topology();
+  for (double huge : {1e80, 1e160, -3.4e38}) {
+    Points positions = sphere.positions;
+    positions(6, 2) = huge;
+    expect_invalid([&] { mesh_features(topology, positions); }, {"positions row 6", "too large to compute with"});
+    expect_invalid([&] { dihedral_angle(topology, positions, 0); }, {"positions row 6", "too large to compute with"});
+    const RowMatrix poses = stack_poses({sphere.positions, positions});
+    expect_invalid([&] { pose_features(topology, poses); }, {"pose 1 positions row 6", "too large to compute with"});
+  }
+}
+
+TEST(MeshFeatures, AnglesAreTheSameAtTheLargestAndTinyScales) {
+  const TestMesh sphere = icosphere(1);
+  const MeshTopology topology = sphere.topology();
+  const Points positions = wobbled(sphere.positions);
+  const Eigen::VectorXd unit = mesh_features(topology, positions);
+  const int E = topology.edge_count();
+  for (double scale : {kLargestCoordinate / 2.0, 1e-200}) {
+    const Eigen::VectorXd scaled = mesh_features(topology, positions * scale);
+    ASSERT_TRUE(scaled.allFinite()) << scale;
+    EXPECT_LT((scaled.head(E) - unit.head(E)).cwiseAbs().maxCoeff(), 1e-12) << scale;
+    EXPECT_LT((scaled.tail(E) / scale - unit.tail(E)).cwiseAbs().maxCoeff(), 1e-12) << scale;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "shape_manifold/rigid_alignment.h"
 
+#include "expect_invalid.h"
 #include "test_support.h"
 
 #include <Eigen/LU>
@@ -155,6 +156,12 @@ INSTANTIATE_TEST_SUITE_P(Families, AlignmentFamilyTest, ::testing::ValuesIn(mesh
 TEST(RigidAlignment, BoundingBoxDiagonalOfAFlatGrid) {
   EXPECT_DOUBLE_EQ(bounding_box_diagonal(open_grid(3, 4).positions), 5.0);
   EXPECT_EQ(bounding_box_diagonal(Points(0, 3)), 0.0);
+}
+
+TEST(RigidAlignment, BoundingBoxDiagonalRefusesCoordinatesTooLargeToComputeWith) {
+  Points points = open_grid(3, 4).positions;
+  points(2, 0) = -1e160;
+  expect_invalid([&] { bounding_box_diagonal(points); }, {"bounding_box_diagonal: points row 2", "too large"});
 }
 
 }  // namespace

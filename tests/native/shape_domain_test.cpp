@@ -4,6 +4,8 @@
 
 #include "shape_manifold/shape_domain.h"
 
+#include "expect_invalid.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -292,6 +294,31 @@ TEST(ShapeDomainFolds, KeyframesSurviveAFoldedDomain) {
       EXPECT_LT((location.point - x).norm(), 1e-9);
       EXPECT_NEAR(domain.weights_at(x).sum(), 1.0, 1e-10);
     }
+  }
+}
+
+TEST(ShapeDomainErrors, RefusesPointsTooLargeToComputeWithNamingThem) {
+  const Mesh mesh = mesh_named("fan5");
+  const LoopSurface surface(mesh.vertex_count(), mesh.triangles);
+  expect_invalid([&] { ShapeDomain(surface, 1e200 * mesh.points); },
+                       {"keyframe_points row", "too large to compute with"});
+  const ShapeDomain domain(surface, mesh.points);
+  expect_invalid([&] { domain.locate(Eigen::Vector2d(1e150, -1e150)); },
+                       {"(1e+150, -1e+150)", "too far to snap to its outline"});
+  expect_invalid([&] { domain.weights_at(Eigen::Vector2d(0.0, 1e12)); }, {"too far to snap"});
+}
+
+TEST(ShapeDomainErrors, FarPointsWithinTheBoundSnapToTheNearestOutlinePoint) {
+  const ShapeDomain domain = make_domain(mesh_named("fan5"));
+  const Points2 outline = domain.outline();
+  const Eigen::Vector2d centre = outline.colwise().mean();
+  const double radius = (outline.rowwise() - centre.transpose()).rowwise().norm().maxCoeff();
+  for (int i = 0; i < 16; ++i) {
+    const double angle = 2.0 * M_PI * (i + 0.37) / 16.0;
+    const Eigen::Vector2d x = centre + 1e5 * radius * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const ShapeDomain::Location location = domain.locate(x);
+    EXPECT_FALSE(location.inside);
+    EXPECT_LE((x - location.point).norm(), nearest_vertex_distance(outline, x) + 1e-9 * radius) << "angle " << angle;
   }
 }
 

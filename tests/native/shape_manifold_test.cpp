@@ -2,6 +2,7 @@
 
 #include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
+#include "expect_invalid.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -217,6 +218,16 @@ TEST(ShapeManifold, RejectsTooFewKeyframesIdenticalShapesAndBadPoints) {
   const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
   EXPECT_THROW(manifold.weights_at(Eigen::Vector2d(std::nan(""), 0.0)), std::invalid_argument);
   EXPECT_THROW(manifold.features_for(Eigen::VectorXd::Ones(4)), std::invalid_argument);
+}
+
+TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {
+  // 3.4e38 is float32's largest value, which Blender stores for a coordinate that overflowed.
+  for (double huge : {1e80, 1e160, 3.4e38}) {
+    TwistSet set = twist_set({0, 90, 180});
+    set.keyframes(2, 5) = huge;
+    expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes); },
+                   {"keyframes row 2", "too large to compute with"});
+  }
 }
 
 // Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.

@@ -161,6 +161,28 @@ def test_sequence_inputs_must_agree(topology, mesh, features):
         sm.reconstruct_sequence(reconstructor, frames, references, threads=-1)
 
 
+def test_coordinates_too_large_to_compute_with_are_named(topology, mesh):
+    huge = mesh.positions.copy()
+    huge[3, 0] = 1e80
+    with raises_value_error("positions row 3 holds 1e+80, too large to compute with (magnitude above 1e+30)"):
+        sm.mesh_features(topology, huge)
+    with raises_value_error("positions row 3 holds 1e+80, too large to compute with"):
+        sm.dihedral_angle(topology, huge, 0)
+    with raises_value_error("pose 1 positions row 3 holds 1e+80, too large to compute with"):
+        sm.pose_features(topology, np.stack([mesh.positions, huge]))
+    huge[3, 0] = 1e160
+    with raises_value_error("bounding_box_diagonal: points row 3 holds 1e+160, too large to compute with"):
+        sm.bounding_box_diagonal(huge)
+
+
+def test_a_blender_key_clamped_to_float32_max_is_named_by_its_coordinates(mesh):
+    poses = np.stack([mesh.positions, procedural_meshes.bend(mesh.positions, 0.8),
+                      procedural_meshes.bend(mesh.positions, -0.6)])
+    poses[1, 5, 2] = 3.4028234663852886e38  # what Blender stores for a coordinate that overflowed
+    with raises_value_error("keyframes row 1 holds 3.40282e+38, too large to compute with"):
+        sm.ShapeManifold(mesh.topology(), poses)
+
+
 def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
     V = len(mesh.positions)
     with raises_value_error(f"placement weights must be {V} finite non-negative values"):

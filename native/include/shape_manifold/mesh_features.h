@@ -17,14 +17,15 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 /// edge direction. 0 means flat; convex folds (outward normals) are positive. Degenerate triangles
 /// give 0. Boundary, seam and non-manifold edges have no angle and return 0.
 /// @param positions #V x 3 vertex positions.
-/// @throws std::invalid_argument for an edge index outside [0, #E) or positions of the wrong size.
+/// @throws std::invalid_argument for an edge index outside [0, #E), positions of the wrong size, or a
+///         NaN, infinite or too large coordinate (see require_computable()) at the edge's four vertices.
 double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge);
 
 /// Feature vector of one pose: a 2|E| vector, angles (radians) of edges 0..#E-1 first, then their
 /// lengths (the units of the positions). Edges without an angle hold 0 there.
 /// @param positions #V x 3 vertex positions.
 /// @throws std::invalid_argument if positions has other than topology.vertex_count() rows or holds a
-///         NaN or an infinite coordinate.
+///         NaN, infinite or too large coordinate (see require_computable(); the message names the row).
 Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<const Points>& positions);
 
 /// Feature vectors of a stack of poses, n x 2|E|, with each edge's angle unwrapped across the poses:
@@ -33,7 +34,7 @@ Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<con
 /// another stay neighbours).
 /// @param poses n x 3#V, row j the #V x 3 positions of pose j flattened row-major.
 /// @throws std::invalid_argument if n < 1, the width is not 3 * vertex_count(), or a coordinate is
-///         NaN or infinite (the message names the pose).
+///         NaN, infinite or too large (see require_computable(); the message names the pose).
 RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& poses);
 
 /// Unwraps each column of `angles` (n x m, radians) in place onto the shortest arc holding its values;
@@ -42,5 +43,15 @@ void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles);
 
 /// Throws std::invalid_argument naming `what` if `values` holds a NaN or an infinite entry.
 void require_finite(const Eigen::Ref<const RowMatrix>& values, const char* what);
+
+/// Largest coordinate magnitude of a pose or a domain point the library computes with: far beyond any
+/// real shape in any unit, below 3.4e38 (float32's largest value, which Blender stores for an overflowed
+/// coordinate), and small enough that the reconstruction's energies (fourth powers of lengths) and the
+/// products of their derivatives stay finite.
+inline constexpr double kLargestCoordinate = 1e30;
+
+/// Throws std::invalid_argument naming `what` and the row if `values` holds a NaN or an infinite entry
+/// or one whose magnitude exceeds kLargestCoordinate.
+void require_computable(const Eigen::Ref<const RowMatrix>& values, const char* what);
 
 }  // namespace shape_manifold

@@ -41,7 +41,8 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
 double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b);
 
 /// Length of the diagonal of the axis-aligned bounding box of #V x 3 positions (0 for none).
-/// @throws std::invalid_argument on a NaN or infinite coordinate.
+/// @throws std::invalid_argument on a NaN, infinite or too large coordinate (see require_computable();
+///         the message names the row).
 double bounding_box_diagonal(const Eigen::Ref<const Points>& positions);
 
 }  // namespace shape_manifold

@@ -40,7 +40,8 @@ class ShapeDomain {
   /// @param surface the Loop surface over the control mesh (copied; copies share their data).
   /// @param keyframe_points n x 2 layout points phi_j of the control vertices.
   /// @param tessellation_rate segments per control edge of the tessellation, in [1, 256].
-  /// @throws std::invalid_argument if keyframe_points does not have n rows or holds a non-finite value,
+  /// @throws std::invalid_argument if keyframe_points does not have n rows or holds a non-finite or too
+  ///         large value (see require_computable(); the message names the row),
   ///         the rate is out of range, a control triangle has non-positive signed area in the plane
   ///         (degenerate or clockwise), or the boundary of the control mesh is not a single closed loop
   ///         (the domain must be a disk).
@@ -64,11 +65,12 @@ class ShapeDomain {
   /// Keyframe j's point phi_j (exact mode) locates at its control vertex. Where the domain map folds
   /// (see folded_triangle_count()) a point has several preimages; the one returned is the preimage
   /// whose parameter the piecewise-linear control mesh places nearest to the point (for phi_j: vertex j).
-  /// @throws std::invalid_argument if point is not finite.
+  /// @throws std::invalid_argument if point is not finite or lies more than 1e6 domain sizes from the
+  ///         centre of the domain's bounding box (too far for its nearest outline point to be told apart).
   Location locate(const Eigen::Vector2d& point) const;
 
   /// n weights over the keyframes (sum 1) at the located point: weights of locate(point).
-  /// @throws std::invalid_argument if point is not finite.
+  /// @throws std::invalid_argument as locate().
   Eigen::VectorXd weights_at(const Eigen::Vector2d& point) const;
 
   /// The boundary of the domain as m x 2 points of the tessellation, counter-clockwise; the polyline
