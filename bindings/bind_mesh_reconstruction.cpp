@@ -156,13 +156,15 @@ void bind_reconstructor(py::module_& module) {
                             "once; use one Reconstructor per thread, or reconstruct_sequence().")
       .def(py::init<const MeshTopology&, ReconstructionOptions>(), py::arg("topology"),
            py::arg("options") = ReconstructionOptions(),
-           "Raises ValueError if options.placement_weights has the wrong size or a negative entry, or "
-           "options.min_relative_height is outside (0, 0.5).")
+           "Raises ValueError naming the field if options.placement_weights has the wrong size or a negative "
+           "entry, options.min_relative_height is outside (0, 0.5), max_shell_iterations is negative, or "
+           "shell_tolerance or bending_weight is negative or not finite.")
       .def("reconstruct", &reconstruct_frame, py::arg("features"), py::arg("reference"), py::arg("warm_start") = true,
            "Reconstructs one frame from a (2#E,) feature vector (e.g. a blend sum_j c_j F_j), placed per piece on "
            "the (#V, 3) reference (normally the vertex blend sum_j c_j X_j), which loose vertices copy. warm_start: "
            "accurate mode starts from the previous result when its energy is lower than the fast result's. Returns "
-           "(positions (#V, 3) float64, ReconstructionReport). Releases the GIL.")
+           "(positions (#V, 3) float64, ReconstructionReport). Raises ValueError on wrong sizes, a NaN or infinite "
+           "value or a negative target length. Releases the GIL.")
       .def("reset_warm_start", &Reconstructor::reset_warm_start, "Forgets the previous solution: the next frame starts cold.")
       .def_property_readonly(
           "options", [](const Reconstructor& r) { return r.options(); }, "ReconstructionOptions in force (a copy)")

@@ -2,8 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace shape_manifold::detail {
+
+void check_target_features(const Eigen::Ref<const Eigen::VectorXd>& features, int edge_count) {
+  if (features.size() != 2 * static_cast<Eigen::Index>(edge_count)) {
+    throw std::invalid_argument("feature vector has " + std::to_string(features.size()) + " entries; the mesh needs " +
+                                std::to_string(2 * edge_count) + " (angle and length of each edge)");
+  }
+  if (!features.allFinite()) throw std::invalid_argument("feature vector holds a NaN or infinite value");
+  Eigen::Index edge = 0;
+  const double shortest = edge_count == 0 ? 0.0 : features.tail(edge_count).minCoeff(&edge);
+  if (shortest < 0.0) {
+    std::ostringstream message;
+    message << "feature vector entry " << edge_count + edge << " (the target length of edge " << edge << ") is "
+            << shortest << "; lengths must be >= 0";
+    throw std::invalid_argument(message.str());
+  }
+}
 
 Eigen::VectorXd floored_lengths(const Eigen::Ref<const Eigen::VectorXd>& lengths) {
   const double mean = lengths.size() ? lengths.cwiseAbs().mean() : 1.0;

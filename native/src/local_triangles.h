@@ -17,6 +17,10 @@ struct LocalTriangles {
   int repaired_count = 0;
 };
 
+// Throws std::invalid_argument unless `features` is a target feature vector of the mesh: 2 x edge_count
+// finite entries (angles, then lengths) with no negative length (the message names the edge).
+void check_target_features(const Eigen::Ref<const Eigen::VectorXd>& features, int edge_count);
+
 // lengths: #E target lengths, any sign; values below a small floor are raised to it.
 LocalTriangles build_local_triangles(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& lengths,
                                      double min_relative_height);

@@ -9,6 +9,8 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -123,16 +125,20 @@ void orient_components(const ReconstructionSystem& system, const LocalTriangles&
 
 void check_frame_input(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
                        const Eigen::Ref<const Points>& reference) {
-  if (features.size() != 2 * topology.edge_count()) {
-    throw std::invalid_argument("feature vector has " + std::to_string(features.size()) + " entries; the mesh needs " +
-                                std::to_string(2 * topology.edge_count()) + " (angle and length of each edge)");
-  }
-  if (!features.allFinite()) throw std::invalid_argument("feature vector holds a NaN or infinite value");
+  check_target_features(features, topology.edge_count());
   if (reference.rows() != topology.vertex_count()) {
     throw std::invalid_argument("reference has " + std::to_string(reference.rows()) + " rows; the mesh has " +
                                 std::to_string(topology.vertex_count()) + " vertices");
   }
   require_finite(reference, "reference");
+}
+
+void require_finite_non_negative(double value, const char* name) {
+  if (!(std::isfinite(value) && value >= 0.0)) {
+    std::ostringstream message;
+    message << name << " must be finite and >= 0, got " << value;
+    throw std::invalid_argument(message.str());
+  }
 }
 
 }  // namespace
@@ -152,8 +158,14 @@ void Reconstructor::check_options() const {
     throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite non-negative values");
   }
   if (!(options_.min_relative_height > 0.0 && options_.min_relative_height < 0.5)) {
-    throw std::invalid_argument("min_relative_height must lie in (0, 0.5)");
+    throw std::invalid_argument("ReconstructionOptions.min_relative_height must lie in (0, 0.5)");
   }
+  if (options_.max_shell_iterations < 0) {
+    throw std::invalid_argument("ReconstructionOptions.max_shell_iterations must be >= 0, got " +
+                                std::to_string(options_.max_shell_iterations));
+  }
+  detail::require_finite_non_negative(options_.shell_tolerance, "ReconstructionOptions.shell_tolerance");
+  detail::require_finite_non_negative(options_.bending_weight, "ReconstructionOptions.bending_weight");
 }
 
 Reconstructor Reconstructor::with_options(ReconstructionOptions options) const {

@@ -34,12 +34,10 @@ ShellEnergy::ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Ei
                          double bending_weight, double min_relative_height)
     : topology_(&topology) {
   const int E = topology.edge_count();
-  if (features.size() != 2 * E) {
-    throw std::invalid_argument("feature vector has " + std::to_string(features.size()) + " entries; the mesh needs " +
-                                std::to_string(2 * E) + " (angle and length of each edge)");
+  detail::check_target_features(features, E);
+  if (!(std::isfinite(bending_weight) && bending_weight >= 0.0)) {
+    throw std::invalid_argument("bending weight must be finite and >= 0, got " + std::to_string(bending_weight));
   }
-  if (!features.allFinite()) throw std::invalid_argument("feature vector holds a NaN or infinite value");
-  if (!(bending_weight >= 0.0)) throw std::invalid_argument("bending weight must be >= 0");
   target_angles_ = features.head(E);
   target_lengths_ = detail::floored_lengths(features.tail(E));
   const detail::LocalTriangles local = detail::build_local_triangles(topology, target_lengths_, min_relative_height);

@@ -252,8 +252,9 @@ class Reconstructor:
     """
 
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
-        """Raises ValueError if options.placement_weights has the wrong size or a negative entry, or
-        options.min_relative_height lies outside (0, 0.5)."""
+        """Raises ValueError naming the field if options.placement_weights has the wrong size or a
+        negative entry, options.min_relative_height lies outside (0, 0.5), max_shell_iterations is
+        negative, or shell_tolerance or bending_weight is negative or not finite."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
     ) -> tuple[_Float64Array, ReconstructionReport]:
@@ -263,7 +264,8 @@ class Reconstructor:
         reference: (#V, 3) positions the result is placed on, piece by piece (normally the vertex
         blend sum_j c_j X_j); loose vertices copy it.
         warm_start: accurate mode starts from the previous result when its energy is lower.
-        Raises ValueError on wrong shapes or non-finite input, RuntimeError if a solve fails.
+        Raises ValueError on wrong shapes, non-finite input or a negative target length,
+        RuntimeError if a solve fails.
         Releases the GIL.
         """
     def reset_warm_start(self) -> None:

@@ -3,6 +3,7 @@
 #include "shape_manifold/mesh_features.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "shape_manifold/shell_energy.h"
+#include "expect_invalid.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -370,6 +371,30 @@ TEST(Reconstruction, RejectsBadInput) {
   RowMatrix nan_frames = frames;
   nan_frames(1, 0) = nan;
   EXPECT_THROW(reconstruct_sequence(reconstructor, nan_frames, references, 2), std::invalid_argument);
+}
+
+TEST(Reconstruction, RejectsOptionsOutOfRangeNamingTheField) {
+  const MeshTopology topology = family("closed").mesh.topology();
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  ReconstructionOptions iterations, tolerance, bending;
+  iterations.max_shell_iterations = -1;
+  tolerance.shell_tolerance = nan;
+  bending.bending_weight = inf;
+  expect_invalid([&] { Reconstructor(topology, iterations); }, {"ReconstructionOptions.max_shell_iterations", "-1"});
+  expect_invalid([&] { Reconstructor(topology, tolerance); }, {"ReconstructionOptions.shell_tolerance", "nan"});
+  expect_invalid([&] { Reconstructor(topology, bending); }, {"ReconstructionOptions.bending_weight", "inf"});
+  expect_invalid([&] { Reconstructor(topology).with_options(bending); }, {"ReconstructionOptions.bending_weight"});
+}
+
+TEST(Reconstruction, RejectsNegativeTargetLengthsNamingTheEdge) {
+  const TestMesh& mesh = family("closed").mesh;
+  const MeshTopology topology = mesh.topology();
+  const int E = topology.edge_count();
+  Eigen::VectorXd features = mesh_features(topology, mesh.positions);
+  features[E + 4] = -0.5;
+  expect_invalid([&] { reconstruct_mesh(topology, features, mesh.positions); },
+                 {"entry " + std::to_string(E + 4), "target length of edge 4", "-0.5", ">= 0"});
+  expect_invalid([&] { ShellEnergy(topology, features); }, {"target length of edge 4"});
 }
 
 }  // namespace

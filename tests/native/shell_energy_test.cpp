@@ -152,6 +152,7 @@ TEST(ShellEnergy, RejectsBadFeaturesWeightsAndPositions) {
   EXPECT_THROW(ShellEnergy(topology, with_nan), std::invalid_argument);
   EXPECT_THROW(ShellEnergy(topology, with_inf), std::invalid_argument);
   EXPECT_THROW(ShellEnergy(topology, features, -1.0), std::invalid_argument);
+  EXPECT_THROW(ShellEnergy(topology, features, std::numeric_limits<double>::infinity()), std::invalid_argument);
   EXPECT_THROW(shell_energy(topology, mesh.positions.topRows(7), features), std::invalid_argument);
 }
 

@@ -161,6 +161,23 @@ def test_sequence_inputs_must_agree(topology, mesh, features):
         sm.reconstruct_sequence(reconstructor, frames, references, threads=-1)
 
 
+def test_options_out_of_range_are_refused_naming_the_field(topology):
+    with raises_value_error("ReconstructionOptions.max_shell_iterations must be >= 0, got -1"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(max_shell_iterations=-1))
+    with raises_value_error("ReconstructionOptions.shell_tolerance must be finite and >= 0, got nan"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(shell_tolerance=np.nan))
+    with raises_value_error("ReconstructionOptions.bending_weight must be finite and >= 0, got inf"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(bending_weight=np.inf))
+
+
+def test_negative_target_lengths_are_refused_naming_the_edge(topology, mesh, features):
+    E = topology.edge_count
+    negative = features.copy()
+    negative[E + 2] = -1.0
+    with raises_value_error(f"feature vector entry {E + 2} (the target length of edge 2) is -1; lengths must be >= 0"):
+        sm.reconstruct_mesh(topology, negative, mesh.positions)
+
+
 def test_coordinates_too_large_to_compute_with_are_named(topology, mesh):
     huge = mesh.positions.copy()
     huge[3, 0] = 1e80
@@ -195,7 +212,7 @@ def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
         sm.Reconstructor(topology, sm.ReconstructionOptions(min_relative_height=0.5))
     with raises_value_error("placement_weights must have shape (#V,), got (2, 2)"):
         sm.ReconstructionOptions(placement_weights=np.ones((2, 2)))
-    with raises_value_error("bending weight must be >= 0"):
+    with raises_value_error("bending weight must be finite and >= 0"):
         sm.shell_energy(topology, mesh.positions, sm.mesh_features(topology, mesh.positions), bending_weight=-1.0)
 
 

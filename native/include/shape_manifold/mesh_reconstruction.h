@@ -74,7 +74,10 @@ struct ReconstructionWorkspace;
 /// (cheap) and have their own warm state, so each thread of a parallel bake uses its own copy.
 class Reconstructor {
  public:
-  /// @throws std::invalid_argument if placement_weights has the wrong size or a negative entry.
+  /// @throws std::invalid_argument naming the ReconstructionOptions field if placement_weights has the
+  ///         wrong size or a negative entry, min_relative_height is outside (0, 0.5),
+  ///         max_shell_iterations is negative, or shell_tolerance or bending_weight is negative or not
+  ///         finite.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);
   Reconstructor& operator=(const Reconstructor& other);
@@ -88,7 +91,8 @@ class Reconstructor {
   /// @param warm_start accurate mode: start from the previous call's result when its energy for
   ///        these features is lower than the fast result's (fast mode is a direct solve and needs
   ///        no start).
-  /// @throws std::invalid_argument on wrong sizes or non-finite input; std::runtime_error if a solve fails.
+  /// @throws std::invalid_argument on wrong sizes, non-finite input or a negative target length (the
+  ///         message names the edge); std::runtime_error if a solve fails.
   ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
                                    const Eigen::Ref<const Points>& reference, bool warm_start = true);
 

@@ -30,8 +30,9 @@ class ShellEnergy {
   /// @param features 2#E target feature vector (angles, then lengths; see mesh_features()).
   /// @param bending_weight mu >= 0.
   /// @param min_relative_height triangle repair threshold used for the target areas.
-  /// @throws std::invalid_argument on a feature vector of the wrong size, a NaN or infinite entry, or a
-  ///         negative bending weight.
+  /// @throws std::invalid_argument on a feature vector of the wrong size, a NaN or infinite entry or a
+  ///         negative length (the message names the edge), or a bending weight that is negative or not
+  ///         finite.
   ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
               double bending_weight = 1.0, double min_relative_height = 1e-4);
 
