@@ -106,10 +106,11 @@ void bind_shape_layout(py::module_& module) {
              "above 1e30 in magnitude, points spanning less than 1e-100 (too small a scale), coincident points "
              "(naming both) or collinear points.");
   module.def("relax_layout", &relaxed_layout_of, py::arg("points"), py::arg("triangles"),
-             "(n, 2) float64 new positions of the n points of a counter-clockwise triangulated disk (#T, 3), e.g. "
+             "(n, 2) float64 new positions of the n points of a triangulated disk (#T, 3), e.g. "
              "delaunay_triangulation(points): its triangles as close to equilateral as the connectivity allows "
              "(symmetric Dirichlet energy from a Tutte start), then fitted to points by a similarity, so the "
-             "domain over them does not fold. Raises ValueError for non-finite points, bad indices or triangles "
+             "domain over them does not fold. Triangles the points draw clockwise give the mirror image: the result "
+             "keeps their winding. Raises ValueError for non-finite points, bad indices or triangles "
              "that do not form a disk.");
 }
 

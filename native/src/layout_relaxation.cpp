@@ -182,6 +182,17 @@ Points2 fit_similarity(const Points2& from, const Eigen::Ref<const Points2>& to)
   return fitted;
 }
 
+/// Twice the signed area the triangles cover in `points`: negative where the points draw them clockwise.
+double doubled_signed_area(const Eigen::Ref<const Points2>& points, const Eigen::Ref<const Triangles>& triangles) {
+  double area = 0.0;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
+    const Eigen::RowVector2d a = points.row(triangles(t, 0));
+    const Eigen::RowVector2d u = points.row(triangles(t, 1)) - a, v = points.row(triangles(t, 2)) - a;
+    area += u.x() * v.y() - u.y() * v.x();
+  }
+  return area;
+}
+
 }  // namespace
 
 Points2 relax_layout(const Eigen::Ref<const Points2>& points, const Eigen::Ref<const Triangles>& triangles,
@@ -192,7 +203,10 @@ Points2 relax_layout(const Eigen::Ref<const Points2>& points, const Eigen::Ref<c
   const std::vector<int> loop = disk_boundary(n, triangles);
   const double equilateral_area = std::sqrt(3.0) / 4.0;  // unit sides: the energy's minimum scale
   const Points2 start = tutte_embedding(n, triangles, loop, equilateral_area * static_cast<double>(triangles.rows()));
-  return fit_similarity(minimise_dirichlet(start, triangles, options), points);
+  Points2 relaxed = minimise_dirichlet(start, triangles, options);  // the triangles counter-clockwise
+  // Points that draw the triangles clockwise get the mirror image, so that the fit keeps their winding.
+  if (doubled_signed_area(points, triangles) < 0.0) relaxed.col(0) *= -1.0;
+  return fit_similarity(relaxed, points);
 }
 
 }  // namespace shape_manifold

@@ -559,10 +559,11 @@ def delaunay_triangulation(points: npt.ArrayLike) -> _Int32Array:
     """
 
 def relax_layout(points: npt.ArrayLike, triangles: npt.ArrayLike) -> _Float64Array:
-    """(n, 2) new positions of the n points of a counter-clockwise triangulated disk (#T, 3), e.g.
+    """(n, 2) new positions of the n points of a triangulated disk (#T, 3), e.g.
     delaunay_triangulation(points), with the same triangles as close to equilateral as the connectivity
     allows (symmetric Dirichlet energy from a Tutte start), fitted to points by a similarity (rotation,
-    uniform scale, translation), so that the domain over them does not fold.
+    uniform scale, translation), so that the domain over them does not fold. Triangles the points draw
+    clockwise give the mirror image: the result keeps their winding.
 
     Raises ValueError for non-finite points, bad indices or triangles that do not form a disk.
     """

@@ -147,6 +147,20 @@ TEST(LayoutRelaxation, DependsOnTheConnectivityNotOnWhereThePointsWere) {
   EXPECT_LE(distance_up_to_similarity(a, b), 1e-9 * diagonal(a));
 }
 
+TEST(LayoutRelaxation, ClockwiseTrianglesGiveTheMirrorImageKeepingTheirWindingAndSize) {
+  std::mt19937 random(13);
+  const Points2 layout = layout_families()[0].make(12, random);
+  const Triangles triangles = delaunay_triangulation(layout);
+  const auto mirrored = [](Points2 points) {
+    points.col(0) *= -1.0;
+    return points;
+  };
+  const Points2 relaxed = relax_layout(layout, triangles);
+  const Points2 relaxed_mirror = relax_layout(mirrored(layout), triangles);  // the triangles are clockwise there
+  EXPECT_LE((relaxed_mirror - mirrored(relaxed)).cwiseAbs().maxCoeff(), 1e-9 * diagonal(layout));
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t) EXPECT_LT(doubled_area(relaxed_mirror, triangles, t), 0.0) << t;
+}
+
 TEST(LayoutRelaxation, RejectsWhatIsNotATriangulatedDisk) {
   Points2 points(6, 2);
   points << 0, 0, 1, 0, 0, 1, 3, 0, 4, 0, 3, 1;

@@ -34,11 +34,12 @@ struct LayoutRelaxationOptions {
 /// Tutte embedding (boundary on a circle, interior points at the mean of their neighbours), which is
 /// valid for any disk; gradient steps with backtracking follow. Last, a similarity (rotation, uniform
 /// scale, translation; no reflection) fits the result to `points` in least squares, so the picture
-/// keeps the input's orientation and size. The result depends only on the connectivity and on that
+/// keeps the input's orientation and size. Triangles that `points` draw clockwise (by their total
+/// signed area) are relaxed as the mirror image, so the result keeps the input's winding either way. The result depends only on the connectivity and on that
 /// final fit: the same input gives the same output.
 /// @param points n x 2 positions (the layout), used for the final fit only.
-/// @param triangles #T x 3 counter-clockwise triangles over the n points (e.g. delaunay_triangulation()),
-///        forming a disk: each edge in at most two triangles, one boundary loop, every point on a triangle.
+/// @param triangles #T x 3 triangles over the n points, all wound alike (e.g. delaunay_triangulation()'s,
+///        counter-clockwise), forming a disk: each edge in at most two triangles, one boundary loop, every point on a triangle.
 /// @throws std::invalid_argument if points holds a non-finite value, sizes or indices do not match, or
 ///         the triangles do not form a disk; std::runtime_error if no step lowers the energy from the
 ///         start (cannot happen for a valid disk: the start has finite energy).
