@@ -130,8 +130,10 @@ inline Eigen::VectorXd optional_weights(const std::optional<ArrayLike>& input, c
 }
 
 /// int copy of an integer array of any shape (flattened row-major), refusing values outside int32
-/// that a plain cast would silently wrap onto valid indices.
+/// that a plain cast would silently wrap onto valid indices. An empty array holds no indices whatever
+/// its dtype (numpy makes [] float64).
 inline std::vector<int> index_vector(const py::array& input, const char* name) {
+  if (input.size() == 0) return {};
   const char kind = input.dtype().kind();
   if (kind != 'i' && kind != 'u') {
     throw py::value_error(std::string(name) + " must hold integers, got " + std::string(py::str(input.dtype())));

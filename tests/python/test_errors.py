@@ -161,6 +161,13 @@ def test_sequence_inputs_must_agree(topology, mesh, features):
         sm.reconstruct_sequence(reconstructor, frames, references, threads=-1)
 
 
+def test_polygons_from_empty_lists_are_no_faces_not_floats():
+    with raises_value_error("a mesh needs at least one face"):
+        sm.MeshTopology.from_polygons(4, [], [])
+    with raises_value_error("corner_vertices must hold integers, got float64"):
+        sm.MeshTopology.from_polygons(3, [0.0, 1.0, 2.0], [3])
+
+
 def test_options_out_of_range_are_refused_naming_the_field(topology):
     with raises_value_error("ReconstructionOptions.max_shell_iterations must be >= 0, got -1"):
         sm.Reconstructor(topology, sm.ReconstructionOptions(max_shell_iterations=-1))
