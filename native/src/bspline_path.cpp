@@ -30,11 +30,12 @@ std::string number_text(double value) {
   return text.str();
 }
 
-// Beyond this, squared lengths and the arc-length quadrature overflow double precision.
-constexpr double kLargestCoordinate = 1e100;
+// Beyond this, squared lengths and the arc-length quadrature overflow double precision (a path may
+// reach farther than the poses and domain points of kLargestCoordinate, mesh_features.h).
+constexpr double kLargestPathCoordinate = 1e100;
 
 void require_computable(const Eigen::Vector2d& point, const std::string& what) {
-  if (point.cwiseAbs().maxCoeff() > kLargestCoordinate) {
+  if (point.cwiseAbs().maxCoeff() > kLargestPathCoordinate) {
     throw std::invalid_argument(what + " (" + number_text(point.x()) + ", " + number_text(point.y()) +
                                 ") is too large to compute with (|coordinate| above 1e100)");
   }
