@@ -161,6 +161,52 @@ def test_sequence_inputs_must_agree(topology, mesh, features):
         sm.reconstruct_sequence(reconstructor, frames, references, threads=-1)
 
 
+def test_polygons_from_empty_lists_are_no_faces_not_floats():
+    with raises_value_error("a mesh needs at least one face"):
+        sm.MeshTopology.from_polygons(4, [], [])
+    with raises_value_error("corner_vertices must hold integers, got float64"):
+        sm.MeshTopology.from_polygons(3, [0.0, 1.0, 2.0], [3])
+
+
+def test_options_out_of_range_are_refused_naming_the_field(topology):
+    with raises_value_error("ReconstructionOptions.max_shell_iterations must be >= 0, got -1"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(max_shell_iterations=-1))
+    with raises_value_error("ReconstructionOptions.shell_tolerance must be finite and >= 0, got nan"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(shell_tolerance=np.nan))
+    with raises_value_error("ReconstructionOptions.bending_weight must be finite and >= 0, got inf"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(bending_weight=np.inf))
+
+
+def test_negative_target_lengths_are_refused_naming_the_edge(topology, mesh, features):
+    E = topology.edge_count
+    negative = features.copy()
+    negative[E + 2] = -1.0
+    with raises_value_error(f"feature vector entry {E + 2} (the target length of edge 2) is -1; lengths must be >= 0"):
+        sm.reconstruct_mesh(topology, negative, mesh.positions)
+
+
+def test_coordinates_too_large_to_compute_with_are_named(topology, mesh):
+    huge = mesh.positions.copy()
+    huge[3, 0] = 1e80
+    with raises_value_error("positions row 3 holds 1e+80, too large to compute with (magnitude above 1e+30)"):
+        sm.mesh_features(topology, huge)
+    with raises_value_error("positions row 3 holds 1e+80, too large to compute with"):
+        sm.dihedral_angle(topology, huge, 0)
+    with raises_value_error("pose 1 positions row 3 holds 1e+80, too large to compute with"):
+        sm.pose_features(topology, np.stack([mesh.positions, huge]))
+    huge[3, 0] = 1e160
+    with raises_value_error("bounding_box_diagonal: points row 3 holds 1e+160, too large to compute with"):
+        sm.bounding_box_diagonal(huge)
+
+
+def test_a_blender_key_clamped_to_float32_max_is_named_by_its_coordinates(mesh):
+    poses = np.stack([mesh.positions, procedural_meshes.bend(mesh.positions, 0.8),
+                      procedural_meshes.bend(mesh.positions, -0.6)])
+    poses[1, 5, 2] = 3.4028234663852886e38  # what Blender stores for a coordinate that overflowed
+    with raises_value_error("keyframes row 1 holds 3.40282e+38, too large to compute with"):
+        sm.ShapeManifold(mesh.topology(), poses)
+
+
 def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
     V = len(mesh.positions)
     with raises_value_error(f"placement weights must be {V} finite non-negative values"):
@@ -173,7 +219,7 @@ def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
         sm.Reconstructor(topology, sm.ReconstructionOptions(min_relative_height=0.5))
     with raises_value_error("placement_weights must have shape (#V,), got (2, 2)"):
         sm.ReconstructionOptions(placement_weights=np.ones((2, 2)))
-    with raises_value_error("bending weight must be >= 0"):
+    with raises_value_error("bending weight must be finite and >= 0"):
         sm.shell_energy(topology, mesh.positions, sm.mesh_features(topology, mesh.positions), bending_weight=-1.0)
 
 
@@ -205,8 +251,12 @@ def test_reading_bad_files(tmp_path):
         sm.read_mesh(tmp_path / "mesh.stl")
     bad_face = tmp_path / "bad_face.obj"
     bad_face.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")
-    with raises_value_error(f"{bad_face}: face uses vertex 3 of 3"):
+    with raises_value_error(f"{bad_face}: line 4: face uses vertex 3, outside [0, 3)"):
         sm.read_mesh(bad_face)
+    zero = tmp_path / "zero.obj"
+    zero.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")
+    with raises_value_error(f"{zero}: line 4: face corner '0' uses vertex 0, which OBJ does not have (indices start at 1"):
+        sm.read_mesh(zero)
 
 
 def test_writing_bad_polygons_is_refused_before_writing(tmp_path, mesh):
