@@ -1,5 +1,6 @@
-# One static library per concept family: the public headers in include/, what they expose linked
-# PUBLIC, the heavy dependencies (CGAL, OpenSubdiv) PRIVATE to the sources that use them.
+# One static library per concept family, its sources in the src/ folder of its layer (core/ and its
+# internal solvers/, layout/, surface/, path/, manifold/): the public headers in include/, what they
+# expose linked PUBLIC, the heavy dependencies (CGAL, OpenSubdiv) PRIVATE to the sources that use them.
 function(shape_manifold_library name)
   cmake_parse_arguments(LIBRARY "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(${name} STATIC ${LIBRARY_SOURCES})
@@ -20,19 +21,19 @@ set_target_properties(METIS::metis PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
 shape_manifold_library(shape_manifold_core
   SOURCES
-    src/mesh_topology.cpp
-    src/mesh_features.cpp
-    src/mesh_io.cpp
-    src/rigid_alignment.cpp
-    src/shell_energy.cpp
-    src/shell_solver.cpp
-    src/local_triangles.cpp
-    src/fill_reducing_order.cpp
-    src/block_pattern.cpp
-    src/strip_product.cpp
-    src/block_cholesky.cpp
-    src/frame_solver.cpp
-    src/mesh_reconstruction.cpp
+    src/core/mesh_topology.cpp
+    src/core/mesh_features.cpp
+    src/core/mesh_io.cpp
+    src/core/rigid_alignment.cpp
+    src/core/shell_energy.cpp
+    src/core/local_triangles.cpp
+    src/core/mesh_reconstruction.cpp
+    src/solvers/shell_solver.cpp
+    src/solvers/fill_reducing_order.cpp
+    src/solvers/block_pattern.cpp
+    src/solvers/strip_product.cpp
+    src/solvers/block_cholesky.cpp
+    src/solvers/frame_solver.cpp
   PRIVATE Threads::Threads METIS::metis)
 
 # Shape space (paper sections 3 to 4.3.1): layout of keyframes, control mesh, Loop surface, domain,
@@ -48,17 +49,17 @@ set_target_properties(OpenSubdiv::osdCPU PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${OPENSUBDIV_INCLUDE_DIR}")
 
 shape_manifold_library(shape_manifold_layout
-  SOURCES src/shape_layout.cpp src/control_mesh.cpp src/layout_relaxation.cpp
+  SOURCES src/layout/shape_layout.cpp src/layout/control_mesh.cpp src/layout/layout_relaxation.cpp
   PUBLIC shape_manifold_core
   PRIVATE CGAL::CGAL)
 shape_manifold_library(shape_manifold_surface
-  SOURCES src/loop_surface.cpp src/shape_domain.cpp
+  SOURCES src/surface/loop_surface.cpp src/surface/shape_domain.cpp
   PUBLIC shape_manifold_core
   PRIVATE OpenSubdiv::osdCPU)
 shape_manifold_library(shape_manifold_path
-  SOURCES src/bspline_path.cpp src/keyframe_sequence.cpp
+  SOURCES src/path/bspline_path.cpp src/path/keyframe_sequence.cpp
   PUBLIC shape_manifold_core)
 shape_manifold_library(shape_manifold
-  SOURCES src/shape_manifold.cpp
+  SOURCES src/manifold/shape_manifold.cpp
   PUBLIC shape_manifold_core shape_manifold_layout shape_manifold_surface shape_manifold_path
   PRIVATE Threads::Threads)

@@ -1,4 +1,4 @@
-#include "block_cholesky.h"
+#include "solvers/block_cholesky.h"
 
 #include "block_graphs.h"
 

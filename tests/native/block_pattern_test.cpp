@@ -1,4 +1,4 @@
-#include "block_pattern.h"
+#include "solvers/block_pattern.h"
 
 #include "block_graphs.h"
 

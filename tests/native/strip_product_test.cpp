@@ -1,4 +1,4 @@
-#include "strip_product.h"
+#include "solvers/strip_product.h"
 
 #include <gtest/gtest.h>
 

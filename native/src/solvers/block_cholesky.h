@@ -7,7 +7,7 @@
 // 25% more operations). The pattern (BlockPattern) is analysed once and shared; each factorize()
 // only redoes the numbers. Internal.
 
-#include "block_pattern.h"
+#include "solvers/block_pattern.h"
 
 #include <Eigen/Core>
 

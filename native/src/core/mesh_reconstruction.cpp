@@ -1,10 +1,10 @@
 #include "shape_manifold/mesh_reconstruction.h"
 
-#include "frame_solver.h"
-#include "local_triangles.h"
+#include "solvers/frame_solver.h"
+#include "core/local_triangles.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "shape_manifold/shell_energy.h"
-#include "shell_solver.h"
+#include "solvers/shell_solver.h"
 
 #include <Eigen/SparseCholesky>
 

@@ -1,6 +1,6 @@
 #include "shape_manifold/shell_energy.h"
 
-#include "local_triangles.h"
+#include "core/local_triangles.h"
 #include "shape_manifold/mesh_features.h"
 
 #include <Eigen/Geometry>

@@ -1,6 +1,6 @@
-#include "block_cholesky.h"
+#include "solvers/block_cholesky.h"
 
-#include "strip_product.h"
+#include "solvers/strip_product.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -1,4 +1,4 @@
-#include "fill_reducing_order.h"
+#include "solvers/fill_reducing_order.h"
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>

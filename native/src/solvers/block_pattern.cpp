@@ -1,6 +1,6 @@
-#include "block_pattern.h"
+#include "solvers/block_pattern.h"
 
-#include "fill_reducing_order.h"
+#include "solvers/fill_reducing_order.h"
 
 #include <algorithm>
 #include <future>

@@ -1,4 +1,4 @@
-#include "shell_solver.h"
+#include "solvers/shell_solver.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "frame_solver.h"
+#include "solvers/frame_solver.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

@@ -3,7 +3,7 @@
 // J^T J is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern depends on
 // connectivity only and is analysed once (block Cholesky). Internal.
 
-#include "block_cholesky.h"
+#include "solvers/block_cholesky.h"
 #include "shape_manifold/shell_energy.h"
 
 #include <memory>

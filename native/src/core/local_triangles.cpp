@@ -1,4 +1,4 @@
-#include "local_triangles.h"
+#include "core/local_triangles.h"
 
 #include <algorithm>
 #include <cmath>

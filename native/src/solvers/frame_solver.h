@@ -3,8 +3,8 @@
 // mapping its planar local shape into space, such that neighbours across every interior edge differ by
 // the rotation that the edge's dihedral angle prescribes. Internal to the core.
 
-#include "block_cholesky.h"
-#include "local_triangles.h"
+#include "solvers/block_cholesky.h"
+#include "core/local_triangles.h"
 #include "shape_manifold/mesh_topology.h"
 
 #include <Eigen/Core>
