@@ -397,5 +397,14 @@ TEST(Reconstruction, RejectsNegativeTargetLengthsNamingTheEdge) {
   expect_invalid([&] { ShellEnergy(topology, features); }, {"target length of edge 4"});
 }
 
+TEST(Reconstruction, RejectsReferencesTooLargeToComputeWith) {
+  const TestMesh& mesh = family("closed").mesh;
+  const MeshTopology topology = mesh.topology();
+  const Eigen::VectorXd features = mesh_features(topology, mesh.positions);
+  Points reference = mesh.positions;
+  reference(3, 2) = -1e80;
+  expect_invalid([&] { reconstruct_mesh(topology, features, reference); }, {"reference row 3", "too large"});
+}
+
 }  // namespace
 }  // namespace shape_manifold::test

@@ -164,5 +164,21 @@ TEST(RigidAlignment, BoundingBoxDiagonalRefusesCoordinatesTooLargeToComputeWith)
   expect_invalid([&] { bounding_box_diagonal(points); }, {"bounding_box_diagonal: points row 2", "too large"});
 }
 
+// Every fit refuses coordinates too large to compute with (their squares overflow), naming the argument
+// and row, on the same grid that fits exactly at ordinary sizes.
+TEST(RigidAlignment, FitsRefuseCoordinatesTooLargeToComputeWith) {
+  const TestMesh mesh = open_grid(3, 4);
+  const MeshTopology topology = mesh.topology();
+  Points huge = mesh.positions;
+  huge(5, 1) = 1e80;
+  Points positions = mesh.positions;
+  EXPECT_LT(max_distance_after_alignment(positions, mesh.positions), 1e-12);
+  expect_invalid([&] { fit_rigid_motion(huge, mesh.positions, kUnitWeights); }, {"fit_rigid_motion: source row 5", "too large"});
+  expect_invalid([&] { fit_rigid_motion(mesh.positions, huge, kUnitWeights); }, {"fit_rigid_motion: target row 5", "too large"});
+  expect_invalid([&] { align_pieces(topology, positions, huge, kUnitWeights); }, {"align_pieces: reference row 5", "too large"});
+  expect_invalid([&] { max_distance_after_alignment(huge, mesh.positions); }, {"max_distance_after_alignment: a row 5"});
+  EXPECT_EQ(positions, mesh.positions) << "a refused alignment moved the positions";
+}
+
 }  // namespace
 }  // namespace shape_manifold::test

@@ -91,8 +91,9 @@ class Reconstructor {
   /// @param warm_start accurate mode: start from the previous call's result when its energy for
   ///        these features is lower than the fast result's (fast mode is a direct solve and needs
   ///        no start).
-  /// @throws std::invalid_argument on wrong sizes, non-finite input or a negative target length (the
-  ///         message names the edge); std::runtime_error if a solve fails.
+  /// @throws std::invalid_argument on wrong sizes, non-finite input, reference coordinates too large to
+  ///         compute with (see require_computable()) or a negative target length (the message names
+  ///         the edge); std::runtime_error if a solve fails.
   ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
                                    const Eigen::Ref<const Points>& reference, bool warm_start = true);
 

@@ -23,21 +23,22 @@ struct RigidMotion {
 /// @param source, target #V x 3 positions; @param weights #V non-negative weights, or empty for all 1;
 /// @param rows the row indices that take part (all rows when empty).
 /// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size, a negative
-///         or non-finite weight, a NaN or infinite coordinate, or a row index out of range.
+///         or non-finite weight, a NaN, infinite or too large coordinate (see require_computable()), or
+///         a row index out of range.
 RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
                              const Eigen::Ref<const Eigen::VectorXd>& weights,
                              const std::vector<int>& rows = {});
 
 /// Moves each connected piece of `positions` (#V x 3) by its own rigid fit onto `reference` (#V x 3);
 /// loose vertices (on no face) take the reference position. @param weights #V or empty (all 1).
-/// @throws std::invalid_argument on mismatched row counts, negative or non-finite weights, or a NaN or
-///         infinite coordinate.
+/// @throws std::invalid_argument on mismatched row counts, negative or non-finite weights, or a NaN,
+///         infinite or too large coordinate (see require_computable()).
 void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
                   const Eigen::Ref<const Points>& reference, const Eigen::Ref<const Eigen::VectorXd>& weights);
 
 /// Largest vertex distance between `a` and `b` (#V x 3 each) after the best rigid fit of a onto b:
 /// the error measure of a reconstruction. @throws std::invalid_argument on mismatched row counts or
-/// a NaN or infinite coordinate.
+/// a NaN, infinite or too large coordinate (see require_computable()).
 double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b);
 
 /// Length of the diagonal of the axis-aligned bounding box of #V x 3 positions (0 for none).

@@ -130,7 +130,7 @@ void check_frame_input(const MeshTopology& topology, const Eigen::Ref<const Eige
     throw std::invalid_argument("reference has " + std::to_string(reference.rows()) + " rows; the mesh has " +
                                 std::to_string(topology.vertex_count()) + " vertices");
   }
-  require_finite(reference, "reference");
+  require_computable(reference, "reference");
 }
 
 void require_finite_non_negative(double value, const char* name) {

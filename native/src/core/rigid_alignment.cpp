@@ -22,9 +22,8 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
   for (int v : rows) {
     if (v < 0 || v >= source.rows()) throw std::invalid_argument("fit_rigid_motion: row index " + std::to_string(v) + " out of range");
   }
-  if (!source.allFinite() || !target.allFinite()) {
-    throw std::invalid_argument("fit_rigid_motion: source or target holds a NaN or infinite coordinate");
-  }
+  require_computable(source, "fit_rigid_motion: source");
+  require_computable(target, "fit_rigid_motion: target");
   if (!weights.allFinite() || (weights.array() < 0.0).any()) {
     throw std::invalid_argument("fit_rigid_motion: weights must be finite and non-negative");
   }
@@ -66,9 +65,8 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   if (weights.size() != 0 && (weights.size() != V || !weights.allFinite() || (weights.array() < 0.0).any())) {
     throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
   }
-  if (!positions.allFinite() || !reference.allFinite()) {
-    throw std::invalid_argument("align_pieces: positions or reference hold a NaN or infinite coordinate");
-  }
+  require_computable(positions, "align_pieces: positions");
+  require_computable(reference, "align_pieces: reference");
   std::vector<std::vector<int>> pieces(topology.report().piece_count);
   for (int v = 0; v < V; ++v) {
     const int piece = topology.vertex_piece()[v];
@@ -88,7 +86,8 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
 
 double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b) {
   if (a.rows() != b.rows()) throw std::invalid_argument("max_distance_after_alignment: row counts differ");
-  if (!a.allFinite() || !b.allFinite()) throw std::invalid_argument("max_distance_after_alignment: NaN or infinite coordinate");
+  require_computable(a, "max_distance_after_alignment: a");
+  require_computable(b, "max_distance_after_alignment: b");
   const RigidMotion motion = fit_rigid_motion(a, b, Eigen::VectorXd());
   double worst = 0.0;
   for (Eigen::Index v = 0; v < a.rows(); ++v) {
