@@ -1,6 +1,8 @@
 """A picture of a shape manifold's 2D domain: its tessellation and outline, the keyframes labelled
 with their names, a path and its samples. Uses matplotlib without a display (Agg)."""
 
+import io
+
 import numpy as np
 
 
@@ -36,5 +38,11 @@ def draw_domain(manifold, names, curve, closed, path_points, samples, path, size
     axes.set_title(f"shape manifold domain: {manifold.keyframe_count} keyframes")
     axes.legend(loc="best", fontsize=8)
     figure.tight_layout()
-    figure.savefig(path, dpi=120)
+    png = io.BytesIO()
+    figure.savefig(png, format="png", dpi=120)
     plt.close(figure)
+    try:
+        with open(path, "wb") as file:   # a failed write or close (a full disk) raises
+            file.write(png.getvalue())
+    except OSError as error:
+        raise OSError(error.errno, f"could not write the domain picture {path}: {error.strerror}") from None

@@ -1,5 +1,6 @@
 """`python3 -m shape_manifold`: keyframe files in, frames and a domain picture out; clear errors."""
 
+import pathlib
 import subprocess
 
 import numpy as np
@@ -146,3 +147,11 @@ def test_usage_errors_are_one_line(keyframe_files, tmp_path, arguments, message)
     assert result.returncode == 2
     assert result.stderr.strip().splitlines() == [result.stderr.strip()] and result.stderr.startswith("shape_manifold: error:")
     assert message in result.stderr
+
+
+@pytest.mark.skipif(not pathlib.Path("/dev/full").exists(), reason="no /dev/full on this system")
+def test_a_picture_that_cannot_be_written_is_an_error(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames-per-segment", "2", "--mode", "fast",
+                     "-o", tmp_path / "out", "--png", "/dev/full", cwd=tmp_path)
+    assert result.returncode == 2
+    assert "could not write the domain picture /dev/full" in result.stderr and "No space left" in result.stderr
