@@ -27,7 +27,7 @@ py::tuple positions_and_report(ReconstructionResult result) {
 
 ReconstructionOptions make_options(ReconstructionMode mode, double bending_weight, int max_shell_iterations,
                                    double shell_tolerance, double min_relative_height,
-                                   const std::optional<ArrayLike>& placement_weights) {
+                                   const std::optional<ArrayLike>& placement_weights, int threads) {
   ReconstructionOptions options;
   options.mode = mode;
   options.bending_weight = bending_weight;
@@ -35,6 +35,7 @@ ReconstructionOptions make_options(ReconstructionMode mode, double bending_weigh
   options.shell_tolerance = shell_tolerance;
   options.min_relative_height = min_relative_height;
   options.placement_weights = optional_weights(placement_weights, "placement_weights", {"#V", -1});
+  options.threads = threads;
   return options;
 }
 
@@ -42,7 +43,8 @@ std::string options_repr(const ReconstructionOptions& o) {
   return "ReconstructionOptions(mode=" + std::string(py::str(py::cast(o.mode))) + ", " + field("bending_weight", o.bending_weight) + ", " +
          field("max_shell_iterations", o.max_shell_iterations) + ", " +
          field("shell_tolerance", o.shell_tolerance) + ", " + field("min_relative_height", o.min_relative_height) +
-         ", placement_weights=<" + std::to_string(o.placement_weights.size()) + " values>)";
+         ", placement_weights=<" + std::to_string(o.placement_weights.size()) + " values>, " +
+         field("threads", o.threads) + ")";
 }
 
 std::string report_repr(const ReconstructionReport& r) {
@@ -110,6 +112,7 @@ void bind_options(py::module_& module) {
            py::arg("max_shell_iterations") = defaults.max_shell_iterations,
            py::arg("shell_tolerance") = defaults.shell_tolerance,
            py::arg("min_relative_height") = defaults.min_relative_height, py::arg("placement_weights") = py::none(),
+           py::arg("threads") = defaults.threads,
            "Options from keywords; every field defaults to the core's default.")
       .def_readwrite("mode", &ReconstructionOptions::mode, "ReconstructionMode: Fast (preview) or Accurate (baking)")
       .def_readwrite("bending_weight", &ReconstructionOptions::bending_weight,
@@ -120,6 +123,8 @@ void bind_options(py::module_& module) {
                      "accurate mode stops when an iteration lowers the energy by less than this fraction")
       .def_readwrite("min_relative_height", &ReconstructionOptions::min_relative_height,
                      "thinnest triangle allowed (height over longest side), in (0, 0.5)")
+      .def_readwrite("threads", &ReconstructionOptions::threads,
+                     "threads of one frame's factorisations: 1, 2, or 0 for 2 on a machine with two or more")
       .def_property(
           "placement_weights",
           [](const ReconstructionOptions& o) {
@@ -152,12 +157,12 @@ void bind_report(py::module_& module) {
 void bind_reconstructor(py::module_& module) {
   py::class_<Reconstructor>(module, "Reconstructor",
                             "Stateful reconstruction for one connectivity: factors what depends on connectivity once "
-                            "and keeps the last result, from which accurate mode starts the next frame when that is closer than the fast result. Not safe to call from two threads at "
-                            "once; use one Reconstructor per thread, or reconstruct_sequence().")
+                            "and keeps the last result, from which accurate mode starts the next frame when that is closer than the fast result. Calls from several threads "
+                            "at once run one after another; for parallel frames use reconstruct_sequence().")
       .def(py::init<const MeshTopology&, ReconstructionOptions>(), py::arg("topology"),
            py::arg("options") = ReconstructionOptions(),
-           "Raises ValueError if options.placement_weights has the wrong size or a negative entry, or "
-           "options.min_relative_height is outside (0, 0.5).")
+           "Raises ValueError if options.placement_weights has the wrong size or a negative entry, "
+           "options.min_relative_height is outside (0, 0.5), or options.threads is not 0, 1 or 2.")
       .def("reconstruct", &reconstruct_frame, py::arg("features"), py::arg("reference"), py::arg("warm_start") = true,
            "Reconstructs one frame from a (2#E,) feature vector (e.g. a blend sum_j c_j F_j), placed per piece on "
            "the (#V, 3) reference (normally the vertex blend sum_j c_j X_j), which loose vertices copy. warm_start: "

@@ -107,8 +107,8 @@ void bind_manifold(py::module_& module) {
   py::class_<ShapeManifold>(module, "ShapeManifold",
                             "Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space "
                             "-> 2D domain (paper sections 3-4). A domain point yields n weights c over the keyframes; "
-                            "its shape is sum_j c_j F_j, placed on sum_j c_j X_j. Not safe to call preview() from two "
-                            "threads at once.")
+                            "its shape is sum_j c_j F_j, placed on sum_j c_j X_j. preview() calls from several "
+                            "threads at once run one after another.")
       .def(py::init(&make_manifold), py::arg("topology"), py::arg("keyframes"),
            py::arg("options") = ShapeManifoldOptions(), py::arg("keyframe_points") = py::none(),
            "keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError for "

@@ -40,14 +40,8 @@ BlockCholesky::Scratch BlockCholesky::scratch() const {
 }
 
 bool BlockCholesky::factorize(int threads) {
-  static std::atomic<int> running{0};  // factorisations in progress in the process
-  const int others = running.fetch_add(1);
-  const struct Done {
-    ~Done() { running.fetch_sub(1); }
-  } done;
   const BlockPattern& p = *pattern_;
-  if (threads == 0) threads = others == 0 && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
-  if (threads == 1 || p.subtrees[1].empty()) {
+  if (threads <= 1 || p.subtrees[1].empty()) {
     Scratch serial = scratch();
     return factorize_run(0, static_cast<int>(p.supernodes.size()), serial);
   }

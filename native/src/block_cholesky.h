@@ -30,11 +30,9 @@ class BlockCholesky {
   void clear();
 
   // Numeric factorisation of the values now in place. Returns false if A is not positive definite.
-  // threads: 1 or 2 (the pattern's two subtree sets side by side, then their ancestors); 0 for two
-  // when the machine has two cores and no other factorisation is running in the process, as when
-  // reconstruct_sequence's workers already keep the cores busy. The result is the same to the bit:
-  // every supernode takes its updates in the same order.
-  bool factorize(int threads = 0);
+  // threads: 1, or 2 for the pattern's two subtree sets side by side, then their ancestors. The
+  // result is the same to the bit: every supernode takes its updates in the same order.
+  bool factorize(int threads);
   // Solves A X = B for 3n x 3 right-hand sides (block row i in rows 3i .. 3i + 2).
   Rhs solve(const Rhs& rhs) const;
 

@@ -38,9 +38,10 @@ class FrameSolver {
   // identity, weighted by w_e, which falls where the transitions around an end vertex of the edge do
   // not close up (blended features that no mesh realises), so that such spots do not bend the rest:
   // the relaxed linear least squares over 3 x 3 matrices (one sparse factorisation, its pattern
-  // analysed once), projected onto the rotations. Exact when the features are integrable.
+  // analysed once, factored on `threads` threads: 1 or 2), projected onto the rotations. Exact when
+  // the features are integrable.
   void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
-             FrameWorkspace& workspace) const;
+             FrameWorkspace& workspace, int threads) const;
 
   // Dual component of each triangle; triangles joined by interior edges share one.
   const std::vector<int>& triangle_component() const { return component_; }

@@ -9,6 +9,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -61,8 +62,10 @@ struct ReconstructionSystem {
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> poisson;
 };
 
-// Per-copy state: the previous solution (warm start) and the accurate mode's solver.
+// Per-copy state: the previous solution (warm start) and the accurate mode's solver, and the lock that
+// lets one reconstructor serve several threads, one call at a time.
 struct ReconstructionWorkspace {
+  std::mutex busy;
   Frames frames;
   FrameWorkspace frame_workspace;
   bool has_previous = false;
@@ -154,6 +157,9 @@ void Reconstructor::check_options() const {
   if (!(options_.min_relative_height > 0.0 && options_.min_relative_height < 0.5)) {
     throw std::invalid_argument("min_relative_height must lie in (0, 0.5)");
   }
+  if (options_.threads < 0 || options_.threads > 2) {
+    throw std::invalid_argument("threads must be 0, 1 or 2, got " + std::to_string(options_.threads));
+  }
 }
 
 Reconstructor Reconstructor::with_options(ReconstructionOptions options) const {
@@ -181,13 +187,17 @@ Reconstructor::~Reconstructor() = default;
 
 const MeshTopology& Reconstructor::topology() const { return system_->topology; }
 
-void Reconstructor::reset_warm_start() { workspace_->has_previous = false; }
+void Reconstructor::reset_warm_start() {
+  const std::lock_guard<std::mutex> lock(workspace_->busy);
+  workspace_->has_previous = false;
+}
 
 ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
                                                 const Eigen::Ref<const Points>& reference, bool warm_start) {
   const detail::ReconstructionSystem& system = *system_;
   const MeshTopology& topology = system.topology;
   detail::check_frame_input(topology, features, reference);
+  const std::lock_guard<std::mutex> lock(workspace_->busy);  // the workspace below serves one call at a time
   const int E = topology.edge_count();
   ReconstructionResult result;
   ReconstructionReport& report = result.report;
@@ -195,7 +205,8 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
   const detail::LocalTriangles local = detail::build_local_triangles(topology, features.tail(E), options_.min_relative_height);
   report.repaired_triangles = local.repaired_count;
   detail::Frames& frames = workspace_->frames;
-  system.frames.solve(local, features.head(E), frames, workspace_->frame_workspace);
+  const int threads = options_.threads > 0 ? options_.threads : std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  system.frames.solve(local, features.head(E), frames, workspace_->frame_workspace, threads);
   detail::orient_components(system, local, reference, frames);
   result.positions = detail::poisson_positions(system, local, frames);
 
@@ -207,7 +218,7 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
     }
     if (!workspace_->shell) workspace_->shell = std::make_unique<detail::ShellSolver>(topology);
     const detail::ShellSolveReport shell = workspace_->shell->minimize(
-        energy, result.positions, options_.max_shell_iterations, options_.shell_tolerance);
+        energy, result.positions, options_.max_shell_iterations, options_.shell_tolerance, threads);
     report.shell_iterations = shell.iterations;
     report.converged = shell.converged;
   }
@@ -242,9 +253,11 @@ SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen:
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int workers = static_cast<int>(std::clamp<Eigen::Index>(threads > 0 ? threads : hardware, 1, std::max<Eigen::Index>(frames, 1)));
   std::vector<std::exception_ptr> errors(workers);
+  ReconstructionOptions worker_options = prototype.options();
+  if (workers > 1) worker_options.threads = 1;  // the workers already keep the cores busy
   auto run = [&](int worker) {
     try {
-      Reconstructor reconstructor(prototype);  // shares the factorisations, own warm state
+      Reconstructor reconstructor = prototype.with_options(worker_options);  // shares the factorisations, own warm state
       const Eigen::Index begin = frames * worker / workers, end = frames * (worker + 1) / workers;
       for (Eigen::Index f = begin; f < end; ++f) {
         const Eigen::VectorXd row = features.row(f).transpose();

@@ -5,6 +5,28 @@
 #include <limits>
 
 namespace shape_manifold::detail {
+namespace {
+
+// A residual's gradient with each vertex listed once. A bending residual names a vertex twice where
+// the hinge's two triangles share all three vertices (a doubled triangle, a two-triangle pillow): its
+// gradient there is the sum of both entries, and J^T J gets no off-diagonal block between a vertex
+// and itself, which the block pattern does not hold.
+ResidualGradient merged(const ResidualGradient& g) {
+  ResidualGradient out;
+  for (int i = 0; i < g.count; ++i) {
+    int k = 0;
+    while (k < out.count && out.vertices[k] != g.vertices[i]) ++k;
+    if (k == out.count) {
+      out.vertices[out.count++] = g.vertices[i];
+      out.gradient[k] = g.gradient[i];
+    } else {
+      out.gradient[k] += g.gradient[i];
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 ShellSolver::ShellSolver(const MeshTopology& topology) {
   const int V = topology.vertex_count();
@@ -14,6 +36,7 @@ ShellSolver::ShellSolver(const MeshTopology& topology) {
   std::vector<ResidualGradient> layout;
   probe.linearize(Points::Zero(V, 3), residuals, &layout);
   std::vector<std::vector<int>> neighbours(V);
+  for (auto& g : layout) g = merged(g);
   for (const auto& g : layout) {
     for (int i = 0; i < g.count; ++i) {
       for (int j = 0; j < i; ++j) {
@@ -42,7 +65,7 @@ void ShellSolver::assemble(const Eigen::VectorXd& residuals, const std::vector<R
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
   gradient_.setZero(3 * static_cast<Eigen::Index>(diagonal.size()));
   for (std::size_t k = 0; k < gradients.size(); ++k) {
-    const ResidualGradient& g = gradients[k];
+    const ResidualGradient g = merged(gradients[k]);
     int slot = pair_begin_[k];
     for (int i = 0; i < g.count; ++i) {
       gradient_.segment<3>(3 * g.vertices[i]) += residuals[k] * g.gradient[i];
@@ -58,7 +81,7 @@ void ShellSolver::assemble(const Eigen::VectorXd& residuals, const std::vector<R
 }
 
 ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positions, int max_iterations,
-                                       double tolerance) {
+                                       double tolerance, int threads) {
   ShellSolveReport report;
   Eigen::VectorXd residuals;
   std::vector<ResidualGradient> gradients;
@@ -88,7 +111,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
         auto d = normal_->values()[diagonal[v]].diagonal();
         for (int c = 0; c < 3; ++c) d[c] = d[c] > 0.0 ? d[c] * (1.0 + damping) : 1.0;
       }
-      if (!normal_->factorize()) {
+      if (!normal_->factorize(threads)) {
         damping *= 10.0;
         continue;
       }

@@ -22,8 +22,9 @@ class ShellSolver {
  public:
   explicit ShellSolver(const MeshTopology& topology);
   // Improves `positions` (#V x 3) in place until an iteration lowers the energy by less than
-  // `tolerance` times itself or `max_iterations` have run.
-  ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance);
+  // `tolerance` times itself or `max_iterations` have run; factors on `threads` threads (1 or 2).
+  ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
+                            int threads);
 
  private:
   void assemble(const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);

@@ -196,6 +196,9 @@ class ReconstructionOptions:
     min_relative_height: float
     """Thinnest triangle allowed (height over longest side), in (0, 0.5); blended lengths that break a
     triangle inequality are repaired to it."""
+    threads: int
+    """Threads of one frame's sparse factorisations: 1, 2, or 0 for 2 on a machine with two or more;
+    reconstruct_sequence() gives each of several workers one."""
 
     def __init__(
         self,
@@ -206,6 +209,7 @@ class ReconstructionOptions:
         shell_tolerance: float = ...,
         min_relative_height: float = ...,
         placement_weights: npt.ArrayLike | None = None,
+        threads: int = ...,
     ) -> None:
         """Options from keywords; each omitted field keeps the core's default (ReconstructionOptions in
         mesh_reconstruction.h; repr(ReconstructionOptions()) shows them)."""
@@ -245,13 +249,13 @@ class Reconstructor:
     """Stateful reconstruction for one connectivity.
 
     Factors what depends only on connectivity once and keeps the last result, from which accurate
-    mode starts the next frame when that is closer than the fast result. Not safe to call from two
-    threads at once: use one Reconstructor per thread, or reconstruct_sequence().
+    mode starts the next frame when that is closer than the fast result. Calls from several
+    threads at once run one after another; for parallel frames use reconstruct_sequence().
     """
 
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
-        """Raises ValueError if options.placement_weights has the wrong size or a negative entry, or
-        options.min_relative_height lies outside (0, 0.5)."""
+        """Raises ValueError if options.placement_weights has the wrong size or a negative entry,
+        options.min_relative_height lies outside (0, 0.5), or options.threads is not 0, 1 or 2."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
     ) -> tuple[_Float64Array, ReconstructionReport]:
@@ -728,7 +732,7 @@ class ShapeManifoldOptions:
 class ShapeManifold:
     """Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space -> 2D domain
     (paper sections 3-4). A domain point yields n weights c over the keyframes; its shape is sum_j c_j F_j,
-    placed on sum_j c_j X_j."""
+    placed on sum_j c_j X_j. preview() calls from several threads at once run one after another."""
 
     def __init__(self, topology: MeshTopology, keyframes: npt.ArrayLike, options: ShapeManifoldOptions = ...,
                  keyframe_points: npt.ArrayLike | None = None) -> None:

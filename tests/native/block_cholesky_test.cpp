@@ -36,7 +36,7 @@ TEST(BlockCholesky, SolvesLikeTheDenseFactorisation) {
     for (int round = 0; round < 2; ++round) {
       const Eigen::MatrixXd a = random_spd_blocks(family.graph, random);
       fill(family.graph, a, cholesky);
-      ASSERT_TRUE(cholesky.factorize()) << family.name;
+      ASSERT_TRUE(cholesky.factorize(2)) << family.name;
       const BlockCholesky::Rhs b = BlockCholesky::Rhs::Random(a.rows(), 3);
       const Eigen::MatrixXd expected = a.llt().solve(b);
       EXPECT_LT((cholesky.solve(b) - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff()) << family.name;

@@ -12,7 +12,10 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <thread>
 #include <tuple>
+#include <vector>
 
 namespace shape_manifold::test {
 namespace {
@@ -292,6 +295,37 @@ TEST_P(ModeTest, SequenceEqualsFrameByFrameReconstructionOnOneOrTwoThreads) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// One reconstructor shared by several threads.
+
+TEST_P(ModeTest, OneReconstructorCalledFromFourThreadsAtOnceGivesTheSerialResults) {
+  const TestMesh grid = open_grid(29, 29);  // 900 vertices
+  const Points bent = wobbled(grid.positions);
+  const MeshTopology topology = grid.topology();
+  const RowMatrix features = pose_features(topology, stack_poses({grid.positions, bent}));
+  constexpr int kThreads = 4, kCallsPerThread = 2;
+  std::vector<Blend> blends;
+  for (int i = 0; i < kThreads * kCallsPerThread; ++i) {
+    blends.push_back(blend(features, grid.positions, bent, static_cast<double>(i) / (kThreads * kCallsPerThread - 1)));
+  }
+  Reconstructor reconstructor(topology, options_for(GetParam()));
+  std::vector<Points> serial, concurrent(blends.size());
+  for (const Blend& b : blends) serial.push_back(reconstructor.reconstruct(b.features, b.reference, false).positions);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int c = 0; c < kCallsPerThread; ++c) {
+        const std::size_t i = static_cast<std::size_t>(c * kThreads + t);
+        concurrent[i] = reconstructor.reconstruct(blends[i].features, blends[i].reference, false).positions;
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (std::size_t i = 0; i < blends.size(); ++i) {
+    EXPECT_LE(max_vertex_distance(concurrent[i], serial[i]), 1e-12 * bounding_box_diagonal(serial[i])) << "blend " << i;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
 // Blends that no mesh realises exactly.
 
 TEST(Reconstruction, AccurateModeEndsAtNoHigherEnergyThanFastOnARealBlend) {
@@ -337,6 +371,77 @@ TEST_P(ModeTest, LengthsBreakingTriangleInequalitiesAreRepairedAndCounted) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// Degenerate meshes the topology accepts: each reconstructs in both modes, finite and without a crash.
+
+struct DegenerateCase {
+  std::string name;
+  TestMesh mesh;
+};
+void PrintTo(const DegenerateCase& c, std::ostream* out) { *out << c.name; }
+
+TestMesh polygons(std::vector<double> xyz, std::vector<int> corners, std::vector<int> sizes) {
+  TestMesh mesh;
+  mesh.positions = Eigen::Map<const Points>(xyz.data(), static_cast<Eigen::Index>(xyz.size() / 3), 3);
+  mesh.corners = std::move(corners);
+  mesh.sizes = std::move(sizes);
+  return mesh;
+}
+
+// `mesh` with polygon `polygon` given a second time, corners in the same order.
+TestMesh with_doubled_polygon(TestMesh mesh, int polygon) {
+  int first = 0;
+  for (int p = 0; p < polygon; ++p) first += mesh.sizes[p];
+  const std::vector<int> copy(mesh.corners.begin() + first, mesh.corners.begin() + first + mesh.sizes[polygon]);
+  mesh.corners.insert(mesh.corners.end(), copy.begin(), copy.end());
+  mesh.sizes.push_back(mesh.sizes[polygon]);
+  return mesh;
+}
+
+const std::vector<DegenerateCase>& degenerate_cases() {
+  static const std::vector<DegenerateCase> cases = {
+      {"doubled_triangle", polygons({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 0, 1, 2}, {3, 3})},
+      {"pillow", polygons({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 0, 2, 1}, {3, 3})},
+      {"doubled_quad", polygons({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, {0, 1, 2, 3, 0, 1, 2, 3}, {4, 4})},
+      {"grid_with_a_duplicate_triangle", with_doubled_polygon(open_grid(3, 3), 4)},
+      {"sphere_with_a_doubled_face", with_doubled_polygon(icosphere(1), 7)},
+      {"zero_area_triangle", polygons({0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0}, {0, 1, 3, 0, 2, 1}, {3, 3})},
+      {"coincident_vertices", polygons({0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0}, {0, 1, 2, 0, 3, 1}, {3, 3})},
+      {"book_of_three_pages", polygons({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1}, {0, 1, 2, 1, 0, 3, 0, 1, 4},
+                                       {3, 3, 3})},
+      {"bowtie", polygons({0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0}, {0, 1, 2, 0, 3, 4}, {3, 3})},
+      {"non_manifold_fin", family("non_manifold_edge").mesh},
+  };
+  return cases;
+}
+
+class DegenerateTest : public ::testing::TestWithParam<std::tuple<DegenerateCase, ReconstructionMode>> {};
+
+void expect_sound(const ReconstructionResult& result) {
+  EXPECT_TRUE(result.positions.allFinite());
+  EXPECT_TRUE(std::isfinite(result.report.energy));
+  EXPECT_TRUE(std::isfinite(result.report.max_relative_length_error));
+}
+
+TEST_P(DegenerateTest, OwnFeaturesAndABlendReconstructFinite) {
+  const auto& [degenerate, mode] = GetParam();
+  const MeshTopology topology = degenerate.mesh.topology();
+  std::mt19937 random(59);
+  const Points other = jittered(degenerate.mesh.positions, 0.2, random);
+  const RowMatrix features = pose_features(topology, stack_poses({degenerate.mesh.positions, other}));
+  Reconstructor reconstructor(topology, options_for(mode));
+  const ReconstructionResult own = reconstructor.reconstruct(features.row(0).transpose(), degenerate.mesh.positions);
+  expect_sound(own);
+  const Blend half = blend(features, degenerate.mesh.positions, other, 0.5);
+  expect_sound(reconstructor.reconstruct(half.features, half.reference));
+}
+
+INSTANTIATE_TEST_SUITE_P(Degenerate, DegenerateTest,
+                         ::testing::Combine(::testing::ValuesIn(degenerate_cases()), ::testing::ValuesIn(kModes)),
+                         [](const ::testing::TestParamInfo<DegenerateTest::ParamType>& param) {
+                           return std::get<0>(param.param).name + "_" + mode_name(std::get<1>(param.param));
+                         });
+
+// ---------------------------------------------------------------------------------------------------
 // Bad input.
 
 TEST(Reconstruction, RejectsBadInput) {
@@ -361,6 +466,9 @@ TEST(Reconstruction, RejectsBadInput) {
   wrong_size.placement_weights = Eigen::VectorXd::Ones(mesh.vertex_count() + 1);
   EXPECT_THROW(Reconstructor(topology, negative), std::invalid_argument);
   EXPECT_THROW(Reconstructor(topology, wrong_size), std::invalid_argument);
+  ReconstructionOptions three_threads;
+  three_threads.threads = 3;
+  EXPECT_THROW(Reconstructor(topology, three_threads), std::invalid_argument);
   EXPECT_THROW(reconstruct_mesh(topology, features, mesh.positions, negative), std::invalid_argument);
 
   const RowMatrix frames = features.transpose().replicate(3, 1);

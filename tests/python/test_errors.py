@@ -171,6 +171,8 @@ def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
         sm.Reconstructor(topology, sm.ReconstructionOptions(placement_weights=negative))
     with raises_value_error("min_relative_height must lie in (0, 0.5)"):
         sm.Reconstructor(topology, sm.ReconstructionOptions(min_relative_height=0.5))
+    with raises_value_error("threads must be 0, 1 or 2, got 3"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(threads=3))
     with raises_value_error("placement_weights must have shape (#V,), got (2, 2)"):
         sm.ReconstructionOptions(placement_weights=np.ones((2, 2)))
     with raises_value_error("bending weight must be >= 0"):

@@ -1,5 +1,7 @@
 """Features -> mesh through Python: round trips, placement, options and reports, fast vs accurate."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -109,6 +111,41 @@ def test_reconstruct_mesh_is_a_cold_reconstructor_call(cloth):
     assert one_shot_report.energy == cold_report.energy
 
 
+def in_threads(calls, threads=4):
+    """Results of calls (argument-free functions) run by `threads` threads at once, in call order."""
+    results = [None] * len(calls)
+    start = threading.Barrier(threads)
+
+    def work(first):
+        start.wait()
+        for i in range(first, len(calls), threads):
+            results[i] = calls[i]()
+
+    workers = [threading.Thread(target=work, args=(first,)) for first in range(threads)]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join()
+    return results
+
+
+@pytest.mark.parametrize("mode", MODES, ids=lambda mode: mode.name)
+@pytest.mark.parametrize("size", [5, 29], ids=["36_vertices", "900_vertices"])
+def test_one_reconstructor_called_from_four_threads_gives_the_serial_shapes(mode, size):
+    cloth = procedural_meshes.cloth(size, size)
+    topology = cloth.topology()
+    poses = np.stack([cloth.positions, procedural_meshes.bend(cloth.positions, 1.5)])
+    features = sm.pose_features(topology, poses)
+    weights = np.linspace(0.0, 1.0, 8)
+    reconstructor = sm.Reconstructor(topology, sm.ReconstructionOptions(mode=mode))
+    calls = [lambda t=t: reconstructor.reconstruct((1 - t) * features[0] + t * features[1],
+                                                   (1 - t) * poses[0] + t * poses[1], warm_start=False)[0]
+             for t in weights]
+    serial = [call() for call in calls]
+    for concurrent, expected in zip(in_threads(calls), serial):
+        np.testing.assert_allclose(concurrent, expected, rtol=0, atol=1e-12 * sm.bounding_box_diagonal(expected))
+
+
 def blend_of_bent_cloth():
     cloth = procedural_meshes.cloth()
     topology = cloth.topology()
@@ -161,6 +198,7 @@ def test_options_keywords_fields_and_repr():
     options.placement_weights = None
     assert (options.bending_weight, options.max_shell_iterations, options.placement_weights.size) == (2.0, 3, 0)
     assert "mode=ReconstructionMode.Accurate" in repr(options) and "bending_weight=2.0" in repr(options)
+    assert defaults.threads == 0 and sm.ReconstructionOptions(threads=1).threads == 1
     with pytest.raises(TypeError):
         sm.ReconstructionOptions(sm.ReconstructionMode.Fast)  # keywords only
 

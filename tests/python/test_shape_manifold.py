@@ -1,5 +1,7 @@
 """The shape manifold end to end from Python: keyframes -> weights -> frames, and its errors."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -68,6 +70,30 @@ def test_preview_is_the_fast_shape_at_a_point():
     sampled, _ = manifold.sample(point[None, :], threads=1)
     assert np.allclose(preview, sampled[0], atol=1e-9)
     assert report.max_relative_length_error < 0.05
+
+
+def test_preview_called_from_four_threads_at_once_gives_the_serial_shapes():
+    topology, keyframes = twisted_keyframes([0, 100, 200, 300])
+    manifold = sm.ShapeManifold(topology, keyframes)
+    points = [manifold.keyframe_points[j % 4] * (1 - t) + manifold.keyframe_points[(j + 1) % 4] * t
+              for j in range(4) for t in (0.25, 0.5)]
+    serial = [manifold.preview(point)[0] for point in points]
+    concurrent = [None] * len(points)
+    start = threading.Barrier(4)
+
+    def work(first):
+        start.wait()
+        for i in range(first, len(points), 4):
+            concurrent[i] = manifold.preview(points[i])[0]
+
+    workers = [threading.Thread(target=work, args=(first,)) for first in range(4)]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join()
+    diagonal = sm.bounding_box_diagonal(keyframes[0])
+    for got, expected in zip(concurrent, serial):
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * diagonal)
 
 
 @pytest.mark.parametrize("keyframes, message", [

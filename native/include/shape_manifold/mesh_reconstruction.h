@@ -45,6 +45,9 @@ struct ReconstructionOptions {
   double min_relative_height = 1e-4;
   /// #V non-negative weights of the rigid fit onto the reference; empty: every vertex weighs 1.
   Eigen::VectorXd placement_weights;
+  /// Threads of one frame's sparse factorisations: 1, 2, or 0 for 2 where the machine has two
+  /// hardware threads or more. reconstruct_sequence() gives each of several workers one.
+  int threads = 0;
 };
 
 /// What a reconstruction did and how well its result fits the features.
@@ -72,9 +75,12 @@ struct ReconstructionWorkspace;
 /// analyses the sparsity of what changes per frame once, and keeps the last frame's result to
 /// warm-start the accurate mode along a sequence. Copies share the factorisation
 /// (cheap) and have their own warm state, so each thread of a parallel bake uses its own copy.
+/// One reconstructor may also be called from several threads at once: its calls then run one after
+/// another (a lock), each warm-starting from whichever call finished before it.
 class Reconstructor {
  public:
-  /// @throws std::invalid_argument if placement_weights has the wrong size or a negative entry.
+  /// @throws std::invalid_argument if placement_weights has the wrong size or a negative entry,
+  ///         min_relative_height is outside (0, 0.5) or threads is not 0, 1 or 2.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);
   Reconstructor& operator=(const Reconstructor& other);
@@ -123,7 +129,8 @@ struct SequenceResult {
 };
 
 /// Reconstructs a sequence on several threads, each warm-starting along its own contiguous run of
-/// frames with a copy of `prototype` (its options; its factorisations are shared).
+/// frames with a copy of `prototype` (its options, but one factorisation thread each where there are
+/// several workers; its factorisations are shared).
 /// @param features m x 2#E, one frame per row; @param references m x 3#V, each row the #V x 3
 /// reference of a frame flattened row-major; @param threads 0 for all hardware threads.
 /// @throws std::invalid_argument on mismatched sizes or non-finite input.

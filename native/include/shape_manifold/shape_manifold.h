@@ -85,7 +85,7 @@ class ShapeManifold {
   Points reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
 
   /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
-  /// display under a moving cursor.
+  /// display under a moving cursor. Calls from several threads at once run one after another.
   ReconstructionResult preview(const Eigen::Vector2d& point);
   /// The shape of n weights over the keyframes (for example a KeyframeSequence's), as preview().
   /// @throws std::invalid_argument on a wrong size or a non-finite weight.
