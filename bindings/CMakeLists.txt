@@ -21,5 +21,7 @@ pybind11_add_module(_native
 target_link_libraries(_native PRIVATE shape_manifold)
 target_compile_options(_native PRIVATE -Wall -Wextra)
 # Inside the package, so that `import shape_manifold` finds it with python/ on sys.path, no install step.
-set_target_properties(_native PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY "${PROJECT_SOURCE_DIR}/python/shape_manifold")
+# A second build (the sanitized one) puts its module in a copy of the package instead.
+set(SHAPE_MANIFOLD_PACKAGE_DIR "${PROJECT_SOURCE_DIR}/python/shape_manifold" CACHE PATH
+    "Folder of the shape_manifold package that receives the built module")
+set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${SHAPE_MANIFOLD_PACKAGE_DIR}")

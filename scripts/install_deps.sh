@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libcgal-dev libopenmesh-dev libosd-dev libmetis-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   googletest libgtest-dev libbenchmark-dev
+  clang libclang-rt-dev llvm
   blender xvfb xauth patchelf
 )
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds in Release, and runs every test: C++ through ctest, Python (and
-# Blender) through pytest. Usage: scripts/test.sh
+# Blender) through pytest; then the sanitizer job and the fuzz targets (scripts/test_sanitizers.sh).
+# Usage: scripts/test.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -12,3 +13,5 @@ echo "== Python tests (pytest, /usr/bin/python3: the interpreter Blender runs)"
 PYTHONPATH="$root/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
 echo "== Blender add-on tests (pytest driving blender -b, and the real UI under Xvfb)"
 SHAPE_MANIFOLD_ADDON_BUILD=0 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/blender
+echo "== Sanitizers (ASan + UBSan, Clang): C++ and Python tests, fuzz targets"
+bash scripts/test_sanitizers.sh "$root/build-sanitize"

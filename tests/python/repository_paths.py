@@ -1,9 +1,12 @@
 """Where the tests find the package and the shared datasets (relative to this checkout), and what the datasets hold."""
 
+import os
 import pathlib
 
 REPOSITORY = pathlib.Path(__file__).resolve().parents[2]
-PYTHON_PACKAGE_DIR = REPOSITORY / "python"
+# The folder holding the shape_manifold package: the checkout's, or another build's copy of it
+# (scripts/test_sanitizers.sh runs the tests against its sanitized module this way).
+PYTHON_PACKAGE_DIR = pathlib.Path(os.environ.get("SHAPE_MANIFOLD_PYTHON_DIR", REPOSITORY / "python")).resolve()
 # Real keyframe sets, shared next to the repository and never copied into it.
 DATASETS_DIR = REPOSITORY.parent / "shared" / "datasets"
 # Folder and number of poses of each real keyframe set (see ../shared/datasets/README.md).

@@ -1,5 +1,6 @@
 """`python3 -m shape_manifold`: keyframe files in, frames and a domain picture out; clear errors."""
 
+import os
 import subprocess
 
 import numpy as np
@@ -12,9 +13,14 @@ from repository_paths import PYTHON_PACKAGE_DIR
 SEGMENTS = 12
 
 
+# A sanitized module (scripts/test_sanitizers.sh) needs its runtime and options in the child too.
+SANITIZER_ENVIRONMENT = {name: os.environ[name] for name in ("LD_PRELOAD", "ASAN_OPTIONS", "UBSAN_OPTIONS")
+                         if name in os.environ}
+
+
 def run_cli(*arguments, cwd):
     return subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)], cwd=cwd,
-                          env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin"},
+                          env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin", **SANITIZER_ENVIRONMENT},
                           capture_output=True, text=True, timeout=120)
 
 
