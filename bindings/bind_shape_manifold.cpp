@@ -112,7 +112,8 @@ void bind_manifold(py::module_& module) {
       .def(py::init(&make_manifold), py::arg("topology"), py::arg("keyframes"),
            py::arg("options") = ShapeManifoldOptions(), py::arg("keyframe_points") = py::none(),
            "keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError for "
-           "fewer than 3 keyframes, wrong shapes, NaN, keyframes of identical shape, or a degenerate layout.")
+           "fewer than 3 keyframes, wrong shapes, NaN or coordinates above 1e30 in magnitude (naming the keyframes "
+           "row), keyframes of identical shape, or a degenerate layout.")
       .def_property_readonly("keyframe_count", &ShapeManifold::keyframe_count)
       .def_property_readonly("features", [](const ShapeManifold& m) { return row_matrix(m.features()); },
                              "(n, 2#E) keyframe features (a copy)")
@@ -145,6 +146,10 @@ void bind_manifold(py::module_& module) {
              const py::ssize_t rows = p.rows();
              return owning_array(std::move(p), {rows, 3});
            }, py::arg("weights"), "(#V, 3) vertex-space blend sum_j c_j X_j.")
+      .def("set_reconstruction_options", &ShapeManifold::set_reconstruction_options, py::arg("options"),
+           "Changes the reconstruction options of sample() and preview() (preview stays fast) without rebuilding: "
+           "the factorisations are kept, warm starts forgotten. Not while another thread samples or previews. "
+           "Raises ValueError for options the constructor refuses.")
       .def("preview", &preview, py::arg("point"),
            "Fast, warm-started shape at a 2D domain point: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
       .def("sample", &sample, py::arg("points"), py::arg("threads") = 0,

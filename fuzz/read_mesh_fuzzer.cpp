@@ -1,7 +1,6 @@
 // Fuzz target of the mesh readers: the first byte picks the format (OBJ, OFF or PLY), the rest is the
-// file. read_mesh() must read it or refuse it with std::invalid_argument; what it reads from OBJ and
-// OFF must have finite positions (binary PLY does not check them yet: issue 11), and its polygons
-// must be accepted or refused by MeshTopology the same way.
+// file. read_mesh() must read it or refuse it with std::invalid_argument; what it reads must have
+// finite positions and polygons that MeshTopology accepts or refuses the same way.
 
 #include "shape_manifold/mesh_io.h"
 #include "shape_manifold/mesh_topology.h"
@@ -45,8 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::invalid_argument&) {
     return 0;
   }
-  const bool ply = data[0] % 3 == 2;
-  if (!ply && !mesh.positions.allFinite()) std::abort();  // a reader must refuse what it cannot read faithfully
+  if (!mesh.positions.allFinite()) std::abort();  // a reader must refuse what it cannot read faithfully
   try {
     shape_manifold::MeshTopology::from_polygons(static_cast<int>(mesh.positions.rows()), mesh.corner_vertices,
                                                 mesh.polygon_sizes);

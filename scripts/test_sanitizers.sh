@@ -15,6 +15,7 @@ bash "$root/scripts/install_deps.sh"
 # The module goes into a copy of the package, so the Release module in python/ stays as it is.
 package="$build/python/shape_manifold"
 mkdir -p "$package"
+find "$package" -maxdepth 1 -type f ! -name '_native*.so' -delete
 find "$root/python/shape_manifold" -maxdepth 1 -type f ! -name '_native*.so' -exec cp {} "$package/" \;
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" -DCMAKE_CXX_COMPILER=clang++ \
   -DSHAPE_MANIFOLD_BUILD_FUZZERS=ON -DSHAPE_MANIFOLD_BUILD_BENCHMARKS=OFF -DSHAPE_MANIFOLD_PACKAGE_DIR="$package" \
@@ -30,13 +31,11 @@ echo "== C++ tests under ASan + UBSan (ctest), without the real pose sets"
 
 # Python is not built with ASan: its runtime must be loaded first, and Python's own allocations at
 # exit are not leaks worth reporting. Also left out: test_import.py (it starts Blender and fresh
-# interpreters without the runtime), test_evidence_run.py (Blender again) and test_gil.py (timings of
-# calls the other tests make).
+# interpreters without the runtime) and test_gil.py (timings of calls the other tests make).
 echo "== Python tests against the sanitized module (pytest), without the real pose sets"
 LD_PRELOAD=$(clang -print-file-name=libclang_rt.asan-x86_64.so) ASAN_OPTIONS=detect_leaks=0 \
   SHAPE_MANIFOLD_PYTHON_DIR="$build/python" /usr/bin/python3 -m pytest -q -p no:cacheprovider "$root/tests/python" \
-  --ignore="$root/tests/python/test_import.py" --ignore="$root/tests/python/test_evidence_run.py" \
-  --ignore="$root/tests/python/test_gil.py" -k 'not every_pose_of_every_dataset'
+  --ignore="$root/tests/python/test_import.py" --ignore="$root/tests/python/test_gil.py" -k 'not every_pose_of_every_dataset'
 
 # Inputs per target at scale 1: about 30 s each on a 2-core machine (reconstruction is the slowest).
 declare -A fuzz_runs=([read_mesh]=30000 [topology]=300000 [reconstruct]=1000 [locate]=6000)

@@ -13,7 +13,9 @@ import numpy as np
 
 from . import blender_mesh, native, picture
 
-PICTURE_SIZE = 256
+PICTURE_SIZE = 256       # pixels of a new panel picture, until the panel reports its size on screen
+PICTURE_MIN_SIZE, PICTURE_MAX_SIZE = 128, 1024
+PICTURE_SIZE_STEP = 12   # pixels of difference from the size on screen that make it worth a redraw
 
 
 class UserError(Exception):
@@ -40,6 +42,7 @@ class Entry:
         self.path_outside = False  # the drawn free path leaves the domain
         self.picture_icon = 0
         self.picture_name = None
+        self.picture_size = PICTURE_SIZE  # pixels of the panel picture, drawn 1:1 so its labels keep their size
         self.message = ""
 
 
@@ -185,8 +188,12 @@ def _options(sm, settings, names, vertex_count):
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
-        reconstruction=sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count)),
+        reconstruction=_reconstruction_options(sm, settings, vertex_count),
         domain_tessellation=settings.domain_tessellation)
+
+
+def _reconstruction_options(sm, settings, vertex_count):
+    return sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count))
 
 
 def _read_input(obj, names):
@@ -258,8 +265,10 @@ def build(obj, force=False):
     settings_key = _settings_key(obj, names)
     entry = _entries.get(obj.name)
     settings = settings_of(obj)
-    if (not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key
-            and entry.reconstruction == settings.reconstruction):
+    if not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key:
+        if entry.reconstruction != settings.reconstruction:   # Quality: the same manifold, another solver
+            entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings, entry.vertex_count))
+            entry.reconstruction = settings.reconstruction
         return entry
     topology = _topology(sm, obj, keyframes, corners, sizes, names)
     options = _options(sm, settings, names, len(obj.data.vertices))
@@ -554,9 +563,9 @@ def path_position_changed(obj):
 
 # -- bake -------------------------------------------------------------------------------------------
 
-def sample_frames(obj, weights, progress=None, chunk=None):
-    """(m, #V, 3) frames of (m, n) weights over the keyframes with the bake's solver, in chunks for progress."""
-    entry = build(obj)
+def sample_frames(entry, weights, progress=None, chunk=None):
+    """(m, #V, 3) frames of (m, n) weights over an entry's keyframes with the bake's solver, in chunks for
+    progress."""
     count = len(weights)
     chunk = chunk or max(8, (count + 9) // 10)
     frames = []
@@ -604,7 +613,8 @@ class BakePlan:
 def plan_bake(obj):
     """Every check of a bake and its frames' weights, before anything is solved or written (raises UserError)."""
     check_bake(obj)
-    validate(obj)
+    if current_entry(obj) is None:   # the keyframes' faults come before the path's
+        validate(obj)
     if len(settings_of(obj).path_points) < 2:
         raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
@@ -659,7 +669,7 @@ def bake(obj, progress=None, scene=None):
     background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
     plan = plan_bake(obj)
     total = 2 * len(plan.weights)
-    frames = sample_frames(obj, plan.weights, None if progress is None else lambda done: progress(done, total))
+    frames = sample_frames(plan.entry, plan.weights, None if progress is None else lambda done: progress(done, total))
     return write_bake(obj, plan, frames, None if progress is None else
                       lambda done: progress(len(frames) + done, total), scene)
 
@@ -709,18 +719,20 @@ def path_drawing(obj, entry):
     return _native().sampling.drawing(entry.manifold, current_path(obj, entry))
 
 
-def update_picture(obj):
-    """Redraws the panel's picture of the object's domain (if it has a built manifold)."""
+def update_picture(obj, size=None):
+    """Redraws the panel's picture of the object's domain (if it has a built manifold), `size` pixels
+    square (default: the size it has)."""
     global _picture_generation
     entry = _entries.get(obj.name)
     if entry is None or _previews is None:
         return
-    rgba = render_picture(obj, entry=entry)
+    entry.picture_size = size or entry.picture_size
+    rgba = render_picture(obj, entry.picture_size, entry)
     _picture_generation += 1
     name = f"{obj.name}:{_picture_generation}"
     old = [key for key in _previews.keys() if key.rsplit(":", 1)[0] == obj.name]
     preview = _previews.new(name)
-    preview.image_size = (PICTURE_SIZE, PICTURE_SIZE)
+    preview.image_size = (entry.picture_size, entry.picture_size)
     preview.image_pixels_float.foreach_set(rgba.ravel())
     entry.picture_icon = preview.icon_id    # 0 in background mode (no icons without a window)
     entry.picture_name = name
@@ -730,6 +742,26 @@ def update_picture(obj):
         for area in window.screen.areas:
             if area.type == 'VIEW_3D':
                 area.tag_redraw()
+
+
+_resizing = set()
+
+
+def fit_picture(obj, pixels):
+    """Asks for the panel picture to be redrawn at `pixels` (its size on screen) when it is drawn at
+    another size: from a timer, since a panel's draw may not change data."""
+    entry = _entries.get(obj.name)
+    pixels = int(min(max(pixels, PICTURE_MIN_SIZE), PICTURE_MAX_SIZE))
+    if entry is None or abs(pixels - entry.picture_size) < PICTURE_SIZE_STEP or obj.name in _resizing:
+        return
+    _resizing.add(obj.name)
+
+    def redraw(name=obj.name):
+        _resizing.discard(name)
+        target = bpy.data.objects.get(name)
+        if target is not None:
+            update_picture(target, pixels)
+    bpy.app.timers.register(redraw, first_interval=0.05)
 
 
 def save_picture(obj, filepath, size=512):

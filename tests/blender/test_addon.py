@@ -128,3 +128,21 @@ def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
     assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "nan path position",
                           "pc2 write fails", "pc2 path is a folder", "shared mesh"}
+
+
+def test_loads_and_bakes_as_a_4_2_extension_package(blender, user_scripts, tmp_path):
+    """Installed as an extension the add-on is bl_ext.<repository>.shape_manifold_addon: it must import its
+    bundled core under that name, and api must be reachable by the README's import line."""
+    blender("extension_import.py", "--out", tmp_path / "r.json", "--addon", user_scripts / "addons" / "shape_manifold_addon",
+            "--packages", tmp_path / "packages", blend=REPOSITORY / "blend_examples" / "column.blend", user_scripts=None)
+    result = json.loads((tmp_path / "r.json").read_text())
+    assert result["baked"] == 6 and result["native_ok"] and result["clashes"] == []
+
+
+def test_a_quality_change_keeps_the_manifold(blender, tmp_path):
+    """Build, preview, a fast bake and an accurate bake construct one manifold; the accurate bake's frames
+    are those of a manifold built accurate anew."""
+    blender("build_counts.py", "--out", tmp_path / "counts.json")
+    result = json.loads((tmp_path / "counts.json").read_text())
+    assert result["steps"]["bake accurate"]["constructions"] == 1
+    assert result["accurate_vs_fresh"] < 1e-5 < result["accurate_vs_fast"]

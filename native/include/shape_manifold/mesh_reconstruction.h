@@ -79,8 +79,10 @@ struct ReconstructionWorkspace;
 /// another (a lock), each warm-starting from whichever call finished before it.
 class Reconstructor {
  public:
-  /// @throws std::invalid_argument if placement_weights has the wrong size or a negative entry,
-  ///         min_relative_height is outside (0, 0.5) or threads is not 0, 1 or 2.
+  /// @throws std::invalid_argument naming the ReconstructionOptions field if placement_weights has the
+  ///         wrong size or a negative entry, min_relative_height is outside (0, 0.5),
+  ///         max_shell_iterations is negative, shell_tolerance or bending_weight is negative or not
+  ///         finite, or threads is not 0, 1 or 2.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);
   Reconstructor& operator=(const Reconstructor& other);
@@ -94,7 +96,8 @@ class Reconstructor {
   /// @param warm_start accurate mode: start from the previous call's result when its energy for
   ///        these features is lower than the fast result's (fast mode is a direct solve and needs
   ///        no start).
-  /// @throws std::invalid_argument on wrong sizes or non-finite input; std::runtime_error if a solve fails.
+  /// @throws std::invalid_argument on wrong sizes, non-finite input or a negative target length (the
+  ///         message names the edge); std::runtime_error if a solve fails.
   ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
                                    const Eigen::Ref<const Points>& reference, bool warm_start = true);
 

@@ -44,8 +44,9 @@ class ShapeManifold {
   /// @param keyframes n x 3#V, row j the #V x 3 positions of keyframe j flattened row-major, n >= 3.
   /// @param keyframe_points n x 2 positions of the keyframes in the domain, overriding the computed
   ///        layout (artists drag keyframes), or empty to compute the layout.
-  /// @throws std::invalid_argument for fewer than 3 keyframes, wrong sizes, non-finite coordinates,
-  ///         keyframes of identical shape, or a layout whose points coincide or lie on a line.
+  /// @throws std::invalid_argument for fewer than 3 keyframes, wrong sizes, keyframe coordinates that
+  ///         are NaN, infinite or too large (see require_computable(); the message names the keyframes
+  ///         row), keyframes of identical shape, or a layout whose points coincide or lie on a line.
   ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                 const ShapeManifoldOptions& options = {}, const Points2& keyframe_points = Points2(0, 2));
   ShapeManifold(const ShapeManifold&) = delete;
@@ -69,6 +70,11 @@ class ShapeManifold {
   const MeshTopology& topology() const { return reconstructor_.topology(); }
   /// The options in force.
   const ShapeManifoldOptions& options() const { return options_; }
+  /// Changes the reconstruction options of sample() and preview() (preview stays in fast mode) without
+  /// rebuilding anything: the factorisations' analyses are kept, the warm starts forgotten. Not to be
+  /// called while another thread samples or previews.
+  /// @throws std::invalid_argument as the ReconstructionOptions checks of the constructor do.
+  void set_reconstruction_options(const ReconstructionOptions& options);
 
   /// n weights (sum 1) over the keyframes of the domain point nearest to `point` (points outside
   /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
