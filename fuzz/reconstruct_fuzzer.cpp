@@ -1,7 +1,8 @@
 // Fuzz target of reconstruction: a small mesh of triangles and quads (duplicate, doubled, zero-area,
 // non-manifold ones included: coordinates lie on a coarse grid, so coincident and collinear vertices
 // are common), two poses of it and blends of their features, inside and outside [0, 1]. Every mesh the
-// topology accepts must reconstruct in fast and accurate mode, finite, without any exception.
+// topology accepts must reconstruct in fast and accurate mode, finite, without any exception but the
+// documented refusal of a blend with a negative target length.
 
 #include "fuzz_input.h"
 #include "shape_manifold/mesh_features.h"
@@ -62,9 +63,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const double t = input.real(-1.0, 2.0);
       const Eigen::VectorXd blend = ((1.0 - t) * features.row(0) + t * features.row(1)).transpose();
       const Eigen::RowVectorXd reference = (1.0 - t) * poses.row(0) + t * poses.row(1);
-      const shape_manifold::ReconstructionResult result =
-          reconstructor.reconstruct(blend, Eigen::Map<const shape_manifold::Points>(reference.data(), V, 3));
-      require(result.positions.allFinite() && std::isfinite(result.report.energy));
+      const bool negative_length = (blend.tail(topology->edge_count()).array() < 0.0).any();
+      try {
+        const shape_manifold::ReconstructionResult result =
+            reconstructor.reconstruct(blend, Eigen::Map<const shape_manifold::Points>(reference.data(), V, 3));
+        require(result.positions.allFinite() && std::isfinite(result.report.energy));
+      } catch (const std::invalid_argument&) {
+        require(negative_length);
+      }
     }
   }
   return 0;
