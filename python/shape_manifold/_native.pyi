@@ -198,6 +198,9 @@ class ReconstructionOptions:
     min_relative_height: float
     """Thinnest triangle allowed (height over longest side), in (0, 0.5); blended lengths that break a
     triangle inequality are repaired to it."""
+    threads: int
+    """Threads of one frame's sparse factorisations: 1, 2, or 0 for 2 on a machine with two or more;
+    reconstruct_sequence() gives each of several workers one."""
 
     def __init__(
         self,
@@ -208,6 +211,7 @@ class ReconstructionOptions:
         shell_tolerance: float = ...,
         min_relative_height: float = ...,
         placement_weights: npt.ArrayLike | None = None,
+        threads: int = ...,
     ) -> None:
         """Options from keywords; each omitted field keeps the core's default (ReconstructionOptions in
         mesh_reconstruction.h; repr(ReconstructionOptions()) shows them)."""
@@ -247,14 +251,14 @@ class Reconstructor:
     """Stateful reconstruction for one connectivity.
 
     Factors what depends only on connectivity once and keeps the last result, from which accurate
-    mode starts the next frame when that is closer than the fast result. Not safe to call from two
-    threads at once: use one Reconstructor per thread, or reconstruct_sequence().
+    mode starts the next frame when that is closer than the fast result. Calls from several
+    threads at once run one after another; for parallel frames use reconstruct_sequence().
     """
 
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
         """Raises ValueError naming the field if options.placement_weights has the wrong size or a
         negative entry, options.min_relative_height lies outside (0, 0.5), max_shell_iterations is
-        negative, or shell_tolerance or bending_weight is negative or not finite."""
+        negative, shell_tolerance or bending_weight is negative or not finite, or threads is not 0, 1 or 2."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
     ) -> tuple[_Float64Array, ReconstructionReport]:
@@ -739,7 +743,7 @@ class ShapeManifoldOptions:
 class ShapeManifold:
     """Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space -> 2D domain
     (paper sections 3-4). A domain point yields n weights c over the keyframes; its shape is sum_j c_j F_j,
-    placed on sum_j c_j X_j."""
+    placed on sum_j c_j X_j. preview() calls from several threads at once run one after another."""
 
     def __init__(self, topology: MeshTopology, keyframes: npt.ArrayLike, options: ShapeManifoldOptions = ...,
                  keyframe_points: npt.ArrayLike | None = None) -> None:

@@ -4,7 +4,9 @@ import os
 import pathlib
 
 REPOSITORY = pathlib.Path(__file__).resolve().parents[2]
-PYTHON_PACKAGE_DIR = REPOSITORY / "python"
+# The folder holding the shape_manifold package: the checkout's, or another build's copy of it
+# (scripts/test_sanitizers.sh runs the tests against its sanitized module this way).
+PYTHON_PACKAGE_DIR = pathlib.Path(os.environ.get("SHAPE_MANIFOLD_PYTHON_DIR", REPOSITORY / "python")).resolve()
 # Real keyframe sets, shared next to the repository and never copied into it (SHAPE_MANIFOLD_DATASETS
 # names another folder; the C++ tests take the CMake cache variable of the same name).
 DATASETS_DIR = pathlib.Path(os.environ.get("SHAPE_MANIFOLD_DATASETS") or REPOSITORY.parent / "shared" / "datasets")
