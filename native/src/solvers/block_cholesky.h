@@ -2,10 +2,9 @@
 // Sparse Cholesky factorisation A = L L^T of a symmetric positive definite matrix made of 3 x 3 blocks,
 // for the frame and shell solves. Supernodal and left-looking: each supernode of L is a dense panel
 // that gathers the updates of the supernodes below it in the tree and then factors itself, all
-// through one dense kernel (strip_product.h). On the 135k-vertex horse this takes 0.75 s where the
-// block-by-block left-looking factorisation it replaces took 3.1 s (on a minimum degree order with
-// 25% more operations). The pattern (BlockPattern) is analysed once and shared; each factorize()
-// only redoes the numbers. Internal.
+// through one dense kernel (strip_product.h), so that the work runs in cache-friendly dense strips
+// rather than block by block. The pattern (BlockPattern) is analysed once and shared; each
+// factorize() only redoes the numbers. Internal.
 
 #include "solvers/block_pattern.h"
 
