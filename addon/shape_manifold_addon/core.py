@@ -43,6 +43,7 @@ class Entry:
         self.picture_icon = 0
         self.picture_name = None
         self.picture_size = PICTURE_SIZE  # pixels of the panel picture, drawn 1:1 so its labels keep their size
+        self.picture_resizing = False     # a redraw at the panel's size is on its way (fit_picture)
         self.message = ""
 
 
@@ -744,20 +745,17 @@ def update_picture(obj, size=None):
                 area.tag_redraw()
 
 
-_resizing = set()
-
-
 def fit_picture(obj, pixels):
     """Asks for the panel picture to be redrawn at `pixels` (its size on screen) when it is drawn at
     another size: from a timer, since a panel's draw may not change data."""
     entry = _entries.get(obj.name)
     pixels = int(min(max(pixels, PICTURE_MIN_SIZE), PICTURE_MAX_SIZE))
-    if entry is None or abs(pixels - entry.picture_size) < PICTURE_SIZE_STEP or obj.name in _resizing:
+    if entry is None or abs(pixels - entry.picture_size) < PICTURE_SIZE_STEP or entry.picture_resizing:
         return
-    _resizing.add(obj.name)
+    entry.picture_resizing = True
 
     def redraw(name=obj.name):
-        _resizing.discard(name)
+        entry.picture_resizing = False
         target = bpy.data.objects.get(name)
         if target is not None:
             update_picture(target, pixels)
