@@ -11,7 +11,7 @@ import hashlib
 import bpy
 import numpy as np
 
-from . import blender_mesh, native, picture
+from . import bake_job, blender_mesh, native, picture
 
 PICTURE_SIZE = 256       # pixels of a new panel picture, until the panel reports its size on screen
 PICTURE_MIN_SIZE, PICTURE_MAX_SIZE = 128, 1024
@@ -267,10 +267,13 @@ def build(obj, force=False):
     entry = _entries.get(obj.name)
     settings = settings_of(obj)
     if not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key:
-        if entry.reconstruction != settings.reconstruction:   # Quality: the same manifold, another solver
+        if entry.reconstruction == settings.reconstruction:
+            return entry
+        if not _being_baked(entry):   # Quality: the same manifold, another solver
             entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings, entry.vertex_count))
             entry.reconstruction = settings.reconstruction
-        return entry
+            return entry
+        # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
     topology = _topology(sm, obj, keyframes, corners, sizes, names)
     options = _options(sm, settings, names, len(obj.data.vertices))
     items = {item.name: item for item in settings.keyframes}
@@ -293,6 +296,11 @@ def build(obj, force=False):
     _entries[obj.name] = entry
     update_picture(obj)
     return entry
+
+
+def _being_baked(entry):
+    """Whether a background bake's thread is solving on the entry's manifold now."""
+    return any(job.plan.entry is entry for job in bake_job.running_jobs())
 
 
 def outside_warning(entry):

@@ -1,7 +1,8 @@
 """How often the add-on reads the keyframes and constructs a manifold over build, preview, bake and a
 Quality change (a second bake in accurate mode, then one back in fast mode): counted by wrapping
 blender_mesh.keyframe_stack and core._construct. A Quality change must not rebuild, and the bake in
-each mode must give that mode's frames (the accurate bake against a manifold built accurate anew).
+each mode must give that mode's frames (the accurate bake against a manifold built accurate anew);
+but while a background bake solves on the manifold, a Quality change builds a new one.
 
     blender -b --factory-startup --python build_counts.py -- --out R.json
 """
@@ -64,3 +65,16 @@ common.write_result(args.out, steps=steps, accurate_vs_fresh=difference,
 assert steps["bake accurate"]["constructions"] == 1, steps
 assert difference < 1e-5, difference
 assert float(np.abs(accurate - fast).max()) > 1e-6, "the Quality change did not change the solver"
+
+# While a background bake solves on the manifold, a Quality change builds a new one and leaves it alone.
+import threading  # noqa: E402
+from shape_manifold_addon import bake_job  # noqa: E402
+release = threading.Event()
+plan = core.plan_bake(obj)
+job = bake_job.BakeJob(plan, lambda plan, first, last: release.wait(10) and core.solve_bake(plan, first, last))
+obj.shape_manifold.reconstruction = 'FAST'
+during = core.build(obj)
+release.set()
+job.cancel()
+assert during is not plan.entry, "a Quality change mutated the manifold a bake was solving on"
+assert plan.entry.reconstruction == 'ACCURATE' and during.reconstruction == 'FAST'
