@@ -111,9 +111,10 @@ void bind_manifold(py::module_& module) {
                             "threads at once run one after another.")
       .def(py::init(&make_manifold), py::arg("topology"), py::arg("keyframes"),
            py::arg("options") = ShapeManifoldOptions(), py::arg("keyframe_points") = py::none(),
-           "keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError for "
-           "fewer than 3 keyframes, wrong shapes, NaN or coordinates above 1e30 in magnitude (naming the keyframes "
-           "row), keyframes of identical shape, or a degenerate layout.")
+           "keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout, a row of two NaN "
+           "keeping that keyframe's computed point. Raises ValueError for fewer than 3 keyframes, wrong shapes, NaN "
+           "or coordinates above 1e30 in magnitude (naming the keyframes row), a keyframe_points row with one NaN, "
+           "keyframes of identical shape, or a degenerate layout.")
       .def_property_readonly("keyframe_count", &ShapeManifold::keyframe_count)
       .def_property_readonly("features", [](const ShapeManifold& m) { return row_matrix(m.features()); },
                              "(n, 2#E) keyframe features (a copy)")

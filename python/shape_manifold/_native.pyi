@@ -747,9 +747,10 @@ class ShapeManifold:
 
     def __init__(self, topology: MeshTopology, keyframes: npt.ArrayLike, options: ShapeManifoldOptions = ...,
                  keyframe_points: npt.ArrayLike | None = None) -> None:
-        """keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout. Raises ValueError
-        for fewer than 3 keyframes, wrong shapes, NaN or coordinates above 1e30 in magnitude (naming the
-        keyframes row), keyframes of identical shape, or a degenerate layout."""
+        """keyframes (n, #V, 3), n >= 3; keyframe_points (n, 2) overrides the computed layout, a row of two NaN
+        keeping that keyframe's computed point. Raises ValueError for fewer than 3 keyframes, wrong shapes, NaN
+        or coordinates above 1e30 in magnitude (naming the keyframes row), a keyframe_points row with one NaN,
+        keyframes of identical shape, or a degenerate layout."""
     @property
     def keyframe_count(self) -> int: ...
     @property

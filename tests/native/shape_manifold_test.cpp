@@ -127,6 +127,37 @@ TEST(ShapeManifold, GivenKeyframePointsOverrideTheLayout) {
   EXPECT_NEAR(weights[3], 1.0, 1e-9);
 }
 
+TEST(ShapeManifold, RowsOfNaNKeepTheComputedPointsBesideTheGivenOnes) {
+  // Raw and relaxed layouts alike: the computed rows are the points of the manifold built without any
+  // given point, the given rows are used as given, and the domain is drawn over both.
+  for (const bool relax : {false, true}) {
+    const TwistSet set = twist_set({0, 60, 120, 180, 240, 300});
+    ShapeManifoldOptions options;
+    options.relax_layout = relax;
+    const ShapeManifold computed(set.bar.mesh.topology(), set.keyframes, options);
+    Points2 partial = Points2::Constant(6, 2, std::nan(""));
+    const Eigen::RowVector2d moved = computed.keyframe_points().colwise().mean() + Eigen::RowVector2d(0.05, -0.02);
+    partial.row(2) = moved;
+    const ShapeManifold mixed(set.bar.mesh.topology(), set.keyframes, options, partial);
+    for (int j = 0; j < 6; ++j) {
+      const Eigen::RowVector2d expected = j == 2 ? moved : Eigen::RowVector2d(computed.keyframe_points().row(j));
+      EXPECT_EQ(Eigen::RowVector2d(mixed.keyframe_points().row(j)), expected) << "keyframe " << j << ", relax " << relax;
+    }
+    EXPECT_NEAR(mixed.weights_at(moved.transpose())[2], 1.0, 1e-9);
+    const ShapeManifold all_nan(set.bar.mesh.topology(), set.keyframes, options, Points2::Constant(6, 2, std::nan("")));
+    EXPECT_EQ(all_nan.keyframe_points(), computed.keyframe_points());
+  }
+}
+
+TEST(ShapeManifold, RefusesAKeyframePointWithOneNaN) {
+  const TwistSet set = twist_set({0, 60, 120, 180, 240});
+  Points2 points = spread_points(5);
+  points(1, 1) = std::nan("");
+  expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, points); }, {"row 1 holds one NaN"});
+  points(1, 1) = 1e31;
+  expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, points); }, {"keyframe_points"});
+}
+
 /// The blend (1 - a) layout + a relax_layout(layout), a in {0, 1/4, ..., 1}, that `points` equals, or -1.
 double relaxation_amount(const Points2& points, const Points2& layout, const Triangles& triangles) {
   const Points2 relaxed = relax_layout(layout, triangles);

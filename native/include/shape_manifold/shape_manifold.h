@@ -43,10 +43,12 @@ class ShapeManifold {
   /// @param topology connectivity shared by every keyframe.
   /// @param keyframes n x 3#V, row j the #V x 3 positions of keyframe j flattened row-major, n >= 3.
   /// @param keyframe_points n x 2 positions of the keyframes in the domain, overriding the computed
-  ///        layout (artists drag keyframes), or empty to compute the layout.
+  ///        layout (artists drag keyframes), or empty to compute the layout. A row of two NaN keeps
+  ///        that keyframe's computed point (relaxed as options.relax_layout says) beside the given ones.
   /// @throws std::invalid_argument for fewer than 3 keyframes, wrong sizes, keyframe coordinates that
   ///         are NaN, infinite or too large (see require_computable(); the message names the keyframes
-  ///         row), keyframes of identical shape, or a layout whose points coincide or lie on a line.
+  ///         row), a keyframe_points row with one NaN, keyframes of identical shape, or a layout whose
+  ///         points coincide or lie on a line.
   ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                 const ShapeManifoldOptions& options = {}, const Points2& keyframe_points = Points2(0, 2));
   ShapeManifold(const ShapeManifold&) = delete;

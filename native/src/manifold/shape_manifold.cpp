@@ -2,7 +2,9 @@
 
 #include "shape_manifold/layout_relaxation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -64,6 +66,26 @@ std::unique_ptr<ShapeDomain> least_relaxed_domain(const LoopSurface& surface, co
   return std::make_unique<ShapeDomain>(surface, relaxed, tessellation);
 }
 
+/// Per keyframe, whether `points` (empty, or n x 2) gives its domain point: a row of two NaN leaves it to
+/// the computed layout. Throws std::invalid_argument on a row with one NaN or a coordinate that is
+/// infinite or too large (require_computable()).
+std::vector<char> given_rows(const Points2& points, int n) {
+  std::vector<char> given(n, 0);
+  if (points.rows() == 0) return given;
+  Points2 checked = points;
+  for (int j = 0; j < n; ++j) {
+    const bool x_missing = std::isnan(points(j, 0)), y_missing = std::isnan(points(j, 1));
+    if (x_missing != y_missing) {
+      throw std::invalid_argument("keyframe_points row " + std::to_string(j) +
+                                  " holds one NaN: give both coordinates, or NaN for both to have the point computed");
+    }
+    given[j] = !x_missing;
+    if (!given[j]) checked.row(j).setZero();
+  }
+  require_computable(checked, "keyframe_points");
+  return given;
+}
+
 /// n x n Gram matrix of the rows of `features` about their mean.
 Eigen::MatrixXd gram_matrix(const RowMatrix& features) {
   const RowMatrix centred = features.rowwise() - features.colwise().mean();
@@ -93,25 +115,29 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
   length_floor_ = 0.5 * features_.rightCols(features_.cols() / 2).colwise().minCoeff();
-  const bool computed = keyframe_points.rows() == 0;
-  if (computed) {
-    keyframe_points_ = compute_layout(layout_features(features_), options.layout);  // paper 4.1, eqs. (1)-(2)
-  } else if (keyframe_points.rows() != n) {
+  if (keyframe_points.rows() != 0 && keyframe_points.rows() != n) {
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
                                 "), got " + std::to_string(keyframe_points.rows()));
+  }
+  const std::vector<char> given = given_rows(keyframe_points, n);
+  if (std::count(given.begin(), given.end(), 1) < n) {
+    // Paper 4.1, eqs. (1)-(2): the computed layout; section 3 step 2: its Delaunay triangulation is the
+    // control mesh; step 3 (section 4.2): the limit surface over it.
+    keyframe_points_ = compute_layout(layout_features(features_), options.layout);
+    surface_ = std::make_unique<LoopSurface>(n, delaunay_triangulation(keyframe_points_), options.surface);
+    domain_ = options.relax_layout ? least_relaxed_domain(*surface_, keyframe_points_, options.domain_tessellation)
+                                   : std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
+    keyframe_points_ = domain_->keyframe_points();
+    if (std::count(given.begin(), given.end(), 1) == 0) return;
   } else {
-    require_computable(keyframe_points, "keyframe_points");
     keyframe_points_ = keyframe_points;
   }
-  // Paper section 3 step 2: the Delaunay triangulation of the layout is the control mesh.
-  const Triangles control = delaunay_triangulation(keyframe_points_);
-  surface_ = std::make_unique<LoopSurface>(n, control, options.surface);  // step 3, section 4.2
-  if (computed && options.relax_layout) {
-    domain_ = least_relaxed_domain(*surface_, keyframe_points_, options.domain_tessellation);
-    keyframe_points_ = domain_->keyframe_points();
-  } else {
-    domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
+  // Caller-given points replace the computed ones and are used as given.
+  for (int j = 0; j < n; ++j) {
+    if (given[j]) keyframe_points_.row(j) = keyframe_points.row(j);
   }
+  surface_ = std::make_unique<LoopSurface>(n, delaunay_triangulation(keyframe_points_), options.surface);
+  domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
 }
 
 void ShapeManifold::set_reconstruction_options(const ReconstructionOptions& options) {
