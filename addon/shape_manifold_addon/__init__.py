@@ -29,9 +29,27 @@ classes = properties.classes + operators.classes + path_editor.classes + panels.
 
 @persistent
 def _forget_manifolds(*_args):
-    """A loaded file has other objects: drop the session's built manifolds (rebuilt on demand)."""
-    from . import core
-    core.clear_cache()
+    """A loaded file has other objects: drop the session's keyframes and manifolds (rebuilt on demand)."""
+    from .session import session
+    session.clear()
+
+
+@persistent
+def _notice_changes(_scene, depsgraph):
+    """Blender updated data: the keyframes of the objects it touched are read again when next needed."""
+    from .session import session
+    session.changed(depsgraph)
+
+
+@persistent
+def _notice_undo(*_args):
+    from .session import session
+    session.everything_changed()
+
+
+# (handler list, function) pairs, appended at registration and removed in reverse.
+_HANDLERS = (("load_post", _forget_manifolds), ("depsgraph_update_post", _notice_changes),
+             ("undo_post", _notice_undo), ("redo_post", _notice_undo))
 
 
 def register():
@@ -40,14 +58,17 @@ def register():
     properties.register_properties()
     from . import core
     core.register_previews()
-    bpy.app.handlers.load_post.append(_forget_manifolds)
+    for name, function in _HANDLERS:
+        getattr(bpy.app.handlers, name).append(function)
     bpy.types.VIEW3D_MT_object_animation.append(panels.draw_in_object_animation_menu)
 
 
 def unregister():
     bpy.types.VIEW3D_MT_object_animation.remove(panels.draw_in_object_animation_menu)
-    if _forget_manifolds in bpy.app.handlers.load_post:
-        bpy.app.handlers.load_post.remove(_forget_manifolds)
+    for name, function in reversed(_HANDLERS):
+        handlers = getattr(bpy.app.handlers, name)
+        if function in handlers:
+            handlers.remove(function)
     from . import core
     core.unregister_previews()
     properties.unregister_properties()

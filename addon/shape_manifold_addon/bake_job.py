@@ -5,15 +5,13 @@ and writes the frames, in Blender's thread, only when all are solved. Cancelling
 import atexit
 import os
 import threading
-import weakref
 
 import numpy as np
 
+from .session import session
+
 FRAMES_PER_STEP = 1   # frames solved between checks for a cancel (and progress updates)
 BACKGROUND_NICENESS = 10   # the solving threads yield the cores to Blender's own (drawing, events)
-
-
-_running = weakref.WeakSet()   # jobs whose thread may still run: cancelled when Blender quits
 
 
 class BakeJob:
@@ -28,7 +26,7 @@ class BakeJob:
         self._solve = solve
         self._cancelled = threading.Event()
         self._thread = threading.Thread(target=self._run, name="Shape Manifold bake", daemon=True)
-        _running.add(self)
+        session.bake_jobs.add(self)
         self._thread.start()
 
     @property
@@ -56,13 +54,13 @@ class BakeJob:
 
 def running_jobs():
     """The bakes being solved now."""
-    return [job for job in list(_running) if not job.finished]
+    return [job for job in list(session.bake_jobs) if not job.finished]
 
 
 @atexit.register
 def _cancel_running():
     """Blender is quitting: stop every bake's thread before the interpreter goes."""
-    for job in list(_running):
+    for job in list(session.bake_jobs):
         job.cancel()
 
 

@@ -1,36 +1,34 @@
 """What the operators and the Python API do, as plain functions of an object: check the input, move
 Blender data to numpy, call the shape_manifold package, and write results back.
 
-Built manifolds are cached per object name for the session (never saved, never holding Blender data);
-a cached manifold is used only while the settings and the keyframes' coordinates it was built from are
-unchanged, so after an undo, a reload or an edit it is rebuilt on demand.
+Each object's keyframes are read once and its manifold built once per distinct input, both kept in the
+session's registry (session.py; never saved, never holding Blender data): a manifold is used only while
+the settings and the keyframes it was built from are unchanged, so after an undo, a reload or an edit it
+is rebuilt on demand.
 """
-
-import hashlib
 
 import bpy
 import numpy as np
 
-from . import bake_job, blender_mesh, native, picture
+from . import bake_job, blender_mesh, keyframe_input, native, picture
+from .errors import UserError
+from .session import session
 
 PICTURE_SIZE = 256       # pixels of a new panel picture, until the panel reports its size on screen
 PICTURE_MIN_SIZE, PICTURE_MAX_SIZE = 128, 1024
 PICTURE_SIZE_STEP = 12   # pixels of difference from the size on screen that make it worth a redraw
 
 
-class UserError(Exception):
-    """Bad input or a failed step, with a message for the user (operators report it as an error)."""
-
-
 class Entry:
     """A built manifold with what the UI needs of it."""
 
-    def __init__(self, manifold, names, settings_key, data_key, vertex_count):
+    def __init__(self, manifold, keyframes, settings_key, reconstruction):
         self.manifold = manifold
-        self.names = names
+        self.names = list(keyframes.names)
         self.settings_key = settings_key
-        self.data_key = data_key
-        self.vertex_count = vertex_count
+        self.data_key = keyframes.digest   # the keyframes it was built from (keyframe_input.Keyframes)
+        self.vertex_count = keyframes.vertex_count
+        self.reconstruction = reconstruction   # the Quality setting its solver follows
         domain = manifold.domain
         self.outline = np.asarray(domain.outline(), dtype=np.float64)
         self.tessellation_points = np.asarray(domain.tessellation_points, dtype=np.float64)
@@ -47,43 +45,30 @@ class Entry:
         self.message = ""
 
 
-_entries = {}
-_previews = None
-_picture_generation = 0
-
-
 # -- the picture collection (bpy.utils.previews), created at registration --------------------------
 
 def register_previews():
-    global _previews
     try:
         import bpy.utils.previews
-        _previews = bpy.utils.previews.new()
+        session.previews = bpy.utils.previews.new()
     except Exception:  # previews are a UI nicety; a Blender without them still bakes
-        _previews = None
+        session.previews = None
 
 
 def unregister_previews():
-    global _previews
-    if _previews is not None:
+    session.clear()
+    if session.previews is not None:
         import bpy.utils.previews
-        bpy.utils.previews.remove(_previews)
-    _previews = None
-    _entries.clear()
+        bpy.utils.previews.remove(session.previews)
+    session.previews = None
 
 
 def picture_preview(obj):
     """The panel picture's ImagePreview of the object (None without one)."""
-    entry = _entries.get(obj.name)
-    if entry is None or entry.picture_name is None or _previews is None:
+    entry = session.entries.get(obj.name)
+    if entry is None or entry.picture_name is None or session.previews is None:
         return None
-    return _previews.get(entry.picture_name)
-
-
-def clear_cache():
-    _entries.clear()
-    if _previews is not None:
-        _previews.clear()
+    return session.previews.get(entry.picture_name)
 
 
 # -- input checks ----------------------------------------------------------------------------------
@@ -197,47 +182,23 @@ def _reconstruction_options(sm, settings, vertex_count):
     return sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count))
 
 
-def _read_input(obj, names):
-    """(keyframes (n, #V, 3), corners, sizes, data key), checking the mesh and the keyframes."""
-    mesh = obj.data
-    if len(names) < 3:
-        chosen = ", ".join(repr(n) for n in names) or "none"
-        raise UserError(f"{len(names)} keyframe(s) chosen ({chosen}): choose at least 3 shape keys "
-                        "(the Basis may be one)")
-    if len(mesh.polygons) == 0:
-        raise UserError(f"Degenerate mesh: '{obj.name}' has no faces")
-    corners, sizes = blender_mesh.polygons(mesh)
-    keyframes = blender_mesh.keyframe_stack(mesh, names)
-    if not np.all(np.isfinite(keyframes)):
-        raise UserError("A keyframe holds a NaN or infinite coordinate")
-    for i in range(len(names)):
-        for j in range(i + 1, len(names)):
-            if np.array_equal(keyframes[i], keyframes[j]):
-                raise UserError(f"Shape keys '{names[i]}' and '{names[j]}' are identical: each keyframe must be "
-                                "a different pose (unchoose one)")
-    digest = hashlib.sha1()
-    digest.update(corners.tobytes())
-    digest.update(sizes.tobytes())
-    digest.update(keyframes.astype(np.float32).tobytes())
-    return keyframes, corners, sizes, digest.hexdigest()
+def read_keyframes(obj, names):
+    """The object's keyframes `names` (keyframe_input.Keyframes): as last read while Blender reported no
+    change to them, else read and checked now (raises UserError)."""
+    keyframes = session.current_keyframes(obj, names)
+    if keyframes is None:
+        keyframes = keyframe_input.read(_native(), obj, names)
+        session.keyframes[obj.name] = keyframes
+    return keyframes
 
 
-def _topology(sm, obj, keyframes, corners, sizes, names):
-    try:
-        topology = sm.MeshTopology.from_polygons(len(obj.data.vertices), corners, sizes)
-    except ValueError as error:
-        raise UserError(f"Degenerate mesh: {error}") from None
-    edges = np.asarray(topology.edges)
-    scale = max(float(np.ptp(keyframes[0], axis=0).max()), 0.0)
-    if scale == 0.0:
-        raise UserError(f"Degenerate mesh: every vertex of '{names[0]}' is at the same place")
-    for name, positions in zip(names, keyframes):
-        lengths = np.linalg.norm(positions[edges[:, 0]] - positions[edges[:, 1]], axis=1)
-        short = int(np.count_nonzero(lengths <= 1e-9 * scale))
-        if short:
-            raise UserError(f"Degenerate mesh: {short} edge(s) of zero length in shape key '{name}' "
-                            "(merge the doubled vertices)")
-    return topology
+def _given_points(settings, names):
+    """(n, 2) keyframe points placed by hand, rows of NaN where the layout computes them; None if none is."""
+    items = {item.name: item for item in settings.keyframes}
+    given = [name in items and items[name].override for name in names]
+    if not any(given):
+        return None
+    return np.array([tuple(items[name].point) if placed else (np.nan, np.nan) for name, placed in zip(names, given)])
 
 
 def _construct(sm, topology, keyframes, options, points):
@@ -250,10 +211,7 @@ def _construct(sm, topology, keyframes, options, points):
 def validate(obj):
     """Every check of build() that needs no solving (raises UserError; changes nothing)."""
     check_object(obj)
-    sm = _native()
-    names = chosen_keyframes(obj)
-    keyframes, corners, sizes, _ = _read_input(obj, names)
-    _topology(sm, obj, keyframes, corners, sizes, names)
+    read_keyframes(obj, chosen_keyframes(obj))
 
 
 def build(obj, force=False):
@@ -262,11 +220,11 @@ def build(obj, force=False):
     check_object(obj)
     sm = _native()
     names = chosen_keyframes(obj)
-    keyframes, corners, sizes, data_key = _read_input(obj, names)
+    keyframes = read_keyframes(obj, names)
     settings_key = _settings_key(obj, names)
-    entry = _entries.get(obj.name)
+    entry = session.entries.get(obj.name)
     settings = settings_of(obj)
-    if not force and entry is not None and entry.settings_key == settings_key and entry.data_key == data_key:
+    if not force and entry is not None and entry.settings_key == settings_key and entry.data_key == keyframes.digest:
         if entry.reconstruction == settings.reconstruction:
             return entry
         if not _being_baked(entry):   # Quality: the same manifold, another solver
@@ -274,26 +232,16 @@ def build(obj, force=False):
             entry.reconstruction = settings.reconstruction
             return entry
         # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
-    topology = _topology(sm, obj, keyframes, corners, sizes, names)
-    options = _options(sm, settings, names, len(obj.data.vertices))
-    items = {item.name: item for item in settings.keyframes}
-    overridden = [name in items and items[name].override for name in names]
-    points = None
-    if any(overridden):
-        points = np.array([items[name].point if overridden[i] else (0.0, 0.0) for i, name in enumerate(names)])
-        if not all(overridden):
-            computed = np.asarray(_construct(sm, topology, keyframes, options, None).keyframe_points)
-            points[~np.array(overridden)] = computed[~np.array(overridden)]
-    manifold = _construct(sm, topology, keyframes, options, points)
+    options = _options(sm, settings, names, keyframes.vertex_count)
+    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(settings, names))
     # Only now, with everything checked, change the settings.
     sync_keyframes(obj)
     items = {item.name: item for item in settings.keyframes}
     for name, point in zip(names, np.asarray(manifold.keyframe_points)):
         items[name].point = (float(point[0]), float(point[1]))
         items[name].has_point = True
-    entry = Entry(manifold, names, _settings_key(obj, names), data_key, len(obj.data.vertices))
-    entry.reconstruction = settings.reconstruction
-    _entries[obj.name] = entry
+    entry = Entry(manifold, keyframes, _settings_key(obj, names), settings.reconstruction)
+    session.entries[obj.name] = entry
     update_picture(obj)
     return entry
 
@@ -323,14 +271,14 @@ def fold_warning(entry):
 
 def current_entry(obj):
     """The cached manifold if it matches the current settings (cheap check, for drawing), else None."""
-    entry = _entries.get(obj.name) if obj is not None else None
+    entry = session.entries.get(obj.name) if obj is not None else None
     if entry is None or obj.type != 'MESH' or obj.data.shape_keys is None:
         return None
     return entry if entry.settings_key == _settings_key(obj, chosen_keyframes(obj)) else None
 
 
 def forget(obj):
-    _entries.pop(obj.name, None)
+    session.entries.pop(obj.name, None)
 
 
 def _native():
@@ -510,12 +458,13 @@ def planned_range(obj, scene=None):
 def write_preview(obj, positions):
     """Shows (#V, 3) positions through the preview shape key (value 1)."""
     from . import baking
-    active = obj.active_shape_key_index
-    block = baking.ensure_preview_block(obj)
-    obj.active_shape_key_index = active
-    blender_mesh.set_key_positions(block, positions)
-    block.value = 1.0
-    obj.data.update()
+    with session.own_writes(obj):
+        active = obj.active_shape_key_index
+        block = baking.ensure_preview_block(obj)
+        obj.active_shape_key_index = active
+        blender_mesh.set_key_positions(block, positions)
+        block.value = 1.0
+        obj.data.update()
 
 
 def preview_at(obj, point, entry=None):
@@ -538,33 +487,29 @@ def preview_position(obj, position=None):
     return report
 
 
-_quiet = False
-
-
 def set_path_position_quietly(obj, position):
     """Sets the slider without its update (the caller has just previewed there)."""
-    global _quiet
-    _quiet = True
+    session.quiet = True
     try:
         settings_of(obj).path_position = position
     finally:
-        _quiet = False
+        session.quiet = False
     update_picture(obj)
 
 
 def path_position_changed(obj):
     """Update of the path position slider: preview there (errors go to the panel's message line)."""
-    if _quiet:
+    if session.quiet:
         return
     try:
         check_object(obj)
         preview_position(obj)
-        entry = _entries.get(obj.name)
+        entry = session.entries.get(obj.name)
         if entry is not None:
             entry.message = ""
         update_picture(obj)
     except UserError as error:
-        entry = _entries.get(obj.name)
+        entry = session.entries.get(obj.name)
         if entry is not None:
             entry.message = str(error)
         print(f"Shape Manifold: {error}")
@@ -654,13 +599,14 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
             written = baking.write_cache_file(frames, settings.cache_filepath)
         except (OSError, ValueError) as error:
             raise UserError(f"Could not write the PC2 file: {error}") from None
-    baking.remove_bake(obj)
-    baking.remove_preview_key(obj)
-    if settings.output == 'PC2':
-        baking.add_cache_modifier(obj, start, settings.cache_filepath)
-    else:
-        names = baking.write_keys(obj, frames, start, progress)
-        written = f"{len(names)} shape keys {names[0]} .. {names[-1]}"
+    with session.own_writes(obj):
+        baking.remove_bake(obj)
+        baking.remove_preview_key(obj)
+        if settings.output == 'PC2':
+            baking.add_cache_modifier(obj, start, settings.cache_filepath)
+        else:
+            names = baking.write_keys(obj, frames, start, progress)
+            written = f"{len(names)} shape keys {names[0]} .. {names[-1]}"
     if plan.entry.samples_outside:
         written += (f"; {plan.entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
                     "nearest outline point: keep the path inside, or use Through Keyframes")
@@ -686,10 +632,11 @@ def bake(obj, progress=None, scene=None):
 def clear_bake(obj):
     from . import baking
     check_object(obj)
-    removed = baking.remove_bake(obj)
+    with session.own_writes(obj):
+        removed = baking.remove_bake(obj)
     settings = settings_of(obj)
     settings.baked_count = 0
-    entry = _entries.get(obj.name)
+    entry = session.entries.get(obj.name)
     if entry is not None:
         entry.frame_points = None
         update_picture(obj)
@@ -700,7 +647,7 @@ def clear_bake(obj):
 
 def render_picture(obj, size=PICTURE_SIZE, entry=None):
     """(size, size, 4) RGBA of the domain with the path, or None without a built manifold."""
-    entry = entry or _entries.get(obj.name)
+    entry = entry or session.entries.get(obj.name)
     if entry is None:
         return None
     settings = settings_of(obj)
@@ -716,10 +663,13 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
         except Exception:  # a picture must never fail an operator
             curve = marker = None
     items = {item.name: item for item in settings.keyframes}
-    overridden = [bool(items[name].override) if name in items else False for name in entry.names]
-    rgba, _ = picture.draw_domain(size, size, entry.outline, entry.keyframe_points, entry.names,
-                                  entry.control_triangles, overridden, curve, settings.path_closed, path,
-                                  entry.frame_points if settings.baked_count else None, marker)  # none once undone
+    placed = [bool(items[name].override) if name in items else False for name in entry.names]
+    scene = _native().domain_scene
+    layers = scene.domain_layers(entry.outline, entry.keyframe_points, entry.names, entry.control_triangles,
+                                 placed=placed, curve=curve, closed=settings.path_closed, path_points=path,
+                                 frame_points=entry.frame_points if settings.baked_count else None,  # none once undone
+                                 marker=marker)
+    rgba, _ = picture.draw_domain(size, size, layers, scene.BACKGROUND)
     return rgba
 
 
@@ -731,22 +681,22 @@ def path_drawing(obj, entry):
 def update_picture(obj, size=None):
     """Redraws the panel's picture of the object's domain (if it has a built manifold), `size` pixels
     square (default: the size it has)."""
-    global _picture_generation
-    entry = _entries.get(obj.name)
-    if entry is None or _previews is None:
+    entry = session.entries.get(obj.name)
+    previews = session.previews
+    if entry is None or previews is None:
         return
     entry.picture_size = size or entry.picture_size
     rgba = render_picture(obj, entry.picture_size, entry)
-    _picture_generation += 1
-    name = f"{obj.name}:{_picture_generation}"
-    old = [key for key in _previews.keys() if key.rsplit(":", 1)[0] == obj.name]
-    preview = _previews.new(name)
+    session.picture_generation += 1
+    name = f"{obj.name}:{session.picture_generation}"
+    old = [key for key in previews.keys() if key.rsplit(":", 1)[0] == obj.name]
+    preview = previews.new(name)
     preview.image_size = (entry.picture_size, entry.picture_size)
     preview.image_pixels_float.foreach_set(rgba.ravel())
     entry.picture_icon = preview.icon_id    # 0 in background mode (no icons without a window)
     entry.picture_name = name
     for key in old:
-        del _previews[key]
+        del previews[key]
     for window in getattr(bpy.context.window_manager, "windows", []):
         for area in window.screen.areas:
             if area.type == 'VIEW_3D':
@@ -756,7 +706,7 @@ def update_picture(obj, size=None):
 def fit_picture(obj, pixels):
     """Asks for the panel picture to be redrawn at `pixels` (its size on screen) when it is drawn at
     another size: from a timer, since a panel's draw may not change data."""
-    entry = _entries.get(obj.name)
+    entry = session.entries.get(obj.name)
     pixels = int(min(max(pixels, PICTURE_MIN_SIZE), PICTURE_MAX_SIZE))
     if entry is None or abs(pixels - entry.picture_size) < PICTURE_SIZE_STEP or entry.picture_resizing:
         return

@@ -10,16 +10,13 @@ import importlib
 import pathlib
 import sys
 
+from .session import session
+
 BUNDLED_DIR = pathlib.Path(__file__).resolve().parent / "lib"
 # Names the add-on calls; a package without them is too old for this add-on.
 REQUIRED_NAMES = ("MeshTopology", "ShapeManifold", "ShapeManifoldOptions", "LayoutOptions", "LayoutMethod",
                   "LoopSurfaceOptions", "InterpolationMode", "ReconstructionOptions", "ReconstructionMode",
                   "InterpolatingSpline", "PathSpacing", "KeyframeSequence", "reconstruction_mode")
-
-_module = None
-_error = None
-_source = None
-
 
 class NativeModuleError(RuntimeError):
     """The shape_manifold package or its compiled module could not be loaded (message for the user)."""
@@ -44,18 +41,16 @@ def _import_from_sys_path():
 
 
 def _load():
-    global _module, _error, _source
+    """(module, None, where it was loaded from) or (None, why it could not be loaded, None)."""
     errors = []
     if (BUNDLED_DIR / "shape_manifold" / "__init__.py").is_file():
         try:
-            _module, _source = _import_bundled(), str(BUNDLED_DIR / "shape_manifold")
-            return
+            return _import_bundled(), None, str(BUNDLED_DIR / "shape_manifold")
         except Exception as error:  # ImportError normally; anything else must not become a traceback either
             errors.append(f"Bundled copy in {BUNDLED_DIR}: {error}")
     try:
-        _module = _import_from_sys_path()
-        _source = str(pathlib.Path(_module.__file__).parent)
-        return
+        module = _import_from_sys_path()
+        return module, None, str(pathlib.Path(module.__file__).parent)
     except Exception as error:
         if not errors or "No module named 'shape_manifold'" not in str(error):
             errors.append(f"On sys.path: {error}")
@@ -64,16 +59,17 @@ def _load():
     python = ".".join(str(part) for part in sys.version_info[:3])
     errors.append(f"This Blender runs Python {python}. Install the add-on zip built by scripts/build_addon.sh "
                   "for this Python, or put the package on sys.path.")
-    _error = "\n".join(errors)
+    return None, "\n".join(errors), None
 
 
 def module():
     """The shape_manifold package; raises NativeModuleError with a readable message when it cannot load."""
-    if _module is None and _error is None:
-        _load()
-    if _module is None:
-        raise NativeModuleError(_error)
-    return _module
+    if session.native_import is None:
+        session.native_import = _load()
+    loaded, error, _ = session.native_import
+    if loaded is None:
+        raise NativeModuleError(error)
+    return loaded
 
 
 def status():
@@ -82,10 +78,9 @@ def status():
         module()
     except NativeModuleError as error:
         return False, str(error)
-    return True, _source
+    return True, session.native_import[2]
 
 
 def reset():
     """Forgets the outcome of the last attempt (the next call tries again)."""
-    global _module, _error, _source
-    _module = _error = _source = None
+    session.native_import = None

@@ -196,11 +196,13 @@ class OBJECT_OT_shape_manifold_clear_preview(bpy.types.Operator):
 
     def execute(self, context):
         from . import baking, core
+        from .session import session
 
         def action(obj):
             core.check_object(obj)
-            baking.remove_preview_key(obj)
-            obj.data.update()
+            with session.own_writes(obj):
+                baking.remove_preview_key(obj)
+                obj.data.update()
         return _run(self, context, action)
 
 

@@ -3,6 +3,8 @@ with a window (creating a GPU shader in background mode raises). Uses only the '
 shader (valid from 3.4 through 5.x), gpu.state instead of bgl, and blf.size without the dpi argument
 where Blender allows it."""
 
+from .session import session
+
 
 def _font_size(font_id, size):
     import blf
@@ -10,9 +12,6 @@ def _font_size(font_id, size):
         blf.size(font_id, size)
     except TypeError:  # Blender < 3.4 wants the dpi too
         blf.size(font_id, size, 72)
-
-
-_static_cache = {}   # id(state) -> (static_version, [(color, batch)], labels)
 
 
 def _batches(shader, triangle_lists):
@@ -31,11 +30,12 @@ def draw(state):
     if state.area_pointer is not None and (area is None or area.as_pointer() != state.area_pointer):
         return
     shader = gpu.shader.from_builtin('UNIFORM_COLOR')
-    cached = _static_cache.get(id(state))
+    cache = session.overlay_batches
+    cached = cache.get(id(state))
     if cached is None or cached[0] != state.static_version:
         static, labels = state.static_lists()
-        _static_cache.clear()
-        cached = _static_cache[id(state)] = (state.static_version, _batches(shader, static), labels)
+        cache.clear()
+        cached = cache[id(state)] = (state.static_version, _batches(shader, static), labels)
     _, static_batches, labels = cached
     gpu.state.blend_set('ALPHA')
     shader.bind()
@@ -44,9 +44,11 @@ def draw(state):
         batch.draw(shader)
     gpu.state.blend_set('NONE')
 
+    from . import native
+    style = native.module().domain_scene.STYLES["labels"]
     font_id = 0
-    _font_size(font_id, 12)
-    blf.color(font_id, 0.92, 0.94, 1.0, 1.0)
+    _font_size(font_id, round(style.size))
+    blf.color(font_id, *style.color, 1.0)
     for x, y, text in labels:
         blf.position(font_id, x, y, 0)
         blf.draw(font_id, text)
@@ -59,4 +61,4 @@ def draw(state):
 
 def forget(state):
     """Drops the cached batches of a finished editor."""
-    _static_cache.pop(id(state), None)
+    session.overlay_batches.pop(id(state), None)

@@ -13,17 +13,16 @@ import time
 import bpy
 from bpy.props import StringProperty
 
+from .session import session
+
 PASS_THROUGH_EVENTS = {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'WHEELINMOUSE', 'WHEELOUTMOUSE',
                        'TRACKPADPAN', 'TRACKPADZOOM', 'MOUSEROTATE', 'NDOF_MOTION', 'TIMER', 'TIMER_REPORT',
                        'WINDOW_DEACTIVATE', 'INBETWEEN_MOUSEMOVE'}
 
 
-_active_state = None
-
-
 def active_state():
     """The EditorState of the running path editor (None when none runs): for tests and tools."""
-    return _active_state
+    return session.editor_state
 
 
 def _window_region(area):
@@ -80,8 +79,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             path_state.overlay_rect(self._region.width, self._region.height))
         self._state.area_pointer = self._area.as_pointer()
         self._region_size = (self._region.width, self._region.height)
-        global _active_state
-        _active_state = self._state
+        session.editor_state = self._state
         self._handle = bpy.types.SpaceView3D.draw_handler_add(overlay.draw, (self._state,), 'WINDOW', 'POST_PIXEL')
         self._area.header_text_set(self._state.header_text())
         if context.workspace is not None:
@@ -124,8 +122,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
 
     def _finish(self, context, obj, cancelled):
         from . import core
-        global _active_state
-        _active_state = None
+        session.editor_state = None
         bpy.types.SpaceView3D.draw_handler_remove(self._handle, 'WINDOW')
         from . import overlay
         overlay.forget(self._state)
@@ -169,12 +166,13 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         """The preview key as it was before editing (removed if there was none)."""
         from . import baking, blender_mesh
         saved = self._saved["preview"]
-        if saved is None:
-            baking.remove_preview_key(obj)
-            return
-        block = baking.ensure_preview_block(obj)
-        blender_mesh.set_key_positions(block, saved[0])
-        block.value = saved[1]
+        with session.own_writes(obj):
+            if saved is None:
+                baking.remove_preview_key(obj)
+                return
+            block = baking.ensure_preview_block(obj)
+            blender_mesh.set_key_positions(block, saved[0])
+            block.value = saved[1]
 
     # -- events ---------------------------------------------------------------------------------------
     def modal(self, context, event):

@@ -1,6 +1,7 @@
 """The path editor's state and its reaction to mouse and keys, without Blender: the modal operator
 (path_editor.py) feeds it region pixel coordinates and carries out what it returns; the overlay
-(overlay.py) draws the triangles it computes. Testable headless."""
+(overlay.py) draws the triangles it computes from the layers of shape_manifold.domain_scene. Testable
+headless."""
 
 import numpy as np
 
@@ -8,6 +9,9 @@ from .picture import View
 
 POINT_RADIUS = 9.0      # pixels within which a click grabs a path point or a keyframe
 CURVE_RADIUS = 7.0      # pixels within which a click inserts a point on the curve
+OVERLAY_BACKGROUND = (0.08, 0.08, 0.09, 0.72)   # RGBA behind the domain, over the viewport
+OVERLAY_OPACITY = {"domain": 0.9, "control_edges": 0.8}   # layers the viewport shows through a little
+STATIC_LAYERS = ("domain", "control_edges", "outline")   # drawn once per domain and view (overlay.py caches them)
 HELP = ("Shape Manifold path: click: add point (on a keyframe: exactly there) | click on curve: insert | "
         "drag: move point | Ctrl+drag a keyframe: move it | right click, X: delete point | Backspace: remove "
         "last | C: open/close | Ctrl+Z, Ctrl+Shift+Z: undo, redo | Enter: finish | Esc: cancel")
@@ -221,45 +225,49 @@ class EditorState:
     def static_lists(self):
         """What changes only with the domain or the view (see static_version): background, domain fill,
         control edges, outline; and the keyframe labels."""
-        from . import picture
-        view = self.view
         x, y, width, height = self.rect
-        tris = [((0.08, 0.08, 0.09, 0.72), rectangle(x, y, width, height))]
-        if len(self.tessellation_triangles):
-            fill = view.to_pixels(self.tessellation_points)[self.tessellation_triangles].reshape(-1, 2)
-            tris.append((picture.DOMAIN_FILL + (0.9,), fill))
-        keyframe_pixels = view.to_pixels(self.keyframe_points)
-        edges = set()
-        for triangle in self.control_triangles:
-            for a, b in ((triangle[0], triangle[1]), (triangle[1], triangle[2]), (triangle[2], triangle[0])):
-                edges.add((min(a, b), max(a, b)))
-        if edges:
-            tris.append((picture.CONTROL_EDGES + (0.8,),
-                         np.vstack([line_triangles(keyframe_pixels[[a, b]], 1.0) for a, b in sorted(edges)])))
-        if len(self.outline) >= 3:
-            tris.append((picture.OUTLINE + (1.0,), line_triangles(view.to_pixels(self.outline), 1.5, closed=True)))
-        labels = [(float(p[0] + 8), float(p[1] + 4), name) for p, name in zip(keyframe_pixels, self.names)]
+        tris = [(OVERLAY_BACKGROUND, rectangle(x, y, width, height))]
+        labels = []
+        for layer in self._layers():
+            if layer.name in STATIC_LAYERS:
+                tris += self._triangles(layer)
+            elif layer.kind == "labels":
+                pixels = self.view.to_pixels(np.array([point for _, point in layer.geometry]))
+                labels = [(float(p[0] + 8), float(p[1] + 4), text) for (text, _), p in zip(layer.geometry, pixels)]
         return tris, labels
 
     def dynamic_lists(self):
         """The path, its points, the keyframe points (they can be dragged) and the hover marker."""
-        from . import picture
-        view = self.view
-        tris = []
-        keyframe_pixels = view.to_pixels(self.keyframe_points)
+        curve = None
         if self.spline.segment_count > 0:
             curve = np.asarray(self.spline.sample(max(64, 24 * self.spline.segment_count)))
-            tris.append((picture.PATH + (1.0,), line_triangles(view.to_pixels(curve), 2.5, closed=self.spline.closed)))
-        path = view.to_pixels(self.path_points())
-        if len(path):
-            tris.append((picture.PATH_POINT + (1.0,), np.vstack([disc_triangles(p, 5.0) for p in path])))
-        if len(keyframe_pixels):
-            tris.append((picture.KEYFRAME + (1.0,), np.vstack([rectangle(p[0] - 5, p[1] - 5, 10, 10)
-                                                                for p in keyframe_pixels])))
-        if self.hover is not None:
-            h = view.to_pixels(np.asarray(self.hover).reshape(1, 2))[0]
-            tris.append(((1.0, 1.0, 1.0, 1.0), ring_triangles(h, 7.0, 2.0)))
+        tris = []
+        for layer in self._layers(curve, self.path_points(), self.hover):
+            if layer.name not in STATIC_LAYERS and layer.kind != "labels":
+                tris += self._triangles(layer)
         return tris
+
+    def _layers(self, curve=None, path_points=None, marker=None):
+        from . import native
+        return native.module().domain_scene.domain_layers(
+            self.outline, self.keyframe_points, self.names, self.control_triangles,
+            tessellation=(self.tessellation_points, self.tessellation_triangles), curve=curve,
+            closed=self.spline.closed, path_points=path_points, marker=marker)
+
+    def _triangles(self, layer):
+        """[(rgba, (k, 2) triangle vertices in region pixels)] of one layer of the domain scene."""
+        to_pixels, size, geometry = self.view.to_pixels, layer.style.size, layer.geometry
+        if layer.kind == "fill":
+            triangles = to_pixels(geometry[1])[geometry[2]].reshape(-1, 2) if len(geometry[2]) else np.zeros((0, 2))
+        elif layer.kind == "lines":
+            triangles = np.vstack([line_triangles(to_pixels(points), size, closed) for points, closed in geometry])
+        elif layer.kind == "squares":
+            triangles = np.vstack([rectangle(p[0] - size, p[1] - size, 2 * size, 2 * size) for p in to_pixels(geometry)])
+        elif layer.kind == "discs":
+            triangles = np.vstack([disc_triangles(p, size) for p in to_pixels(geometry)])
+        else:
+            triangles = np.vstack([ring_triangles(p, size, 2.0) for p in to_pixels(geometry)])
+        return [(tuple(layer.style.color) + (OVERLAY_OPACITY.get(layer.name, 1.0),), triangles)]
 
 
 def inside_polygon(points, polygon):

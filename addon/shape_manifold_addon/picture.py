@@ -1,41 +1,26 @@
-"""The domain picture, rasterised with numpy (no GPU, so it works headless and in every Blender):
-the domain's outline, the control triangles, the keyframe points labelled with their shape-key
-names, the path with its points and frames, and the current path position.
+"""The domain picture, rasterised with numpy (no GPU, so it works headless and in every Blender): the
+layers that shape_manifold.domain_scene describes (the domain, its control triangles, the keyframes
+labelled with their shape-key names, the path with its points and frames, the current path position).
 
 Pixels are RGBA float32 in Blender's order: row 0 at the bottom (y up), ready for
 Image.pixels.foreach_set or ImagePreview.image_pixels_float.
 """
 
 import base64
+import functools
 import zlib
 
 import numpy as np
 
 from . import font_data
 
-BACKGROUND = (0.16, 0.16, 0.17)
-DOMAIN_FILL = (0.33, 0.35, 0.38)
-OUTLINE = (0.78, 0.80, 0.84)
-CONTROL_EDGES = (0.50, 0.53, 0.58)
-KEYFRAME = (0.35, 0.62, 1.00)
-KEYFRAME_OVERRIDDEN = (0.55, 0.90, 1.00)
-PATH = (1.00, 0.70, 0.10)
-PATH_POINT = (1.00, 0.45, 0.10)
-FRAME_DOT = (1.00, 0.85, 0.45)
-MARKER = (1.00, 1.00, 1.00)
-LABEL = (0.92, 0.94, 1.00)
 
-_glyphs = None
-
-
+@functools.lru_cache(maxsize=1)
 def glyphs():
-    """(95, HEIGHT, WIDTH) float32 alpha masks of printable ASCII, top row first."""
-    global _glyphs
-    if _glyphs is None:
-        raw = zlib.decompress(base64.b64decode("".join(font_data.GLYPHS_ZLIB_BASE64)))
-        _glyphs = np.frombuffer(raw, dtype=np.uint8).reshape(
-            font_data.CHAR_COUNT, font_data.HEIGHT, font_data.WIDTH).astype(np.float32) / 255.0
-    return _glyphs
+    """(95, HEIGHT, WIDTH) float32 alpha masks of printable ASCII, top row first (decoded once)."""
+    raw = zlib.decompress(base64.b64decode("".join(font_data.GLYPHS_ZLIB_BASE64)))
+    return np.frombuffer(raw, dtype=np.uint8).reshape(
+        font_data.CHAR_COUNT, font_data.HEIGHT, font_data.WIDTH).astype(np.float32) / 255.0
 
 
 class View:
@@ -72,8 +57,9 @@ class View:
 class Canvas:
     """An RGB float image, y up, with anti-aliased primitives composited over it."""
 
-    def __init__(self, width, height, background=BACKGROUND):
+    def __init__(self, width, height, background):
         self.width, self.height = int(width), int(height)
+        self.background = background
         self.rgb = np.empty((self.height, self.width, 3), dtype=np.float32)
         self.rgb[:] = background
         self.xs = np.arange(self.width, dtype=np.float64) + 0.5
@@ -197,7 +183,7 @@ class Canvas:
     def text_size(self, text):
         return len(text) * font_data.WIDTH, font_data.HEIGHT
 
-    def text(self, x, y, text, color=LABEL, halo=BACKGROUND):
+    def text(self, x, y, text, color):
         """Draws `text` with its lower-left corner at pixel (x, y), over a soft halo for contrast."""
         table = glyphs()
         codes = [min(max(ord(c), 32), 126) - font_data.FIRST_CHAR for c in text]
@@ -211,11 +197,10 @@ class Canvas:
         if x0 >= x1 or y0 >= y1:
             return
         mask = mask[y0 - y:y1 - y, x0 - x:x1 - x]
-        if halo is not None:
-            padded = np.pad(mask, 1)
-            grown = np.maximum.reduce([padded[1 + dy:1 + dy + mask.shape[0], 1 + dx:1 + dx + mask.shape[1]]
-                                       for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
-            self.composite(grown * 0.8, halo, (x0, x1, y0, y1))
+        padded = np.pad(mask, 1)
+        grown = np.maximum.reduce([padded[1 + dy:1 + dy + mask.shape[0], 1 + dx:1 + dx + mask.shape[1]]
+                                   for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
+        self.composite(grown * 0.8, self.background, (x0, x1, y0, y1))
         self.composite(mask, color, (x0, x1, y0, y1))
 
     def rgba(self):
@@ -252,54 +237,44 @@ def _label_place(point, text_width, text_height, width, height, placed, markers)
     return best
 
 
-def draw_domain(width, height, outline, keyframe_points, names, control_triangles=None, overridden=None,
-                curve=None, closed=False, path_points=None, frame_points=None, marker=None, view=None):
-    """The picture of a domain as (height, width, 4) float32 RGBA, y up, and the View used.
+def _fitted_points(layers):
+    """What the view keeps in sight: the domain, the keyframes and the path's own points."""
+    shown = {"domain": lambda g: g[0], "keyframes": lambda g: g, "placed_keyframes": lambda g: g,
+             "path_points": lambda g: g}
+    return [shown[layer.name](layer.geometry) for layer in layers if layer.name in shown]
 
-    outline (k, 2) closed CCW polyline; keyframe_points (n, 2) with `names`; control_triangles (t, 3);
-    overridden (n,) bools (keyframes placed by hand); curve (c, 2) dense samples of the path;
-    path_points (p, 2) the path's own points; frame_points (f, 2) the baked frames' points;
-    marker (2,) the current path position.
-    """
-    outline = np.asarray(outline, dtype=np.float64).reshape(-1, 2)
-    keyframe_points = np.asarray(keyframe_points, dtype=np.float64).reshape(-1, 2)
-    path_points = np.zeros((0, 2)) if path_points is None else np.asarray(path_points, dtype=np.float64).reshape(-1, 2)
+
+def draw_domain(width, height, layers, background, view=None):
+    """The picture of a domain's layers (shape_manifold.domain_scene.domain_layers) over `background`
+    (RGB) as (height, width, 4) float32 RGBA, y up, and the View used."""
     if view is None:
-        view = View.fitting([outline, keyframe_points, path_points], (0, 0, width, height), margin=0.17)
-    canvas = Canvas(width, height)
-    if len(outline) >= 3:
-        ring = view.to_pixels(outline)
-        canvas.fill_polygon(ring, DOMAIN_FILL)
-    pixels = view.to_pixels(keyframe_points)
-    if control_triangles is not None:
-        drawn = set()
-        for triangle in np.asarray(control_triangles, dtype=np.int64).reshape(-1, 3):
-            for a, b in ((triangle[0], triangle[1]), (triangle[1], triangle[2]), (triangle[2], triangle[0])):
-                edge = (min(a, b), max(a, b))
-                if edge not in drawn:
-                    drawn.add(edge)
-                    canvas.polyline(pixels[[a, b]], CONTROL_EDGES, width=1.0, dash=(4.0, 3.0))
-    if len(outline) >= 3:
-        canvas.polyline(view.to_pixels(outline), OUTLINE, width=1.5, closed=True)
-    if curve is not None and len(curve) >= 2:
-        canvas.polyline(view.to_pixels(curve), PATH, width=2.5, closed=closed)
-    if frame_points is not None:
-        for point in view.to_pixels(np.asarray(frame_points).reshape(-1, 2)):
-            canvas.disc(point, 1.6, FRAME_DOT)
-    overridden = np.zeros(len(pixels), dtype=bool) if overridden is None else np.asarray(overridden, dtype=bool)
-    for index, point in enumerate(pixels):
-        canvas.square(point, 4.0, KEYFRAME_OVERRIDDEN if overridden[index] else KEYFRAME)
-    for point in view.to_pixels(path_points):
-        canvas.disc(point, 5.5, PATH_POINT, ring=2.0)
-    placed = []
-    for index, point in enumerate(pixels):
-        label = names[index] if index < len(names) else str(index)
-        label = label if len(label) <= 16 else label[:15] + "~"
-        text_width, text_height = canvas.text_size(label)
-        x, y = _label_place(point, text_width, text_height, width, height, placed, pixels)
-        placed.append((x, y, x + text_width, y + text_height))
-        canvas.text(x, y, label)
-    if marker is not None:
-        centre = view.to_pixels(np.asarray(marker, dtype=np.float64).reshape(1, 2))[0]
-        canvas.disc(centre, 6.0, MARKER, ring=2.0)
+        view = View.fitting(_fitted_points(layers), (0, 0, width, height), margin=0.17)
+    canvas = Canvas(width, height, background)
+    markers = np.vstack([np.zeros((0, 2))] + [view.to_pixels(layer.geometry) for layer in layers
+                                               if layer.kind == "squares"])
+    for layer in layers:
+        _draw_layer(canvas, view, layer, markers)
     return canvas.rgba(), view
+
+
+def _draw_layer(canvas, view, layer, markers):
+    style, geometry = layer.style, layer.geometry
+    if layer.kind == "fill":
+        canvas.fill_polygon(view.to_pixels(geometry[0]), style.color)
+    elif layer.kind == "lines":
+        for points, closed in geometry:
+            canvas.polyline(view.to_pixels(points), style.color, width=style.size, closed=closed, dash=style.dash)
+    elif layer.kind == "squares":
+        for point in view.to_pixels(geometry):
+            canvas.square(point, style.size, style.color)
+    elif layer.kind in ("discs", "rings"):
+        for point in view.to_pixels(geometry):
+            canvas.disc(point, style.size, style.color, ring=2.0 if layer.kind == "rings" else None)
+    elif layer.kind == "labels":
+        placed = []
+        for text, point in geometry:
+            pixel = view.to_pixels(np.asarray(point).reshape(1, 2))[0]
+            text_width, text_height = canvas.text_size(text)
+            x, y = _label_place(pixel, text_width, text_height, canvas.width, canvas.height, placed, markers)
+            placed.append((x, y, x + text_width, y + text_height))
+            canvas.text(x, y, text, color=style.color)

@@ -38,7 +38,14 @@ OUTPUTS = (
 )
 
 
-def _path_position_changed(settings, context):
+def _get_path_position(settings):
+    return settings.get("path_position", 0.0)
+
+
+def _set_path_position(settings, value):
+    # A setter rather than an update function: Blender tags the object's geometry after an update
+    # function, which would make the add-on read the keyframes again (session.py) after every move.
+    settings["path_position"] = min(max(float(value), 0.0), 1.0)
     # Importing here keeps numpy and the native module out of registration.
     from . import core
     core.path_position_changed(settings.id_data)
@@ -100,7 +107,8 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                               default=False)
     path_position: FloatProperty(name="Path Position", description="Show the shape at this point along the "
                                  "path (0: first point, 1: last), without baking", default=0.0, min=0.0,
-                                 max=1.0, subtype='FACTOR', update=_path_position_changed)
+                                 max=1.0, subtype='FACTOR', get=_get_path_position,
+                                 set=_set_path_position)
 
     frame_range: EnumProperty(name="Range", description="Which frames the bake fills",
                               items=(('CUSTOM', "Custom", "Start frame and frames set here"),

@@ -110,7 +110,7 @@ except ImportError as error:
 
 from .mesh_files import keyframe_files, read_keyframes  # noqa: E402
 from .quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
-from . import sampling  # noqa: E402,F401  (shape_manifold.sampling: the frames of a path, for the add-on too)
+from . import domain_scene, sampling  # noqa: E402,F401  (for the add-on too: what a domain picture shows, a path's frames)
 
 __all__ = [
     "ACCURATE_VERTEX_LIMIT",

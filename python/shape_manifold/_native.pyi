@@ -17,7 +17,21 @@ _Float64Array = npt.NDArray[np.float64]
 _Int32Array = npt.NDArray[np.int32]
 _Path = str | os.PathLike[str]
 
-class EdgeKind:
+class _Enum:
+    """What each pybind11 enum below has besides its members."""
+
+    def __init__(self, value: int) -> None:
+        """The member with this value."""
+    def __int__(self) -> int: ...
+    def __index__(self) -> int: ...
+    @property
+    def name(self) -> str:
+        """The member's name, e.g. "Fast"."""
+    @property
+    def value(self) -> int:
+        """The member's value, e.g. 0."""
+
+class EdgeKind(_Enum):
     """How an edge takes part in bending; int(kind) is its value in MeshTopology.edge_kinds.
 
     A pybind11 enum: members compare equal to themselves only (EdgeKind.Interior == 0 is False),
@@ -33,17 +47,6 @@ class EdgeKind:
     Seam: ClassVar[EdgeKind]
     """3: two triangles whose orientations cannot agree (non-orientable piece): length only."""
     __members__: ClassVar[dict[str, EdgeKind]]
-
-    def __init__(self, value: int) -> None:
-        """The member with this value."""
-    def __int__(self) -> int: ...
-    def __index__(self) -> int: ...
-    @property
-    def name(self) -> str:
-        """The member's name, e.g. "Interior"."""
-    @property
-    def value(self) -> int:
-        """The member's value, e.g. 0."""
 
 class TopologyReport:
     """What a MeshTopology found in its input, for the caller to show or log (read-only counts)."""
@@ -164,7 +167,7 @@ def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array
     coordinate (magnitude above 1e30). Releases the GIL.
     """
 
-class ReconstructionMode:
+class ReconstructionMode(_Enum):
     """Which solver a reconstruction runs (a pybind11 enum, like EdgeKind)."""
 
     Fast: ClassVar[ReconstructionMode]
@@ -172,17 +175,6 @@ class ReconstructionMode:
     Accurate: ClassVar[ReconstructionMode]
     """1: then Levenberg-Marquardt on the shell energy to convergence: for baking."""
     __members__: ClassVar[dict[str, ReconstructionMode]]
-
-    def __init__(self, value: int) -> None:
-        """The member with this value."""
-    def __int__(self) -> int: ...
-    def __index__(self) -> int: ...
-    @property
-    def name(self) -> str:
-        """The member's name, e.g. "Fast"."""
-    @property
-    def value(self) -> int:
-        """The member's value, e.g. 0."""
 
 class ReconstructionOptions:
     """Settings of a reconstruction; every field is read/write."""
@@ -366,7 +358,7 @@ def write_obj(path: _Path, positions: npt.ArrayLike, corner_vertices: npt.ArrayL
 
 # Paths in the 2D domain (bspline_path.h, paper section 4.3.1) -------------------------------------
 
-class PathSpacing:
+class PathSpacing(_Enum):
     """How InterpolatingSpline.sample() places its samples (a pybind11 enum)."""
 
     Parameter: ClassVar[PathSpacing]
@@ -376,17 +368,6 @@ class PathSpacing:
     ShapeChange: ClassVar[PathSpacing]
     """Equal steps of shape change (ShapeManifold.path_parameters / sequence_parameters only)."""
     __members__: ClassVar[dict[str, PathSpacing]]
-
-    def __init__(self, value: int) -> None:
-        """The member with this value."""
-    def __int__(self) -> int: ...
-    def __index__(self) -> int: ...
-    @property
-    def name(self) -> str:
-        """The member's name, e.g. "ArcLength"."""
-    @property
-    def value(self) -> int:
-        """The member's value, e.g. 1."""
 
 class InterpolatingSpline:
     """Uniform cubic B-spline through the user's points (paper eq. 4).
@@ -498,7 +479,7 @@ class KeyframeSequence:
 
 # Keyframes in the plane (shape_layout.h, control_mesh.h, paper sections 3 and 4.1) -----------------
 
-class LayoutMethod:
+class LayoutMethod(_Enum):
     """Dimension reduction placing the keyframes in the plane (a pybind11 enum, like EdgeKind)."""
 
     LLE: ClassVar[LayoutMethod]
@@ -510,17 +491,6 @@ class LayoutMethod:
     Sequence: ClassVar[LayoutMethod]
     """3: keyframes in LayoutOptions.order at equal steps round a circle (closed) or three quarters of it."""
     __members__: ClassVar[dict[str, LayoutMethod]]
-
-    def __init__(self, value: int) -> None:
-        """The member with this value."""
-    def __int__(self) -> int: ...
-    def __index__(self) -> int: ...
-    @property
-    def name(self) -> str:
-        """The member's name, e.g. "LLE"."""
-    @property
-    def value(self) -> int:
-        """The member's value, e.g. 0."""
 
 class LayoutOptions:
     """Settings of compute_layout(); every field is read/write."""
@@ -574,7 +544,7 @@ def relax_layout(points: npt.ArrayLike, triangles: npt.ArrayLike) -> _Float64Arr
 
 # The Loop surface and its 2D domain (loop_surface.h, shape_domain.h, paper sections 4.2 and 4.3) -----
 
-class InterpolationMode:
+class InterpolationMode(_Enum):
     """How a LoopSurface makes its control points from the keyframes (a pybind11 enum, like EdgeKind)."""
 
     Exact: ClassVar[InterpolationMode]
@@ -582,17 +552,6 @@ class InterpolationMode:
     Progressive: ClassVar[InterpolationMode]
     """1: paper eq (3), T steps of progressive interpolation, leaving the residual (I - B)^(T+1) Q."""
     __members__: ClassVar[dict[str, InterpolationMode]]
-
-    def __init__(self, value: int) -> None:
-        """The member with this value."""
-    def __int__(self) -> int: ...
-    def __index__(self) -> int: ...
-    @property
-    def name(self) -> str:
-        """The member's name, e.g. "Exact"."""
-    @property
-    def value(self) -> int:
-        """The member's value, e.g. 0."""
 
 class LoopSurfaceOptions:
     """Settings of a LoopSurface; every field is read/write."""

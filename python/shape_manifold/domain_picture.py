@@ -1,9 +1,14 @@
-"""A picture of a shape manifold's 2D domain: its tessellation and outline, the keyframes labelled
-with their names, a path and its samples. Uses matplotlib without a display (Agg)."""
+"""A picture of a shape manifold's 2D domain (the layers of domain_scene.py: the domain, its control
+triangles, the keyframes labelled with their names, a path with its points and frames) as a PNG.
+Uses matplotlib without a display (Agg)."""
 
 import io
 
 import numpy as np
+
+from .domain_scene import BACKGROUND, domain_layers
+
+POINTS_PER_PIXEL = 0.75   # matplotlib sizes are in points (1/72 inch); the figure is drawn at 96 dpi
 
 
 def draw_domain(manifold, names, curve, closed, path_points, samples, path, size_inches=6.0):
@@ -15,34 +20,46 @@ def draw_domain(manifold, names, curve, closed, path_points, samples, path, size
     import matplotlib.pyplot as plt
 
     domain = manifold.domain
-    figure, axes = plt.subplots(figsize=(size_inches, size_inches))
-    points, triangles = domain.tessellation_points, domain.tessellation_triangles
-    axes.tripcolor(points[:, 0], points[:, 1], triangles, facecolors=np.full(len(triangles), 0.15), cmap="Greys",
-                   vmin=0.0, vmax=1.0, edgecolors="none")
-    outline = np.vstack([domain.outline(), domain.outline()[:1]])
-    axes.plot(outline[:, 0], outline[:, 1], color="0.35", linewidth=1.0)
-    keyframe_points = manifold.keyframe_points
-    for a, b, c in manifold.control_triangles:
-        corner = keyframe_points[[a, b, c, a]]
-        axes.plot(corner[:, 0], corner[:, 1], color="0.75", linewidth=0.6, linestyle="--")
-    if len(curve) > 0:
-        if closed:
-            curve = np.vstack([curve, curve[:1]])
-        axes.plot(curve[:, 0], curve[:, 1], color="#e0a000", linewidth=2.0, label="path")
-        axes.plot(samples[:, 0], samples[:, 1], "o", color="#e0a000", markersize=3, label="frames")
-        axes.plot(path_points[:, 0], path_points[:, 1], "o", color="#d05000", markersize=7, label="path points")
-    axes.plot(keyframe_points[:, 0], keyframe_points[:, 1], "s", color="#2060c0", markersize=6, label="keyframes")
-    for name, (x, y) in zip(names, keyframe_points):
-        axes.annotate(name, (x, y), textcoords="offset points", xytext=(5, 5), fontsize=9, color="#2060c0")
+    layers = domain_layers(domain.outline(), manifold.keyframe_points, names, manifold.control_triangles,
+                           curve=curve, closed=closed, path_points=path_points, frame_points=samples)
+    figure, axes = plt.subplots(figsize=(size_inches, size_inches), facecolor=BACKGROUND)
+    axes.set_facecolor(BACKGROUND)
+    for layer in layers:
+        _draw_layer(axes, layer)
     axes.set_aspect("equal")
-    axes.set_title(f"shape manifold domain: {manifold.keyframe_count} keyframes")
-    axes.legend(loc="best", fontsize=8)
+    axes.tick_params(colors="0.7")
+    axes.set_title(f"shape manifold domain: {manifold.keyframe_count} keyframes", color="0.9")
     figure.tight_layout()
     png = io.BytesIO()
-    figure.savefig(png, format="png", dpi=120)
+    figure.savefig(png, format="png", dpi=96, facecolor=BACKGROUND)
     plt.close(figure)
     try:
         with open(path, "wb") as file:   # a failed write or close (a full disk) raises
             file.write(png.getvalue())
     except OSError as error:
         raise OSError(error.errno, f"could not write the domain picture {path}: {error.strerror}") from None
+
+
+def _draw_layer(axes, layer):
+    style, geometry = layer.style, layer.geometry
+    width = style.size * POINTS_PER_PIXEL
+    if layer.kind == "fill":
+        outline = geometry[0]
+        axes.fill(outline[:, 0], outline[:, 1], color=style.color, linewidth=0)
+    elif layer.kind == "lines":
+        dashes = () if style.dash is None else tuple(d * POINTS_PER_PIXEL for d in style.dash)
+        for points, closed in geometry:
+            points = np.vstack([points, points[:1]]) if closed else points
+            line, = axes.plot(points[:, 0], points[:, 1], color=style.color, linewidth=width)
+            if dashes:
+                line.set_dashes(dashes)
+    elif layer.kind in ("squares", "discs", "rings"):
+        marker = {"squares": "s", "discs": "o", "rings": "o"}[layer.kind]
+        face = "none" if layer.kind == "rings" else style.color
+        axes.plot(geometry[:, 0], geometry[:, 1], linestyle="none", marker=marker, markersize=2 * width,
+                  markerfacecolor=face, markeredgecolor=style.color, markeredgewidth=2 * POINTS_PER_PIXEL)
+    elif layer.kind == "labels":
+        for text, (x, y) in geometry:
+            axes.annotate(text, (x, y), textcoords="offset points", xytext=(6, 4), color=style.color,
+                          fontsize=style.size * POINTS_PER_PIXEL)
+

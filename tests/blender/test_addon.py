@@ -144,5 +144,5 @@ def test_a_quality_change_keeps_the_manifold(blender, tmp_path):
     are those of a manifold built accurate anew."""
     blender("build_counts.py", "--out", tmp_path / "counts.json")
     result = json.loads((tmp_path / "counts.json").read_text())
-    assert result["steps"]["bake accurate"]["constructions"] == 1
+    assert result["steps"]["bake accurate"] == {"reads": 1, "constructions": 1}
     assert result["accurate_vs_fresh"] < 1e-5 < result["accurate_vs_fast"]

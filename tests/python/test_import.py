@@ -93,7 +93,8 @@ def test_package_reexports_the_whole_native_api_and_its_python_helpers():
 
 
 def stub_definitions():
-    """{name: set of member names} of the classes and functions declared in _native.pyi."""
+    """{name: set of member names} of the public classes and functions declared in _native.pyi; a class
+    has the members of the stub's classes it derives from too (private helpers such as _Enum)."""
     tree = ast.parse((PYTHON_PACKAGE_DIR / "shape_manifold" / "_native.pyi").read_text())
     definitions = {}
     for node in tree.body:
@@ -102,8 +103,10 @@ def stub_definitions():
         elif isinstance(node, ast.ClassDef):
             members = {item.name for item in node.body if isinstance(item, ast.FunctionDef)}
             members |= {item.target.id for item in node.body if isinstance(item, ast.AnnAssign)}
+            for base in node.bases:
+                members |= definitions.get(getattr(base, "id", None), set())
             definitions[node.name] = members
-    return definitions
+    return {name: members for name, members in definitions.items() if not name.startswith("_")}
 
 
 def test_stubs_declare_every_exposed_name_and_member():

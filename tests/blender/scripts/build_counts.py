@@ -1,8 +1,11 @@
 """How often the add-on reads the keyframes and constructs a manifold over build, preview, bake and a
 Quality change (a second bake in accurate mode, then one back in fast mode): counted by wrapping
-blender_mesh.keyframe_stack and core._construct. A Quality change must not rebuild, and the bake in
-each mode must give that mode's frames (the accurate bake against a manifold built accurate anew);
-but while a background bake solves on the manifold, a Quality change builds a new one.
+blender_mesh.keyframe_stack and core._construct. One read and one construction over all of it; a
+Quality change must not rebuild, and the bake in each mode must give that mode's frames (the accurate
+bake against a manifold built accurate anew); but while a background bake solves on the manifold, a
+Quality change builds a new one. An edit of a keyframe (through the data API, and by foreach_set
+followed by mesh.update()) is read again and builds anew; a change of a key's value is read again but
+builds nothing new.
 
     blender -b --factory-startup --python build_counts.py -- --out R.json
 """
@@ -62,7 +65,7 @@ expected, _ = fresh.sample_weights(plan.weights)
 difference = float(np.abs(np.asarray(expected) - accurate).max())
 common.write_result(args.out, steps=steps, accurate_vs_fresh=difference,
                     accurate_vs_fast=float(np.abs(accurate - fast).max()))
-assert steps["bake accurate"]["constructions"] == 1, steps
+assert steps["bake accurate"] == {"reads": 1, "constructions": 1}, steps
 assert difference < 1e-5, difference
 assert float(np.abs(accurate - fast).max()) > 1e-6, "the Quality change did not change the solver"
 
@@ -78,3 +81,34 @@ release.set()
 job.cancel()
 assert during is not plan.entry, "a Quality change mutated the manifold a bake was solving on"
 assert plan.entry.reconstruction == 'ACCURATE' and during.reconstruction == 'FAST'
+
+# Edits are noticed: a keyframe's coordinate changed through the data API, then by foreach_set + update().
+release_counts = dict(counts)
+block = obj.data.shape_keys.key_blocks["Bend Left"]
+moved = block.data[0].co.copy()
+moved.z += 0.01
+block.data[0].co = moved
+edited = core.build(obj)
+assert counts["reads"] == release_counts["reads"] + 1 and counts["constructions"] == release_counts["constructions"] + 1, counts
+assert edited is not during
+coordinates = np.empty(3 * len(block.data), dtype=np.float32)
+block.data.foreach_get("co", coordinates)
+coordinates[:3] += 0.01
+block.data.foreach_set("co", coordinates)
+obj.data.update()
+again = core.build(obj)
+assert counts["constructions"] == release_counts["constructions"] + 2 and again is not edited, counts
+block.value = 0.4   # read again, found the same: the manifold stays
+assert core.build(obj) is again and counts["constructions"] == release_counts["constructions"] + 2, counts
+assert counts["reads"] == release_counts["reads"] + 3, counts
+
+# A keyframe placed by hand: one construction, the others keep their computed points.
+before = dict(counts)
+computed = again.keyframe_points.copy()
+moved_to = computed.mean(axis=0) + 0.05 * (computed[1] - computed.mean(axis=0))
+placed = core.move_keyframe_point(obj, "Bend Left", moved_to)
+index = placed.names.index("Bend Left")
+assert counts["constructions"] == before["constructions"] + 1 and counts["reads"] == before["reads"], counts
+assert np.allclose(placed.keyframe_points[index], moved_to)
+others = [j for j in range(len(placed.names)) if j != index]
+assert np.array_equal(placed.keyframe_points[others], computed[others])

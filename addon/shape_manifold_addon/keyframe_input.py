@@ -1,0 +1,78 @@
+"""An object's chosen keyframes, read from Blender once and checked, as one value: their names and
+positions, the mesh's polygons and topology, a digest of them all, and which Blender data they came from.
+The session (session.py) keeps the last value per object; core builds manifolds from it."""
+
+import hashlib
+
+import numpy as np
+
+from . import blender_mesh
+from .errors import UserError
+
+
+class Keyframes:
+    """names (n,) shape key names; positions (n, #V, 3) float64; corners, sizes the polygons
+    (MeshTopology.from_polygons's input); topology; digest identifies all of them; source holds the
+    pointers of the mesh and shape keys read; current turns False when Blender reports a change there."""
+
+    def __init__(self, names, positions, corners, sizes, topology, source):
+        self.names = tuple(names)
+        self.positions, self.corners, self.sizes, self.topology = positions, corners, sizes, topology
+        self.vertex_count = positions.shape[1]
+        self.source = source
+        self.current = True
+        digest = hashlib.sha1()
+        digest.update(corners.tobytes())
+        digest.update(sizes.tobytes())
+        digest.update(positions.astype(np.float32).tobytes())
+        self.digest = digest.hexdigest()
+
+    def read_from(self, obj):
+        """Whether the object still has the mesh, shape keys and vertex count this was read from."""
+        return data_pointers(obj) == self.source and len(obj.data.vertices) == self.vertex_count
+
+
+def data_pointers(obj):
+    """(mesh, shape keys) pointers of a mesh object: which Blender data its keyframes live in."""
+    key = obj.data.shape_keys
+    return (obj.data.as_pointer(), key.as_pointer() if key is not None else 0)
+
+
+def read(sm, obj, names):
+    """Reads and checks the named shape keys of a mesh object (raises UserError naming the problem)."""
+    mesh = obj.data
+    if len(names) < 3:
+        chosen = ", ".join(repr(n) for n in names) or "none"
+        raise UserError(f"{len(names)} keyframe(s) chosen ({chosen}): choose at least 3 shape keys "
+                        "(the Basis may be one)")
+    if len(mesh.polygons) == 0:
+        raise UserError(f"Degenerate mesh: '{obj.name}' has no faces")
+    corners, sizes = blender_mesh.polygons(mesh)
+    positions = blender_mesh.keyframe_stack(mesh, names)
+    if not np.all(np.isfinite(positions)):
+        raise UserError("A keyframe holds a NaN or infinite coordinate")
+    for i in range(len(names)):
+        for j in range(i + 1, len(names)):
+            if np.array_equal(positions[i], positions[j]):
+                raise UserError(f"Shape keys '{names[i]}' and '{names[j]}' are identical: each keyframe must be "
+                                "a different pose (unchoose one)")
+    topology = _topology(sm, obj, positions, corners, sizes, names)
+    return Keyframes(names, positions, corners, sizes, topology, data_pointers(obj))
+
+
+def _topology(sm, obj, positions, corners, sizes, names):
+    try:
+        topology = sm.MeshTopology.from_polygons(len(obj.data.vertices), corners, sizes)
+    except ValueError as error:
+        raise UserError(f"Degenerate mesh: {error}") from None
+    edges = np.asarray(topology.edges)
+    scale = max(float(np.ptp(positions[0], axis=0).max()), 0.0)
+    if scale == 0.0:
+        raise UserError(f"Degenerate mesh: every vertex of '{names[0]}' is at the same place")
+    for name, pose in zip(names, positions):
+        lengths = np.linalg.norm(pose[edges[:, 0]] - pose[edges[:, 1]], axis=1)
+        short = int(np.count_nonzero(lengths <= 1e-9 * scale))
+        if short:
+            raise UserError(f"Degenerate mesh: {short} edge(s) of zero length in shape key '{name}' "
+                            "(merge the doubled vertices)")
+    return topology
