@@ -152,7 +152,9 @@ LABEL = 22
 domain_size = 2 * (TILE_H + LABEL)
 domain, _ = core.render_picture(obj, domain_size), None
 width, height = domain_size + SHOWN * TILE_W, domain_size
-canvas = picture.Canvas(width, height)
+scene_style = native.module().domain_scene
+text_color = scene_style.STYLES["labels"].color
+canvas = picture.Canvas(width, height, scene_style.BACKGROUND)
 canvas.rgb[:, :domain_size] = domain[:, :, :3]
 for row, (row_tiles, title) in enumerate(zip(tiles, ("Shape Manifold (baked shape keys)",
                                                       "per-vertex blend of the same weights (Blender's shape-key mix)"))):
@@ -161,9 +163,9 @@ for row, (row_tiles, title) in enumerate(zip(tiles, ("Shape Manifold (baked shap
         x0 = domain_size + column * TILE_W
         y0 = top - LABEL - TILE_H
         canvas.rgb[y0:y0 + TILE_H, x0:x0 + TILE_W] = tile[:TILE_H, :TILE_W, :3]
-        canvas.text(x0 + 6, y0 + 6, f"frame {start + shown[column]}")
-    canvas.text(domain_size + 8, top - LABEL + 5, title)
-canvas.text(8, height - 20, f"domain of {len(entry.names)} keyframes, path {' > '.join(PATH)}")
+        canvas.text(x0 + 6, y0 + 6, f"frame {start + shown[column]}", text_color)
+    canvas.text(domain_size + 8, top - LABEL + 5, title, text_color)
+canvas.text(8, height - 20, f"domain of {len(entry.names)} keyframes, path {' > '.join(PATH)}", text_color)
 image = bpy.data.images.new("Shape Manifold example", width, height, alpha=True)
 image.pixels.foreach_set(canvas.rgba().ravel())
 image.filepath_raw = str(out / "blender_twisted_bar.png")

@@ -146,3 +146,17 @@ def test_a_quality_change_keeps_the_manifold(blender, tmp_path):
     result = json.loads((tmp_path / "counts.json").read_text())
     assert result["steps"]["bake accurate"] == {"reads": 1, "constructions": 1}
     assert result["accurate_vs_fresh"] < 1e-5 < result["accurate_vs_fast"]
+
+
+def test_the_main_job_bakes_the_example_and_keeps_its_cross_section(blender, tmp_path):
+    """scripts/blender_bake_example.py, the Blender half of the README's main job: the baked file, the
+    picture, and a report in which our frames keep the bar's end cross-section where Blender's per-vertex
+    blend of the same weights shrinks it."""
+    blender(REPOSITORY / "scripts" / "blender_bake_example.py", tmp_path, blend=REPOSITORY / "blend_examples" /
+            "twisted_bar.blend", timeout=600)
+    assert (tmp_path / "blender_twisted_bar.blend").stat().st_size > 0
+    assert (tmp_path / "blender_twisted_bar.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rows = [line.split() for line in (tmp_path / "blender_twisted_bar.txt").read_text().splitlines()
+            if line.split() and line.split()[0].isdigit()]
+    ours, blended = np.array([[float(row[1]), float(row[2])] for row in rows]).T
+    assert len(rows) >= 4 and np.all(np.abs(ours - 1.0) < 0.01) and blended.min() < 0.9
