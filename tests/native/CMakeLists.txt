@@ -18,6 +18,7 @@ add_executable(shape_manifold_tests
   block_pattern_test.cpp
   strip_product_test.cpp
   block_cholesky_test.cpp
+  solver_systems_test.cpp
 )
 # The sparse Cholesky's tests reach its internal headers.
 target_include_directories(shape_manifold_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/native/src)

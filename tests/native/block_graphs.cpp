@@ -27,20 +27,6 @@ Graph grid(int width, int height) {
   return graph;
 }
 
-// Triangles of a triangulated grid, joined across shared edges: the dual graphs of the frame solve.
-Graph triangle_dual(int width, int height) {
-  Graph graph(2 * width * height);
-  auto lower = [&](int x, int y) { return 2 * (y * width + x); };
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      join(graph, lower(x, y), lower(x, y) + 1);                          // the diagonal of the square
-      if (x + 1 < width) join(graph, lower(x, y) + 1, lower(x + 1, y));   // vertical edge
-      if (y + 1 < height) join(graph, lower(x, y) + 1, lower(x, y + 1));  // horizontal edge
-    }
-  }
-  return graph;
-}
-
 Graph complete(int n) {
   Graph graph(n);
   for (int i = 0; i < n; ++i) {
@@ -76,6 +62,19 @@ Graph disconnected() {
 }
 
 }  // namespace
+
+Graph triangle_dual(int width, int height) {
+  Graph graph(2 * width * height);
+  auto lower = [&](int x, int y) { return 2 * (y * width + x); };
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      join(graph, lower(x, y), lower(x, y) + 1);                          // the diagonal of the square
+      if (x + 1 < width) join(graph, lower(x, y) + 1, lower(x + 1, y));   // vertical edge
+      if (y + 1 < height) join(graph, lower(x, y) + 1, lower(x, y + 1));  // horizontal edge
+    }
+  }
+  return graph;
+}
 
 std::vector<NamedGraph> block_graph_families() {
   return {{"single", Graph(1)},

@@ -18,6 +18,10 @@ struct NamedGraph {
   Graph graph;
 };
 
+// Triangles of a width x height grid of squares cut in two, joined across shared edges: the dual
+// graphs of the frame solve, at any size.
+Graph triangle_dual(int width, int height);
+
 // Every family, each small enough for a dense reference solve.
 std::vector<NamedGraph> block_graph_families();
 

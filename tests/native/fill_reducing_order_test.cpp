@@ -24,9 +24,11 @@ TEST(FillReducingOrder, OrdersEveryVertexOnceAndTheSameWayEachTime) {
   }
 }
 
-// METIS's random generator is global: calls from two threads at once must still give the serial order.
+// METIS draws from libc's process-wide random generator: calls from two threads at once must still
+// give the serial order. The graph is large enough that concurrent calls overlap for long and draw
+// many numbers (calls on a graph of tens of vertices rarely overlap: they would not show a missing lock).
 TEST(FillReducingOrder, NestedDissectionIsTheSameFromConcurrentThreads) {
-  const Graph graph = block_graph_families()[4].graph;  // the triangle dual
+  const Graph graph = triangle_dual(30, 30);
   const std::vector<int> serial = detail::nested_dissection_order(graph);
   std::vector<std::vector<int>> orders(2 * 20);
   std::vector<std::thread> threads;

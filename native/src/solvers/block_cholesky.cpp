@@ -25,6 +25,29 @@ BlockCholesky::BlockCholesky(std::shared_ptr<const BlockPattern> pattern)
 
 void BlockCholesky::clear() { std::fill(values_.begin(), values_.end(), Block::Zero()); }
 
+Eigen::SparseMatrix<double> BlockCholesky::matrix() const {
+  const BlockPattern& p = *pattern_;
+  std::vector<int> original(p.size());  // block row at each elimination step
+  for (int i = 0; i < p.size(); ++i) original[p.position[i]] = i;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(18 * values_.size());
+  for (int k = 0; k < p.size(); ++k) {
+    for (int q = p.a_offsets[k]; q < p.a_offsets[k + 1]; ++q) {
+      // Slot q holds A(i, j), i eliminated at or after j; its mirror A(j, i) = A(i, j)^T is not stored.
+      const int i = original[p.a_rows[q]], j = original[k];
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          entries.emplace_back(3 * i + a, 3 * j + b, values_[q](a, b));
+          if (i != j) entries.emplace_back(3 * j + b, 3 * i + a, values_[q](a, b));
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> a(3 * p.size(), 3 * p.size());
+  a.setFromTriplets(entries.begin(), entries.end());
+  return a;
+}
+
 double* BlockCholesky::column(int s, int c) { return factor_.data() + pattern_->column_offset(s, c); }
 
 const double* BlockCholesky::column(int s, int c) const { return factor_.data() + pattern_->column_offset(s, c); }

@@ -9,6 +9,7 @@
 #include "solvers/block_pattern.h"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include <memory>
 #include <vector>
@@ -27,6 +28,10 @@ class BlockCholesky {
   // pattern().diagonal_slot[i], the others at pattern().off_diagonal_slot(i, j). clear() zeroes them.
   std::vector<Block>& values() { return values_; }
   void clear();
+  // A itself, from the blocks now in values() (factorize() leaves them in place), as a scalar sparse
+  // matrix in the original row order with both triangles: the same system for another solver, for
+  // the tests and for the solver comparison benchmark.
+  Eigen::SparseMatrix<double> matrix() const;
 
   // Numeric factorisation of the values now in place. Returns false if A is not positive definite.
   // threads: 1, or 2 for the pattern's two subtree sets side by side, then their ancestors. The

@@ -45,9 +45,15 @@ std::vector<int> nested_dissection_order(const std::vector<std::vector<int>>& ne
   options[METIS_OPTION_NUMBERING] = 0;
   std::vector<idx_t> permutation(n), inverse(n);
   idx_t count = n;
-  // METIS keeps its random generator in global state (GKlib) and reseeds it on each call: concurrent
-  // calls (the shell solvers of reconstruct_sequence's workers) would perturb each other's orders and,
-  // through them, the rounding of the results, so they take turns.
+  // METIS_NodeND is not re-entrant in its results, so calls take turns. Debian's METIS 5.1 builds GKlib
+  // without its own generator (no USE_GKRAND): gk_randinit and gk_randint32/64 are libc's srand and
+  // rand (see `objdump -d libmetis.so.5`), and every call reseeds that one process-wide generator
+  // (InitRandom, seed 4321) and then draws from it. GKlib's memory core (gkmcore) is thread-local, and
+  // glibc's rand takes a lock, so concurrent calls do not corrupt memory; but they interleave their
+  // draws, so that their orders, and through them the rounding of the results, would depend on timing
+  // (the test NestedDissectionIsTheSameFromConcurrentThreads catches it). The concurrent callers are
+  // the solvers that reconstruct_sequence's workers build. A caller elsewhere in the process that uses
+  // rand() during a call still perturbs the order; no lock here can prevent that.
   static std::mutex metis;
   const std::lock_guard<std::mutex> turn(metis);
   if (METIS_NodeND(&count, offsets.data(), adjacent.data(), nullptr, options, permutation.data(), inverse.data()) != METIS_OK) {

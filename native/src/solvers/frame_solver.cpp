@@ -268,15 +268,20 @@ void FrameSolver::solve(const LocalTriangles& local, const Eigen::Ref<const Eige
                         FrameWorkspace& workspace, int threads) const {
   frames.assign(reduced_.size(), Eigen::Matrix3d::Identity());
   if (unknowns_ == 0) return;
-  std::vector<Eigen::Matrix3d> transition;
-  transitions(local, angles, transition);
-  if (!workspace.connection) workspace.connection = std::make_unique<BlockCholesky>(connection_);
-  const BlockCholesky::Rhs rhs = assemble(transition, consistency_weights(transition), *workspace.connection);
+  const BlockCholesky::Rhs rhs = connection_system(local, angles, workspace);
   if (!workspace.connection->factorize(threads)) throw std::runtime_error("frame solve: connection Laplacian is not positive definite");
   const BlockCholesky::Rhs y = workspace.connection->solve(rhs);
   for (std::size_t t = 0; t < frames.size(); ++t) {
     if (reduced_[t] >= 0) frames[t] = nearest_rotation(y.middleRows<3>(3 * reduced_[t]).transpose());
   }
+}
+
+BlockCholesky::Rhs FrameSolver::connection_system(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
+                                                  FrameWorkspace& workspace) const {
+  std::vector<Eigen::Matrix3d> transition;
+  transitions(local, angles, transition);
+  if (!workspace.connection) workspace.connection = std::make_unique<BlockCholesky>(connection_);
+  return assemble(transition, consistency_weights(transition), *workspace.connection);
 }
 
 }  // namespace shape_manifold::detail

@@ -42,6 +42,11 @@ class FrameSolver {
   // the features are integrable.
   void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
              FrameWorkspace& workspace, int threads) const;
+  // The linear system that solve() factors and solves for these features: the weighted connection
+  // Laplacian over the non-anchor triangles, assembled into workspace.connection (not factored), and
+  // its right-hand side (3 columns), so that tests and benchmarks can give other solvers the same system.
+  BlockCholesky::Rhs connection_system(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
+                                       FrameWorkspace& workspace) const;
 
   // Dual component of each triangle; triangles joined by interior edges share one.
   const std::vector<int>& triangle_component() const { return component_; }

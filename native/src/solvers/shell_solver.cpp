@@ -80,6 +80,27 @@ void ShellSolver::assemble(const Eigen::VectorXd& residuals, const std::vector<R
   }
 }
 
+void ShellSolver::damp(double damping) {
+  // (J^T J + lambda diag(J^T J)) delta = -J^T r, the damping scaled by the diagonal (Marquardt 1963);
+  // vertices on no residual get a unit diagonal.
+  const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
+  for (int slot : diagonal) {
+    auto d = normal_->values()[slot].diagonal();
+    for (int c = 0; c < 3; ++c) d[c] = d[c] > 0.0 ? d[c] * (1.0 + damping) : 1.0;
+  }
+}
+
+BlockCholesky::Rhs ShellSolver::normal_system(const ShellEnergy& energy, const Points& positions, double damping) {
+  Eigen::VectorXd residuals;
+  std::vector<ResidualGradient> gradients;
+  energy.linearize(positions, residuals, &gradients);
+  assemble(residuals, gradients);
+  damp(damping);
+  BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(gradient_.size(), 3);
+  rhs.col(0) = -gradient_;
+  return rhs;
+}
+
 ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positions, int max_iterations,
                                        double tolerance, int threads) {
   ShellSolveReport report;
@@ -94,7 +115,6 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   // already ~0 (a realisable blend such as a keyframe), which halves at every iteration.
   const double negligible_step = 1e-12 * (positions.colwise().maxCoeff() - positions.colwise().minCoeff()).norm();
   double step_size = 0.0;
-  const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
   while (report.iterations < max_iterations) {
     ++report.iterations;
     assemble(residuals, gradients);
@@ -105,12 +125,8 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
     double next = current;
     Points candidate;
     while (damping < 1e10) {
-      // (J^T J + lambda diag(J^T J)) delta = -J^T r; vertices on no residual get a unit diagonal.
       normal_->values() = undamped;
-      for (int v = 0; v < V; ++v) {
-        auto d = normal_->values()[diagonal[v]].diagonal();
-        for (int c = 0; c < 3; ++c) d[c] = d[c] > 0.0 ? d[c] * (1.0 + damping) : 1.0;
-      }
+      damp(damping);
       if (!normal_->factorize(threads)) {
         damping *= 10.0;
         continue;

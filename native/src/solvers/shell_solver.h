@@ -25,9 +25,16 @@ class ShellSolver {
   // `tolerance` times itself or `max_iterations` have run; factors on `threads` threads (1 or 2).
   ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
                             int threads);
+  // The damped Gauss-Newton system that minimize() factors at `positions`: J^T J + damping
+  // diag(J^T J) (a unit diagonal for vertices on no residual) assembled into normal(), not factored,
+  // and the right-hand side -J^T r in column 0 of the result (columns 1 and 2 zero, as minimize()
+  // solves it), so that tests and benchmarks can give other solvers the same system.
+  BlockCholesky::Rhs normal_system(const ShellEnergy& energy, const Points& positions, double damping);
+  BlockCholesky& normal() { return *normal_; }
 
  private:
   void assemble(const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);
+  void damp(double damping);  // adds the damping to the undamped J^T J in normal()
 
   std::unique_ptr<BlockCholesky> normal_;              // J^T J (+ damping) and its factorisation
   Eigen::VectorXd gradient_;                           // J^T r

@@ -1,0 +1,71 @@
+#include "solvers/frame_solver.h"
+#include "solvers/shell_solver.h"
+
+#include "core/local_triangles.h"
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/shell_energy.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// Meshes whose frame and shell systems differ in shape: closed, open, two pieces, a non-manifold edge.
+std::vector<std::pair<std::string, TestMesh>> meshes() {
+  return {{"icosphere", icosphere(2)}, {"open grid", open_grid(6, 5)}, {"two pieces", two_pieces()},
+          {"non-manifold fin", non_manifold_fin()}};
+}
+
+// The features halfway between a mesh and its wobbled pose: a blend, so the frame weights are not all 1.
+Eigen::VectorXd blend_features(const MeshTopology& topology, const Points& positions) {
+  return 0.5 * (mesh_features(topology, positions) + mesh_features(topology, wobbled(positions)));
+}
+
+// A system handed out as a sparse matrix, solved by Eigen's simplicial LDL^T, against the own
+// supernodal factorisation of the same blocks: two routes, one solution, and A symmetric.
+void expect_same_solution(detail::BlockCholesky& own, const detail::BlockCholesky::Rhs& rhs, const std::string& name) {
+  const Eigen::SparseMatrix<double> a = own.matrix();
+  ASSERT_EQ(a.rows(), rhs.rows()) << name;
+  EXPECT_EQ((a - Eigen::SparseMatrix<double>(a.transpose())).norm(), 0.0) << name;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(a);
+  ASSERT_EQ(ldlt.info(), Eigen::Success) << name;
+  const Eigen::MatrixXd expected = ldlt.solve(Eigen::MatrixXd(rhs));
+  ASSERT_TRUE(own.factorize(1)) << name;
+  EXPECT_LT((own.solve(rhs) - expected).norm(), 1e-9 * expected.norm()) << name;
+}
+
+TEST(SolverSystems, FrameSystemSolvesLikeEigensFactorisation) {
+  for (const auto& [name, mesh] : meshes()) {
+    const MeshTopology topology = mesh.topology();
+    const Eigen::VectorXd features = blend_features(topology, mesh.positions);
+    const int E = topology.edge_count();
+    const detail::FrameSolver solver(topology);
+    const detail::LocalTriangles local = detail::build_local_triangles(topology, features.tail(E), 1e-4);
+    detail::FrameWorkspace workspace;
+    const detail::BlockCholesky::Rhs rhs = solver.connection_system(local, features.head(E), workspace);
+    expect_same_solution(*workspace.connection, rhs, name);
+  }
+}
+
+TEST(SolverSystems, ShellSystemSolvesLikeEigensFactorisation) {
+  for (const auto& [name, mesh] : meshes()) {
+    const MeshTopology topology = mesh.topology();
+    const ShellEnergy energy(topology, blend_features(topology, mesh.positions));
+    detail::ShellSolver solver(topology);
+    for (double damping : {1e-6, 1.0}) {
+      const detail::BlockCholesky::Rhs rhs = solver.normal_system(energy, wobbled(mesh.positions), damping);
+      EXPECT_EQ(rhs.rightCols<2>().norm(), 0.0) << name;
+      expect_same_solution(solver.normal(), rhs, name);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
