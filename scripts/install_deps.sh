@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake
   libeigen3-dev libcgal-dev libosd-dev libmetis-dev
+  libsuitesparse-dev  # CHOLMOD, for benchmarks/solver_comparison_benchmark alone
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   googletest libgtest-dev libbenchmark-dev
   clang libclang-rt-dev llvm
