@@ -120,7 +120,8 @@ void bind_options(py::module_& module) {
       .def_readwrite("max_shell_iterations", &ReconstructionOptions::max_shell_iterations,
                      "most Levenberg-Marquardt iterations in accurate mode")
       .def_readwrite("shell_tolerance", &ReconstructionOptions::shell_tolerance,
-                     "accurate mode stops when an iteration lowers the energy by less than this fraction")
+                     "accurate mode has converged when the Gauss-Newton model of its next step promises to lower "
+                     "the energy by less than this fraction of it (a gradient test)")
       .def_readwrite("min_relative_height", &ReconstructionOptions::min_relative_height,
                      "thinnest triangle allowed (height over longest side), in (0, 0.5)")
       .def_readwrite("threads", &ReconstructionOptions::threads,

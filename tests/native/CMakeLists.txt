@@ -13,6 +13,7 @@ add_executable(shape_manifold_tests
   rigid_alignment_test.cpp
   shell_energy_test.cpp
   mesh_reconstruction_test.cpp
+  accurate_mode_test.cpp
   block_graphs.cpp
   fill_reducing_order_test.cpp
   block_pattern_test.cpp

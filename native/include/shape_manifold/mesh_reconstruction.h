@@ -39,7 +39,7 @@ struct ReconstructionOptions {
   /// Most Levenberg-Marquardt iterations in accurate mode.
   int max_shell_iterations = 100;
   /// Accurate mode stops when an iteration lowers the energy by less than this fraction of it.
-  double shell_tolerance = 1e-6;
+  double shell_tolerance = 1e-10;
   /// Thinnest triangle allowed, as height over longest side; blended lengths that break a triangle
   /// inequality (or come thinner than this) are repaired to it.
   double min_relative_height = 1e-4;
@@ -57,7 +57,7 @@ struct ReconstructionReport {
   int shell_iterations = 0;                ///< Levenberg-Marquardt iterations (accurate mode)
   int repaired_triangles = 0;              ///< triangles whose target lengths had to be repaired
   bool warm_started = false;               ///< accurate mode: started from the previous frame's result
-  bool converged = true;                   ///< accurate mode: the energy met its tolerance
+  bool converged = true;                   ///< accurate mode: met shell_tolerance within max_shell_iterations
 };
 
 /// Positions and report of one reconstruction.

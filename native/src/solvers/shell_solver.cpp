@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace shape_manifold::detail {
 namespace {
@@ -25,6 +24,20 @@ ResidualGradient merged(const ResidualGradient& g) {
   }
   return out;
 }
+
+// An energy this small is a realisable blend (a keyframe) met to rounding: nothing left to do.
+constexpr double kNegligibleEnergy = 1e-28;
+// Decrease per residual that rounding alone accounts for (residuals are scale-free, of order 1 at
+// most, computed to about 1e-13): a promise below this many times the residual count is noise.
+constexpr double kRoundingDecreasePerResidual = 1e-26;
+// Marquardt damping of the first iteration, relative to diag(J^T J), and the floor it may fall to.
+constexpr double kInitialDamping = 1e-3;
+constexpr double kSmallestDamping = 1e-12;
+constexpr double kLargestDamping = 1e12;
+// Armijo constant: an accepted step must deliver this fraction of the decrease its model predicts.
+constexpr double kSufficientDecrease = 1e-4;
+// Halvings of the step tried before its damping is raised and the system factored again.
+constexpr int kLineSearchHalvings = 12;
 
 }  // namespace
 
@@ -87,58 +100,77 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   std::vector<ResidualGradient> gradients;
   energy.linearize(positions, residuals, &gradients);
   double current = residuals.squaredNorm();
-  double damping = 1e-6;
   const int V = static_cast<int>(positions.rows());
-  // A Gauss-Newton step (little damping) this small, against the mesh's size, means the shape no
-  // longer changes: stop there. The relative decrease alone never triggers on an energy that is
-  // already ~0 (a realisable blend such as a keyframe), which halves at every iteration.
-  const double negligible_step = 1e-12 * (positions.colwise().maxCoeff() - positions.colwise().minCoeff()).norm();
-  double step_size = 0.0;
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
-  while (report.iterations < max_iterations) {
+  BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(3 * V, 3);
+  // Levenberg-Marquardt with Marquardt's scaling and Nielsen's damping update (Madsen, Nielsen and
+  // Tingleff 2004, "Methods for non-linear least squares problems", section 3.2).
+  double damping = kInitialDamping, growth = 2.0;
+  const double noise = kRoundingDecreasePerResidual * static_cast<double>(residuals.size());
+  while (current > kNegligibleEnergy && report.iterations < max_iterations) {
     ++report.iterations;
     assemble(residuals, gradients);
     const std::vector<Eigen::Matrix3d> undamped = normal_->values();
-    BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(3 * V, 3);
     rhs.col(0) = -gradient_;
-    bool improved = false;
-    double next = current;
-    Points candidate;
-    while (damping < 1e10) {
-      // (J^T J + lambda diag(J^T J)) delta = -J^T r; vertices on no residual get a unit diagonal.
+    bool moved = false;
+    while (!moved && damping < kLargestDamping) {
+      // (J^T J + lambda diag(J^T J)) step = -J^T r; vertices on no residual get a unit diagonal.
       normal_->values() = undamped;
+      Eigen::VectorXd scale(3 * V);
       for (int v = 0; v < V; ++v) {
         auto d = normal_->values()[diagonal[v]].diagonal();
-        for (int c = 0; c < 3; ++c) d[c] = d[c] > 0.0 ? d[c] * (1.0 + damping) : 1.0;
+        for (int c = 0; c < 3; ++c) {
+          scale[3 * v + c] = d[c] > 0.0 ? damping * d[c] : 1.0;
+          d[c] += scale[3 * v + c];
+        }
       }
       if (!normal_->factorize(threads)) {
-        damping *= 10.0;
+        damping *= growth;
+        growth *= 2.0;
         continue;
       }
       const Eigen::VectorXd step = normal_->solve(rhs).col(0);
-      candidate = positions + Eigen::Map<const Points>(step.data(), V, 3);
-      next = energy.value(candidate);
-      if (std::isfinite(next) && next < current) {
-        improved = true;
-        step_size = damping < 1e-3 ? step.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
-        damping = std::max(damping / 3.0, 1e-12);
-        break;
+      // Decrease of the linear model |r + J step|^2 over the step: -2 g.step - step^T J^T J step,
+      // with step^T J^T J step = -g.step - step^T Lambda step from the damped system.
+      const double along = gradient_.dot(step);
+      const double predicted = -along + step.dot(scale.cwiseProduct(step));
+      // Convergence test on the gradient: the model, whose gradient at the current positions is the
+      // energy's, promises less than `tolerance` of the energy (a scale-free measure of |J^T r| in
+      // the metric of J^T J; it goes to 0 at a minimum whether or not the energy does). Damping
+      // shrinks the step and so the promise by about 1 + lambda: that much is put back.
+      if (!((1.0 + damping) * predicted > tolerance * current + noise)) {
+        report.converged = true;
+        report.energy = current;
+        return report;
       }
-      damping *= 4.0;
+      // Backtracking along the step: the model is good except where the step turns a nearly
+      // degenerate triangle over, which changes its dihedral angles by pi at once; a shorter step
+      // keeps the factorisation instead of raising the damping and factoring again.
+      double alpha = 1.0, next = current;
+      Points candidate;
+      for (int k = 0; k <= kLineSearchHalvings && !moved; ++k, alpha *= 0.5) {
+        candidate = positions + alpha * Eigen::Map<const Points>(step.data(), V, 3);
+        next = energy.value(candidate);
+        moved = std::isfinite(next) && current - next >= kSufficientDecrease * alpha * predicted;
+      }
+      if (!moved) {
+        damping *= growth;
+        growth *= 2.0;
+        continue;
+      }
+      alpha *= 2.0;  // undo the loop's last halving
+      if (alpha == 1.0) {
+        const double gain = (current - next) / predicted;
+        damping = std::max(damping * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3)), kSmallestDamping);
+      }
+      growth = 2.0;
+      positions = std::move(candidate);
+      current = next;
     }
-    if (!improved) {  // no descent left at any damping: at a minimum to working precision
-      report.converged = true;
-      break;
-    }
-    const double decrease = current - next;
-    positions = candidate;
-    current = next;
+    if (!moved) break;  // no descent at any damping: stuck, not converged
     energy.linearize(positions, residuals, &gradients);
-    if (decrease <= tolerance * current || current <= 1e-28 || step_size <= negligible_step) {
-      report.converged = true;
-      break;
-    }
   }
+  report.converged = current <= kNegligibleEnergy;
   report.energy = current;
   return report;
 }

@@ -1,5 +1,7 @@
 #pragma once
-// Levenberg-Marquardt minimisation of the discrete-shell energy, the accurate reconstruction mode.
+// Levenberg-Marquardt minimisation of the discrete-shell energy, the accurate reconstruction mode:
+// one factorisation per iteration as a rule, the step shortened by backtracking where the model
+// fails rather than refactored with more damping.
 // J^T J is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern depends on
 // connectivity only and is analysed once (block Cholesky). Internal.
 
@@ -21,8 +23,9 @@ struct ShellSolveReport {
 class ShellSolver {
  public:
   explicit ShellSolver(const MeshTopology& topology);
-  // Improves `positions` (#V x 3) in place until an iteration lowers the energy by less than
-  // `tolerance` times itself or `max_iterations` have run; factors on `threads` threads (1 or 2).
+  // Improves `positions` (#V x 3) in place until the linear model of the residuals promises a
+  // decrease below `tolerance` times the energy (converged: the gradient test) or `max_iterations`
+  // have run; factors on `threads` threads (1 or 2).
   ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
                             int threads);
 

@@ -1,0 +1,113 @@
+// Accurate mode against an independent route to the shell energy's minimum: on blends that no mesh
+// realises, the solver must reach its convergence test and end where a plain dense Gauss-Newton
+// iteration, run until its steps stop changing the shape, ends.
+
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/mesh_reconstruction.h"
+#include "shape_manifold/rigid_alignment.h"
+#include "shape_manifold/shell_energy.h"
+#include "test_support.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// A second pose that no isometry of the first reaches: stretched along x, bent along y, flattened.
+Points stretched_and_bent(const Points& pose) {
+  Points out = pose;
+  for (Eigen::Index v = 0; v < out.rows(); ++v) {
+    out(v, 0) *= 1.4;
+    out(v, 1) += 0.3 * std::sin(2.0 * pose(v, 0));
+    out(v, 2) *= 0.7;
+  }
+  return out;
+}
+
+// Dense Gauss-Newton on E = |r|^2 with step halving, from `start`, until a step moves no vertex by
+// more than 1e-12 of the diagonal: an independent route (dense LDLT, no damping schedule, no
+// convergence test on the energy) to the minimum the accurate mode should find. The tiny ridge only
+// fixes the rigid motions, on which E does not depend.
+Points dense_gauss_newton(const MeshTopology& topology, const ShellEnergy& energy, Points positions) {
+  const int n = 3 * topology.vertex_count();
+  const double diagonal = bounding_box_diagonal(positions);
+  Eigen::VectorXd residuals;
+  std::vector<ResidualGradient> gradients;
+  for (int iteration = 0; iteration < 500; ++iteration) {
+    energy.linearize(positions, residuals, &gradients);
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(residuals.size(), n);
+    for (std::size_t k = 0; k < gradients.size(); ++k) {
+      for (int i = 0; i < gradients[k].count; ++i) {
+        jacobian.block<1, 3>(static_cast<Eigen::Index>(k), 3 * gradients[k].vertices[i]) += gradients[k].gradient[i].transpose();
+      }
+    }
+    Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+    normal.diagonal() += 1e-12 * normal.diagonal().cwiseMax(1.0);
+    const Eigen::VectorXd step = normal.ldlt().solve(-jacobian.transpose() * residuals);
+    const double current = residuals.squaredNorm();
+    double alpha = 1.0;
+    Points candidate;
+    for (; alpha > 1e-6; alpha *= 0.5) {
+      candidate = positions + alpha * Eigen::Map<const Points>(step.data(), topology.vertex_count(), 3);
+      if (energy.value(candidate) < current) break;
+    }
+    if (!(alpha > 1e-6)) break;  // no lower energy along the step: at the minimum to rounding
+    positions = candidate;
+    if (alpha * step.cwiseAbs().maxCoeff() <= 1e-12 * diagonal) break;
+  }
+  return positions;
+}
+
+struct AccurateCase {
+  std::string name;
+  TestMesh mesh;
+};
+
+void PrintTo(const AccurateCase& c, std::ostream* out) { *out << c.name; }
+
+std::vector<AccurateCase> accurate_cases() {
+  std::vector<AccurateCase> cases;
+  for (const MeshFamily& family : mesh_families()) {
+    if (family.name == "closed" || family.name == "boundary" || family.name == "two_pieces") {
+      cases.push_back({family.name, family.mesh});
+    }
+  }
+  return cases;
+}
+
+class AccurateModeTest : public ::testing::TestWithParam<AccurateCase> {};
+
+TEST_P(AccurateModeTest, ThreeFrameBlendsConvergeToTheMinimumADenseGaussNewtonFinds) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  const Points a = mesh.positions, b = stretched_and_bent(a);
+  const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
+  ReconstructionOptions options;
+  options.mode = ReconstructionMode::Accurate;
+  Reconstructor accurate(topology, options), fast(topology);
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Eigen::VectorXd features = ((1.0 - t) * keys.row(0) + t * keys.row(1)).transpose();
+    const Points reference = (1.0 - t) * a + t * b;
+    const ReconstructionResult result = accurate.reconstruct(features, reference, false);
+    const ShellEnergy energy(topology, features);
+    const Points start = fast.reconstruct(features, reference, false).positions;
+    Points minimum = dense_gauss_newton(topology, energy, start);
+    align_pieces(topology, minimum, reference, Eigen::VectorXd());  // each piece placed as the reconstruction places it
+    const double minimum_energy = energy.value(minimum), diagonal = bounding_box_diagonal(minimum);
+    ASSERT_GT(minimum_energy, 1e-8) << "the blend must not be realisable, or there is nothing to find";
+    EXPECT_TRUE(result.report.converged) << "t = " << t;
+    EXPECT_LT(result.report.shell_iterations, options.max_shell_iterations) << "t = " << t;
+    EXPECT_NEAR(result.report.energy, minimum_energy, 1e-8 * minimum_energy) << "t = " << t;
+    EXPECT_LE(max_vertex_distance(result.positions, minimum), 1e-6 * diagonal) << "t = " << t;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, AccurateModeTest, ::testing::ValuesIn(accurate_cases()), param_name<AccurateCase>);
+
+}  // namespace
+}  // namespace shape_manifold::test
