@@ -15,12 +15,15 @@
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/rigid_alignment.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -68,6 +71,19 @@ double peak_memory_megabytes() {
     if (line.rfind("VmHWM:", 0) == 0) return std::atof(line.c_str() + 6) / 1024.0;
   }
   return 0.0;
+}
+
+// Height over longest side of the thinnest triangle: how close a result comes to a flat triangle,
+// where the dihedral angles of its edges jump by pi.
+double thinnest_triangle(const MeshTopology& topology, const Points& positions) {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    const Eigen::Vector3d a = positions.row(topology.triangles()(t, 0)), b = positions.row(topology.triangles()(t, 1)),
+                          c = positions.row(topology.triangles()(t, 2));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    if (longest > 0.0) thinnest = std::min(thinnest, (b - a).cross(c - a).norm() / (longest * longest));
+  }
+  return thinnest;
 }
 
 Eigen::Map<const Points> pose(const RowMatrix& poses, Eigen::Index j, int vertex_count) {
@@ -142,8 +158,10 @@ int main(int argc, char** argv) try {
       iterations = std::max(iterations, result.report.shell_iterations);
       unconverged += result.report.converged ? 0 : 1;
       distances.push_back(max_distance_after_alignment(fast_frames[f], result.positions) / diagonal);
-      std::printf("  frame %2d: shell energy fast %.4g, accurate %.4g; fast-accurate max vertex distance / diagonal %.3g\n",
-                  f, energies_fast[f], result.report.energy, distances.back());
+      std::printf("  frame %2d: shell energy fast %.4g, accurate %.4g; fast-accurate max vertex distance / diagonal %.3g; "
+                  "thinnest triangle (height / longest side) fast %.2g, accurate %.2g\n",
+                  f, energies_fast[f], result.report.energy, distances.back(), thinnest_triangle(topology, fast_frames[f]),
+                  thinnest_triangle(topology, result.positions));
     }
     std::printf("  accurate, frame by frame: median %.0f ms per frame, <= %d Levenberg-Marquardt iterations, %d of %d not converged\n",
                 median(accurate_times), iterations, unconverged, args.accurate_frames);
