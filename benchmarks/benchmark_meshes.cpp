@@ -21,6 +21,7 @@ PoseSet read_pose_set(const std::string& name, const std::string& folder) {
   if (files.empty()) throw std::invalid_argument(folder + ": no pose files");
   PoseSet set;
   set.name = name;
+  set.files = files;
   for (std::size_t j = 0; j < files.size(); ++j) {
     PolygonMesh mesh = read_mesh(files[j]);
     if (j == 0) {

@@ -12,6 +12,7 @@ namespace shape_manifold::benchmarks {
 
 struct PoseSet {
   std::string name;
+  std::vector<std::string> files;  // the pose files, in the order of the rows of poses (empty once refined)
   std::vector<int> corner_vertices, polygon_sizes;
   RowMatrix poses;  // n x 3#V
   int vertex_count() const { return static_cast<int>(poses.cols() / 3); }

@@ -1,0 +1,193 @@
+// Evenness and edge lengths of fast-mode two-pose sweeps over every consecutive pair of a pose set.
+//
+//   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps]
+//
+// Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order.
+// Their features are taken together (pose_features: angles unwrapped across the whole set, as a
+// manifold or a piecewise blend of the set uses them). For every consecutive pair (i, i + 1), or the
+// pairs --pairs names, N frames (default 65) of t in [0, 1] blend the pair's features linearly and are
+// reconstructed in fast mode, each placed on the vertex-space blend (1 - t) X_i + t X_{i+1}.
+// Printed per pair:
+//   ratio   the largest per-frame step over the median step, where the step of frame k is the largest
+//           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
+//           1 means even motion, a pop shows as a large ratio
+//   at t    where the largest step starts, and the vertex that moves most there
+//   shape   the same ratio for the change of shape alone: the step of frame k is then the largest
+//           vertex distance between frames k and k + 1 after the best rigid fit of one onto the other,
+//           which leaves out the rigid placement on the vertex blend (the fit of a body that turns by
+//           a large angle onto a vertex blend turns fastest halfway)
+//   lendev  the mean over frames and edges of |l - l_lin| / l_lin, l_lin the linear blend of the two
+//           poses' lengths: for our frames and for the vertex-space blend (Blender's linear blend)
+// and per set the worst ratio and the mean of each lendev over its pairs. --steps also prints every
+// pair's steps over the median step, frame by frame.
+
+#include "benchmark_meshes.h"
+
+#include "shape_manifold/mesh_reconstruction.h"
+#include "shape_manifold/rigid_alignment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace shape_manifold;
+
+namespace {
+
+struct Arguments {
+  std::vector<std::string> folders;
+  int frames = 65;
+  std::vector<std::pair<int, int>> pairs;  // empty: every consecutive pair
+  bool steps = false;                       // print the steps of every sweep
+};
+
+std::vector<std::pair<int, int>> parse_pairs(const std::string& text) {
+  std::vector<std::pair<int, int>> pairs;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const std::size_t dash = item.find('-');
+    if (dash == std::string::npos) throw std::invalid_argument("--pairs wants I-J[,I-J...], got " + text);
+    pairs.emplace_back(std::atoi(item.substr(0, dash).c_str()), std::atoi(item.substr(dash + 1).c_str()));
+    start = end + 1;
+  }
+  return pairs;
+}
+
+Arguments parse(int argc, char** argv) {
+  Arguments args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    auto value = [&]() {
+      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
+      return std::string(argv[++i]);
+    };
+    if (flag == "--frames") args.frames = std::max(3, std::atoi(value().c_str()));
+    else if (flag == "--pairs") args.pairs = parse_pairs(value());
+    else if (flag == "--steps") args.steps = true;
+    else args.folders.push_back(flag);
+  }
+  if (args.folders.empty()) throw std::invalid_argument("usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps]");
+  return args;
+}
+
+std::string folder_name(std::string folder) {
+  while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
+  return folder.substr(folder.find_last_of('/') + 1);
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
+// Mean over edges of |l - l_lin| / l_lin for positions x.
+double mean_length_deviation(const MeshTopology& topology, const Points& x, const Eigen::VectorXd& linear) {
+  const auto& edges = topology.edges();
+  double sum = 0.0;
+  for (int e = 0; e < topology.edge_count(); ++e) {
+    const double l = (x.row(edges(e, 1)) - x.row(edges(e, 0))).norm();
+    sum += std::abs(l - linear[e]) / linear[e];
+  }
+  return sum / topology.edge_count();
+}
+
+struct PairFigures {
+  double ratio = 0.0, shape_ratio = 0.0;
+  double t_at_largest = 0.0;
+  int vertex_at_largest = -1;
+  double lendev_ours = 0.0, lendev_linear = 0.0;
+  std::vector<double> steps;  // over the median step
+};
+
+PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, const RowMatrix& features,
+                  const RowMatrix& poses, int i, int j, int frames) {
+  const int V = topology.vertex_count(), E = topology.edge_count();
+  const Eigen::Map<const Points> a(poses.row(i).data(), V, 3), b(poses.row(j).data(), V, 3);
+  PairFigures figures;
+  Points previous;
+  std::vector<double> steps, shape_steps;
+  double largest = -1.0;
+  for (int f = 0; f < frames; ++f) {
+    const double t = static_cast<double>(f) / (frames - 1);
+    const Eigen::VectorXd blend = ((1 - t) * features.row(i) + t * features.row(j)).transpose();
+    const Points reference = (1 - t) * a + t * b;
+    Points x = reconstructor.reconstruct(blend, reference).positions;
+    const Eigen::VectorXd linear = blend.tail(E);
+    figures.lendev_ours += mean_length_deviation(topology, x, linear) / frames;
+    figures.lendev_linear += mean_length_deviation(topology, reference, linear) / frames;
+    if (f > 0) {
+      Eigen::Index vertex = 0;
+      steps.push_back((x - previous).rowwise().norm().maxCoeff(&vertex));
+      shape_steps.push_back(max_distance_after_alignment(x, previous));
+      if (steps.back() > largest) {
+        largest = steps.back();
+        figures.t_at_largest = static_cast<double>(f - 1) / (frames - 1);
+        figures.vertex_at_largest = static_cast<int>(vertex);
+      }
+    }
+    previous = std::move(x);
+  }
+  const double typical = median(steps), typical_shape = median(shape_steps);
+  figures.ratio = typical > 0.0 ? largest / typical : 1.0;
+  const double largest_shape = *std::max_element(shape_steps.begin(), shape_steps.end());
+  figures.shape_ratio = typical_shape > 0.0 ? largest_shape / typical_shape : 1.0;
+  for (double step : steps) figures.steps.push_back(typical > 0.0 ? step / typical : 1.0);
+  return figures;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
+  const Arguments args = parse(argc, argv);
+  std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
+  std::printf("%-14s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
+              "lendev us", "lendev lin", "ms/frame");
+  for (const std::string& folder : args.folders) {
+    const std::string name = folder_name(folder);
+    const benchmarks::PoseSet set = benchmarks::read_pose_set(name, folder);
+    const MeshTopology topology = MeshTopology::from_polygons(set.vertex_count(), set.corner_vertices, set.polygon_sizes);
+    const RowMatrix features = pose_features(topology, set.poses);
+    const int n = static_cast<int>(set.poses.rows());
+    std::vector<std::pair<int, int>> pairs = args.pairs;
+    if (pairs.empty()) {
+      for (int i = 0; i + 1 < n; ++i) pairs.emplace_back(i, i + 1);
+    }
+    Reconstructor reconstructor(topology);
+    double worst = 0.0, worst_shape = 0.0, ours = 0.0, linear = 0.0;
+    for (const auto& [i, j] : pairs) {
+      if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
+      const auto start = std::chrono::steady_clock::now();
+      const PairFigures figures = sweep(topology, reconstructor, features, set.poses, i, j, args.frames);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / args.frames;
+      const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
+                               set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
+                               set.files[j].substr(set.files[j].find_last_of('/') + 1) + ")";
+      std::printf("%-14s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f\n", name.c_str(), pair.c_str(), figures.ratio,
+                  figures.t_at_largest, figures.vertex_at_largest, figures.shape_ratio, 100 * figures.lendev_ours,
+                  100 * figures.lendev_linear, ms);
+      if (args.steps) {
+        std::printf("  steps / median:");
+        for (double step : figures.steps) std::printf(" %.2f", step);
+        std::printf("\n");
+      }
+      worst = std::max(worst, figures.ratio);
+      worst_shape = std::max(worst_shape, figures.shape_ratio);
+      ours += figures.lendev_ours / pairs.size();
+      linear += figures.lendev_linear / pairs.size();
+    }
+    std::printf("%-14s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%   (worst ratios, mean lendev over %zu pairs)\n",
+                name.c_str(), "ALL", worst, "", "", worst_shape, 100 * ours, 100 * linear, pairs.size());
+  }
+  return 0;
+} catch (const std::exception& error) {
+  std::fprintf(stderr, "sweep_benchmark: %s\n", error.what());
+  return 1;
+}
