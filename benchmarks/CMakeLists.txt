@@ -33,3 +33,10 @@ if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
 else()
   message(STATUS "CHOLMOD not found (Debian: libsuitesparse-dev): solver_comparison_benchmark is not built")
 endif()
+
+add_executable(sweep_benchmark
+  sweep_benchmark.cpp
+  benchmark_meshes.cpp
+)
+target_include_directories(sweep_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sweep_benchmark PRIVATE shape_manifold_core)
