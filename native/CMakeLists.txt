@@ -27,6 +27,7 @@ shape_manifold_library(shape_manifold_core
     src/core/rigid_alignment.cpp
     src/core/shell_energy.cpp
     src/core/local_triangles.cpp
+    src/core/reference_frames.cpp
     src/core/mesh_reconstruction.cpp
     src/solvers/shell_solver.cpp
     src/solvers/fill_reducing_order.cpp

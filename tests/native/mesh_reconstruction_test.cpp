@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -116,6 +117,37 @@ INSTANTIATE_TEST_SUITE_P(SharedSets, DatasetRoundTripTest,
                            for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return name;
                          });
+
+// ---------------------------------------------------------------------------------------------------
+// Sweeps between two poses move evenly: no frame jumps (pops) where blended features contradict each
+// other. Step k: the largest vertex displacement between frames k and k + 1.
+
+std::vector<double> sweep_steps(const PoseSet& set, int frames) {
+  const MeshTopology topology = set.topology();
+  const RowMatrix features = pose_features(topology, stack_poses(set.poses));
+  Reconstructor reconstructor(topology);
+  std::vector<double> steps;
+  Points previous;
+  for (int f = 0; f < frames; ++f) {
+    const double t = static_cast<double>(f) / (frames - 1);
+    const Blend b = blend(features, set.poses[0], set.poses[1], t);
+    Points x = reconstructor.reconstruct(b.features, b.reference).positions;
+    if (f > 0) steps.push_back((x - previous).rowwise().norm().maxCoeff());
+    previous = std::move(x);
+  }
+  return steps;
+}
+
+// Face poses 1 -> 2 open the mouth: the lips' inner strip unfolds from about +-pi, its blended angles
+// contradict each other, and the chin hangs on that strip alone. The frames there follow the vertex
+// blend instead, so the chin turns with it and no frame jumps (issue 13's bound: 2 x the median step).
+TEST(Reconstruction, FaceSweepOpeningTheMouthMovesEvenly) {
+  SKIP_WITHOUT_DATASET("face-poses");
+  std::vector<double> steps = sweep_steps(load_pose_set("face-poses", 2), 17);
+  const double largest = *std::max_element(steps.begin(), steps.end());
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  EXPECT_LE(largest, 2.0 * steps[steps.size() / 2]);
+}
 
 // ---------------------------------------------------------------------------------------------------
 // Placement on the reference.

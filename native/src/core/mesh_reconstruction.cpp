@@ -2,6 +2,7 @@
 
 #include "solvers/frame_solver.h"
 #include "core/local_triangles.h"
+#include "core/reference_frames.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "shape_manifold/shell_energy.h"
 #include "solvers/shell_solver.h"
@@ -219,7 +220,9 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
   report.repaired_triangles = local.repaired_count;
   detail::Frames& frames = workspace_->frames;
   const int threads = options_.threads > 0 ? options_.threads : std::thread::hardware_concurrency() >= 2 ? 2 : 1;
-  system.frames.solve(local, features.head(E), frames, workspace_->frame_workspace, threads);
+  const detail::ReferenceFrames placed =
+      detail::reference_frames(topology, local, reference, features.tail(E), options_.placement_weights);
+  system.frames.solve(local, features.head(E), placed.maps, placed.trust, frames, workspace_->frame_workspace, threads);
   detail::orient_components(system, local, reference, frames);
   result.positions = detail::poisson_positions(system, local, frames);
 

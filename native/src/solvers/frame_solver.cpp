@@ -89,6 +89,30 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
 }
 
+namespace {
+
+// Singular value ratio s_3 / s_1 below which a solved block counts as collapsing (soft_rotation).
+constexpr double kCollapsed = 0.25;
+
+// The rotation part of m where m is clearly one, fading to m itself along directions in which m
+// collapses: A diag(h(s_i / s_1)) B^T from the SVD m = A diag(s) B^T, the sign of the last column
+// chosen as for the nearest rotation, h(r) = min(1, r / r0). Continuous in m (the sign flip happens
+// where s_3 = 0, where h is 0), and the nearest rotation wherever s_3 >= r0 s_1.
+Eigen::Matrix3d soft_rotation(const Eigen::Matrix3d& m, double r0) {
+  // s_3 >= 2 det / |m|^2 and s_1 <= |m|: a cheap test that s_3 >= r0 s_1, true near every rotation.
+  const double norm = m.norm(), det = m.determinant();
+  if (norm > 0.0 && 2.0 * det >= r0 * norm * norm * norm) return nearest_rotation(m);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
+  if (!(s[0] > 0.0)) return Eigen::Matrix3d::Zero();
+  if (s[2] >= r0 * s[0]) return nearest_rotation(m);
+  const double sign = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Vector3d h(std::min(1.0, s[0] / (r0 * s[0])), std::min(1.0, s[1] / (r0 * s[0])), sign * std::min(1.0, s[2] / (r0 * s[0])));
+  return svd.matrixU() * h.asDiagonal() * svd.matrixV().transpose();
+}
+
+}  // namespace
+
 FrameSolver::FrameSolver(const MeshTopology& topology) {
   const int T = topology.triangle_count();
   edges_ = topology.interior_edges();
@@ -192,6 +216,12 @@ void FrameSolver::build_vertex_rings(const MeshTopology& topology) {
     ring_steps_.insert(ring_steps_.end(), steps.begin(), steps.end());
     ring_offsets_.push_back(static_cast<int>(ring_steps_.size()));
   }
+  std::vector<int> ring_of_vertex(topology.vertex_count(), -1);
+  for (std::size_t r = 0; r < ring_vertex_.size(); ++r) ring_of_vertex[ring_vertex_[r]] = static_cast<int>(r);
+  triangle_rings_.resize(topology.triangle_count());
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) triangle_rings_[t][k] = ring_of_vertex[triangles(t, k)];
+  }
 }
 
 void FrameSolver::transitions(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
@@ -214,11 +244,10 @@ void FrameSolver::transitions(const LocalTriangles& local, const Eigen::Ref<cons
   }
 }
 
-Eigen::VectorXd FrameSolver::consistency_weights(const std::vector<Eigen::Matrix3d>& transition) const {
+Eigen::VectorXd FrameSolver::ring_holonomy(const std::vector<Eigen::Matrix3d>& transition) const {
   // Holonomy of each closed ring: the rotation picked up by carrying a frame once around the vertex;
   // the identity for features that a mesh realises.
-  constexpr double kTolerated = 0.1;  // radians of holonomy at which an edge's weight halves
-  std::vector<double> holonomy(ring_vertex_.size());
+  Eigen::VectorXd holonomy(ring_vertex_.size());
   for (std::size_t r = 0; r < ring_vertex_.size(); ++r) {
     Eigen::Matrix3d carried = Eigen::Matrix3d::Identity();
     for (int s = ring_offsets_[r]; s < ring_offsets_[r + 1]; ++s) {
@@ -228,6 +257,11 @@ Eigen::VectorXd FrameSolver::consistency_weights(const std::vector<Eigen::Matrix
     }
     holonomy[r] = std::acos(std::clamp(0.5 * (carried.trace() - 1.0), -1.0, 1.0));
   }
+  return holonomy;
+}
+
+Eigen::VectorXd FrameSolver::consistency_weights(const Eigen::VectorXd& holonomy) const {
+  constexpr double kTolerated = 0.1;  // radians of holonomy at which an edge's weight halves
   Eigen::VectorXd weights(edges_.size());
   for (std::size_t i = 0; i < edges_.size(); ++i) {
     double worst = 0.0;
@@ -239,13 +273,36 @@ Eigen::VectorXd FrameSolver::consistency_weights(const std::vector<Eigen::Matrix
   return weights;
 }
 
+Eigen::VectorXd FrameSolver::prior_weights(const Eigen::VectorXd& holonomy, const Eigen::VectorXd& trust) const {
+  // Rises from kBase towards kPinned with the worst holonomy at the triangle's corners, at the same
+  // scale as the edges' weights fall: where a vertex's transitions do not close up, its triangles
+  // follow the reference rather than edges that contradict each other.
+  constexpr double kTolerated = 0.1;  // radians of holonomy at which the weight is halfway up
+  constexpr double kBase = 1e-6;      // everywhere: sets the turn of parts that no trusted edge holds
+  constexpr double kPinned = 1.0;     // as strong as one consistent edge
+  Eigen::VectorXd weights(triangle_rings_.size());
+  for (std::size_t t = 0; t < triangle_rings_.size(); ++t) {
+    double worst = 0.0;
+    for (int ring : triangle_rings_[t]) {
+      if (ring >= 0) worst = std::max(worst, holonomy[ring]);
+    }
+    const double q = (worst / kTolerated) * (worst / kTolerated);
+    weights[t] = trust[t] * (kBase + kPinned * q / (1.0 + q));
+  }
+  return weights;
+}
+
 BlockCholesky::Rhs FrameSolver::assemble(const std::vector<Eigen::Matrix3d>& transition, const Eigen::VectorXd& weights,
-                                         BlockCholesky& matrix) const {
-  // Unknowns Y_f = R_f^T; each edge asks Y_b = T^T Y_a. Normal equations: diagonal blocks sum w I,
-  // the block (b, a) is -w T^T; anchors (Y = I) move to the right-hand side.
+                                         const Frames& reference, const Eigen::VectorXd& prior, BlockCholesky& matrix,
+                                         BlockCholesky::Rhs& pinned) const {
+  // Unknowns Y_f = R_f^T; each edge asks Y_b = T^T Y_a, each triangle Y_f = (Q P_f)^T. Normal
+  // equations: diagonal blocks sum w I + lambda I, the block (b, a) is -w T^T; anchors (Y = I) move to
+  // the right-hand side, and the prior's right-hand side lambda P_f^T is returned apart (`pinned`),
+  // to be turned by Q^T after the solve.
   matrix.clear();
   std::vector<Eigen::Matrix3d>& blocks = matrix.values();
   BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(3 * unknowns_, 3);
+  pinned = BlockCholesky::Rhs::Zero(3 * unknowns_, 3);
   for (std::size_t i = 0; i < first_.size(); ++i) {
     const int a = reduced_[first_[i]], b = reduced_[second_[i]];
     const double w = weights[i];
@@ -261,21 +318,57 @@ BlockCholesky::Rhs FrameSolver::assemble(const std::vector<Eigen::Matrix3d>& tra
       rhs.middleRows<3>(3 * a) += w * transition[i];
     }
   }
+  for (std::size_t t = 0; t < reference.size(); ++t) {
+    const int u = reduced_[t];
+    if (u < 0) continue;
+    blocks[matrix.pattern().diagonal_slot[u]].diagonal().array() += prior[t];
+    pinned.middleRows<3>(3 * u) = prior[t] * reference[t].transpose();
+  }
   return rhs;
 }
 
-void FrameSolver::solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
-                        FrameWorkspace& workspace, int threads) const {
+void FrameSolver::solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, const Frames& reference,
+                        const Eigen::VectorXd& trust, Frames& frames, FrameWorkspace& workspace, int threads) const {
   frames.assign(reduced_.size(), Eigen::Matrix3d::Identity());
   if (unknowns_ == 0) return;
   std::vector<Eigen::Matrix3d> transition;
   transitions(local, angles, transition);
   if (!workspace.connection) workspace.connection = std::make_unique<BlockCholesky>(connection_);
-  const BlockCholesky::Rhs rhs = assemble(transition, consistency_weights(transition), *workspace.connection);
+  const Eigen::VectorXd holonomy = ring_holonomy(transition);
+  const Eigen::VectorXd prior = prior_weights(holonomy, trust);
+  const Eigen::VectorXd weights = consistency_weights(holonomy);
+  BlockCholesky::Rhs pinned;
+  const BlockCholesky::Rhs rhs = assemble(transition, weights, reference, prior, *workspace.connection, pinned);
   if (!workspace.connection->factorize(threads)) throw std::runtime_error("frame solve: connection Laplacian is not positive definite");
-  const BlockCholesky::Rhs y = workspace.connection->solve(rhs);
+  const BlockCholesky::Rhs y0 = workspace.connection->solve(rhs);
+  BlockCholesky::Rhs y = y0;
+  if (prior.maxCoeff() > 0.0) {
+    // The reference lives in its own space, the anchors' frames in theirs: Y = Y0 + Z Q^T for the turn
+    // Q between them. Over rotations Q the relaxed energy is const + 2 tr(K Q^T) (the terms quadratic
+    // in Q do not depend on it, as Q^T Q = I), least at Q = nearest_rotation(-K); K sums u^T v over the
+    // residuals u + v Q^T of every equation.
+    const BlockCholesky::Rhs z = workspace.connection->solve(pinned);
+    auto y0_of = [&](int t) -> Eigen::Matrix3d { return reduced_[t] < 0 ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(y0.middleRows<3>(3 * reduced_[t])); };
+    auto z_of = [&](int t) -> Eigen::Matrix3d { return reduced_[t] < 0 ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(z.middleRows<3>(3 * reduced_[t])); };
+    std::vector<Eigen::Matrix3d> k(anchors_.size(), Eigen::Matrix3d::Zero());  // one turn per dual component
+    for (std::size_t i = 0; i < first_.size(); ++i) {
+      const Eigen::Matrix3d tt = transition[i].transpose();
+      const Eigen::Matrix3d u = y0_of(second_[i]) - tt * y0_of(first_[i]);
+      const Eigen::Matrix3d v = z_of(second_[i]) - tt * z_of(first_[i]);
+      k[component_[first_[i]]] += weights[i] * u.transpose() * v;
+    }
+    for (std::size_t t = 0; t < frames.size(); ++t) {
+      if (prior[t] == 0.0 || reduced_[t] < 0) continue;
+      k[component_[t]] += prior[t] * y0_of(t).transpose() * (z_of(t) - reference[t].transpose());
+    }
+    std::vector<Eigen::Matrix3d> turns(k.size());
+    for (std::size_t c = 0; c < k.size(); ++c) turns[c] = nearest_rotation(-k[c]);
+    for (std::size_t t = 0; t < frames.size(); ++t) {
+      if (reduced_[t] >= 0) y.middleRows<3>(3 * reduced_[t]) += z.middleRows<3>(3 * reduced_[t]) * turns[component_[t]].transpose();
+    }
+  }
   for (std::size_t t = 0; t < frames.size(); ++t) {
-    if (reduced_[t] >= 0) frames[t] = nearest_rotation(y.middleRows<3>(3 * reduced_[t]).transpose());
+    if (reduced_[t] >= 0) frames[t] = soft_rotation(y.middleRows<3>(3 * reduced_[t]).transpose(), kCollapsed);
   }
 }
 

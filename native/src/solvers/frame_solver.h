@@ -36,12 +36,16 @@ class FrameSolver {
 
   // Frames that best satisfy R_g = R_f T_fg over the interior edges, each anchor's frame fixed to the
   // identity, weighted by w_e, which falls where the transitions around an end vertex of the edge do
-  // not close up (blended features that no mesh realises), so that such spots do not bend the rest:
-  // the relaxed linear least squares over 3 x 3 matrices (one sparse factorisation, its pattern
-  // analysed once, factored on `threads` threads: 1 or 2), projected onto the rotations. Exact when
-  // the features are integrable.
-  void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
-             FrameWorkspace& workspace, int threads) const;
+  // not close up (blended features that no mesh realises), so that such spots do not bend the rest;
+  // and, triangle by triangle, R_f = Q P_f towards the reference's map P_f (reference_frames.h) with a
+  // weight that rises where w falls (times the map's trust), Q the best turn of the reference into the
+  // anchor's space, one per dual component. The relaxed linear least squares over 3 x 3 matrices (one
+  // sparse factorisation, its pattern analysed once, factored on `threads` threads: 1 or 2), each
+  // solved block then taken to its rotation, continuously (a collapsing block fades instead of
+  // flipping). Exact when the features are integrable and the reference is a rigid motion of that mesh
+  // per component (or not trusted).
+  void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, const Frames& reference,
+             const Eigen::VectorXd& trust, Frames& frames, FrameWorkspace& workspace, int threads) const;
 
   // Dual component of each triangle; triangles joined by interior edges share one.
   const std::vector<int>& triangle_component() const { return component_; }
@@ -50,11 +54,14 @@ class FrameSolver {
  private:
   void build_connection_pattern();
   BlockCholesky::Rhs assemble(const std::vector<Eigen::Matrix3d>& transition, const Eigen::VectorXd& weights,
-                              BlockCholesky& matrix) const;
+                              const Frames& reference, const Eigen::VectorXd& prior, BlockCholesky& matrix,
+                              BlockCholesky::Rhs& pinned) const;
+  Eigen::VectorXd ring_holonomy(const std::vector<Eigen::Matrix3d>& transition) const;  // radians, per ring
   void build_vertex_rings(const MeshTopology& topology);
   void transitions(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
                    std::vector<Eigen::Matrix3d>& out) const;
-  Eigen::VectorXd consistency_weights(const std::vector<Eigen::Matrix3d>& transition) const;
+  Eigen::VectorXd consistency_weights(const Eigen::VectorXd& holonomy) const;  // per interior edge
+  Eigen::VectorXd prior_weights(const Eigen::VectorXd& holonomy, const Eigen::VectorXd& trust) const;  // per triangle
 
   std::vector<int> edges_;            // interior edges
   std::vector<int> first_, second_;   // their triangles (forwards, backwards)
@@ -69,6 +76,7 @@ class FrameSolver {
   // signed steps 2 i + (0 if crossing first -> second, 1 if backwards).
   std::vector<int> ring_offsets_, ring_steps_, ring_vertex_;
   std::vector<std::array<int, 2>> edge_rings_;  // per interior edge: ring index of each end vertex or -1
+  std::vector<std::array<int, 3>> triangle_rings_;  // per triangle: ring index of each corner or -1
 };
 
 }  // namespace shape_manifold::detail
