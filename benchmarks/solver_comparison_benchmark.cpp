@@ -27,6 +27,7 @@
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/shell_energy.h"
 #include "solvers/block_cholesky.h"
+#include "core/reference_frames.h"
 #include "solvers/frame_solver.h"
 #include "solvers/shell_solver.h"
 
@@ -258,7 +259,9 @@ void benchmark_set(const SetArgument& argument, Eigen::Index simplicial_rows) {
   const detail::FrameSolver frames(topology);
   const detail::LocalTriangles local = detail::build_local_triangles(topology, features.tail(E), options.min_relative_height);
   detail::FrameWorkspace workspace;
-  const Rhs frame_rhs = frames.connection_system(local, features.head(E), workspace);
+  const detail::ReferenceFrames placed =
+      detail::reference_frames(topology, local, reference, features.tail(E), Eigen::VectorXd());
+  const Rhs frame_rhs = frames.connection_system(local, features.head(E), placed.maps, placed.trust, workspace);
   compare(name, "frame solve", *workspace.connection, frame_rhs, simplicial_rows);
 
   // The accurate mode starts from the fast mode's result; its first damping is 1e-6.

@@ -1,3 +1,4 @@
+#include "core/reference_frames.h"
 #include "solvers/frame_solver.h"
 #include "solvers/shell_solver.h"
 
@@ -49,7 +50,10 @@ TEST(SolverSystems, FrameSystemSolvesLikeEigensFactorisation) {
     const detail::FrameSolver solver(topology);
     const detail::LocalTriangles local = detail::build_local_triangles(topology, features.tail(E), 1e-4);
     detail::FrameWorkspace workspace;
-    const detail::BlockCholesky::Rhs rhs = solver.connection_system(local, features.head(E), workspace);
+    const detail::ReferenceFrames placed =
+        detail::reference_frames(topology, local, mesh.positions, features.tail(E), Eigen::VectorXd());
+    const detail::BlockCholesky::Rhs rhs =
+        solver.connection_system(local, features.head(E), placed.maps, placed.trust, workspace);
     expect_same_solution(*workspace.connection, rhs, name);
   }
 }

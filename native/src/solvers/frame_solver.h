@@ -36,16 +36,22 @@ class FrameSolver {
 
   // Frames that best satisfy R_g = R_f T_fg over the interior edges, each anchor's frame fixed to the
   // identity, weighted by w_e, which falls where the transitions around an end vertex of the edge do
-  // not close up (blended features that no mesh realises), so that such spots do not bend the rest:
-  // the relaxed linear least squares over 3 x 3 matrices (one sparse factorisation, its pattern
-  // analysed once, factored on `threads` threads: 1 or 2), projected onto the rotations. Exact when
-  // the features are integrable.
-  void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, Frames& frames,
-             FrameWorkspace& workspace, int threads) const;
-  // The linear system that solve() factors and solves for these features: the weighted connection
-  // Laplacian over the non-anchor triangles, assembled into workspace.connection (not factored), and
-  // its right-hand side (3 columns), so that tests and benchmarks can give other solvers the same system.
+  // not close up (blended features that no mesh realises), so that such spots do not bend the rest;
+  // and, triangle by triangle, R_f = Q P_f towards the reference's map P_f (reference_frames.h) with a
+  // weight that rises where w falls (times the map's trust), Q the best turn of the reference into the
+  // anchor's space, one per dual component. The relaxed linear least squares over 3 x 3 matrices (one
+  // sparse factorisation, its pattern analysed once, factored on `threads` threads: 1 or 2), each
+  // solved block then taken to its rotation, continuously (a collapsing block fades instead of
+  // flipping). Exact when the features are integrable and the reference is a rigid motion of that mesh
+  // per component (or not trusted).
+  void solve(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, const Frames& reference,
+             const Eigen::VectorXd& trust, Frames& frames, FrameWorkspace& workspace, int threads) const;
+  // The linear system that solve() factors and solves for these features and reference maps: the
+  // weighted connection Laplacian with the prior over the non-anchor triangles, assembled into
+  // workspace.connection (not factored), and the anchors' right-hand side (3 columns), so that tests and
+  // benchmarks can give other solvers the same system.
   BlockCholesky::Rhs connection_system(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
+                                       const Frames& reference, const Eigen::VectorXd& trust,
                                        FrameWorkspace& workspace) const;
 
   // Dual component of each triangle; triangles joined by interior edges share one.
@@ -53,13 +59,25 @@ class FrameSolver {
   int component_count() const { return static_cast<int>(anchors_.size()); }
 
  private:
+  // What solve() assembles: the matrix (into the workspace), the anchors' right-hand side and the prior's
+  // (pinned, to be turned after the solve), and the transitions and weights the turn needs.
+  struct System {
+    std::vector<Eigen::Matrix3d> transition;
+    Eigen::VectorXd weights, prior;  // per interior edge, per triangle
+    BlockCholesky::Rhs rhs, pinned;
+  };
+  System build_system(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles, const Frames& reference,
+                      const Eigen::VectorXd& trust, FrameWorkspace& workspace) const;
   void build_connection_pattern();
   BlockCholesky::Rhs assemble(const std::vector<Eigen::Matrix3d>& transition, const Eigen::VectorXd& weights,
-                              BlockCholesky& matrix) const;
+                              const Frames& reference, const Eigen::VectorXd& prior, BlockCholesky& matrix,
+                              BlockCholesky::Rhs& pinned) const;
+  Eigen::VectorXd ring_holonomy(const std::vector<Eigen::Matrix3d>& transition) const;  // radians, per ring
   void build_vertex_rings(const MeshTopology& topology);
   void transitions(const LocalTriangles& local, const Eigen::Ref<const Eigen::VectorXd>& angles,
                    std::vector<Eigen::Matrix3d>& out) const;
-  Eigen::VectorXd consistency_weights(const std::vector<Eigen::Matrix3d>& transition) const;
+  Eigen::VectorXd consistency_weights(const Eigen::VectorXd& holonomy) const;  // per interior edge
+  Eigen::VectorXd prior_weights(const Eigen::VectorXd& holonomy, const Eigen::VectorXd& trust) const;  // per triangle
 
   std::vector<int> edges_;            // interior edges
   std::vector<int> first_, second_;   // their triangles (forwards, backwards)
@@ -74,6 +92,7 @@ class FrameSolver {
   // signed steps 2 i + (0 if crossing first -> second, 1 if backwards).
   std::vector<int> ring_offsets_, ring_steps_, ring_vertex_;
   std::vector<std::array<int, 2>> edge_rings_;  // per interior edge: ring index of each end vertex or -1
+  std::vector<std::array<int, 3>> triangle_rings_;  // per triangle: ring index of each corner or -1
 };
 
 }  // namespace shape_manifold::detail
