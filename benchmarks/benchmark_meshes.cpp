@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -66,5 +67,12 @@ PoseSet refine_midpoints(const PoseSet& set) {
   }
   return refined;
 }
+
+std::string flag_value(int argc, char** argv, int& i) {
+  if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
+  return argv[++i];
+}
+
+long flag_number(int argc, char** argv, int& i) { return std::atol(flag_value(argc, argv, i).c_str()); }
 
 }  // namespace shape_manifold::benchmarks

@@ -26,4 +26,10 @@ PoseSet read_pose_set(const std::string& name, const std::string& folder);
 // Requires a triangle mesh (polygon sizes all 3).
 PoseSet refine_midpoints(const PoseSet& set);
 
+// The command-line argument after flag argv[i], advancing i to it. Throws std::invalid_argument naming
+// the flag when there is none.
+std::string flag_value(int argc, char** argv, int& i);
+// flag_value() read as a whole number.
+long flag_number(int argc, char** argv, int& i);
+
 }  // namespace shape_manifold::benchmarks

@@ -42,13 +42,9 @@ Arguments parse(int argc, char** argv) {
   Arguments args;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    auto value = [&]() {
-      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-      return std::atoi(argv[++i]);
-    };
-    if (flag == "--refine") args.refine = value();
-    else if (flag == "--frames") args.frames = std::max(2, value());
-    else if (flag == "--accurate-frames") args.accurate_frames = std::max(0, value());
+    if (flag == "--refine") args.refine = static_cast<int>(benchmarks::flag_number(argc, argv, i));
+    else if (flag == "--frames") args.frames = std::max(2, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
+    else if (flag == "--accurate-frames") args.accurate_frames = std::max(0, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
     else args.folder = flag;
   }
   if (args.folder.empty()) throw std::invalid_argument("usage: reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N]");

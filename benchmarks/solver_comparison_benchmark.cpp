@@ -68,14 +68,10 @@ Arguments parse(int argc, char** argv) {
   int refine = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    auto value = [&]() {
-      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-      return std::atol(argv[++i]);
-    };
     if (flag == "--refine") {
-      refine = static_cast<int>(value());
+      refine = static_cast<int>(benchmarks::flag_number(argc, argv, i));
     } else if (flag == "--simplicial-rows") {
-      args.simplicial_rows = value();
+      args.simplicial_rows = benchmarks::flag_number(argc, argv, i);
     } else {
       args.sets.push_back({flag, refine});
       refine = 0;

@@ -64,12 +64,8 @@ Arguments parse(int argc, char** argv) {
   Arguments args;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    auto value = [&]() {
-      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-      return std::string(argv[++i]);
-    };
-    if (flag == "--frames") args.frames = std::max(3, std::atoi(value().c_str()));
-    else if (flag == "--pairs") args.pairs = parse_pairs(value());
+    if (flag == "--frames") args.frames = std::max(3, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
+    else if (flag == "--pairs") args.pairs = parse_pairs(benchmarks::flag_value(argc, argv, i));
     else if (flag == "--steps") args.steps = true;
     else args.folders.push_back(flag);
   }
