@@ -6,10 +6,12 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 namespace shape_manifold::test {
 namespace {
@@ -188,7 +190,9 @@ double shortest_arc_by_brute_force(const Eigen::VectorXd& values) {
 
 // The documented result of unwrapping: same angles mod 2 pi, on the shortest arc, centred in (-pi, pi].
 // Reports the number of columns that break each rule and the first of them, not every column.
-void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped) {
+// Each column of `unwrapped` is its `original` column plus multiples of 2 pi, on the shortest arc holding
+// the values or one no longer than `longest_other`, with the arc's middle in (-pi, pi].
+void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped, double longest_other = 0.0) {
   struct Rule {
     const char* name;
     int broken = 0;
@@ -196,7 +200,8 @@ void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped) {
     void check(bool holds, Eigen::Index column) {
       if (!holds && broken++ == 0) first = column;
     }
-  } congruent{"congruent mod 2 pi"}, shortest{"on the shortest arc"}, centred{"arc middle in (-pi, pi]"};
+  } congruent{"congruent mod 2 pi"}, shortest{"on the shortest arc or one no longer than allowed"},
+      centred{"arc middle in (-pi, pi]"};
   for (Eigen::Index c = 0; c < original.cols(); ++c) {
     const Eigen::VectorXd column = unwrapped.col(c);
     double drift = 0.0;
@@ -206,7 +211,8 @@ void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped) {
     const double spread = column.maxCoeff() - column.minCoeff();
     const double middle = 0.5 * (column.maxCoeff() + column.minCoeff());
     congruent.check(drift < 1e-9, c);
-    shortest.check(std::abs(spread - shortest_arc_by_brute_force(original.col(c))) < 1e-9, c);
+    const double least = shortest_arc_by_brute_force(original.col(c));
+    shortest.check(std::abs(spread - least) < 1e-9 || (spread > least && spread < longest_other + 1e-9), c);
     centred.check(middle > -M_PI - 1e-9 && middle <= M_PI + 1e-9, c);
   }
   for (const Rule& rule : {congruent, shortest, centred}) {
@@ -240,7 +246,102 @@ TEST(MeshFeatures, UnwrappingPutsRandomAnglesOnTheirShortestArc) {
   }
 }
 
-TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArc) {
+// Random angle columns, each clustered or spread or across +-pi, in any representative.
+RowMatrix random_angle_columns(int rows, Eigen::Index columns, std::mt19937& random) {
+  std::uniform_real_distribution<double> anywhere(-M_PI, M_PI);
+  std::uniform_int_distribution<int> turns(-3, 3);
+  RowMatrix angles(rows, columns);
+  for (Eigen::Index c = 0; c < columns; ++c) {
+    const double centre = c % 2 == 0 ? M_PI : anywhere(random), spread = c % 3 == 0 ? M_PI : 1.6;
+    std::uniform_real_distribution<double> near(-spread, spread);
+    for (int i = 0; i < rows; ++i) angles(i, c) = centre + near(random) + kTwoPi * turns(random);
+  }
+  return angles;
+}
+
+// Symmetric neighbour lists of a random graph over `columns` columns.
+std::vector<std::vector<int>> random_neighbours(int columns, std::mt19937& random) {
+  std::vector<std::vector<int>> neighbours(columns);
+  std::uniform_int_distribution<int> pick(0, columns - 1);
+  for (int k = 0; k < 3 * columns; ++k) {
+    const int a = pick(random), b = pick(random);
+    if (a == b || std::find(neighbours[a].begin(), neighbours[a].end(), b) != neighbours[a].end()) continue;
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  }
+  return neighbours;
+}
+
+// Sum over neighbour pairs of the squared differences of their centred columns.
+double total_disagreement(const RowMatrix& angles, const std::vector<std::vector<int>>& neighbours) {
+  double sum = 0.0;
+  for (std::size_t c = 0; c < neighbours.size(); ++c) {
+    const Eigen::ArrayXd a = angles.col(c).array() - angles.col(c).mean();
+    for (int d : neighbours[c]) sum += (a - (angles.col(d).array() - angles.col(d).mean())).square().sum();
+  }
+  return 0.5 * sum;
+}
+
+TEST(MeshFeatures, ConsistentUnwrappingStaysWithinAHalfTurnAndAgreesBetterWithNeighbours) {
+  std::mt19937 random(5);
+  for (int rows : {1, 2, 3, 6}) {
+    const RowMatrix angles = random_angle_columns(rows, 200, random);
+    const std::vector<std::vector<int>> neighbours = random_neighbours(200, random);
+    RowMatrix shortest = angles, consistent = angles;
+    unwrap_angles_across_rows(shortest);
+    unwrap_angles_consistently(consistent, neighbours);
+    SCOPED_TRACE(testing::Message() << rows << " rows");
+    expect_unwrapped(angles, consistent, M_PI + kUnwrappingTolerance);
+    EXPECT_LE(total_disagreement(consistent, neighbours), total_disagreement(shortest, neighbours) + 1e-9);
+    RowMatrix alone = angles;
+    unwrap_angles_consistently(alone, std::vector<std::vector<int>>(200));
+    EXPECT_EQ(alone, shortest) << "without neighbours every column keeps its shortest arc";
+    RowMatrix strict = angles;
+    unwrap_angles_consistently(strict, neighbours, 0.0);
+    EXPECT_EQ(strict, shortest) << "with no tolerance every column keeps its shortest arc";
+  }
+}
+
+TEST(MeshFeatures, ConsistentUnwrappingTurnsEveryEdgeOfAFoldThroughPiTheSameWay) {
+  // A crease of 6 edges, closed shut (angles just short of +-pi, signs alternating as in a mesh whose
+  // two sides touch) in pose 0 and flat in pose 1; the edges across it at both ends open from 2.0 to
+  // 0.5, so the fold opens by decreasing angles. Each crease edge alone is a coin toss: its two arcs
+  // differ by 0.08.
+  const int crease = 6;
+  RowMatrix angles(2, crease + 2);
+  for (int c = 0; c < crease; ++c) angles.col(c) << (c % 2 == 0 ? 3.1 : -3.1), 0.0;
+  angles.col(crease) << 2.0, 0.5;
+  angles.col(crease + 1) << 2.0, 0.5;
+  std::vector<std::vector<int>> neighbours(crease + 2);
+  auto join = [&](int a, int b) {
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  };
+  for (int c = 0; c + 1 < crease; ++c) join(c, c + 1);
+  join(0, crease);
+  join(crease - 1, crease + 1);
+  RowMatrix shortest = angles;
+  unwrap_angles_across_rows(shortest);
+  EXPECT_LT(shortest(1, 0) - shortest(0, 0), 0.0);
+  EXPECT_GT(shortest(1, 1) - shortest(0, 1), 0.0) << "the shortest arcs open neighbouring crease edges both ways";
+  unwrap_angles_consistently(angles, neighbours);
+  for (int c = 0; c < crease + 2; ++c) {
+    EXPECT_LT(angles(1, c) - angles(0, c), 0.0) << "edge " << c << " opens the other way: " << angles.col(c).transpose();
+  }
+}
+
+TEST(MeshFeatures, ConsistentUnwrappingRejectsBadNeighbourLists) {
+  RowMatrix angles = RowMatrix::Zero(2, 3);
+  using Lists = std::vector<std::vector<int>>;
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists(2)); }, {"one neighbour list per angle column"});
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists{{1}, {}, {}}); }, {"does not list it back"});
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists{{0}, {}, {}}); }, {"not another column"});
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists{{3}, {}, {}}); }, {"not another column"});
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists(3), -1.0); }, {"tolerance"});
+  expect_invalid([&] { unwrap_angles_consistently(angles, Lists(3), std::nan("")); }, {"tolerance"});
+}
+
+TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArcOrWithinAHalfTurn) {
   SKIP_WITHOUT_DATASET("lion-poses");
   const PoseSet lion = load_pose_set("lion-poses");
   const MeshTopology topology = lion.topology();
@@ -248,7 +349,7 @@ TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArc) {
   const RowMatrix features = pose_features(topology, stack_poses(lion.poses));
   RowMatrix raw(lion.poses.size(), E);
   for (std::size_t j = 0; j < lion.poses.size(); ++j) raw.row(j) = angles_of(topology, lion.poses[j]).transpose();
-  expect_unwrapped(raw, features.leftCols(E));
+  expect_unwrapped(raw, features.leftCols(E), M_PI + kUnwrappingTolerance);
 }
 
 TEST(MeshFeatures, RejectsWrongSizesAndNonFiniteCoordinates) {

@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace shape_manifold {
 
 /// Row-major matrix, one pose or one feature vector per row (numpy's (n, ...) layout).
@@ -28,10 +30,11 @@ double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Point
 ///         NaN, infinite or too large coordinate (see require_computable(); the message names the row).
 Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<const Points>& positions);
 
-/// Feature vectors of a stack of poses, n x 2|E|, with each edge's angle unwrapped across the poses:
-/// the n values are shifted by multiples of 2 pi onto the shortest arc of the circle that holds them
-/// all, so that no blend of them jumps by 2 pi (an angle near +-pi in one pose and its wrapped twin in
-/// another stay neighbours).
+/// Feature vectors of a stack of poses, n x 2|E|, with each edge's angle unwrapped across the poses by
+/// unwrap_angles_consistently(), neighbours being the other edges of an edge's triangles: the n values
+/// are shifted by multiples of 2 pi onto an arc of the circle that holds them all, so that no blend of
+/// them jumps by 2 pi (an angle near +-pi in one pose and its wrapped twin in another stay neighbours),
+/// and where a fold passes through +-pi the edges along it turn the same way.
 /// @param poses n x 3#V, row j the #V x 3 positions of pose j flattened row-major.
 /// @throws std::invalid_argument if n < 1, the width is not 3 * vertex_count(), or a coordinate is
 ///         NaN, infinite or too large (see require_computable(); the message names the pose).
@@ -40,6 +43,22 @@ RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const Row
 /// Unwraps each column of `angles` (n x m, radians) in place onto the shortest arc holding its values;
 /// the arc is then shifted by 2 pi k so that its middle lies in (-pi, pi].
 void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles);
+
+/// Radians by which an arc holding a column's values may be longer than a half turn and still be chosen
+/// by unwrap_angles_consistently(). Two such arcs hold the values only when these sit in two clusters
+/// about pi apart: the angle changes by about pi between poses, and the shortest way round is a coin toss.
+inline constexpr double kUnwrappingTolerance = 0.5;
+
+/// Unwraps each column of `angles` (n x m, radians) in place as unwrap_angles_across_rows() does, except
+/// where another arc no longer than pi + `tolerance` holds the values too: such a column takes the arc,
+/// among those, along which its values change across the rows most like its neighbours' values do
+/// (least sum of squared differences of the values less their column means). Columns are chosen in
+/// waves outward from those with a single arc (each against its neighbours chosen before it), then edge
+/// by edge against all neighbours until no choice changes. That keeps the edges of a fold that passes
+/// through +-pi turning one way instead of half of them each way. Every value stays its input plus a
+/// multiple of 2 pi; each arc's middle lies in (-pi, pi].
+void unwrap_angles_consistently(Eigen::Ref<RowMatrix> angles, const std::vector<std::vector<int>>& neighbours,
+                                double tolerance = kUnwrappingTolerance);
 
 /// Throws std::invalid_argument naming `what` if `values` holds a NaN or an infinite entry.
 void require_finite(const Eigen::Ref<const RowMatrix>& values, const char* what);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shape_manifold {
@@ -113,29 +114,177 @@ Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<con
   return features;
 }
 
-void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles) {
-  const Eigen::Index n = angles.rows();
-  if (n < 1) return;
-  std::vector<double> sorted(n);
-  for (Eigen::Index c = 0; c < angles.cols(); ++c) {
-    for (Eigen::Index i = 0; i < n; ++i) sorted[i] = std::remainder(angles(i, c), kTwoPi);
-    std::sort(sorted.begin(), sorted.end());
-    // The shortest arc holding all values starts after the widest gap between circular neighbours.
-    double widest = sorted[0] + kTwoPi - sorted[n - 1];
-    double arc_start = sorted[0];
-    for (Eigen::Index i = 0; i + 1 < n; ++i) {
-      if (sorted[i + 1] - sorted[i] > widest) {
-        widest = sorted[i + 1] - sorted[i];
-        arc_start = sorted[i + 1];
+namespace {
+
+// The arcs that hold a column's values, one per gap between circular neighbours: cutting the circle at
+// a gap leaves an arc of length 2 pi - gap starting at the value after the gap.
+struct Arc {
+  double start;   // in (-pi, pi]
+  double length;  // in [0, 2 pi)
+};
+
+std::vector<Arc> arcs_holding(const Eigen::Ref<const Eigen::VectorXd>& column) {
+  std::vector<double> sorted(column.size());
+  for (Eigen::Index i = 0; i < column.size(); ++i) sorted[i] = std::remainder(column[i], kTwoPi);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<Arc> arcs;
+  const std::size_t n = sorted.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double after = i + 1 < n ? sorted[i + 1] : sorted[0] + kTwoPi;
+    arcs.push_back({i + 1 < n ? sorted[i + 1] : sorted[0], kTwoPi - (after - sorted[i])});
+  }
+  return arcs;
+}
+
+// The column's values put on `arc`, shifted by 2 pi k so that the arc's middle lies in (-pi, pi].
+Eigen::VectorXd values_on(const Eigen::Ref<const Eigen::VectorXd>& column, const Arc& arc) {
+  const double shift = -kTwoPi * std::round((arc.start + 0.5 * arc.length) / kTwoPi);
+  Eigen::VectorXd values(column.size());
+  for (Eigen::Index i = 0; i < column.size(); ++i) {
+    double value = std::remainder(column[i], kTwoPi);
+    if (value < arc.start) value += kTwoPi;
+    values[i] = value + shift;
+  }
+  return values;
+}
+
+const Arc& shortest(const std::vector<Arc>& arcs) {
+  return *std::min_element(arcs.begin(), arcs.end(), [](const Arc& a, const Arc& b) { return a.length < b.length; });
+}
+
+// Every way of unwrapping a column on an arc no longer than pi + tolerance, the shortest arc first (it is
+// the only one when the values do not sit in two clusters about pi apart).
+std::vector<Eigen::VectorXd> unwrappings_within(const Eigen::Ref<const Eigen::VectorXd>& column, double tolerance) {
+  const std::vector<Arc> arcs = arcs_holding(column);
+  const Arc& best = shortest(arcs);
+  std::vector<Eigen::VectorXd> unwrappings{values_on(column, best)};
+  for (const Arc& arc : arcs) {
+    if (&arc != &best && arc.length <= M_PI + tolerance) unwrappings.push_back(values_on(column, arc));
+  }
+  return unwrappings;
+}
+
+void check_neighbours(const std::vector<std::vector<int>>& neighbours, Eigen::Index columns, double tolerance) {
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance)) {
+    throw std::invalid_argument("unwrapping tolerance must be a finite number >= 0, got " + std::to_string(tolerance));
+  }
+  if (static_cast<Eigen::Index>(neighbours.size()) != columns) {
+    throw std::invalid_argument("need one neighbour list per angle column (" + std::to_string(columns) + "), got " +
+                                std::to_string(neighbours.size()));
+  }
+  for (std::size_t c = 0; c < neighbours.size(); ++c) {
+    for (int d : neighbours[c]) {
+      if (d < 0 || d >= columns || d == static_cast<int>(c)) {
+        throw std::invalid_argument("column " + std::to_string(c) + " lists neighbour " + std::to_string(d) +
+                                    ", not another column in [0, " + std::to_string(columns) + ")");
+      }
+      const auto& back = neighbours[d];
+      if (std::find(back.begin(), back.end(), static_cast<int>(c)) == back.end()) {
+        throw std::invalid_argument("column " + std::to_string(c) + " lists neighbour " + std::to_string(d) +
+                                    ", which does not list it back");
       }
     }
-    const double arc_middle = arc_start + 0.5 * (kTwoPi - widest);
-    const double shift = -kTwoPi * std::round(arc_middle / kTwoPi);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double value = std::remainder(angles(i, c), kTwoPi);
-      if (value < arc_start) value += kTwoPi;
-      angles(i, c) = value + shift;
+  }
+}
+
+// Sum over the counted neighbours of the squared differences between the centred values of a candidate
+// and of each neighbour's current column.
+double disagreement(const Eigen::VectorXd& candidate, const Eigen::Ref<const RowMatrix>& angles,
+                    const std::vector<int>& neighbours, const std::vector<char>& counted) {
+  const Eigen::ArrayXd centred = candidate.array() - candidate.mean();
+  double sum = 0.0;
+  for (int d : neighbours) {
+    if (counted[d]) sum += (centred - (angles.col(d).array() - angles.col(d).mean())).square().sum();
+  }
+  return sum;
+}
+
+// A column with several arcs to choose from, the shortest first.
+struct OpenChoice {
+  Eigen::Index column;
+  std::vector<Eigen::VectorXd> unwrappings;
+};
+
+// Puts the column on its candidate of least disagreement with its counted neighbours (keeping the
+// current one on ties); returns whether it changed.
+bool choose(const OpenChoice& choice, Eigen::Ref<RowMatrix> angles, const std::vector<int>& neighbours,
+            const std::vector<char>& counted) {
+  double best = disagreement(angles.col(choice.column), angles, neighbours, counted);
+  bool changed = false;
+  for (const Eigen::VectorXd& candidate : choice.unwrappings) {
+    const double score = disagreement(candidate, angles, neighbours, counted);
+    if (score < best - 1e-12 * (1.0 + best)) {
+      best = score;
+      angles.col(choice.column) = candidate;
+      changed = true;
     }
+  }
+  return changed;
+}
+
+// For every edge, the other interior edges of its triangles when it is interior itself (empty otherwise):
+// the edges whose dihedral angles move with its own.
+std::vector<std::vector<int>> edge_neighbours(const MeshTopology& topology) {
+  std::vector<std::vector<int>> neighbours(topology.edge_count());
+  for (int e : topology.interior_edges()) {
+    for (int side = 0; side < 2; ++side) {
+      const int t = topology.edge_triangles()(e, side);
+      for (int k = 0; k < 3; ++k) {
+        const int d = topology.triangle_edges()(t, k);
+        const bool listed = std::find(neighbours[e].begin(), neighbours[e].end(), d) != neighbours[e].end();
+        if (d != e && topology.edge_kinds()[d] == EdgeKind::Interior && !listed) neighbours[e].push_back(d);
+      }
+    }
+  }
+  return neighbours;
+}
+
+}  // namespace
+
+void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles) {
+  if (angles.rows() < 1) return;
+  for (Eigen::Index c = 0; c < angles.cols(); ++c) {
+    const Eigen::VectorXd column = angles.col(c);
+    angles.col(c) = values_on(column, shortest(arcs_holding(column)));
+  }
+}
+
+void unwrap_angles_consistently(Eigen::Ref<RowMatrix> angles, const std::vector<std::vector<int>>& neighbours,
+                                double tolerance) {
+  check_neighbours(neighbours, angles.cols(), tolerance);
+  if (angles.rows() < 1) return;
+  std::vector<OpenChoice> open_choices;
+  std::vector<char> decided(angles.cols(), 1);
+  for (Eigen::Index c = 0; c < angles.cols(); ++c) {
+    std::vector<Eigen::VectorXd> unwrappings = unwrappings_within(angles.col(c), tolerance);
+    angles.col(c) = unwrappings.front();
+    if (unwrappings.size() > 1 && !neighbours[c].empty()) {
+      open_choices.push_back({c, std::move(unwrappings)});
+      decided[c] = 0;
+    }
+  }
+  // Waves outward from the columns with one arc: a column next to decided ones follows them, so that a
+  // whole fold takes the way its surroundings turn rather than whichever way most of it happens to.
+  for (bool spreading = true; spreading;) {
+    std::vector<const OpenChoice*> wave;
+    for (const OpenChoice& choice : open_choices) {
+      const auto& around = neighbours[choice.column];
+      const bool touches = std::any_of(around.begin(), around.end(), [&](int d) { return decided[d] != 0; });
+      if (!decided[choice.column] && touches) wave.push_back(&choice);
+    }
+    for (const OpenChoice* choice : wave) choose(*choice, angles, neighbours[choice->column], decided);
+    for (const OpenChoice* choice : wave) decided[choice->column] = 1;
+    spreading = !wave.empty();
+  }
+  // Then edge by edge against all neighbours until no choice changes. Each change lowers the total
+  // disagreement over neighbour pairs (the lists are symmetric), so the passes end; the cap only
+  // guards against rounding ties.
+  const std::vector<char> everyone(angles.cols(), 1);
+  constexpr int kMostPasses = 100;
+  for (int pass = 0; pass < kMostPasses; ++pass) {
+    bool changed = false;
+    for (const OpenChoice& choice : open_choices) changed |= choose(choice, angles, neighbours[choice.column], everyone);
+    if (!changed) break;
   }
 }
 
@@ -155,7 +304,7 @@ RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const Row
     require_computable(positions, (pose + " positions").c_str());
     features.row(j) = mesh_features(topology, positions).transpose();
   }
-  unwrap_angles_across_rows(features.leftCols(E));
+  unwrap_angles_consistently(features.leftCols(E), edge_neighbours(topology));
   return features;
 }
 
