@@ -6,7 +6,9 @@
 // Their features are taken together (pose_features: angles unwrapped across the whole set, as a
 // manifold or a piecewise blend of the set uses them). For every consecutive pair (i, i + 1), or the
 // pairs --pairs names, N frames (default 65) of t in [0, 1] blend the pair's features linearly and are
-// reconstructed in fast mode, each placed on the vertex-space blend (1 - t) X_i + t X_{i+1}.
+// reconstructed in fast mode and placed as the manifold places its frames: solved against the
+// vertex-space blend (1 - t) X_i + t X_{i+1}, then turned by the mean of its fits onto X_i and X_{i+1}
+// (place_on_keyframes).
 // Printed per pair:
 //   ratio   the largest per-frame step over the median step, where the step of frame k is the largest
 //           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
@@ -14,8 +16,7 @@
 //   at t    where the largest step starts, and the vertex that moves most there
 //   shape   the same ratio for the change of shape alone: the step of frame k is then the largest
 //           vertex distance between frames k and k + 1 after the best rigid fit of one onto the other,
-//           which leaves out the rigid placement on the vertex blend (the fit of a body that turns by
-//           a large angle onto a vertex blend turns fastest halfway)
+//           which leaves out the rigid placement
 //   lendev  the mean over frames and edges of |l - l_lin| / l_lin, l_lin the linear blend of the two
 //           poses' lengths: for our frames and for the vertex-space blend (Blender's linear blend)
 // and per set the worst ratio and the mean of each lendev over its pairs. --steps also prints every
@@ -115,6 +116,10 @@ PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, co
     const Eigen::VectorXd blend = ((1 - t) * features.row(i) + t * features.row(j)).transpose();
     const Points reference = (1 - t) * a + t * b;
     Points x = reconstructor.reconstruct(blend, reference).positions;
+    Eigen::VectorXd weights = Eigen::VectorXd::Zero(poses.rows());
+    weights[i] += 1.0 - t;
+    weights[j] += t;
+    place_on_keyframes(topology, x, poses, weights, Eigen::VectorXd());
     const Eigen::VectorXd linear = blend.tail(E);
     figures.lendev_ours += mean_length_deviation(topology, x, linear) / frames;
     figures.lendev_linear += mean_length_deviation(topology, reference, linear) / frames;

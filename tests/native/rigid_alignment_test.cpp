@@ -3,10 +3,13 @@
 #include "expect_invalid.h"
 #include "test_support.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <vector>
 #include <stdexcept>
 
 namespace shape_manifold::test {
@@ -137,7 +140,109 @@ TEST(RigidAlignment, AlignPiecesRejectsMismatchedSizesAndNegativeWeights) {
   EXPECT_THROW(max_distance_after_alignment(positions, short_reference), std::invalid_argument);
 }
 
+TEST(RigidAlignment, MeanOfTwoRotationsIsTheSlerpBetweenThem) {
+  std::mt19937 random(29);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d a = random_rotation(random), b = random_rotation(random);
+    for (double t : {0.0, 0.2, 0.5, 0.9, 1.0}) {
+      const Eigen::Matrix3d mean = mean_rotation({a, b}, Eigen::Vector2d(1.0 - t, t));
+      const Eigen::Quaterniond slerp = Eigen::Quaterniond(a).slerp(t, Eigen::Quaterniond(b));
+      expect_proper_rotation(mean);
+      EXPECT_LT((mean - slerp.toRotationMatrix()).norm(), 1e-9) << "t = " << t;
+    }
+  }
+}
+
+TEST(RigidAlignment, MeanRotationOfAffineWeightsExtrapolatesAlongTheArc) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 2.0, -0.5).normalized();
+  auto turn = [&](double angle) { return Eigen::AngleAxisd(angle, axis).toRotationMatrix(); };
+  // Weights -0.25, 0.75, 0.5 of turns by 0, 0.4 and 0.8 about one axis: the turn by their mean, 0.7.
+  const Eigen::Matrix3d mean = mean_rotation({turn(0.0), turn(0.4), turn(0.8)}, Eigen::Vector3d(-0.25, 0.75, 0.5));
+  EXPECT_LT((mean - turn(0.7)).norm(), 1e-12);
+  EXPECT_LT((mean_rotation({turn(0.3)}, Eigen::VectorXd::Constant(1, 2.0)) - turn(0.3)).norm(), 1e-12);
+}
+
+TEST(RigidAlignment, MeanRotationRejectsMismatchedOrNonPositiveWeights) {
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  expect_invalid([&] { mean_rotation({}, Eigen::VectorXd()); }, {"at least one"});
+  expect_invalid([&] { mean_rotation({identity}, Eigen::Vector2d(0.5, 0.5)); }, {"as many weights"});
+  expect_invalid([&] { mean_rotation({identity, identity}, Eigen::Vector2d(0.5, -0.5)); }, {"positive"});
+  expect_invalid([&] { mean_rotation({identity}, Eigen::VectorXd::Constant(1, std::nan(""))); }, {"finite"});
+}
+
 class AlignmentFamilyTest : public ::testing::TestWithParam<MeshFamily> {};
+
+// Two keyframes of one family mesh: the rest pose and the same pose turned by `angle` about an axis
+// through a point off the mesh (each piece turned and moved alike).
+RowMatrix turned_pair(const Points& pose, double angle, const Eigen::Vector3d& axis) {
+  const Eigen::Matrix3d rotation = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  const Eigen::RowVector3d pivot(0.3, -1.2, 0.7);
+  const Points turned = ((pose.rowwise() - pivot) * rotation.transpose()).rowwise() + pivot;
+  return stack_poses({pose, turned});
+}
+
+TEST_P(AlignmentFamilyTest, PlacementOnKeyframesIsTheFitOntoAKeyframeAtItsWeights) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  std::mt19937 random(31);
+  const RowMatrix keys = stack_poses({mesh.positions, wobbled(mesh.positions)});
+  for (int j = 0; j < 2; ++j) {
+    const Eigen::Map<const Points> key(keys.row(j).data(), mesh.vertex_count(), 3);
+    Points placed = moved(key, random_motion(random, 3.0)), fitted = placed;
+    place_on_keyframes(topology, placed, keys, Eigen::Vector2d(j == 0, j == 1), kUnitWeights);
+    align_pieces(topology, fitted, key, kUnitWeights);
+    EXPECT_LT(max_vertex_distance(placed, fitted), 1e-10 * bounding_box_diagonal(key)) << "keyframe " << j;
+    EXPECT_LT(max_vertex_distance(placed, key), 1e-10 * bounding_box_diagonal(key)) << "keyframe " << j;
+  }
+}
+
+TEST_P(AlignmentFamilyTest, PlacementBetweenTurnedKeyframesTurnsEvenly) {
+  // Between a pose and itself turned by 2.5 rad, a rigid body is placed turned by t 2.5 about the
+  // same axis, each piece about its own centroid's path. The fit onto the vertex blend turns by
+  // atan2(t sin 2.5, 1 - t + t cos 2.5) instead: slowly at first and fast halfway.
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  const Eigen::Vector3d axis(0.2, 1.0, 0.4);
+  const double angle = 2.5, diagonal = bounding_box_diagonal(mesh.positions);
+  const RowMatrix keys = turned_pair(mesh.positions, angle, axis);
+  std::mt19937 random(37);
+  for (double t : {0.1, 0.25, 0.5, 0.8}) {
+    Points placed = moved(mesh.positions, random_motion(random, 3.0));
+    place_on_keyframes(topology, placed, keys, Eigen::Vector2d(1.0 - t, t), kUnitWeights);
+    const Eigen::Map<const Points> start(keys.row(0).data(), mesh.vertex_count(), 3);
+    Points expected = start;
+    const Eigen::Matrix3d rotation = Eigen::AngleAxisd(t * angle, axis.normalized()).toRotationMatrix();
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+      if (topology.vertex_piece()[v] < 0) expected.row(v) = (1.0 - t) * keys.row(0).segment<3>(3 * v) + t * keys.row(1).segment<3>(3 * v);
+    }
+    for (int piece = 0; piece < topology.report().piece_count; ++piece) {
+      std::vector<int> rows;
+      for (int v = 0; v < mesh.vertex_count(); ++v) if (topology.vertex_piece()[v] == piece) rows.push_back(v);
+      Eigen::RowVector3d from = Eigen::RowVector3d::Zero(), to = Eigen::RowVector3d::Zero();
+      for (int v : rows) {
+        from += start.row(v) / rows.size();
+        to += ((1.0 - t) * keys.row(0).segment<3>(3 * v) + t * keys.row(1).segment<3>(3 * v)) / rows.size();
+      }
+      for (int v : rows) expected.row(v) = (start.row(v) - from) * rotation.transpose() + to;
+    }
+    EXPECT_LT(max_vertex_distance(placed, expected), 1e-9 * diagonal) << "t = " << t;
+  }
+}
+
+TEST(RigidAlignment, PlacementOnKeyframesRejectsMismatchedSizes) {
+  const TestMesh mesh = icosphere(1);
+  const MeshTopology topology = mesh.topology();
+  Points positions = mesh.positions;
+  const RowMatrix keys = stack_poses({mesh.positions, mesh.positions});
+  expect_invalid([&] { place_on_keyframes(topology, positions, keys, Eigen::Vector3d(1, 0, 0), kUnitWeights); },
+                 {"one blend weight per keyframe"});
+  expect_invalid([&] { place_on_keyframes(topology, positions, keys.leftCols(6), Eigen::Vector2d(1, 0), kUnitWeights); },
+                 {"keyframes of"});
+  expect_invalid([&] { place_on_keyframes(topology, positions, keys, Eigen::Vector2d(1, -1), kUnitWeights); },
+                 {"sum to a positive value"});
+  expect_invalid([&] { place_on_keyframes(topology, positions, keys, Eigen::Vector2d(1, 0), -Eigen::VectorXd::Ones(mesh.vertex_count())); },
+                 {"placement weights"});
+}
 
 TEST_P(AlignmentFamilyTest, MaxDistanceIsZeroForRigidCopiesOnly) {
   const Points& pose = GetParam().mesh.positions;

@@ -3,6 +3,7 @@
 /// Weighted rigid fits (Kabsch) that place a reconstructed frame onto a reference, one connected piece
 /// at a time, so that a sequence neither jumps nor drifts.
 
+#include "shape_manifold/mesh_features.h"  // RowMatrix
 #include "shape_manifold/mesh_topology.h"
 
 #include <Eigen/Core>
@@ -35,6 +36,31 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
 ///         infinite or too large coordinate (see require_computable()).
 void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
                   const Eigen::Ref<const Points>& reference, const Eigen::Ref<const Eigen::VectorXd>& weights);
+
+/// The weighted mean of rotations on the rotation group (Karcher mean): the R with
+/// sum_j w_j log(R^T R_j) = 0, by fixed-point steps R <- R exp(sum_j w_j log(R^T R_j)) from the rotation
+/// nearest to sum_j w_j R_j. Weights may be negative (the affine weights of a spline), and are
+/// normalised by their sum. Two rotations blend along the shortest great arc at constant speed.
+/// @param rotations 3 x 3 rotations, as many as weights.
+/// @throws std::invalid_argument on mismatched counts, none at all, a non-finite weight or weights that
+///         do not sum to a positive value.
+Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, const Eigen::Ref<const Eigen::VectorXd>& weights);
+
+/// Places each connected piece of `positions` (#V x 3) where keyframes blended by `blend_weights` put it:
+/// the piece turns by the mean_rotation() of its rigid fits onto each keyframe of non-zero weight c_j
+/// (weighted by c_j), and its centroid goes to sum_j c_j (the piece's centroid in keyframe j), both
+/// under the per-vertex `placement_weights`. Unlike a fit onto the vertex blend sum_j c_j X_j, which
+/// shrinks between keys that turn far apart and so turns fastest halfway, this turns evenly between
+/// keys, and is the fit onto keyframe j at c = e_j. Loose vertices take sum_j c_j X_j; a piece of zero
+/// placement weight stays where it is.
+/// @param keyframes n x 3#V, row j keyframe j's #V x 3 positions flattened; @param blend_weights n values;
+/// @param placement_weights #V non-negative values or empty (all 1).
+/// @throws std::invalid_argument on mismatched sizes, non-finite or too large values (see
+///         require_computable()), negative placement weights or blend weights that do not sum to a
+///         positive value.
+void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positions,
+                        const Eigen::Ref<const RowMatrix>& keyframes, const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
+                        const Eigen::Ref<const Eigen::VectorXd>& placement_weights);
 
 /// Largest vertex distance between `a` and `b` (#V x 3 each) after the best rigid fit of a onto b:
 /// the error measure of a reconstruction. @throws std::invalid_argument on mismatched row counts or

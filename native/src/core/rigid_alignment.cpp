@@ -2,6 +2,7 @@
 
 #include "shape_manifold/mesh_features.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -81,6 +82,116 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
     for (int v : rows) {
       positions.row(v) = (motion.rotation * positions.row(v).transpose() + motion.translation).transpose();
     }
+  }
+}
+
+namespace {
+
+Eigen::Vector3d rotation_log(const Eigen::Matrix3d& rotation) {
+  const Eigen::AngleAxisd turn(rotation);
+  return turn.angle() * turn.axis();
+}
+
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& turn) {
+  const double angle = turn.norm();
+  if (angle == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix();
+}
+
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& matrix) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(matrix, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d signs(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0);
+  return svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
+}
+
+// Rows of each piece (vertex_piece()), and the loose vertices.
+std::vector<std::vector<int>> piece_rows(const MeshTopology& topology, std::vector<int>& loose) {
+  std::vector<std::vector<int>> pieces(topology.report().piece_count);
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    const int piece = topology.vertex_piece()[v];
+    if (piece < 0) {
+      loose.push_back(v);
+    } else {
+      pieces[piece].push_back(v);
+    }
+  }
+  return pieces;
+}
+
+}  // namespace
+
+Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, const Eigen::Ref<const Eigen::VectorXd>& weights) {
+  if (rotations.empty() || static_cast<Eigen::Index>(rotations.size()) != weights.size()) {
+    throw std::invalid_argument("mean_rotation: need as many weights as rotations (at least one), got " +
+                                std::to_string(weights.size()) + " weights and " + std::to_string(rotations.size()) +
+                                " rotations");
+  }
+  const double total = weights.sum();
+  if (!weights.allFinite() || !(total > 0.0)) {
+    throw std::invalid_argument("mean_rotation: weights must be finite and sum to a positive value");
+  }
+  Eigen::Matrix3d chordal = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < rotations.size(); ++j) chordal += weights[j] * rotations[j];
+  Eigen::Matrix3d mean = nearest_rotation(chordal);
+  constexpr int kMostSteps = 20;
+  for (int step = 0; step < kMostSteps; ++step) {
+    Eigen::Vector3d turn = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < rotations.size(); ++j) turn += weights[j] / total * rotation_log(mean.transpose() * rotations[j]);
+    mean = mean * rotation_exp(turn);
+    if (turn.norm() < 1e-14) break;
+  }
+  return mean;
+}
+
+void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positions,
+                        const Eigen::Ref<const RowMatrix>& keyframes, const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
+                        const Eigen::Ref<const Eigen::VectorXd>& placement_weights) {
+  const int V = topology.vertex_count();
+  if (positions.rows() != V || keyframes.cols() != 3 * static_cast<Eigen::Index>(V) ||
+      blend_weights.size() != keyframes.rows()) {
+    throw std::invalid_argument("place_on_keyframes: need " + std::to_string(V) + " positions, keyframes of " +
+                                std::to_string(3 * V) + " coordinates and one blend weight per keyframe");
+  }
+  if (placement_weights.size() != 0 &&
+      (placement_weights.size() != V || !placement_weights.allFinite() || (placement_weights.array() < 0.0).any())) {
+    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
+  }
+  if (!blend_weights.allFinite() || !(blend_weights.sum() > 0.0)) {
+    throw std::invalid_argument("place_on_keyframes: blend weights must be finite and sum to a positive value");
+  }
+  require_computable(positions, "place_on_keyframes: positions");
+  require_computable(keyframes, "place_on_keyframes: keyframes");
+  auto keyframe = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
+  std::vector<int> loose;
+  const std::vector<std::vector<int>> pieces = piece_rows(topology, loose);
+  for (int v : loose) {
+    Eigen::RowVector3d blend = Eigen::RowVector3d::Zero();
+    for (Eigen::Index j = 0; j < keyframes.rows(); ++j) blend += blend_weights[j] * keyframe(j).row(v);
+    positions.row(v) = blend / blend_weights.sum();
+  }
+  auto weight = [&](int v) { return placement_weights.size() == 0 ? 1.0 : placement_weights[v]; };
+  for (const auto& rows : pieces) {
+    double total = 0.0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int v : rows) {
+      total += weight(v);
+      centroid += weight(v) * positions.row(v).transpose();
+    }
+    if (!(total > 0.0)) continue;
+    centroid /= total;
+    std::vector<Eigen::Matrix3d> rotations;
+    std::vector<double> used;
+    Eigen::Vector3d destination = Eigen::Vector3d::Zero();
+    for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
+      if (blend_weights[j] == 0.0) continue;
+      const RigidMotion fit = fit_rigid_motion(positions, keyframe(j), placement_weights, rows);
+      rotations.push_back(fit.rotation);
+      used.push_back(blend_weights[j]);
+      destination += blend_weights[j] * (fit.rotation * centroid + fit.translation);
+    }
+    destination /= blend_weights.sum();
+    const Eigen::Matrix3d rotation = mean_rotation(rotations, Eigen::Map<const Eigen::VectorXd>(used.data(), used.size()));
+    for (int v : rows) positions.row(v) = (rotation * (positions.row(v).transpose() - centroid) + destination).transpose();
   }
 }
 

@@ -1,6 +1,7 @@
 #include "shape_manifold/shape_manifold.h"
 
 #include "shape_manifold/layout_relaxation.h"
+#include "shape_manifold/rigid_alignment.h"
 
 #include <algorithm>
 #include <cmath>
@@ -174,14 +175,13 @@ Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& wei
   return Eigen::Map<const Points>(blend.data(), keyframes_.cols() / 3, 3);
 }
 
-ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) {
-  const Eigen::VectorXd weights = weights_at(point);
-  return preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
-}
+ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) { return preview_weights(weights_at(point)); }
 
 ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
   if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
-  return preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
+  ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
+  place_on_keyframes(reconstructor_.topology(), result.positions, keyframes_, weights, options_.reconstruction.placement_weights);
+  return result;
 }
 
 SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, int threads) const {
@@ -200,7 +200,12 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
   RowMatrix features = weights * features_;
   floor_lengths(features, length_floor_);
   const RowMatrix references = weights * keyframes_;
-  return reconstruct_sequence(reconstructor_, features, references, threads);
+  SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
+  for (Eigen::Index f = 0; f < weights.rows(); ++f) {
+    Eigen::Map<Points> frame(result.positions.row(f).data(), reconstructor_.topology().vertex_count(), 3);
+    place_on_keyframes(reconstructor_.topology(), frame, keyframes_, weights.row(f).transpose(), options_.reconstruction.placement_weights);
+  }
+  return result;
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,
