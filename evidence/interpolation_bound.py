@@ -1,0 +1,139 @@
+"""How close interpolations of a closed captured case's keys come to its true in-betweens, whatever the
+method: a bound on what any key interpolation can reach, next to ours.
+
+    PYTHONPATH=.:python /usr/bin/python3 -m evidence.interpolation_bound [--datasets PATH]
+
+For each gallop case (cases.gallop_cases), five schemes of weights over the keys in their cyclic order,
+each applied twice: to the keys' positions (vertex space, as Blender blends shape keys) and to their
+lengths and angles, reconstructed by a ShapeManifold in fast mode (sample_weights, as ours_sequence):
+
+  catmull_rom       uniform Catmull-Rom, 4 keys per step, C1 (Blender's KEY_CATMULL_ROM)
+  sequence          ours: KeyframeSequence's quintic Hermite, 4 keys per step, C2
+  quintic_5point    the same quintic with 5-point derivative stencils, 6 keys per step, C2
+  lagrange_6point   the quintic polynomial through 6 keys, 6 keys per step, C0
+  periodic_spline   the interpolating periodic cubic spline, every key in every step, C2
+
+Printed: the RMS distance to the true frames over the diagonal (measures.ground_truth_distance) and its
+ratio to vertex-space Catmull-Rom's.
+"""
+
+import argparse
+import pathlib
+
+import numpy as np
+
+import shape_manifold as sm
+
+from . import cases as evidence_cases
+from .measures import ground_truth_distance
+from .methods import topology_of
+from .run import DATASETS
+
+SCHEMES = ("catmull_rom", "sequence", "quintic_5point", "lagrange_6point", "periodic_spline")
+
+
+def _quintic_hermite(t, first, second):
+    """Weights of keys i - 2 .. i + 3 at t of step i: quintic Hermite with the derivative stencils `first`
+    and `second` (5 taps over keys k - 2 .. k + 2) at keys i and i + 1."""
+    t2, t3, t4, t5 = t**2, t**3, t**4, t**5
+    h0, h1 = 1 - 10 * t3 + 15 * t4 - 6 * t5, 10 * t3 - 15 * t4 + 6 * t5
+    d0, d1 = t - 6 * t3 + 8 * t4 - 3 * t5, -4 * t3 + 7 * t4 - 3 * t5
+    s0, s1 = 0.5 * (t2 - 3 * t3 + 3 * t4 - t5), 0.5 * (t3 - 2 * t4 + t5)
+    weights = np.zeros(6)
+    weights[2] += h0
+    weights[3] += h1
+    weights[0:5] += d0 * first + s0 * second
+    weights[1:6] += d1 * first + s1 * second
+    return weights
+
+
+def _lagrange(t, nodes):
+    """Weights of the Lagrange polynomial through keys at `nodes` (offsets from key i) at t."""
+    return np.array([np.prod([(t - m) / (k - m) for m in nodes if m != k]) for k in nodes])
+
+
+def local_weights(scheme, t):
+    """Weights of keys i - 2 .. i + 3 at t in [0, 1) of step i, for the local schemes."""
+    if scheme == "catmull_rom":
+        return np.array([0, -0.5 * t**3 + t**2 - 0.5 * t, 1.5 * t**3 - 2.5 * t**2 + 1, -1.5 * t**3 + 2 * t**2 + 0.5 * t,
+                         0.5 * t**3 - 0.5 * t**2, 0])
+    if scheme == "sequence":
+        return _quintic_hermite(t, np.array([0, -0.5, 0, 0.5, 0]), np.array([0, 1, -2, 1, 0]))
+    if scheme == "quintic_5point":
+        return _quintic_hermite(t, np.array([1, -8, 0, 8, -1]) / 12, np.array([-1, 16, -30, 16, -1]) / 12)
+    if scheme == "lagrange_6point":
+        return _lagrange(t, (-2, -1, 0, 1, 2, 3))
+    raise ValueError(f"unknown local scheme {scheme!r}; known: {SCHEMES[:-1]}")
+
+
+def periodic_spline_weights(key_count, frames_per_step):
+    """(key_count * frames_per_step, key_count) weights of the interpolating periodic cubic spline
+    through key_count keys, frames_per_step samples a step (its second derivatives M solve
+    M_{i-1} + 4 M_i + M_{i+1} = 6 (p_{i+1} - 2 p_i + p_{i-1}))."""
+    m = key_count
+    tridiagonal = 4 * np.eye(m) + np.roll(np.eye(m), 1, axis=1) + np.roll(np.eye(m), -1, axis=1)
+    second = 6 * (np.roll(np.eye(m), 1, axis=1) - 2 * np.eye(m) + np.roll(np.eye(m), -1, axis=1))
+    curvature = np.linalg.solve(tridiagonal, second)
+    rows = []
+    for i in range(m):
+        for k in range(frames_per_step):
+            t = k / frames_per_step
+            row = np.zeros(m)
+            row[i] += 1 - t
+            row[(i + 1) % m] += t
+            row += ((1 - t) ** 3 - (1 - t)) / 6 * curvature[i] + (t**3 - t) / 6 * curvature[(i + 1) % m]
+            rows.append(row)
+    return np.array(rows)
+
+
+def scheme_weights(scheme, key_count, frames_per_step):
+    """(key_count * frames_per_step, key_count) weights over keys in cyclic order, row f at frame f."""
+    if scheme == "periodic_spline":
+        return periodic_spline_weights(key_count, frames_per_step)
+    rows = np.zeros((key_count * frames_per_step, key_count))
+    for i in range(key_count):
+        for k in range(frames_per_step):
+            for offset, weight in zip(range(-2, 4), local_weights(scheme, k / frames_per_step)):
+                rows[i * frames_per_step + k, (i + offset) % key_count] += weight
+    return rows
+
+
+def truth_rms(frames, case):
+    """RMS over frames and vertices of the distance to the case's true frames, over the diagonal."""
+    diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
+    rms = ground_truth_distance(frames, case.truth, diagonal)[2]
+    return float(np.sqrt(np.mean(rms**2)))
+
+
+def bound(case):
+    """{scheme: (vertex-space RMS, feature-space RMS)} for a closed captured case."""
+    keys = case.keyframes[case.path]
+    manifold = sm.ShapeManifold(topology_of(case), keys)
+    results = {}
+    for scheme in SCHEMES:
+        weights = scheme_weights(scheme, len(keys), case.frames_per_segment)
+        vertex = np.einsum("fk,kvx->fvx", weights, keys)
+        features, _ = manifold.sample_weights(weights)
+        results[scheme] = (truth_rms(vertex, case), truth_rms(features, case))
+    return results
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--datasets", type=pathlib.Path, default=DATASETS, help=f"pose sets (default {DATASETS})")
+    args = parser.parse_args(argv)
+    gallops = evidence_cases.gallop_cases(args.datasets)
+    if not gallops:
+        raise SystemExit(f"no {evidence_cases.GALLOP_FOLDER} folder in {args.datasets}")
+    print("case            scheme            vertex space (x CR)   lengths and angles (x CR)")
+    for case in gallops:
+        results = bound(case)
+        reference = results["catmull_rom"][0]
+        for scheme, (vertex, features) in results.items():
+            print(f"{case.name:15s} {scheme:17s} {vertex:.4f} ({vertex / reference:.2f})         "
+                  f"{features:.4f} ({features / reference:.2f})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

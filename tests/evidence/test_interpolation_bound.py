@@ -1,0 +1,41 @@
+"""interpolation_bound.py: the weight schemes it compares interpolate the keys and blend affinely."""
+
+import numpy as np
+import pytest
+
+import shape_manifold as sm
+from evidence import interpolation_bound
+
+
+@pytest.mark.parametrize("scheme", interpolation_bound.SCHEMES)
+@pytest.mark.parametrize("keys, frames_per_step", [(4, 3), (6, 4), (9, 5)])
+def test_every_scheme_passes_through_the_keys_with_weights_summing_to_one(scheme, keys, frames_per_step):
+    weights = interpolation_bound.scheme_weights(scheme, keys, frames_per_step)
+    assert weights.shape == (keys * frames_per_step, keys)
+    np.testing.assert_allclose(weights.sum(axis=1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(weights[::frames_per_step], np.eye(keys), atol=1e-12)
+
+
+@pytest.mark.parametrize("keys, frames_per_step", [(4, 3), (6, 4), (7, 8)])
+def test_the_sequence_scheme_is_keyframe_sequence_of_the_keys_in_a_loop(keys, frames_per_step):
+    sequence = sm.KeyframeSequence(keys, list(range(keys)), True)
+    expected = sequence.weights_along(sequence.parameters_per_segment(frames_per_step))
+    np.testing.assert_allclose(interpolation_bound.scheme_weights("sequence", keys, frames_per_step), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize("scheme", ["quintic_5point", "lagrange_6point", "periodic_spline"])
+def test_higher_order_schemes_follow_a_smooth_cycle_closer_than_catmull_rom(scheme):
+    # Keys on one period of a sine: the schemes that use more keys per step follow it more closely.
+    keys, frames_per_step = 8, 6
+    truth = np.sin(2 * np.pi * np.arange(keys * frames_per_step) / (keys * frames_per_step))
+    values = truth[::frames_per_step]
+
+    def error(name):
+        return np.abs(interpolation_bound.scheme_weights(name, keys, frames_per_step) @ values - truth).max()
+
+    assert error(scheme) < 0.5 * error("catmull_rom")
+
+
+def test_an_unknown_scheme_is_refused():
+    with pytest.raises(ValueError, match="unknown local scheme"):
+        interpolation_bound.local_weights("bezier", 0.5)
