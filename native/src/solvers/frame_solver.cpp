@@ -274,10 +274,12 @@ Eigen::VectorXd FrameSolver::consistency_weights(const Eigen::VectorXd& holonomy
 }
 
 Eigen::VectorXd FrameSolver::prior_weights(const Eigen::VectorXd& holonomy, const Eigen::VectorXd& trust) const {
-  // Rises from kBase towards kPinned with the worst holonomy at the triangle's corners, at the same
-  // scale as the edges' weights fall: where a vertex's transitions do not close up, its triangles
-  // follow the reference rather than edges that contradict each other.
-  constexpr double kTolerated = 0.1;  // radians of holonomy at which the weight is halfway up
+  // Rises from kBase towards kPinned with the worst holonomy at the triangle's corners: where a
+  // vertex's transitions do not close up, its triangles follow the reference rather than edges that
+  // contradict each other. It rises at a holonomy far below the one at which the edges' weights fall,
+  // so that the reference takes over while the blend is still near a pose, where reference and edges
+  // agree; taking over later, where they already disagree, moves those triangles in a jump.
+  constexpr double kTolerated = 0.0125;  // radians of holonomy at which the weight is halfway up
   constexpr double kBase = 1e-6;      // everywhere: sets the turn of parts that no trusted edge holds
   constexpr double kPinned = 1.0;     // as strong as one consistent edge
   Eigen::VectorXd weights(triangle_rings_.size());
