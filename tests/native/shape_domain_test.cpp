@@ -297,6 +297,29 @@ TEST(ShapeDomainFolds, KeyframesSurviveAFoldedDomain) {
   }
 }
 
+TEST(ShapeDomainEdges, LocatesAPointOnASharedSideToRounding) {
+  // Found by the locate fuzzer: a square with a fifth point inside, the query at the centre, which
+  // lies on the side 2-4 that two control faces share. Newton crossed that side back and forth, stopped after
+  // its crossings with the point matched to 1e-9 of the domain size only, and called it inside.
+  for (const double size : {1.0, 2211.7664941176472}) {
+    Points2 points(5, 2);
+    points << -1, -1, 1, -1, 1, 1, -1, 1, -0.75, -0.75;
+    points *= size;
+    Triangles triangles(4, 3);  // the Delaunay triangulation: a fan around the fifth point
+    triangles << 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4;
+    for (const int rate : {2, 6, 16}) {
+      const ShapeDomain domain(LoopSurface(5, triangles), points, rate);
+      for (const Eigen::Vector2d& unit : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.6e-217, -4.4e-193),
+                                          Eigen::Vector2d(0.3, 0.3)}) {
+        const Eigen::Vector2d x = unit * size;
+        const ShapeDomain::Location location = domain.locate(x);
+        EXPECT_TRUE(location.inside);
+        EXPECT_LT((location.point - x).norm(), 1e-12 * size) << "size " << size << ", rate " << rate << ", at " << x.transpose();
+      }
+    }
+  }
+}
+
 TEST(ShapeDomainErrors, RefusesPointsTooLargeToComputeWithNamingThem) {
   const Mesh mesh = mesh_named("fan5");
   const LoopSurface surface(mesh.vertex_count(), mesh.triangles);

@@ -486,22 +486,33 @@ struct NewtonResult {
 /// Newton iterations on the exact map, with the Jacobian [d/du d/dv] of the domain point. A step
 /// leaving the face continues in the neighbour across the side it crosses, from the crossing point;
 /// one leaving the domain stops on its boundary, and if the next step points out again the point lies
-/// outside (the residual then stays large).
+/// outside (the residual then stays large). A step from a side just crossed that points straight back
+/// across it means the point lies on that side (to rounding): the step's part along the side is taken
+/// instead, so that Newton converges along it rather than crossing back and forth.
 NewtonResult solve_in_faces(const Data& data, const Eigen::Vector2d& x, SearchStart start, Scratch& scratch) {
   int face = start.face;
   Eigen::Vector2d uv = start.uv;
   MapSample at = sample_map(data, face, uv, scratch);
   int crossings = 0;
+  int crossed_from = -1;  // the face the last crossing left, while uv lies on the side it crossed
   for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
     const Eigen::Vector2d residual = x - at.point;
     if (residual.norm() <= kConvergedResidual * data.scale) break;
     Eigen::Matrix2d jacobian;
     jacobian << at.along_u, at.along_v;
     if (!(std::abs(jacobian.determinant()) > 0.0)) break;  // a fold or a degenerate point of the map
-    const Eigen::Vector2d step = jacobian.inverse() * residual;
-    const StepExit exit = exit_of_step(uv, step);
-    if (exit.side < 0) {
+    Eigen::Vector2d step = jacobian.inverse() * residual;
+    StepExit exit = exit_of_step(uv, step);
+    const bool back_across = exit.side >= 0 && exit.from_side && data.neighbours[face][exit.side].face == crossed_from;
+    if (back_across) {
+      const Eigen::Vector2d direction = side_direction(exit.side);
+      step = step.dot(direction) / direction.squaredNorm() * direction;
+      exit = exit_of_step(uv, step);
+      if (exit.side >= 0) step *= exit.fraction;  // slides to a corner at most
+    }
+    if (back_across || exit.side < 0) {
       uv += step;
+      if (exit.side < 0 && !back_across) crossed_from = -1;
     } else {
       const double t = side_parameter(exit.side, uv + exit.fraction * step);
       const FaceSide across = data.neighbours[face][exit.side];
@@ -510,12 +521,13 @@ NewtonResult solve_in_faces(const Data& data, const Eigen::Vector2d& x, SearchSt
         uv = side_coordinate(exit.side, t);
       } else {
         if (++crossings > kMaxFaceCrossings) break;
+        crossed_from = face;
         face = across.face;
         uv = side_coordinate(across.side, 1.0 - t);  // the neighbour runs the shared side the other way
       }
     }
     at = sample_map(data, face, uv, scratch);
-    if (exit.side < 0 && step.norm() <= kConvergedStep) break;
+    if ((back_across || exit.side < 0) && step.norm() <= kConvergedStep) break;
   }
   return {face, uv, at.point, (x - at.point).norm()};
 }
