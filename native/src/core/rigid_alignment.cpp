@@ -11,6 +11,48 @@
 
 namespace shape_manifold {
 
+namespace {
+
+Eigen::Vector3d rotation_log(const Eigen::Matrix3d& rotation) {
+  const Eigen::AngleAxisd turn(rotation);
+  return turn.angle() * turn.axis();
+}
+
+Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& turn) {
+  const double angle = turn.norm();
+  if (angle == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix();
+}
+
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& matrix) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(matrix, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d signs(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0);
+  return svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
+}
+
+// Placement weights are empty (all 1) or V finite, non-negative values.
+void check_placement_weights(const Eigen::Ref<const Eigen::VectorXd>& weights, int V) {
+  if (weights.size() != 0 && (weights.size() != V || !weights.allFinite() || (weights.array() < 0.0).any())) {
+    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
+  }
+}
+
+// Rows of each piece (vertex_piece()), and the loose vertices.
+std::vector<std::vector<int>> piece_rows(const MeshTopology& topology, std::vector<int>& loose) {
+  std::vector<std::vector<int>> pieces(topology.report().piece_count);
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    const int piece = topology.vertex_piece()[v];
+    if (piece < 0) {
+      loose.push_back(v);
+    } else {
+      pieces[piece].push_back(v);
+    }
+  }
+  return pieces;
+}
+
+}  // namespace
+
 RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
                              const Eigen::Ref<const Eigen::VectorXd>& weights, const std::vector<int>& rows) {
   if (source.rows() != target.rows()) {
@@ -50,9 +92,7 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
     covariance += weight(v) * (target.row(v).transpose() - target_mean) *
                   (source.row(v).transpose() - source_mean).transpose();
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Vector3d signs(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0);
-  motion.rotation = svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
+  motion.rotation = nearest_rotation(covariance);
   motion.translation = target_mean - motion.rotation * source_mean;
   return motion;
 }
@@ -63,20 +103,12 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   if (positions.rows() != V || reference.rows() != V) {
     throw std::invalid_argument("align_pieces: positions and reference need " + std::to_string(V) + " rows");
   }
-  if (weights.size() != 0 && (weights.size() != V || !weights.allFinite() || (weights.array() < 0.0).any())) {
-    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
-  }
+  check_placement_weights(weights, V);
   require_computable(positions, "align_pieces: positions");
   require_computable(reference, "align_pieces: reference");
-  std::vector<std::vector<int>> pieces(topology.report().piece_count);
-  for (int v = 0; v < V; ++v) {
-    const int piece = topology.vertex_piece()[v];
-    if (piece < 0) {
-      positions.row(v) = reference.row(v);
-    } else {
-      pieces[piece].push_back(v);
-    }
-  }
+  std::vector<int> loose;
+  const std::vector<std::vector<int>> pieces = piece_rows(topology, loose);
+  for (int v : loose) positions.row(v) = reference.row(v);
   for (const auto& rows : pieces) {
     const RigidMotion motion = fit_rigid_motion(positions, reference, weights, rows);
     for (int v : rows) {
@@ -85,40 +117,6 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   }
 }
 
-namespace {
-
-Eigen::Vector3d rotation_log(const Eigen::Matrix3d& rotation) {
-  const Eigen::AngleAxisd turn(rotation);
-  return turn.angle() * turn.axis();
-}
-
-Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& turn) {
-  const double angle = turn.norm();
-  if (angle == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix();
-}
-
-Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& matrix) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(matrix, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Vector3d signs(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0);
-  return svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
-}
-
-// Rows of each piece (vertex_piece()), and the loose vertices.
-std::vector<std::vector<int>> piece_rows(const MeshTopology& topology, std::vector<int>& loose) {
-  std::vector<std::vector<int>> pieces(topology.report().piece_count);
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    const int piece = topology.vertex_piece()[v];
-    if (piece < 0) {
-      loose.push_back(v);
-    } else {
-      pieces[piece].push_back(v);
-    }
-  }
-  return pieces;
-}
-
-}  // namespace
 
 Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, const Eigen::Ref<const Eigen::VectorXd>& weights) {
   if (rotations.empty() || static_cast<Eigen::Index>(rotations.size()) != weights.size()) {
@@ -143,6 +141,40 @@ Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, con
   return mean;
 }
 
+namespace {
+
+// place_on_keyframes() for the rows of one piece.
+void place_piece(const std::vector<int>& rows, Eigen::Ref<Points> positions, const Eigen::Ref<const RowMatrix>& keyframes,
+                 const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
+                 const Eigen::Ref<const Eigen::VectorXd>& placement_weights) {
+  const Eigen::Index V = positions.rows();
+  double total = 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int v : rows) {
+    const double weight = placement_weights.size() == 0 ? 1.0 : placement_weights[v];
+    total += weight;
+    centroid += weight * positions.row(v).transpose();
+  }
+  if (!(total > 0.0)) return;
+  centroid /= total;
+  std::vector<Eigen::Matrix3d> rotations;
+  std::vector<double> used;
+  Eigen::Vector3d destination = Eigen::Vector3d::Zero();
+  for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
+    if (blend_weights[j] == 0.0) continue;
+    const RigidMotion fit =
+        fit_rigid_motion(positions, Eigen::Map<const Points>(keyframes.row(j).data(), V, 3), placement_weights, rows);
+    rotations.push_back(fit.rotation);
+    used.push_back(blend_weights[j]);
+    destination += blend_weights[j] * (fit.rotation * centroid + fit.translation);
+  }
+  destination /= blend_weights.sum();
+  const Eigen::Matrix3d rotation = mean_rotation(rotations, Eigen::Map<const Eigen::VectorXd>(used.data(), used.size()));
+  for (int v : rows) positions.row(v) = (rotation * (positions.row(v).transpose() - centroid) + destination).transpose();
+}
+
+}  // namespace
+
 void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positions,
                         const Eigen::Ref<const RowMatrix>& keyframes, const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
                         const Eigen::Ref<const Eigen::VectorXd>& placement_weights) {
@@ -152,10 +184,7 @@ void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positio
     throw std::invalid_argument("place_on_keyframes: need " + std::to_string(V) + " positions, keyframes of " +
                                 std::to_string(3 * V) + " coordinates and one blend weight per keyframe");
   }
-  if (placement_weights.size() != 0 &&
-      (placement_weights.size() != V || !placement_weights.allFinite() || (placement_weights.array() < 0.0).any())) {
-    throw std::invalid_argument("placement weights must be " + std::to_string(V) + " finite, non-negative values");
-  }
+  check_placement_weights(placement_weights, V);
   if (!blend_weights.allFinite() || !(blend_weights.sum() > 0.0)) {
     throw std::invalid_argument("place_on_keyframes: blend weights must be finite and sum to a positive value");
   }
@@ -169,30 +198,7 @@ void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positio
     for (Eigen::Index j = 0; j < keyframes.rows(); ++j) blend += blend_weights[j] * keyframe(j).row(v);
     positions.row(v) = blend / blend_weights.sum();
   }
-  auto weight = [&](int v) { return placement_weights.size() == 0 ? 1.0 : placement_weights[v]; };
-  for (const auto& rows : pieces) {
-    double total = 0.0;
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (int v : rows) {
-      total += weight(v);
-      centroid += weight(v) * positions.row(v).transpose();
-    }
-    if (!(total > 0.0)) continue;
-    centroid /= total;
-    std::vector<Eigen::Matrix3d> rotations;
-    std::vector<double> used;
-    Eigen::Vector3d destination = Eigen::Vector3d::Zero();
-    for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
-      if (blend_weights[j] == 0.0) continue;
-      const RigidMotion fit = fit_rigid_motion(positions, keyframe(j), placement_weights, rows);
-      rotations.push_back(fit.rotation);
-      used.push_back(blend_weights[j]);
-      destination += blend_weights[j] * (fit.rotation * centroid + fit.translation);
-    }
-    destination /= blend_weights.sum();
-    const Eigen::Matrix3d rotation = mean_rotation(rotations, Eigen::Map<const Eigen::VectorXd>(used.data(), used.size()));
-    for (int v : rows) positions.row(v) = (rotation * (positions.row(v).transpose() - centroid) + destination).transpose();
-  }
+  for (const auto& rows : pieces) place_piece(rows, positions, keyframes, blend_weights, placement_weights);
 }
 
 double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b) {
