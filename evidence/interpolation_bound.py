@@ -13,6 +13,14 @@ lengths and angles, reconstructed by a ShapeManifold in fast mode (sample_weight
   lagrange_6point   the quintic polynomial through 6 keys, 6 keys per step, C0
   periodic_spline   the interpolating periodic cubic spline, every key in every step, C2
 
+Then the best any fixed local scheme can do: one weight vector per phase of a step over the 4 (or 6)
+keys around it, the same for every step and mirrored in time (phase k over keys i - 1 .. i + 2 is phase
+m - k over the same keys reversed), fitted in least squares to the true frames themselves
+(fitted_scheme_weights). It knows the answer, so no scheme of that kind does better on this case:
+
+  fitted_4keys      fitted to the truth, 4 keys per step
+  fitted_6keys      fitted to the truth, 6 keys per step
+
 Printed: the RMS distance to the true frames over the diagonal (measures.ground_truth_distance) and its
 ratio to vertex-space Catmull-Rom's.
 """
@@ -30,6 +38,7 @@ from .methods import topology_of
 from .run import DATASETS
 
 SCHEMES = ("catmull_rom", "sequence", "quintic_5point", "lagrange_6point", "periodic_spline")
+FITTED_OFFSETS = {"fitted_4keys": (-1, 0, 1, 2), "fitted_6keys": (-2, -1, 0, 1, 2, 3)}
 
 
 def _quintic_hermite(t, first, second):
@@ -98,6 +107,46 @@ def scheme_weights(scheme, key_count, frames_per_step):
     return rows
 
 
+def _affine_least_squares(matrix, target):
+    """The c with sum 1 that minimises |matrix c - target| (Lagrange multiplier on the sum)."""
+    count = matrix.shape[1]
+    system = np.zeros((count + 1, count + 1))
+    system[:count, :count] = matrix.T @ matrix
+    system[:count, count] = system[count, :count] = 1.0
+    return np.linalg.lstsq(system, np.append(matrix.T @ target, 1.0), rcond=None)[0][:count]
+
+
+def fitted_scheme_weights(keys, truth, offsets):
+    """(F, n) weights of the time-symmetric fixed scheme over keys i + offsets that comes closest to the
+    truth in vertex space: keys (n, #V, 3) in cyclic order, truth (F, #V, 3) with F = n m frames, key i at
+    frame i m. offsets must be symmetric about 1/2 (o and 1 - o both listed)."""
+    keys, truth = np.asarray(keys, dtype=np.float64), np.asarray(truth, dtype=np.float64)
+    n, offsets = len(keys), tuple(offsets)
+    steps = len(truth) // n
+    if len(truth) != n * steps or sorted(1 - o for o in offsets) != sorted(offsets):
+        raise ValueError(f"{len(truth)} frames do not split into {n} steps, or offsets {offsets} are not symmetric")
+    mirrored = [offsets.index(1 - o) for o in offsets]
+
+    def around(i, order):
+        return keys[[(i + offsets[j]) % n for j in order]].reshape(len(offsets), -1).T
+
+    weights = np.zeros((len(truth), n))
+    weights[::steps] = np.eye(n)
+    for phase in range(1, steps // 2 + 1):
+        blocks = [around(i, range(len(offsets))) for i in range(n)]
+        targets = [truth[i * steps + phase].reshape(-1) for i in range(n)]
+        if 2 * phase != steps:
+            blocks += [around(i, mirrored) for i in range(n)]
+            targets += [truth[i * steps + steps - phase].reshape(-1) for i in range(n)]
+        shared = _affine_least_squares(np.vstack(blocks), np.concatenate(targets))
+        for i in range(n):
+            for j, offset in enumerate(offsets):
+                weights[i * steps + phase, (i + offset) % n] += shared[j]
+                if 2 * phase != steps:
+                    weights[i * steps + steps - phase, (i + 1 - offset) % n] += shared[j]
+    return weights
+
+
 def truth_rms(frames, case):
     """RMS over frames and vertices of the distance to the case's true frames, over the diagonal."""
     diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
@@ -110,8 +159,11 @@ def bound(case):
     keys = case.keyframes[case.path]
     manifold = sm.ShapeManifold(topology_of(case), keys)
     results = {}
-    for scheme in SCHEMES:
-        weights = scheme_weights(scheme, len(keys), case.frames_per_segment)
+    for scheme in SCHEMES + tuple(FITTED_OFFSETS):
+        if scheme in FITTED_OFFSETS:
+            weights = fitted_scheme_weights(keys, case.truth, FITTED_OFFSETS[scheme])
+        else:
+            weights = scheme_weights(scheme, len(keys), case.frames_per_segment)
         vertex = np.einsum("fk,kvx->fvx", weights, keys)
         features, _ = manifold.sample_weights(weights)
         results[scheme] = (truth_rms(vertex, case), truth_rms(features, case))

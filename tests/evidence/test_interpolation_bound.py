@@ -39,3 +39,31 @@ def test_higher_order_schemes_follow_a_smooth_cycle_closer_than_catmull_rom(sche
 def test_an_unknown_scheme_is_refused():
     with pytest.raises(ValueError, match="unknown local scheme"):
         interpolation_bound.local_weights("bezier", 0.5)
+
+
+@pytest.mark.parametrize("scheme, offsets", [("catmull_rom", (-1, 0, 1, 2)), ("sequence", (-1, 0, 1, 2)),
+                                             ("quintic_5point", (-2, -1, 0, 1, 2, 3))])
+@pytest.mark.parametrize("keys, frames_per_step", [(6, 4), (7, 3)])
+def test_the_fitted_scheme_recovers_a_fixed_scheme_that_made_the_truth(scheme, offsets, keys, frames_per_step):
+    # Frames made by a time-symmetric fixed scheme from random keys: the fit finds that scheme again.
+    random = np.random.default_rng(keys * frames_per_step)
+    positions = random.normal(size=(keys, 40, 3))
+    expected = interpolation_bound.scheme_weights(scheme, keys, frames_per_step)
+    truth = np.einsum("fk,kvx->fvx", expected, positions)
+    fitted = interpolation_bound.fitted_scheme_weights(positions, truth, offsets)
+    np.testing.assert_allclose(fitted, expected, atol=1e-9)
+
+
+def test_the_fitted_scheme_interpolates_and_is_affine_on_any_truth():
+    random = np.random.default_rng(3)
+    keys, frames_per_step = 6, 4
+    fitted = interpolation_bound.fitted_scheme_weights(random.normal(size=(keys, 30, 3)),
+                                                       random.normal(size=(keys * frames_per_step, 30, 3)), (-1, 0, 1, 2))
+    np.testing.assert_allclose(fitted.sum(axis=1), 1.0, atol=1e-12)
+    np.testing.assert_allclose(fitted[::frames_per_step], np.eye(keys), atol=1e-12)
+
+
+@pytest.mark.parametrize("frames, offsets", [(23, (-1, 0, 1, 2)), (24, (-1, 0, 1)), (24, (0, 1, 2, 3))])
+def test_the_fitted_scheme_refuses_uneven_steps_and_asymmetric_offsets(frames, offsets):
+    with pytest.raises(ValueError, match="do not split|not symmetric"):
+        interpolation_bound.fitted_scheme_weights(np.zeros((6, 5, 3)), np.zeros((frames, 5, 3)), offsets)
