@@ -123,9 +123,13 @@ struct Arc {
   double length;  // in [0, 2 pi)
 };
 
+// std::remainder(angle, 2 pi), the representative in [-pi, pi], without its division where the angle lies
+// there already, as every dihedral angle of a pose does: for |angle| <= pi the remainder is the angle itself.
+double principal_angle(double angle) { return std::abs(angle) <= M_PI ? angle : std::remainder(angle, kTwoPi); }
+
 std::vector<Arc> arcs_holding(const Eigen::Ref<const Eigen::VectorXd>& column) {
   std::vector<double> sorted(column.size());
-  for (Eigen::Index i = 0; i < column.size(); ++i) sorted[i] = std::remainder(column[i], kTwoPi);
+  for (Eigen::Index i = 0; i < column.size(); ++i) sorted[i] = principal_angle(column[i]);
   std::sort(sorted.begin(), sorted.end());
   std::vector<Arc> arcs;
   const std::size_t n = sorted.size();
@@ -141,7 +145,7 @@ Eigen::VectorXd values_on(const Eigen::Ref<const Eigen::VectorXd>& column, const
   const double shift = -kTwoPi * std::round((arc.start + 0.5 * arc.length) / kTwoPi);
   Eigen::VectorXd values(column.size());
   for (Eigen::Index i = 0; i < column.size(); ++i) {
-    double value = std::remainder(column[i], kTwoPi);
+    double value = principal_angle(column[i]);
     if (value < arc.start) value += kTwoPi;
     values[i] = value + shift;
   }
