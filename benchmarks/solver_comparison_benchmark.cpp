@@ -262,7 +262,7 @@ void benchmark_set(const SetArgument& argument, Eigen::Index simplicial_rows) {
 
   // The accurate mode starts from the fast mode's result; its first damping is 1e-6.
   const Points start = Reconstructor(topology, options).reconstruct(features, reference, false).positions;
-  const ShellEnergy energy(topology, features, options.bending_weight, options.min_relative_height);
+  const ShellEnergy energy(topology, features, options.bending_weight, options.area_weight, options.min_relative_height);
   detail::ShellSolver shell(topology);
   const Rhs shell_rhs = shell.normal_system(energy, start, 1e-6);
   compare(name, "shell solve", shell.normal(), shell_rhs, simplicial_rows);

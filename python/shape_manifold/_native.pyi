@@ -183,6 +183,9 @@ class ReconstructionOptions:
     """Fast for interactive use, Accurate for final frames."""
     bending_weight: float
     """Weight mu of bending against stretching in the shell energy (accurate mode and reported energy)."""
+    area_weight: float
+    """Weight kappa of the triangle-area term in the shell energy, which keeps accurate mode from
+    pressing thin triangles flat; 0 leaves lengths and angles alone."""
     max_shell_iterations: int
     """Most Levenberg-Marquardt iterations in accurate mode."""
     shell_tolerance: float
@@ -199,6 +202,7 @@ class ReconstructionOptions:
         *,
         mode: ReconstructionMode = ...,
         bending_weight: float = ...,
+        area_weight: float = ...,
         max_shell_iterations: int = ...,
         shell_tolerance: float = ...,
         min_relative_height: float = ...,
@@ -250,7 +254,8 @@ class Reconstructor:
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
         """Raises ValueError naming the field if options.placement_weights has the wrong size or a
         negative entry, options.min_relative_height lies outside (0, 0.5), max_shell_iterations is
-        negative, shell_tolerance or bending_weight is negative or not finite, or threads is not 0, 1 or 2."""
+        negative, shell_tolerance, bending_weight or area_weight is negative or not finite, or threads is not
+        0, 1 or 2."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
     ) -> tuple[_Float64Array, ReconstructionReport]:
@@ -289,12 +294,18 @@ def reconstruct_sequence(
     """
 
 def shell_energy(
-    topology: MeshTopology, positions: npt.ArrayLike, features: npt.ArrayLike, bending_weight: float = 1.0
+    topology: MeshTopology,
+    positions: npt.ArrayLike,
+    features: npt.ArrayLike,
+    bending_weight: float = 1.0,
+    area_weight: float = 30.0,
 ) -> float:
     """Discrete-shell energy of (#V, 3) positions against a (2#E,) feature vector.
 
-    sum_e (l_e - L_e)^2 / L_e^2 + bending_weight * sum_interior (L_e^2 / A_e) (theta_e - Theta_e)^2,
-    with A_e a third of the target areas of the edge's triangles: scale-free, 0 for an exact fit.
+    sum_e (l_e - L_e)^2 / L_e^2 + bending_weight * sum_interior (L_e^2 / A_e) (theta_e - Theta_e)^2
+    + area_weight * sum_t (|T_t| - A_t)^2 / A_t^2, with A_t the target triangle areas (from the target
+    lengths) and A_e a third of those of the edge's two triangles: scale-free, 0 for an exact fit.
+    Raises ValueError on wrong sizes, non-finite input or a negative weight.
     """
 
 class RigidMotion:

@@ -11,7 +11,10 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -108,6 +111,45 @@ TEST_P(AccurateModeTest, ThreeFrameBlendsConvergeToTheMinimumADenseGaussNewtonFi
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, AccurateModeTest, ::testing::ValuesIn(accurate_cases()), param_name<AccurateCase>);
+
+double triangle_area(const Points& x, const Triangles& triangles, int t) {
+  const Eigen::Vector3d a = x.row(triangles(t, 0)), b = x.row(triangles(t, 1)), c = x.row(triangles(t, 2));
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+// Smallest ratio of a triangle's area in `x` to its area in the blend of the two poses' areas; the
+// area term of the shell energy is what keeps a blend's triangles from being pressed flat.
+double thinnest_area_ratio(const MeshTopology& topology, const Points& x, const Points& a, const Points& b, double t) {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < topology.triangle_count(); ++f) {
+    const double blended = (1.0 - t) * triangle_area(a, topology.triangles(), f) + t * triangle_area(b, topology.triangles(), f);
+    thinnest = std::min(thinnest, triangle_area(x, topology.triangles(), f) / blended);
+  }
+  return thinnest;
+}
+
+class AccurateModeFamilyTest : public ::testing::TestWithParam<MeshFamily> {};
+
+TEST_P(AccurateModeFamilyTest, ConvergesOnBlendsNoMeshRealisesWithoutPressingATriangleFlat) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  std::mt19937 random(41);
+  // Rough as well as stretched and bent: blends of such poses are where lengths alone would let
+  // triangles be pressed flat.
+  const Points a = mesh.positions, b = jittered(stretched_and_bent(a), 0.3 * mean_edge_length(topology, a), random);
+  const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
+  ReconstructionOptions options;
+  options.mode = ReconstructionMode::Accurate;
+  Reconstructor accurate(topology, options);
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Eigen::VectorXd features = ((1.0 - t) * keys.row(0) + t * keys.row(1)).transpose();
+    const ReconstructionResult result = accurate.reconstruct(features, (1.0 - t) * a + t * b, false);
+    EXPECT_TRUE(result.report.converged) << "t = " << t;
+    EXPECT_GT(thinnest_area_ratio(topology, result.positions, a, b, t), 0.5) << "t = " << t;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, AccurateModeFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
 
 }  // namespace
 }  // namespace shape_manifold::test

@@ -23,7 +23,7 @@ double triangle_area(const MeshTopology& topology, const Points& x, int t) {
 }
 
 // E(x) of shell_energy.h written out term by term, with the target areas taken from the target pose.
-double energy_by_formula(const MeshTopology& topology, const Points& x, const Points& target, double mu) {
+double energy_by_formula(const MeshTopology& topology, const Points& x, const Points& target, double mu, double kappa) {
   const int E = topology.edge_count();
   const Eigen::VectorXd now = mesh_features(topology, x), goal = mesh_features(topology, target);
   double energy = 0.0;
@@ -33,6 +33,10 @@ double energy_by_formula(const MeshTopology& topology, const Points& x, const Po
                          triangle_area(topology, target, topology.edge_triangles()(e, 1))) / 3.0;
     const double turn = std::remainder(now[e] - goal[e], 2.0 * M_PI);
     energy += mu * goal[E + e] * goal[E + e] / area * turn * turn;
+  }
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    const double area = triangle_area(topology, target, t);
+    energy += kappa * std::pow((triangle_area(topology, x, t) - area) / area, 2);
   }
   return energy;
 }
@@ -84,11 +88,14 @@ TEST_P(ShellEnergyFamilyTest, VanishesAtThePosesOwnFeatures) {
   const MeshTopology topology = mesh.topology();
   const Eigen::VectorXd features = mesh_features(topology, mesh.positions);
   for (double mu : {0.0, 1.0, 10.0}) {
-    const ShellEnergy energy(topology, features, mu);
-    EXPECT_EQ(energy.residual_count(), topology.edge_count() + static_cast<int>(topology.interior_edges().size()));
-    EXPECT_LT(energy.value(mesh.positions), 1e-24) << "mu " << mu;
-    EXPECT_LT(energy.max_relative_length_error(mesh.positions), 1e-14);
-    EXPECT_NEAR(shell_energy(topology, mesh.positions, features, mu), energy.value(mesh.positions), 1e-24);
+    for (double kappa : {0.0, 30.0}) {
+      const ShellEnergy energy(topology, features, mu, kappa);
+      EXPECT_EQ(energy.residual_count(), topology.edge_count() + static_cast<int>(topology.interior_edges().size()) +
+                                             topology.triangle_count());
+      EXPECT_LT(energy.value(mesh.positions), 1e-24) << "mu " << mu << ", kappa " << kappa;
+      EXPECT_LT(energy.max_relative_length_error(mesh.positions), 1e-14);
+      EXPECT_NEAR(shell_energy(topology, mesh.positions, features, mu, kappa), energy.value(mesh.positions), 1e-24);
+    }
   }
 }
 
@@ -103,9 +110,11 @@ TEST_P(ShellEnergyFamilyTest, ValueAndLengthErrorsMatchTheDocumentedFormula) {
   const Eigen::ArrayXd relative =
       ((mesh_features(topology, x).tail(E) - goal.tail(E)).array() / goal.tail(E).array()).abs();
   for (double mu : {0.0, 0.5, 3.0}) {
-    const ShellEnergy energy(topology, goal, mu);
-    const double expected = energy_by_formula(topology, x, target, mu);
-    EXPECT_NEAR(energy.value(x), expected, 1e-10 * expected) << "mu " << mu;
+    for (double kappa : {0.0, 2.0, ShellEnergy::kDefaultAreaWeight}) {
+      const ShellEnergy energy(topology, goal, mu, kappa);
+      const double expected = energy_by_formula(topology, x, target, mu, kappa);
+      EXPECT_NEAR(energy.value(x), expected, 1e-10 * expected) << "mu " << mu << ", kappa " << kappa;
+    }
   }
   const ShellEnergy energy(topology, goal);
   EXPECT_NEAR(energy.max_relative_length_error(x), relative.maxCoeff(), 1e-14);
@@ -133,10 +142,12 @@ TEST_P(ShellEnergyFamilyTest, GradientsMatchCentralDifferencesOfTheResiduals) {
   const ShellEnergy energy(topology, mesh_features(topology, jittered(mesh.positions, 0.1 * unit, random)), 1.5);
   const DenseJacobian analytic = analytic_jacobian(energy, x);
   const DenseJacobian numeric = finite_difference_jacobian(energy, x, 1e-6 * unit);
-  const int E = topology.edge_count();
+  const int E = topology.edge_count(), T = topology.triangle_count();
   EXPECT_LT(worst_relative_row_error(analytic, numeric, 0, E), 1e-5) << "length residuals";
-  EXPECT_LT(worst_relative_row_error(analytic, numeric, E, energy.residual_count() - E), 1e-5)
+  EXPECT_LT(worst_relative_row_error(analytic, numeric, E, energy.residual_count() - E - T), 1e-5)
       << "bending residuals (dihedral-angle gradient)";
+  EXPECT_LT(worst_relative_row_error(analytic, numeric, energy.residual_count() - T, T), 1e-5)
+      << "area residuals";
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, ShellEnergyFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
@@ -153,6 +164,8 @@ TEST(ShellEnergy, RejectsBadFeaturesWeightsAndPositions) {
   EXPECT_THROW(ShellEnergy(topology, with_inf), std::invalid_argument);
   EXPECT_THROW(ShellEnergy(topology, features, -1.0), std::invalid_argument);
   EXPECT_THROW(ShellEnergy(topology, features, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(ShellEnergy(topology, features, 1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(ShellEnergy(topology, features, 1.0, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
   EXPECT_THROW(shell_energy(topology, mesh.positions.topRows(7), features), std::invalid_argument);
 }
 

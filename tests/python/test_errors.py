@@ -175,6 +175,8 @@ def test_options_out_of_range_are_refused_naming_the_field(topology):
         sm.Reconstructor(topology, sm.ReconstructionOptions(shell_tolerance=np.nan))
     with raises_value_error("ReconstructionOptions.bending_weight must be finite and >= 0, got inf"):
         sm.Reconstructor(topology, sm.ReconstructionOptions(bending_weight=np.inf))
+    with raises_value_error("ReconstructionOptions.area_weight must be finite and >= 0, got -1"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(area_weight=-1.0))
 
 
 def test_negative_target_lengths_are_refused_naming_the_edge(topology, mesh, features):
@@ -223,6 +225,8 @@ def test_bad_options_are_refused_by_the_reconstructor(topology, mesh):
         sm.ReconstructionOptions(placement_weights=np.ones((2, 2)))
     with raises_value_error("bending weight must be finite and >= 0"):
         sm.shell_energy(topology, mesh.positions, sm.mesh_features(topology, mesh.positions), bending_weight=-1.0)
+    with raises_value_error("area weight must be finite and >= 0"):
+        sm.shell_energy(topology, mesh.positions, sm.mesh_features(topology, mesh.positions), area_weight=np.nan)
 
 
 # Rigid alignment ------------------------------------------------------------------------------------

@@ -186,18 +186,20 @@ def test_options_keywords_fields_and_repr():
     defaults = sm.ReconstructionOptions()
     assert defaults.mode == sm.ReconstructionMode.Fast
     assert defaults.placement_weights.shape == (0,)
-    options = sm.ReconstructionOptions(mode=sm.ReconstructionMode.Accurate, bending_weight=0.5,
+    options = sm.ReconstructionOptions(mode=sm.ReconstructionMode.Accurate, bending_weight=0.5, area_weight=4.0,
                                        max_shell_iterations=7, shell_tolerance=1e-6, min_relative_height=0.01,
                                        placement_weights=[1.0, 2.0, 0.0])
     assert (options.mode, options.bending_weight, options.max_shell_iterations) == (
         sm.ReconstructionMode.Accurate, 0.5, 7)
-    assert (options.shell_tolerance, options.min_relative_height) == (1e-6, 0.01)
+    assert (options.shell_tolerance, options.min_relative_height, options.area_weight) == (1e-6, 0.01, 4.0)
     np.testing.assert_array_equal(options.placement_weights, [1.0, 2.0, 0.0])
     options.bending_weight = 2.0
     options.max_shell_iterations = 3
     options.placement_weights = None
     assert (options.bending_weight, options.max_shell_iterations, options.placement_weights.size) == (2.0, 3, 0)
+    options.area_weight = 0.0
     assert "mode=ReconstructionMode.Accurate" in repr(options) and "bending_weight=2.0" in repr(options)
+    assert "area_weight=0.0" in repr(options) and defaults.area_weight > 0.0
     assert defaults.threads == 0 and sm.ReconstructionOptions(threads=1).threads == 1
     with pytest.raises(TypeError):
         sm.ReconstructionOptions(sm.ReconstructionMode.Fast)  # keywords only

@@ -16,6 +16,7 @@
 
 #include "shape_manifold/mesh_features.h"
 #include "shape_manifold/mesh_topology.h"
+#include "shape_manifold/shell_energy.h"
 
 #include <Eigen/Core>
 
@@ -36,6 +37,9 @@ struct ReconstructionOptions {
   ReconstructionMode mode = ReconstructionMode::Fast;
   /// Weight mu of bending against stretching in the shell energy (accurate mode and reported energy).
   double bending_weight = 1.0;
+  /// Weight kappa of the triangle-area term in the shell energy (accurate mode and reported energy):
+  /// what keeps accurate mode from pressing thin triangles flat; 0 leaves lengths and angles alone.
+  double area_weight = ShellEnergy::kDefaultAreaWeight;
   /// Most Levenberg-Marquardt iterations in accurate mode.
   int max_shell_iterations = 100;
   /// Accurate mode stops when an iteration lowers the energy by less than this fraction of it.
@@ -81,7 +85,7 @@ class Reconstructor {
  public:
   /// @throws std::invalid_argument naming the ReconstructionOptions field if placement_weights has the
   ///         wrong size or a negative entry, min_relative_height is outside (0, 0.5),
-  ///         max_shell_iterations is negative, shell_tolerance or bending_weight is negative or not
+  ///         max_shell_iterations is negative, shell_tolerance, bending_weight or area_weight is negative or not
   ///         finite, or threads is not 0, 1 or 2.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);

@@ -4,9 +4,14 @@
 /// of how well positions realise a (possibly blended, not exactly realisable) feature vector, and the
 /// objective of the accurate reconstruction mode (paper section 4.3.2).
 ///
-///   E(x) = sum_e a_e (l_e(x) - L_e)^2 + mu sum_{interior e} b_e (theta_e(x) - Theta_e)^2,
+///   E(x) = sum_e a_e (l_e(x) - L_e)^2 + mu sum_{interior e} b_e (theta_e(x) - Theta_e)^2
+///          + kappa sum_t ((|T_t(x)| - |T_t|) / |T_t|)^2,
 ///   a_e = 1 / L_e^2,  b_e = L_e^2 / A_e,  A_e = (|T1| + |T2|) / 3 of the target triangles,
-/// with the angle difference wrapped into (-pi, pi]. Both terms are scale-free.
+/// with the angle difference wrapped into (-pi, pi] and |T_t| the area of target triangle t (from the
+/// target lengths, repaired as the reconstruction repairs them). Every term is scale-free. The area
+/// term is the one of Grinspun et al. 2003 (Discrete Shells): lengths alone hardly resist pressing a
+/// thin triangle flat (its lengths change by the square of its height), and a flat triangle's normal
+/// is free, so without it a blend's bending residuals are lowered by flattening triangles.
 
 #include "shape_manifold/mesh_topology.h"
 
@@ -21,7 +26,7 @@ namespace shape_manifold {
 struct ResidualGradient {
   std::array<int, 4> vertices{};                 ///< vertex indices; the first `count` are used
   std::array<Eigen::Vector3d, 4> gradient{};     ///< d residual / d position of each vertex
-  int count = 0;                                 ///< 2 for a length residual, 4 for a bending one
+  int count = 0;                                 ///< 2 for a length residual, 4 for a bending one, 3 for an area one
 };
 
 /// The energy for one target feature vector, with its weights precomputed.
@@ -29,14 +34,19 @@ class ShellEnergy {
  public:
   /// @param features 2#E target feature vector (angles, then lengths; see mesh_features()).
   /// @param bending_weight mu >= 0.
+  /// @param area_weight kappa >= 0.
   /// @param min_relative_height triangle repair threshold used for the target areas.
   /// @throws std::invalid_argument on a feature vector of the wrong size, a NaN or infinite entry or a
-  ///         negative length (the message names the edge), or a bending weight that is negative or not
-  ///         finite.
+  ///         negative length (the message names the edge), or a bending or area weight that is negative
+  ///         or not finite.
   ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
-              double bending_weight = 1.0, double min_relative_height = 1e-4);
+              double bending_weight = 1.0, double area_weight = kDefaultAreaWeight, double min_relative_height = 1e-4);
 
-  /// Number of residuals: #E length terms then one bending term per interior edge.
+  /// kappa of a ShellEnergy unless told otherwise.
+  static constexpr double kDefaultAreaWeight = 30.0;
+
+  /// Number of residuals: #E length terms, one bending term per interior edge, then one area term per
+  /// triangle (zero when kappa is 0).
   int residual_count() const { return static_cast<int>(weights_.size()); }
 
   /// E(x) for #V x 3 positions.
@@ -57,11 +67,13 @@ class ShellEnergy {
   const MeshTopology* topology_;
   Eigen::VectorXd target_angles_;   // #E
   Eigen::VectorXd target_lengths_;  // #E, floored positive
-  Eigen::VectorXd weights_;         // sqrt of a_e, then sqrt of mu b_e per interior edge
+  Eigen::VectorXd target_areas_;    // #T, of the repaired target triangles
+  Eigen::VectorXd weights_;         // sqrt of a_e, sqrt of mu b_e per interior edge, sqrt(kappa) / |T_t|
 };
 
 /// One-shot E(x): see ShellEnergy.
 double shell_energy(const MeshTopology& topology, const Eigen::Ref<const Points>& positions,
-                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight = 1.0);
+                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight = 1.0,
+                    double area_weight = ShellEnergy::kDefaultAreaWeight);
 
 }  // namespace shape_manifold

@@ -170,6 +170,7 @@ void Reconstructor::check_options() const {
   }
   detail::require_finite_non_negative(options_.shell_tolerance, "ReconstructionOptions.shell_tolerance");
   detail::require_finite_non_negative(options_.bending_weight, "ReconstructionOptions.bending_weight");
+  detail::require_finite_non_negative(options_.area_weight, "ReconstructionOptions.area_weight");
   if (options_.threads < 0 || options_.threads > 2) {
     throw std::invalid_argument("ReconstructionOptions.threads must be 0, 1 or 2, got " +
                                 std::to_string(options_.threads));
@@ -226,7 +227,8 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
   detail::orient_components(system, local, reference, frames);
   result.positions = detail::poisson_positions(system, local, frames);
 
-  const ShellEnergy energy(topology, features, options_.bending_weight, options_.min_relative_height);
+  const ShellEnergy energy(topology, features, options_.bending_weight, options_.area_weight,
+                           options_.min_relative_height);
   if (options_.mode == ReconstructionMode::Accurate) {
     if (warm_start && workspace_->has_previous && energy.value(workspace_->previous) < energy.value(result.positions)) {
       result.positions = workspace_->previous;

@@ -31,19 +31,28 @@ std::array<int, 4> hinge_vertices(const MeshTopology& topology, int e) {
 }  // namespace
 
 ShellEnergy::ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
-                         double bending_weight, double min_relative_height)
+                         double bending_weight, double area_weight, double min_relative_height)
     : topology_(&topology) {
   const int E = topology.edge_count();
   detail::check_target_features(features, E);
   if (!(std::isfinite(bending_weight) && bending_weight >= 0.0)) {
     throw std::invalid_argument("bending weight must be finite and >= 0, got " + std::to_string(bending_weight));
   }
+  if (!(std::isfinite(area_weight) && area_weight >= 0.0)) {
+    throw std::invalid_argument("area weight must be finite and >= 0, got " + std::to_string(area_weight));
+  }
   target_angles_ = features.head(E);
   target_lengths_ = detail::floored_lengths(features.tail(E));
   const detail::LocalTriangles local = detail::build_local_triangles(topology, target_lengths_, min_relative_height);
   const auto& interior = topology.interior_edges();
-  weights_.resize(E + static_cast<Eigen::Index>(interior.size()));
+  const Eigen::Index first_area = E + static_cast<Eigen::Index>(interior.size());
+  target_areas_ = local.areas;
+  weights_.resize(first_area + topology.triangle_count());
   weights_.head(E) = target_lengths_.cwiseInverse();
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    // A target area that underflows to 0 (lengths near the smallest doubles) has no relative change.
+    weights_[first_area + t] = target_areas_[t] > 0.0 ? std::sqrt(area_weight) / target_areas_[t] : 0.0;
+  }
   for (std::size_t i = 0; i < interior.size(); ++i) {
     const int e = interior[i];
     const double area = (local.areas[topology.edge_triangles()(e, 0)] + local.areas[topology.edge_triangles()(e, 1)]) / 3.0;
@@ -103,6 +112,26 @@ void ShellEnergy::linearize(const Eigen::Ref<const Points>& x, Eigen::VectorXd& 
     g.gradient[0] = -weights_[r] * ((1.0 - tc) * gc + (1.0 - td) * gd);
     g.gradient[1] = -weights_[r] * (tc * gc + td * gd);
   }
+  const auto& triangles = topology.triangles();
+  const int first_area = E + static_cast<int>(interior.size());
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    const int r = first_area + t;
+    const std::array<int, 3> v{triangles(t, 0), triangles(t, 1), triangles(t, 2)};
+    const Eigen::Vector3d a = at(x, v[0]), b = at(x, v[1]), c = at(x, v[2]);
+    const Eigen::Vector3d normal = (b - a).cross(c - a);  // twice the area, along the normal
+    const double doubled = normal.norm();
+    residuals[r] = weights_[r] * (0.5 * doubled - target_areas_[t]);
+    if (!gradients) continue;
+    ResidualGradient& g = (*gradients)[r];
+    g.count = 3;
+    g.vertices = {v[0], v[1], v[2], 0};
+    // d|T| / d corner = (unit normal x opposite side) / 2, the side taken in the triangle's orientation.
+    const Eigen::Vector3d unit = doubled > 0.0 ? Eigen::Vector3d(normal / doubled) : Eigen::Vector3d::Zero();
+    g.gradient[0] = 0.5 * weights_[r] * unit.cross(c - b);
+    g.gradient[1] = 0.5 * weights_[r] * unit.cross(a - c);
+    g.gradient[2] = 0.5 * weights_[r] * unit.cross(b - a);
+    g.gradient[3].setZero();
+  }
 }
 
 double ShellEnergy::value(const Eigen::Ref<const Points>& positions) const {
@@ -124,12 +153,12 @@ double ShellEnergy::mean_relative_length_error(const Eigen::Ref<const Points>& p
 }
 
 double shell_energy(const MeshTopology& topology, const Eigen::Ref<const Points>& positions,
-                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight) {
+                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight, double area_weight) {
   if (positions.rows() != topology.vertex_count()) {
     throw std::invalid_argument("positions need " + std::to_string(topology.vertex_count()) + " rows");
   }
   require_finite(positions, "positions");
-  return ShellEnergy(topology, features, bending_weight).value(positions);
+  return ShellEnergy(topology, features, bending_weight, area_weight).value(positions);
 }
 
 }  // namespace shape_manifold
