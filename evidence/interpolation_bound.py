@@ -1,7 +1,7 @@
 """How close interpolations of a closed captured case's keys come to its true in-betweens, whatever the
 method: a bound on what any key interpolation can reach, next to ours.
 
-    PYTHONPATH=.:python /usr/bin/python3 -m evidence.interpolation_bound [--datasets PATH]
+    PYTHONPATH=.:python /usr/bin/python3 -m evidence.interpolation_bound [--datasets PATH] [--search N]
 
 For each gallop case (cases.gallop_cases), five schemes of weights over the keys in their cyclic order,
 each applied twice: to the keys' positions (vertex space, as Blender blends shape keys) and to their
@@ -20,6 +20,12 @@ m - k over the same keys reversed), fitted in least squares to the true frames t
 
   fitted_4keys      fitted to the truth, 4 keys per step
   fitted_6keys      fitted to the truth, 6 keys per step
+
+With --search N, also the 4-key scheme whose reconstructed frames come closest to the truth: N evaluations of
+a Nelder-Mead search (scipy) over the same weights, started at fitted_4keys, each evaluation a
+reconstruction of every frame (about a second on the gallop):
+
+  searched_4keys    fitted to the truth through our reconstruction, 4 keys per step
 
 Printed: the RMS distance to the true frames over the diagonal (measures.ground_truth_distance) and its
 ratio to vertex-space Catmull-Rom's.
@@ -138,13 +144,69 @@ def fitted_scheme_weights(keys, truth, offsets):
         if 2 * phase != steps:
             blocks += [around(i, mirrored) for i in range(n)]
             targets += [truth[i * steps + steps - phase].reshape(-1) for i in range(n)]
-        shared = _affine_least_squares(np.vstack(blocks), np.concatenate(targets))
+            shared = _affine_least_squares(np.vstack(blocks), np.concatenate(targets))
+        else:
+            # The middle phase is its own mirror image: weights equal on mirrored keys, fitted as half
+            # as many doubled weights g (c_j = c_mirrored(j) = g / 2, sum g = 1).
+            halves = [j for j in range(len(offsets)) if j < mirrored[j]]
+            paired = np.vstack([block[:, halves] + block[:, [mirrored[j] for j in halves]] for block in blocks]) / 2
+            doubled = _affine_least_squares(paired, np.concatenate(targets))
+            shared = np.zeros(len(offsets))
+            for g, j in zip(doubled, halves):
+                shared[j] = shared[mirrored[j]] = g / 2
         for i in range(n):
             for j, offset in enumerate(offsets):
                 weights[i * steps + phase, (i + offset) % n] += shared[j]
                 if 2 * phase != steps:
                     weights[i * steps + steps - phase, (i + 1 - offset) % n] += shared[j]
     return weights
+
+
+FOUR_KEYS = (-1, 0, 1, 2)
+
+
+def symmetric_scheme_parameters(weights, steps):
+    """The free weights of a time-symmetric 4-key scheme (keys i - 1 .. i + 2, summing to 1), read off the
+    rows of its first step: 3 per phase k < steps / 2, 1 at k = steps / 2 (a, 1/2 - a, 1/2 - a, a)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    count = weights.shape[1]
+    parameters = []
+    for phase in range(1, steps // 2 + 1):
+        row = [weights[phase, offset % count] for offset in FOUR_KEYS]
+        parameters += row[:1] if 2 * phase == steps else row[:3]
+    return np.array(parameters)
+
+
+def symmetric_scheme_weights(parameters, key_count, steps):
+    """(key_count * steps, key_count) weights of the time-symmetric 4-key scheme of
+    symmetric_scheme_parameters(), over keys in cyclic order."""
+    values = iter(np.asarray(parameters, dtype=np.float64))
+    weights = np.zeros((key_count * steps, key_count))
+    weights[::steps] = np.eye(key_count)
+    for phase in range(1, steps // 2 + 1):
+        if 2 * phase == steps:
+            a = next(values)
+            row = np.array([a, 0.5 - a, 0.5 - a, a])
+        else:
+            first = np.array([next(values) for _ in range(3)])
+            row = np.append(first, 1.0 - first.sum())
+        for i in range(key_count):
+            for offset, weight in zip(FOUR_KEYS, row):
+                weights[i * steps + phase, (i + offset) % key_count] += weight
+                if 2 * phase != steps:
+                    weights[i * steps + steps - phase, (i + 1 - offset) % key_count] += weight
+    return weights
+
+
+def searched_scheme_weights(cost, start, key_count, steps, evaluations):
+    """The time-symmetric 4-key scheme of least cost(weights) that a Nelder-Mead search of `evaluations`
+    cost evaluations finds from the scheme `start` (weights of the same layout)."""
+    from scipy.optimize import minimize  # only this search needs scipy
+
+    result = minimize(lambda p: cost(symmetric_scheme_weights(p, key_count, steps)),
+                      symmetric_scheme_parameters(start, steps), method="Nelder-Mead",
+                      options={"maxfev": evaluations, "xatol": 1e-5, "fatol": 1e-9})
+    return symmetric_scheme_weights(result.x, key_count, steps)
 
 
 def truth_rms(frames, case):
@@ -154,32 +216,37 @@ def truth_rms(frames, case):
     return float(np.sqrt(np.mean(rms**2)))
 
 
-def bound(case):
-    """{scheme: (vertex-space RMS, feature-space RMS)} for a closed captured case."""
+def bound(case, search_evaluations=0):
+    """{scheme: (vertex-space RMS, feature-space RMS)} for a closed captured case; with
+    search_evaluations > 0 also "searched_4keys"."""
     keys = case.keyframes[case.path]
     manifold = sm.ShapeManifold(topology_of(case), keys)
-    results = {}
-    for scheme in SCHEMES + tuple(FITTED_OFFSETS):
-        if scheme in FITTED_OFFSETS:
-            weights = fitted_scheme_weights(keys, case.truth, FITTED_OFFSETS[scheme])
-        else:
-            weights = scheme_weights(scheme, len(keys), case.frames_per_segment)
-        vertex = np.einsum("fk,kvx->fvx", weights, keys)
-        features, _ = manifold.sample_weights(weights)
-        results[scheme] = (truth_rms(vertex, case), truth_rms(features, case))
-    return results
+
+    def reconstructed_rms(weights):
+        return truth_rms(manifold.sample_weights(weights)[0], case)
+
+    all_weights = {scheme: scheme_weights(scheme, len(keys), case.frames_per_segment) for scheme in SCHEMES}
+    for scheme, offsets in FITTED_OFFSETS.items():
+        all_weights[scheme] = fitted_scheme_weights(keys, case.truth, offsets)
+    if search_evaluations > 0:
+        all_weights["searched_4keys"] = searched_scheme_weights(reconstructed_rms, all_weights["fitted_4keys"], len(keys),
+                                                                case.frames_per_segment, search_evaluations)
+    return {scheme: (truth_rms(np.einsum("fk,kvx->fvx", weights, keys), case), reconstructed_rms(weights))
+            for scheme, weights in all_weights.items()}
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--datasets", type=pathlib.Path, default=DATASETS, help=f"pose sets (default {DATASETS})")
+    parser.add_argument("--search", type=int, default=0, metavar="N",
+                        help="also search the 4-key scheme through our reconstruction, N evaluations a case (default 0: off)")
     args = parser.parse_args(argv)
     gallops = evidence_cases.gallop_cases(args.datasets)
     if not gallops:
         raise SystemExit(f"no {evidence_cases.GALLOP_FOLDER} folder in {args.datasets}")
     print("case            scheme            vertex space (x CR)   lengths and angles (x CR)")
     for case in gallops:
-        results = bound(case)
+        results = bound(case, args.search)
         reference = results["catmull_rom"][0]
         for scheme, (vertex, features) in results.items():
             print(f"{case.name:15s} {scheme:17s} {vertex:.4f} ({vertex / reference:.2f})         "

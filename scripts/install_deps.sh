@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libcgal-dev libosd-dev libmetis-dev
   libsuitesparse-dev  # CHOLMOD, for benchmarks/solver_comparison_benchmark alone
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  python3-scipy  # the evidence's search for the best interpolation scheme (evidence/interpolation_bound.py)
   googletest libgtest-dev libbenchmark-dev
   clang libclang-rt-dev llvm
   blender xvfb xauth patchelf

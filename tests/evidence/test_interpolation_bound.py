@@ -67,3 +67,29 @@ def test_the_fitted_scheme_interpolates_and_is_affine_on_any_truth():
 def test_the_fitted_scheme_refuses_uneven_steps_and_asymmetric_offsets(frames, offsets):
     with pytest.raises(ValueError, match="do not split|not symmetric"):
         interpolation_bound.fitted_scheme_weights(np.zeros((6, 5, 3)), np.zeros((frames, 5, 3)), offsets)
+
+
+@pytest.mark.parametrize("keys, frames_per_step", [(6, 4), (5, 3), (4, 6)])
+def test_symmetric_scheme_parameters_round_trip(keys, frames_per_step):
+    for scheme in ("catmull_rom", "sequence"):
+        weights = interpolation_bound.scheme_weights(scheme, keys, frames_per_step)
+        parameters = interpolation_bound.symmetric_scheme_parameters(weights, frames_per_step)
+        np.testing.assert_allclose(interpolation_bound.symmetric_scheme_weights(parameters, keys, frames_per_step),
+                                   weights, atol=1e-12)
+
+
+def test_the_search_reaches_the_least_squares_fit_of_the_same_cost():
+    # Two routes to the best 4-key scheme in vertex space: the closed-form fit, and the search on its cost.
+    random = np.random.default_rng(5)
+    keys, frames_per_step = 6, 4
+    positions = random.normal(size=(keys, 20, 3))
+    truth = random.normal(size=(keys * frames_per_step, 20, 3))
+
+    def cost(weights):
+        return float(np.sum((np.einsum("fk,kvx->fvx", weights, positions) - truth) ** 2))
+
+    fitted = interpolation_bound.fitted_scheme_weights(positions, truth, (-1, 0, 1, 2))
+    start = interpolation_bound.scheme_weights("sequence", keys, frames_per_step)
+    searched = interpolation_bound.searched_scheme_weights(cost, start, keys, frames_per_step, 2000)
+    assert cost(searched) == pytest.approx(cost(fitted), rel=1e-6)
+    assert cost(searched) < cost(start)
