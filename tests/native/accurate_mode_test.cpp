@@ -112,18 +112,13 @@ TEST_P(AccurateModeTest, ThreeFrameBlendsConvergeToTheMinimumADenseGaussNewtonFi
 
 INSTANTIATE_TEST_SUITE_P(Families, AccurateModeTest, ::testing::ValuesIn(accurate_cases()), param_name<AccurateCase>);
 
-double triangle_area(const Points& x, const Triangles& triangles, int t) {
-  const Eigen::Vector3d a = x.row(triangles(t, 0)), b = x.row(triangles(t, 1)), c = x.row(triangles(t, 2));
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 // Smallest ratio of a triangle's area in `x` to its area in the blend of the two poses' areas; the
 // area term of the shell energy is what keeps a blend's triangles from being pressed flat.
 double thinnest_area_ratio(const MeshTopology& topology, const Points& x, const Points& a, const Points& b, double t) {
   double thinnest = std::numeric_limits<double>::infinity();
   for (int f = 0; f < topology.triangle_count(); ++f) {
-    const double blended = (1.0 - t) * triangle_area(a, topology.triangles(), f) + t * triangle_area(b, topology.triangles(), f);
-    thinnest = std::min(thinnest, triangle_area(x, topology.triangles(), f) / blended);
+    const double blended = (1.0 - t) * triangle_area(topology, a, f) + t * triangle_area(topology, b, f);
+    thinnest = std::min(thinnest, triangle_area(topology, x, f) / blended);
   }
   return thinnest;
 }

@@ -16,12 +16,6 @@ namespace {
 
 using DenseJacobian = Eigen::MatrixXd;  // residuals x 3#V, column 3v + c for coordinate c of vertex v
 
-double triangle_area(const MeshTopology& topology, const Points& x, int t) {
-  const auto& tri = topology.triangles();
-  const Eigen::Vector3d a = x.row(tri(t, 0)), b = x.row(tri(t, 1)), c = x.row(tri(t, 2));
-  return 0.5 * (b - a).cross(c - a).norm();
-}
-
 // E(x) of shell_energy.h written out term by term, with the target areas taken from the target pose.
 double energy_by_formula(const MeshTopology& topology, const Points& x, const Points& target, double mu, double kappa) {
   const int E = topology.edge_count();

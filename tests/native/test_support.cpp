@@ -335,6 +335,13 @@ double mean_edge_length(const MeshTopology& topology, const Points& positions) {
   return sum / topology.edge_count();
 }
 
+double triangle_area(const MeshTopology& topology, const Points& positions, int t) {
+  const auto& triangles = topology.triangles();
+  const Eigen::Vector3d a = positions.row(triangles(t, 0)), b = positions.row(triangles(t, 1)),
+                        c = positions.row(triangles(t, 2));
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
 RowMatrix stack_poses(const std::vector<Points>& poses) {
   RowMatrix stack(static_cast<Eigen::Index>(poses.size()), poses.front().size());
   for (std::size_t j = 0; j < poses.size(); ++j) {

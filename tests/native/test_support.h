@@ -110,6 +110,8 @@ Points jittered(const Points& positions, double amount, std::mt19937& random);
 double max_vertex_distance(const Points& a, const Points& b);
 /// Mean edge length of a pose: the natural unit for perturbations and finite-difference steps.
 double mean_edge_length(const MeshTopology& topology, const Points& positions);
+/// Area of triangle t of the topology in a pose.
+double triangle_area(const MeshTopology& topology, const Points& positions, int t);
 
 /// Stacks poses as rows of an n x 3#V matrix (each pose flattened row-major), pose_features()' layout.
 RowMatrix stack_poses(const std::vector<Points>& poses);
