@@ -122,6 +122,18 @@ def _affine_least_squares(matrix, target):
     return np.linalg.lstsq(system, np.append(matrix.T @ target, 1.0), rcond=None)[0][:count]
 
 
+def _add_symmetric_phase(weights, phase, offsets, row):
+    """Adds `row` (weights over keys i + offsets) at `phase` of every step of the (n m, n) `weights`, and
+    its mirror image in time (the same weights over keys i + 1 - offsets) at phase m - phase."""
+    key_count = weights.shape[1]
+    steps = len(weights) // key_count
+    for i in range(key_count):
+        for offset, weight in zip(offsets, row):
+            weights[i * steps + phase, (i + offset) % key_count] += weight
+            if 2 * phase != steps:
+                weights[i * steps + steps - phase, (i + 1 - offset) % key_count] += weight
+
+
 def fitted_scheme_weights(keys, truth, offsets):
     """(F, n) weights of the time-symmetric fixed scheme over keys i + offsets that comes closest to the
     truth in vertex space: keys (n, #V, 3) in cyclic order, truth (F, #V, 3) with F = n m frames, key i at
@@ -154,11 +166,7 @@ def fitted_scheme_weights(keys, truth, offsets):
             shared = np.zeros(len(offsets))
             for g, j in zip(doubled, halves):
                 shared[j] = shared[mirrored[j]] = g / 2
-        for i in range(n):
-            for j, offset in enumerate(offsets):
-                weights[i * steps + phase, (i + offset) % n] += shared[j]
-                if 2 * phase != steps:
-                    weights[i * steps + steps - phase, (i + 1 - offset) % n] += shared[j]
+        _add_symmetric_phase(weights, phase, offsets, shared)
     return weights
 
 
@@ -190,11 +198,7 @@ def symmetric_scheme_weights(parameters, key_count, steps):
         else:
             first = np.array([next(values) for _ in range(3)])
             row = np.append(first, 1.0 - first.sum())
-        for i in range(key_count):
-            for offset, weight in zip(FOUR_KEYS, row):
-                weights[i * steps + phase, (i + offset) % key_count] += weight
-                if 2 * phase != steps:
-                    weights[i * steps + steps - phase, (i + 1 - offset) % key_count] += weight
+        _add_symmetric_phase(weights, phase, FOUR_KEYS, row)
     return weights
 
 
