@@ -40,6 +40,10 @@ TEST(BlockCholesky, SolvesLikeTheDenseFactorisation) {
       const BlockCholesky::Rhs b = BlockCholesky::Rhs::Random(a.rows(), 3);
       const Eigen::MatrixXd expected = a.llt().solve(b);
       EXPECT_LT((cholesky.solve(b) - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff()) << family.name;
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::VectorXd column = cholesky.solve_vector(b.col(c));
+        EXPECT_LT((column - expected.col(c)).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff()) << family.name;
+      }
     }
   }
 }

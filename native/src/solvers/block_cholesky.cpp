@@ -171,18 +171,21 @@ bool BlockCholesky::factor_columns(int s, Scratch& scratch) {
   return true;
 }
 
-BlockCholesky::Rhs BlockCholesky::solve(const Rhs& rhs) const {
-  // Block by block with fixed-size kernels: the right-hand side is only three columns wide.
+template <int Columns>
+Eigen::Matrix<double, Eigen::Dynamic, Columns> BlockCholesky::solve_columns(
+    const Eigen::Matrix<double, Eigen::Dynamic, Columns>& rhs) const {
+  // Block by block with fixed-size kernels: the right-hand side is at most three columns wide.
+  using Segment = Eigen::Matrix<double, 3, Columns>;
   const BlockPattern& p = *pattern_;
   const int n = p.size();
-  std::vector<Block> x(n);
-  for (int i = 0; i < n; ++i) x[p.position[i]] = rhs.middleRows<3>(3 * i);
+  std::vector<Segment> x(n);
+  for (int i = 0; i < n; ++i) x[p.position[i]] = rhs.template middleRows<3>(3 * i);
   for (std::size_t s = 0; s < p.supernodes.size(); ++s) {  // L y = b
     const Supernode& node = p.supernodes[s];
     for (int c = 0; c < node.column_count(); ++c) {
       const double* own = column(static_cast<int>(s), c);
       const Eigen::OuterStride<> ld(height(node, c));
-      Block& xc = x[node.first_column + c];
+      Segment& xc = x[node.first_column + c];
       xc = ConstBlockMap(own, ld).triangularView<Eigen::Lower>().solve(xc);
       for (int i = c + 1; i < node.row_count(); ++i) x[p.rows[node.rows_begin + i]].noalias() -= ConstBlockMap(own + 3 * (i - c), ld) * xc;
     }
@@ -192,14 +195,18 @@ BlockCholesky::Rhs BlockCholesky::solve(const Rhs& rhs) const {
     for (int c = node.column_count() - 1; c >= 0; --c) {
       const double* own = column(static_cast<int>(s), c);
       const Eigen::OuterStride<> ld(height(node, c));
-      Block& xc = x[node.first_column + c];
+      Segment& xc = x[node.first_column + c];
       for (int i = c + 1; i < node.row_count(); ++i) xc.noalias() -= ConstBlockMap(own + 3 * (i - c), ld).transpose() * x[p.rows[node.rows_begin + i]];
       xc = ConstBlockMap(own, ld).transpose().triangularView<Eigen::Upper>().solve(xc);
     }
   }
-  Rhs out(3 * n, 3);
-  for (int i = 0; i < n; ++i) out.middleRows<3>(3 * i) = x[p.position[i]];
+  Eigen::Matrix<double, Eigen::Dynamic, Columns> out(3 * n, Columns);
+  for (int i = 0; i < n; ++i) out.template middleRows<3>(3 * i) = x[p.position[i]];
   return out;
 }
+
+BlockCholesky::Rhs BlockCholesky::solve(const Rhs& rhs) const { return solve_columns<3>(rhs); }
+
+Eigen::VectorXd BlockCholesky::solve_vector(const Eigen::VectorXd& rhs) const { return solve_columns<1>(rhs); }
 
 }  // namespace shape_manifold::detail

@@ -39,8 +39,14 @@ class BlockCholesky {
   bool factorize(int threads);
   // Solves A X = B for 3n x 3 right-hand sides (block row i in rows 3i .. 3i + 2).
   Rhs solve(const Rhs& rhs) const;
+  // Solves A x = b for one right-hand side of 3n entries, at a third of the work of three columns.
+  Eigen::VectorXd solve_vector(const Eigen::VectorXd& rhs) const;
 
  private:
+  // solve() for right-hand sides of `Columns` columns.
+  template <int Columns>
+  Eigen::Matrix<double, Eigen::Dynamic, Columns> solve_columns(const Eigen::Matrix<double, Eigen::Dynamic, Columns>& rhs) const;
+
   using BlockMap = Eigen::Map<Block, 0, Eigen::OuterStride<>>;
   using ConstBlockMap = Eigen::Map<const Block, 0, Eigen::OuterStride<>>;
   // Scratch of one factorisation: the local row of each block row in the current supernode, a strip's

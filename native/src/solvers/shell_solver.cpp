@@ -127,7 +127,6 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   energy.linearize(positions, residuals, &gradients);
   double current = residuals.squaredNorm();
   const int V = static_cast<int>(positions.rows());
-  BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(3 * V, 3);
   // Levenberg-Marquardt with Marquardt's scaling and Nielsen's damping update (Madsen, Nielsen and
   // Tingleff 2004, "Methods for non-linear least squares problems", section 3.2).
   double damping = kInitialDamping, growth = 2.0;
@@ -136,7 +135,6 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
     ++report.iterations;
     assemble(residuals, gradients);
     const std::vector<Eigen::Matrix3d> undamped = normal_->values();
-    rhs.col(0) = -gradient_;
     bool moved = false;
     while (!moved && damping < kLargestDamping) {
       normal_->values() = undamped;
@@ -146,7 +144,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
         growth *= 2.0;
         continue;
       }
-      const Eigen::VectorXd step = normal_->solve(rhs).col(0);
+      const Eigen::VectorXd step = normal_->solve_vector(-gradient_);
       // Decrease of the linear model |r + J step|^2 over the step: -2 g.step - step^T J^T J step,
       // with step^T J^T J step = -g.step - step^T Lambda step from the damped system.
       const double along = gradient_.dot(step);

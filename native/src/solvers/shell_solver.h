@@ -30,8 +30,8 @@ class ShellSolver {
                             int threads);
   // The damped Gauss-Newton system that minimize() factors at `positions`: J^T J + damping
   // diag(J^T J) (a unit diagonal for vertices on no residual) assembled into normal(), not factored,
-  // and the right-hand side -J^T r in column 0 of the result (columns 1 and 2 zero, as minimize()
-  // solves it), so that tests and benchmarks can give other solvers the same system.
+  // and the right-hand side -J^T r in column 0 of the result (columns 1 and 2 zero; minimize() solves
+  // column 0 alone), so that tests and benchmarks can give other solvers the same system.
   BlockCholesky::Rhs normal_system(const ShellEnergy& energy, const Points& positions, double damping);
   BlockCholesky& normal() { return *normal_; }
 
