@@ -297,7 +297,7 @@ def shell_energy(
     topology: MeshTopology,
     positions: npt.ArrayLike,
     features: npt.ArrayLike,
-    bending_weight: float = 1.0,
+    bending_weight: float = 0.01,
     area_weight: float = 30.0,
 ) -> float:
     """Discrete-shell energy of (#V, 3) positions against a (2#E,) feature vector.

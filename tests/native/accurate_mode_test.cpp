@@ -144,6 +144,32 @@ TEST_P(AccurateModeFamilyTest, ConvergesOnBlendsNoMeshRealisesWithoutPressingATr
   }
 }
 
+// The default bending weight is far below the stretching weight, as in a thin shell, so that a blend
+// no mesh realises keeps its lengths and areas and gives up on its angles. For minimisers x_mu of
+// S + mu B (S: the length and area terms, B: bending), mu < 1 gives S(x_mu) <= S(x_1): the default
+// must keep the blend's lengths and areas at least as well as bending as stiff as stretching does.
+TEST_P(AccurateModeFamilyTest, DefaultBendingWeightKeepsLengthsAndAreasBetterThanAStiffOne) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  std::mt19937 random(43);
+  const Points a = mesh.positions, b = jittered(stretched_and_bent(a), 0.3 * mean_edge_length(topology, a), random);
+  const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
+  ReconstructionOptions soft, stiff;
+  soft.mode = stiff.mode = ReconstructionMode::Accurate;
+  stiff.bending_weight = 1.0;
+  ASSERT_LT(soft.bending_weight, stiff.bending_weight);
+  Reconstructor soft_reconstructor(topology, soft), stiff_reconstructor(topology, stiff);
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Eigen::VectorXd features = ((1.0 - t) * keys.row(0) + t * keys.row(1)).transpose();
+    const Points reference = (1.0 - t) * a + t * b;
+    const ShellEnergy stretching(topology, features, 0.0);  // S: lengths and areas only
+    const double soft_stretching = stretching.value(soft_reconstructor.reconstruct(features, reference, false).positions);
+    const double stiff_stretching = stretching.value(stiff_reconstructor.reconstruct(features, reference, false).positions);
+    ASSERT_GT(stiff_stretching, 1e-8) << "the blend must not be realisable, t = " << t;
+    EXPECT_LE(soft_stretching, stiff_stretching) << "t = " << t;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Families, AccurateModeFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
 
 }  // namespace

@@ -36,7 +36,7 @@ struct ReconstructionOptions {
   /// Solver: Fast for interactive use, Accurate for final frames.
   ReconstructionMode mode = ReconstructionMode::Fast;
   /// Weight mu of bending against stretching in the shell energy (accurate mode and reported energy).
-  double bending_weight = 1.0;
+  double bending_weight = ShellEnergy::kDefaultBendingWeight;
   /// Weight kappa of the triangle-area term in the shell energy (accurate mode and reported energy):
   /// what keeps accurate mode from pressing thin triangles flat; 0 leaves lengths and angles alone.
   double area_weight = ShellEnergy::kDefaultAreaWeight;

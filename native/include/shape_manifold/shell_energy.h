@@ -40,8 +40,14 @@ class ShellEnergy {
   ///         negative length (the message names the edge), or a bending or area weight that is negative
   ///         or not finite.
   ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Eigen::VectorXd>& features,
-              double bending_weight = 1.0, double area_weight = kDefaultAreaWeight, double min_relative_height = 1e-4);
+              double bending_weight = kDefaultBendingWeight, double area_weight = kDefaultAreaWeight,
+              double min_relative_height = 1e-4);
 
+  /// mu of a ShellEnergy unless told otherwise: bending a hundred times softer than stretching, as in
+  /// a thin shell, so that a blend no mesh realises keeps its edge lengths and gives up on its angles
+  /// (bending as stiff as stretching, mu = 1, lets the contradicting angles of a blended face stretch
+  /// edges to several times their length).
+  static constexpr double kDefaultBendingWeight = 0.01;
   /// kappa of a ShellEnergy unless told otherwise.
   static constexpr double kDefaultAreaWeight = 30.0;
 
@@ -73,7 +79,8 @@ class ShellEnergy {
 
 /// One-shot E(x): see ShellEnergy.
 double shell_energy(const MeshTopology& topology, const Eigen::Ref<const Points>& positions,
-                    const Eigen::Ref<const Eigen::VectorXd>& features, double bending_weight = 1.0,
+                    const Eigen::Ref<const Eigen::VectorXd>& features,
+                    double bending_weight = ShellEnergy::kDefaultBendingWeight,
                     double area_weight = ShellEnergy::kDefaultAreaWeight);
 
 }  // namespace shape_manifold
