@@ -71,5 +71,30 @@ TEST(SolverSystems, ShellSystemSolvesLikeEigensFactorisation) {
   }
 }
 
+// Where every edge is stretched and no angle or area term contributes (a pose scaled up, its own
+// angles as the target, no area weight), the shell solver's matrix is the whole of half the energy's
+// Hessian: J^T J plus the curvature of every length residual. Against central differences of its
+// gradient J^T r.
+TEST(SolverSystems, ShellSystemIsTheEnergysHessianWhereEveryEdgeIsStretched) {
+  for (const auto& [name, mesh] : meshes()) {
+    const MeshTopology topology = mesh.topology();
+    const ShellEnergy energy(topology, mesh_features(topology, mesh.positions), 1.0, 0.0);
+    detail::ShellSolver solver(topology);
+    const Points stretched = 1.1 * mesh.positions;
+    solver.normal_system(energy, stretched, 0.0);
+    const Eigen::MatrixXd model(solver.normal().matrix());
+    const double h = 1e-6 * bounding_box_diagonal(mesh.positions);
+    Eigen::MatrixXd hessian(model.rows(), model.cols());
+    for (Eigen::Index j = 0; j < hessian.cols(); ++j) {
+      Points plus = stretched, minus = stretched;
+      plus(j / 3, j % 3) += h;
+      minus(j / 3, j % 3) -= h;
+      // normal_system's right-hand side is -J^T r, the energy's gradient over -2.
+      hessian.col(j) = (solver.normal_system(energy, minus, 0.0).col(0) - solver.normal_system(energy, plus, 0.0).col(0)) / (2.0 * h);
+    }
+    EXPECT_LT((model - hessian).cwiseAbs().maxCoeff(), 1e-6 * model.cwiseAbs().maxCoeff()) << name;
+  }
+}
+
 }  // namespace
 }  // namespace shape_manifold::test

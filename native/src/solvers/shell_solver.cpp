@@ -30,7 +30,7 @@ constexpr double kNegligibleEnergy = 1e-28;
 // Decrease per residual that rounding alone accounts for (residuals are scale-free, of order 1 at
 // most, computed to about 1e-13): a promise below this many times the residual count is noise.
 constexpr double kRoundingDecreasePerResidual = 1e-26;
-// Marquardt damping of the first iteration, relative to diag(J^T J), and the floor it may fall to.
+// Marquardt damping of the first iteration, relative to diag(H), and the floor it may fall to.
 constexpr double kInitialDamping = 1e-3;
 constexpr double kSmallestDamping = 1e-12;
 constexpr double kLargestDamping = 1e12;
@@ -41,7 +41,7 @@ constexpr int kLineSearchHalvings = 12;
 
 }  // namespace
 
-ShellSolver::ShellSolver(const MeshTopology& topology) {
+ShellSolver::ShellSolver(const MeshTopology& topology) : edge_count_(topology.edge_count()) {
   const int V = topology.vertex_count();
   // The vertices each residual couples, in the order ShellEnergy::linearize reports them.
   const ShellEnergy probe(topology, Eigen::VectorXd::Ones(2 * topology.edge_count()));
@@ -72,7 +72,7 @@ ShellSolver::ShellSolver(const MeshTopology& topology) {
   }
 }
 
-void ShellSolver::assemble(const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients) {
+void ShellSolver::assemble(const Points& positions, const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients) {
   normal_->clear();
   std::vector<Eigen::Matrix3d>& blocks = normal_->values();
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
@@ -90,11 +90,29 @@ void ShellSolver::assemble(const Eigen::VectorXd& residuals, const std::vector<R
                                               : Eigen::Matrix3d(g.gradient[i] * g.gradient[j].transpose());
       }
     }
+    if (static_cast<int>(k) < edge_count_ && residuals[k] > 0.0) add_stretch_curvature(positions, residuals[k], g, pair_begin_[k]);
   }
 }
 
+void ShellSolver::add_stretch_curvature(const Points& positions, double residual, const ResidualGradient& g, int slot) {
+  // r = w (l - L) has the Hessian w (I - u u^T) / l on the edge's two vertices (+ on the diagonal
+  // blocks, - off it), u the unit edge: r times it is the part of the energy's curvature that J^T J
+  // leaves out. It is positive semi-definite where the edge is stretched (r > 0), which is the only
+  // case the caller adds, so that the matrix stays positive definite (a projected Newton model).
+  const double weight = g.gradient[1].norm();
+  const double length = (positions.row(g.vertices[1]) - positions.row(g.vertices[0])).norm();
+  if (!(weight > 0.0 && length > 0.0)) return;
+  const Eigen::Vector3d u = g.gradient[1] / weight;
+  const Eigen::Matrix3d block = (residual * weight / length) * (Eigen::Matrix3d::Identity() - u * u.transpose());
+  std::vector<Eigen::Matrix3d>& blocks = normal_->values();
+  const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
+  blocks[diagonal[g.vertices[0]]] += block;
+  blocks[diagonal[g.vertices[1]]] += block;
+  blocks[residual_pairs_[slot].first] -= block;
+}
+
 Eigen::VectorXd ShellSolver::damp(double damping) {
-  // (J^T J + lambda diag(J^T J)) delta = -J^T r, the damping scaled by the diagonal (Marquardt 1963);
+  // (H + lambda diag(H)) delta = -J^T r, the damping scaled by the diagonal (Marquardt 1963);
   // vertices on no residual get a unit diagonal.
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
   Eigen::VectorXd added(3 * diagonal.size());
@@ -112,7 +130,7 @@ BlockCholesky::Rhs ShellSolver::normal_system(const ShellEnergy& energy, const P
   Eigen::VectorXd residuals;
   std::vector<ResidualGradient> gradients;
   energy.linearize(positions, residuals, &gradients);
-  assemble(residuals, gradients);
+  assemble(positions, residuals, gradients);
   damp(damping);
   BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(gradient_.size(), 3);
   rhs.col(0) = -gradient_;
@@ -133,7 +151,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   const double noise = kRoundingDecreasePerResidual * static_cast<double>(residuals.size());
   while (current > kNegligibleEnergy && report.iterations < max_iterations) {
     ++report.iterations;
-    assemble(residuals, gradients);
+    assemble(positions, residuals, gradients);
     const std::vector<Eigen::Matrix3d> undamped = normal_->values();
     bool moved = false;
     while (!moved && damping < kLargestDamping) {
@@ -145,13 +163,13 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
         continue;
       }
       const Eigen::VectorXd step = normal_->solve_vector(-gradient_);
-      // Decrease of the linear model |r + J step|^2 over the step: -2 g.step - step^T J^T J step,
-      // with step^T J^T J step = -g.step - step^T Lambda step from the damped system.
+      // Decrease of the quadratic model |r|^2 + 2 g.step + step^T H step over the step, with
+      // step^T H step = -g.step - step^T Lambda step from the damped system.
       const double along = gradient_.dot(step);
       const double predicted = -along + step.dot(scale.cwiseProduct(step));
       // Convergence test on the gradient: the model, whose gradient at the current positions is the
       // energy's, promises less than `tolerance` of the energy (a scale-free measure of |J^T r| in
-      // the metric of J^T J; it goes to 0 at a minimum whether or not the energy does). Damping
+      // the metric of H; it goes to 0 at a minimum whether or not the energy does). Damping
       // shrinks the step and so the promise by about 1 + lambda: that much is put back.
       if (!((1.0 + damping) * predicted > tolerance * current + noise)) {
         report.converged = true;

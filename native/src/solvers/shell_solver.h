@@ -2,8 +2,10 @@
 // Levenberg-Marquardt minimisation of the discrete-shell energy, the accurate reconstruction mode:
 // one factorisation per iteration as a rule, the step shortened by backtracking where the model
 // fails rather than refactored with more damping.
-// J^T J is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern depends on
-// connectivity only and is analysed once (block Cholesky). Internal.
+// The model's matrix H is J^T J plus the curvature of the stretched edges' length residuals (a
+// projected Newton model: the part of the energy's Hessian that J^T J leaves out and that is positive
+// semi-definite). It is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern
+// depends on connectivity only and is analysed once (block Cholesky). Internal.
 
 #include "solvers/block_cholesky.h"
 #include "shape_manifold/shell_energy.h"
@@ -28,19 +30,23 @@ class ShellSolver {
   // have run; factors on `threads` threads (1 or 2).
   ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
                             int threads);
-  // The damped Gauss-Newton system that minimize() factors at `positions`: J^T J + damping
-  // diag(J^T J) (a unit diagonal for vertices on no residual) assembled into normal(), not factored,
+  // The damped system that minimize() factors at `positions`: H + damping diag(H) (a unit diagonal
+  // for vertices on no residual) assembled into normal(), not factored,
   // and the right-hand side -J^T r in column 0 of the result (columns 1 and 2 zero; minimize() solves
   // column 0 alone), so that tests and benchmarks can give other solvers the same system.
   BlockCholesky::Rhs normal_system(const ShellEnergy& energy, const Points& positions, double damping);
   BlockCholesky& normal() { return *normal_; }
 
  private:
-  void assemble(const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);
-  // Adds the damping to the undamped J^T J in normal(); returns what it added to each diagonal entry.
+  void assemble(const Points& positions, const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);
+  // Adds residual * Hessian of a stretched edge's length residual `g` (its block pair at `slot` of
+  // residual_pairs_) to normal().
+  void add_stretch_curvature(const Points& positions, double residual, const ResidualGradient& g, int slot);
+  // Adds the damping to the undamped H in normal(); returns what it added to each diagonal entry.
   Eigen::VectorXd damp(double damping);
 
-  std::unique_ptr<BlockCholesky> normal_;              // J^T J (+ damping) and its factorisation
+  int edge_count_;                                     // length residuals come first, one per edge
+  std::unique_ptr<BlockCholesky> normal_;              // H (+ damping) and its factorisation
   Eigen::VectorXd gradient_;                           // J^T r
   std::vector<std::pair<int, bool>> residual_pairs_;   // per residual, per vertex pair (i > j): block slot, transposed
   std::vector<int> pair_begin_;                        // residual k's pairs start at pair_begin_[k]
