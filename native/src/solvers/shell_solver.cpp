@@ -111,16 +111,25 @@ void ShellSolver::add_stretch_curvature(const Points& positions, double residual
   blocks[residual_pairs_[slot].first] -= block;
 }
 
-Eigen::VectorXd ShellSolver::damp(double damping) {
-  // (H + lambda diag(H)) delta = -J^T r, the damping scaled by the diagonal (Marquardt 1963);
-  // vertices on no residual get a unit diagonal.
+Eigen::VectorXd ShellSolver::diagonal_entries() const {
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
-  Eigen::VectorXd added(3 * diagonal.size());
+  Eigen::VectorXd entries(3 * diagonal.size());
+  for (std::size_t v = 0; v < diagonal.size(); ++v) entries.segment<3>(3 * v) = normal_->values()[diagonal[v]].diagonal();
+  return entries;
+}
+
+Eigen::VectorXd ShellSolver::damp(const Eigen::VectorXd& undamped, double damping) {
+  // (H + lambda diag(H)) delta = -J^T r, the damping scaled by the diagonal (Marquardt 1963);
+  // vertices on no residual get a unit diagonal. Only the diagonal changes with lambda, so a retry
+  // with another lambda rewrites it alone.
+  const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
+  Eigen::VectorXd added(undamped.size());
   for (std::size_t v = 0; v < diagonal.size(); ++v) {
     auto d = normal_->values()[diagonal[v]].diagonal();
     for (int c = 0; c < 3; ++c) {
-      added[3 * v + c] = d[c] > 0.0 ? damping * d[c] : 1.0;
-      d[c] += added[3 * v + c];
+      const double entry = undamped[3 * v + c];
+      added[3 * v + c] = entry > 0.0 ? damping * entry : 1.0;
+      d[c] = entry + added[3 * v + c];
     }
   }
   return added;
@@ -131,7 +140,7 @@ BlockCholesky::Rhs ShellSolver::normal_system(const ShellEnergy& energy, const P
   std::vector<ResidualGradient> gradients;
   energy.linearize(positions, residuals, &gradients);
   assemble(positions, residuals, gradients);
-  damp(damping);
+  damp(diagonal_entries(), damping);
   BlockCholesky::Rhs rhs = BlockCholesky::Rhs::Zero(gradient_.size(), 3);
   rhs.col(0) = -gradient_;
   return rhs;
@@ -152,11 +161,10 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   while (current > kNegligibleEnergy && report.iterations < max_iterations) {
     ++report.iterations;
     assemble(positions, residuals, gradients);
-    const std::vector<Eigen::Matrix3d> undamped = normal_->values();
+    const Eigen::VectorXd undamped = diagonal_entries();
     bool moved = false;
     while (!moved && damping < kLargestDamping) {
-      normal_->values() = undamped;
-      const Eigen::VectorXd scale = damp(damping);
+      const Eigen::VectorXd scale = damp(undamped, damping);
       if (!normal_->factorize(threads)) {
         damping *= growth;
         growth *= 2.0;

@@ -42,8 +42,11 @@ class ShellSolver {
   // Adds residual * Hessian of a stretched edge's length residual `g` (its block pair at `slot` of
   // residual_pairs_) to normal().
   void add_stretch_curvature(const Points& positions, double residual, const ResidualGradient& g, int slot);
-  // Adds the damping to the undamped H in normal(); returns what it added to each diagonal entry.
-  Eigen::VectorXd damp(double damping);
+  // The 3#V diagonal entries of the matrix now in normal().
+  Eigen::VectorXd diagonal_entries() const;
+  // Sets the diagonal of normal() to the `undamped` entries of H plus the damping; returns what it
+  // added to each.
+  Eigen::VectorXd damp(const Eigen::VectorXd& undamped, double damping);
 
   int edge_count_;                                     // length residuals come first, one per edge
   std::unique_ptr<BlockCholesky> normal_;              // H (+ damping) and its factorisation
