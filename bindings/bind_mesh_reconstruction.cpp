@@ -124,7 +124,7 @@ void bind_options(py::module_& module) {
       .def_readwrite("max_shell_iterations", &ReconstructionOptions::max_shell_iterations,
                      "most Levenberg-Marquardt iterations in accurate mode")
       .def_readwrite("shell_tolerance", &ReconstructionOptions::shell_tolerance,
-                     "accurate mode has converged when the Gauss-Newton model of its next step promises to lower "
+                     "accurate mode has converged when the model of its next step promises to lower "
                      "the energy by less than this fraction of it (a gradient test)")
       .def_readwrite("min_relative_height", &ReconstructionOptions::min_relative_height,
                      "thinnest triangle allowed (height over longest side), in (0, 0.5)")

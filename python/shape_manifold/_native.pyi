@@ -189,7 +189,7 @@ class ReconstructionOptions:
     max_shell_iterations: int
     """Most Levenberg-Marquardt iterations in accurate mode."""
     shell_tolerance: float
-    """Accurate mode has converged when the Gauss-Newton model of its next step promises to lower the energy by less than this fraction of it (a gradient test)."""
+    """Accurate mode has converged when the model of its next step promises to lower the energy by less than this fraction of it (a gradient test)."""
     min_relative_height: float
     """Thinnest triangle allowed (height over longest side), in (0, 0.5); blended lengths that break a
     triangle inequality are repaired to it."""

@@ -92,6 +92,7 @@ TEST_P(AccurateModeTest, ThreeFrameBlendsConvergeToTheMinimumADenseGaussNewtonFi
   const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
   ReconstructionOptions options;
   options.mode = ReconstructionMode::Accurate;
+  options.shell_tolerance = 1e-12;  // to rounding, to meet the dense minimum to 1e-6 of the diagonal
   Reconstructor accurate(topology, options), fast(topology);
   for (const double t : {0.25, 0.5, 0.75}) {
     const Eigen::VectorXd features = ((1.0 - t) * keys.row(0) + t * keys.row(1)).transpose();

@@ -34,6 +34,14 @@ ReconstructionOptions options_for(ReconstructionMode mode) {
   return options;
 }
 
+// As options_for(), with accurate mode iterated to rounding: warm and cold starts meet one minimum
+// only as closely as the stopping tolerance lets them.
+ReconstructionOptions converged_options_for(ReconstructionMode mode) {
+  ReconstructionOptions options = options_for(mode);
+  options.shell_tolerance = 1e-12;
+  return options;
+}
+
 const char* mode_name(ReconstructionMode mode) { return mode == ReconstructionMode::Fast ? "Fast" : "Accurate"; }
 
 const std::vector<ReconstructionMode> kModes = {ReconstructionMode::Fast, ReconstructionMode::Accurate};
@@ -278,7 +286,8 @@ Sequence sphere_walk(int count) {
 
 TEST_P(ModeTest, WarmStartsAlongABlendSequenceMatchColdStartsWithNoMoreIterations) {
   const Sequence sequence = sphere_walk(8);
-  Reconstructor warm(sequence.topology, options_for(GetParam())), cold(sequence.topology, options_for(GetParam()));
+  Reconstructor warm(sequence.topology, converged_options_for(GetParam())),
+      cold(sequence.topology, converged_options_for(GetParam()));
   int warm_iterations = 0, cold_iterations = 0, warm_started = 0;
   for (Eigen::Index f = 0; f < sequence.features.rows(); ++f) {
     const Eigen::VectorXd features = sequence.features.row(f).transpose();
@@ -297,6 +306,21 @@ TEST_P(ModeTest, WarmStartsAlongABlendSequenceMatchColdStartsWithNoMoreIteration
   else EXPECT_GT(warm_started, 0) << "the walk did not exercise warm starts";
 }
 
+// At the default tolerance a warm start stops elsewhere than a cold one, but not visibly so: the
+// stopping test keeps both within a thousandth of the diagonal of the minimum.
+TEST_P(ModeTest, AtTheDefaultToleranceWarmAndColdStartsAgreeToAThousandthOfTheDiagonal) {
+  const Sequence sequence = sphere_walk(8);
+  Reconstructor warm(sequence.topology, options_for(GetParam())), cold(sequence.topology, options_for(GetParam()));
+  for (Eigen::Index f = 0; f < sequence.features.rows(); ++f) {
+    const Eigen::VectorXd features = sequence.features.row(f).transpose();
+    const Points reference = unstack_pose(sequence.references, f);
+    const ReconstructionResult w = warm.reconstruct(features, reference, true);
+    const ReconstructionResult c = cold.reconstruct(features, reference, false);
+    EXPECT_TRUE(w.report.converged && c.report.converged) << "frame " << f;
+    EXPECT_LE(max_vertex_distance(w.positions, c.positions), 1e-3 * sequence.diagonal) << "frame " << f;
+  }
+}
+
 TEST(Reconstruction, ResetWarmStartMakesTheNextFrameCold) {
   const Sequence sequence = sphere_walk(2);
   Reconstructor reconstructor(sequence.topology);
@@ -309,7 +333,7 @@ TEST(Reconstruction, ResetWarmStartMakesTheNextFrameCold) {
 
 TEST_P(ModeTest, SequenceEqualsFrameByFrameReconstructionOnOneOrTwoThreads) {
   const Sequence sequence = sphere_walk(8);
-  const Reconstructor prototype(sequence.topology, options_for(GetParam()));
+  const Reconstructor prototype(sequence.topology, converged_options_for(GetParam()));
   const SequenceResult one = reconstruct_sequence(prototype, sequence.features, sequence.references, 1);
   const SequenceResult two = reconstruct_sequence(prototype, sequence.features, sequence.references, 2);
   const SequenceResult two_again = reconstruct_sequence(prototype, sequence.features, sequence.references, 2);

@@ -42,8 +42,11 @@ struct ReconstructionOptions {
   double area_weight = ShellEnergy::kDefaultAreaWeight;
   /// Most Levenberg-Marquardt iterations in accurate mode.
   int max_shell_iterations = 100;
-  /// Accurate mode stops when an iteration lowers the energy by less than this fraction of it.
-  double shell_tolerance = 1e-10;
+  /// Accurate mode has converged when the model of its next step promises to lower the energy by
+  /// less than this fraction of it (a test on the gradient, met at a stationary point whether or not
+  /// the energy is near 0). At 1e-6 the shape is within about 1/1000 of the bounding-box diagonal of
+  /// where iterating on to rounding would take it.
+  double shell_tolerance = 1e-6;
   /// Thinnest triangle allowed, as height over longest side; blended lengths that break a triangle
   /// inequality (or come thinner than this) are repaired to it.
   double min_relative_height = 1e-4;
