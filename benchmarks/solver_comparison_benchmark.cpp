@@ -7,12 +7,13 @@
 // every triangle into four N times. Two matrices per set, both taken from the solvers that factor
 // them in a reconstruction, with the features of the blend halfway between the first two poses:
 // the frame solve's weighted connection Laplacian (3 x 3 blocks per triangle) and the accurate mode's
-// Levenberg-Marquardt matrix J^T J + lambda diag(J^T J) (3 x 3 blocks per vertex) at the fast mode's
-// result, with the damping of the first iteration. Every solver analyses (orders and factors
-// symbolically) once, factors three times (the best time is printed: the refactorisation that a
-// reconstruction repeats) and solves the same 3-column right-hand side. "factor entries" counts the
-// scalars each factor stores (supernodal panels count their whole diagonal blocks); the residual
-// |A x - b| / |b| (Frobenius) is computed by one route for all, to show that they solve one system.
+// Levenberg-Marquardt matrix H + lambda diag(H), H = J^T J plus the stretched edges' curvature (3 x 3
+// blocks per vertex), at the fast mode's result, with the damping of the first iteration. Every
+// solver analyses (orders and factors symbolically) once, factors three times (the best time is
+// printed: the refactorisation that a reconstruction repeats) and solves the same 3-column right-hand
+// side. "factor entries" counts the scalars each factor stores (supernodal panels count their whole
+// diagonal blocks); the residual |A x - b| / |b| (Frobenius) is computed by one route for all, to
+// show that they solve one system.
 // CHOLMOD runs twice, supernodal and simplicial, both with its default ordering choice (AMD, METIS
 // where AMD fills badly). Its threads are the environment's: its supernodal factorisation sizes its
 // OpenMP regions by CHOLMOD_OMP_NUM_THREADS (4 in Debian's cholmod_core.h), not by OMP_NUM_THREADS, so
