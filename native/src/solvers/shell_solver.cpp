@@ -31,9 +31,10 @@ constexpr double kNegligibleEnergy = 1e-28;
 // most, computed to about 1e-13): a promise below this many times the residual count is noise.
 constexpr double kRoundingDecreasePerResidual = 1e-26;
 // Marquardt damping of the first iteration, relative to diag(H), and the floor it may fall to. The
-// start is the fast result, close to a minimum, and the model holds the stretched edges' curvature:
-// its first steps are trusted nearly as Newton steps, and the damping grows only where they fail.
-constexpr double kInitialDamping = 1e-8;
+// start is the fast result, close to a minimum, and the model holds the stretched edges' curvature, so
+// the first steps are damped little; less damping still (1e-8) is faster, but its first long steps
+// reach other minima, further from the fast result (and, on captured motion, from the true frames).
+constexpr double kInitialDamping = 1e-4;
 constexpr double kSmallestDamping = 1e-12;
 constexpr double kLargestDamping = 1e12;
 // Armijo constant: an accepted step must deliver this fraction of the decrease its model predicts.
