@@ -20,7 +20,8 @@ double energy_of(const MeshTopology& topology, const ArrayLike& positions, const
 
 void bind_shell_energy(py::module_& module) {
   module.def("shell_energy", &energy_of, py::arg("topology"), py::arg("positions"), py::arg("features"),
-             py::arg("bending_weight") = ShellEnergy::kDefaultBendingWeight, py::arg("area_weight") = ShellEnergy::kDefaultAreaWeight,
+             py::arg("bending_weight") = ShellEnergy::kDefaultBendingWeight,
+             py::arg("area_weight") = ShellEnergy::kDefaultAreaWeight,
              "Discrete-shell energy of (#V, 3) positions against a (2#E,) feature vector: "
              "sum_e (l_e - L_e)^2 / L_e^2 + bending_weight * sum_interior (L_e^2 / A_e) (theta_e - Theta_e)^2 "
              "+ area_weight * sum_t (|T_t| - A_t)^2 / A_t^2 (A_t: the target triangle areas from the lengths), "

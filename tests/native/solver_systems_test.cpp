@@ -90,7 +90,8 @@ TEST(SolverSystems, ShellSystemIsTheEnergysHessianWhereEveryEdgeIsStretched) {
       plus(j / 3, j % 3) += h;
       minus(j / 3, j % 3) -= h;
       // normal_system's right-hand side is -J^T r, the energy's gradient over -2.
-      hessian.col(j) = (solver.normal_system(energy, minus, 0.0).col(0) - solver.normal_system(energy, plus, 0.0).col(0)) / (2.0 * h);
+      hessian.col(j) =
+          (solver.normal_system(energy, minus, 0.0).col(0) - solver.normal_system(energy, plus, 0.0).col(0)) / (2.0 * h);
     }
     EXPECT_LT((model - hessian).cwiseAbs().maxCoeff(), 1e-6 * model.cwiseAbs().maxCoeff()) << name;
   }

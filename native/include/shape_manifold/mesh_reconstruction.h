@@ -44,8 +44,8 @@ struct ReconstructionOptions {
   int max_shell_iterations = 100;
   /// Accurate mode has converged when the model of its next step promises to lower the energy by
   /// less than this fraction of it (a test on the gradient, met at a stationary point whether or not
-  /// the energy is near 0). At 1e-6 the shape is within about 1/1000 of the bounding-box diagonal of
-  /// where iterating on to rounding would take it.
+  /// the energy is near 0). Smaller iterates closer to the minimum, at the cost of the slow final
+  /// iterations; the README's Figures say how far the default stops from it.
   double shell_tolerance = 1e-6;
   /// Thinnest triangle allowed, as height over longest side; blended lengths that break a triangle
   /// inequality (or come thinner than this) are repaired to it.

@@ -75,7 +75,8 @@ ShellSolver::ShellSolver(const MeshTopology& topology) : edge_count_(topology.ed
   }
 }
 
-void ShellSolver::assemble(const Points& positions, const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients) {
+void ShellSolver::assemble(const Points& positions, const Eigen::VectorXd& residuals,
+                           const std::vector<ResidualGradient>& gradients) {
   normal_->clear();
   std::vector<Eigen::Matrix3d>& blocks = normal_->values();
   const std::vector<int>& diagonal = normal_->pattern().diagonal_slot;
@@ -93,7 +94,9 @@ void ShellSolver::assemble(const Points& positions, const Eigen::VectorXd& resid
                                               : Eigen::Matrix3d(g.gradient[i] * g.gradient[j].transpose());
       }
     }
-    if (static_cast<int>(k) < edge_count_ && residuals[k] > 0.0) add_stretch_curvature(positions, residuals[k], g, pair_begin_[k]);
+    if (static_cast<int>(k) < edge_count_ && residuals[k] > 0.0) {
+      add_stretch_curvature(positions, residuals[k], g, pair_begin_[k]);
+    }
   }
 }
 

@@ -31,14 +31,15 @@ class ShellSolver {
   ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
                             int threads);
   // The damped system that minimize() factors at `positions`: H + damping diag(H) (a unit diagonal
-  // for vertices on no residual) assembled into normal(), not factored,
-  // and the right-hand side -J^T r in column 0 of the result (columns 1 and 2 zero; minimize() solves
-  // column 0 alone), so that tests and benchmarks can give other solvers the same system.
+  // for vertices on no residual) assembled into normal(), not factored, and the right-hand side
+  // -J^T r in column 0 of the result (columns 1 and 2 zero; minimize() solves column 0 alone), so
+  // that tests and benchmarks can give other solvers the same system.
   BlockCholesky::Rhs normal_system(const ShellEnergy& energy, const Points& positions, double damping);
   BlockCholesky& normal() { return *normal_; }
 
  private:
-  void assemble(const Points& positions, const Eigen::VectorXd& residuals, const std::vector<ResidualGradient>& gradients);
+  void assemble(const Points& positions, const Eigen::VectorXd& residuals,
+                const std::vector<ResidualGradient>& gradients);
   // Adds residual * Hessian of a stretched edge's length residual `g` (its block pair at `slot` of
   // residual_pairs_) to normal().
   void add_stretch_curvature(const Points& positions, double residual, const ResidualGradient& g, int slot);
