@@ -1,6 +1,6 @@
 // Speed and fidelity of features -> mesh reconstruction on a real pose set, printed as a table.
 //
-//   reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N]
+//   reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N] [--accurate-bake]
 //
 // FOLDER holds the poses of one character (../shared/datasets/<set>); --refine splits every triangle
 // into four N times (one shared topology) for larger meshes. The sequence blends the features of the
@@ -8,7 +8,8 @@
 // Run one set per process so that the peak memory printed belongs to that set. "Frame by frame" is
 // the live preview (one frame at a time; its sparse factorisations use both cores when free),
 // "frames on all cores" a bake (frames side by side; a factorisation takes a second core only while
-// no other is running).
+// no other is running). --accurate-bake also reconstructs the whole sequence in accurate mode on all
+// cores, each worker warm-starting along its frames, as a bake does.
 
 #include "benchmark_meshes.h"
 
@@ -36,6 +37,7 @@ struct Arguments {
   int refine = 0;
   int frames = 30;
   int accurate_frames = 3;
+  bool accurate_bake = false;
 };
 
 Arguments parse(int argc, char** argv) {
@@ -45,9 +47,13 @@ Arguments parse(int argc, char** argv) {
     if (flag == "--refine") args.refine = static_cast<int>(benchmarks::flag_number(argc, argv, i));
     else if (flag == "--frames") args.frames = std::max(2, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
     else if (flag == "--accurate-frames") args.accurate_frames = std::max(0, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
+    else if (flag == "--accurate-bake") args.accurate_bake = true;
     else args.folder = flag;
   }
-  if (args.folder.empty()) throw std::invalid_argument("usage: reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N]");
+  if (args.folder.empty()) {
+    throw std::invalid_argument(
+        "usage: reconstruction_benchmark FOLDER [--refine N] [--frames N] [--accurate-frames N] [--accurate-bake]");
+  }
   return args;
 }
 
@@ -161,6 +167,21 @@ int main(int argc, char** argv) try {
     }
     std::printf("  accurate, frame by frame: median %.0f ms per frame, <= %d Levenberg-Marquardt iterations, %d of %d not converged\n",
                 median(accurate_times), iterations, unconverged, args.accurate_frames);
+  }
+  if (args.accurate_bake) {
+    ReconstructionOptions options;
+    options.mode = ReconstructionMode::Accurate;
+    const Reconstructor accurate(topology, options);
+    start = std::chrono::steady_clock::now();
+    const SequenceResult bake = reconstruct_sequence(accurate, features, references);
+    const double bake_ms = milliseconds_since(start);
+    int iterations = 0, unconverged = 0;
+    for (const ReconstructionReport& report : bake.reports) {
+      iterations = std::max(iterations, report.shell_iterations);
+      unconverged += report.converged ? 0 : 1;
+    }
+    std::printf("  accurate, frames on all cores: %d frames in %.1f s = %.0f ms per frame, <= %d iterations, %d not converged\n",
+                args.frames, bake_ms / 1000, bake_ms / args.frames, iterations, unconverged);
   }
   std::printf("  peak memory (VmHWM) %.0f MB\n", peak_memory_megabytes());
   return 0;
