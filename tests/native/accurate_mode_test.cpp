@@ -124,15 +124,19 @@ double thinnest_area_ratio(const MeshTopology& topology, const Points& x, const 
   return thinnest;
 }
 
+// A second pose of `a`, stretched, bent and rough: blends with `a` are realised by no mesh, and are
+// where lengths alone would let triangles be pressed flat.
+Points rough_pose(const MeshTopology& topology, const Points& a, unsigned seed) {
+  std::mt19937 random(seed);
+  return jittered(stretched_and_bent(a), 0.3 * mean_edge_length(topology, a), random);
+}
+
 class AccurateModeFamilyTest : public ::testing::TestWithParam<MeshFamily> {};
 
 TEST_P(AccurateModeFamilyTest, ConvergesOnBlendsNoMeshRealisesWithoutPressingATriangleFlat) {
   const TestMesh& mesh = GetParam().mesh;
   const MeshTopology topology = mesh.topology();
-  std::mt19937 random(41);
-  // Rough as well as stretched and bent: blends of such poses are where lengths alone would let
-  // triangles be pressed flat.
-  const Points a = mesh.positions, b = jittered(stretched_and_bent(a), 0.3 * mean_edge_length(topology, a), random);
+  const Points a = mesh.positions, b = rough_pose(topology, a, 41);
   const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
   ReconstructionOptions options;
   options.mode = ReconstructionMode::Accurate;
@@ -152,8 +156,7 @@ TEST_P(AccurateModeFamilyTest, ConvergesOnBlendsNoMeshRealisesWithoutPressingATr
 TEST_P(AccurateModeFamilyTest, DefaultBendingWeightKeepsLengthsAndAreasBetterThanAStiffOne) {
   const TestMesh& mesh = GetParam().mesh;
   const MeshTopology topology = mesh.topology();
-  std::mt19937 random(43);
-  const Points a = mesh.positions, b = jittered(stretched_and_bent(a), 0.3 * mean_edge_length(topology, a), random);
+  const Points a = mesh.positions, b = rough_pose(topology, a, 43);
   const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
   ReconstructionOptions soft, stiff;
   soft.mode = stiff.mode = ReconstructionMode::Accurate;
