@@ -185,7 +185,11 @@ void bind_domain(py::module_& module) {
       .def_property_readonly("folded_triangle_count", &ShapeDomain::folded_triangle_count,
                              "clockwise or degenerate tessellation triangles: 0 unless the domain map folds over "
                              "itself (sliver control triangles can cause it); there nearby points may locate on "
-                             "different sheets");
+                             "different sheets")
+      .def_property_readonly("least_area_ratio", &ShapeDomain::least_area_ratio,
+                             "least ratio over the tessellation triangles of a triangle's area to its share of its "
+                             "control triangle's area in the keyframe points: 1 where the map is affine, <= 0 where "
+                             "it folds, near 0 where it nearly folds and weights change steeply");
 }
 
 }  // namespace

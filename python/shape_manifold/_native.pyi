@@ -688,6 +688,12 @@ class ShapeDomain:
         places nearest (keyframe points still give their keyframe), and nearby points may locate on
         different sheets.
         """
+    @property
+    def least_area_ratio(self) -> float:
+        """Least ratio, over the tessellation triangles, of a triangle's area to its share of its control
+        triangle's area in the keyframe points: 1 where the map is affine, <= 0 where it folds, near 0
+        where it nearly folds (below 1e-3 a manifold relaxes its computed layout) and weights change
+        steeply there."""
 
 
 # --- Shape manifold (bind_shape_manifold.cpp) ---------------------------------------------------------
@@ -698,9 +704,10 @@ class ShapeManifoldOptions:
     layout: LayoutOptions
     """keyframe layout (LLE with k = ceil(n/2) by default)"""
     relax_layout: bool
-    """where the domain over a computed layout folds, move its points towards relax_layout()'s drawing by the
-    least of 1/4, 1/2, 3/4 or all of the way that unfolds it (default True); False keeps the raw layout
-    always; given keyframe_points are used as given"""
+    """where the domain over a computed layout folds or nearly folds (ShapeDomain.least_area_ratio below
+    1e-3), move its points towards relax_layout()'s drawing by the least of 1/4, 1/2, 3/4 or all of the
+    way that clears it (default True); False keeps the raw layout always; given keyframe_points are used
+    as given"""
     surface: LoopSurfaceOptions
     """exact (default) or progressive interpolation"""
     reconstruction: ReconstructionOptions

@@ -252,6 +252,33 @@ TEST_P(EveryDomain, TessellationIsAnUnfoldedMeshOfTheDomain) {
   }
 }
 
+// least_area_ratio() from the tessellation alone: the rate^2 triangles of each control face come in
+// face order, each a 1 / rate^2 share of its face.
+double least_area_ratio_of_tessellation(const ShapeDomain& domain) {
+  const Points2& points = domain.tessellation_points();
+  const Triangles& triangles = domain.tessellation_triangles();
+  const int rate = domain.tessellation_rate();
+  auto area = [](const Points2& p, const Triangles& t, Eigen::Index row) {
+    const Eigen::Vector2d a = p.row(t(row, 0)), b = p.row(t(row, 1)), c = p.row(t(row, 2));
+    return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  };
+  double least = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
+    const double face_area = area(domain.keyframe_points(), domain.surface().triangles(), t / (rate * rate));
+    least = std::min(least, area(points, triangles, t) * rate * rate / face_area);
+  }
+  return least;
+}
+
+TEST_P(EveryDomain, LeastAreaRatioIsPositiveWhereTheDomainDoesNotFoldAndMatchesTheTessellation) {
+  for (int rate : {4, 8}) {
+    const ShapeDomain domain = make_domain(GetParam(), InterpolationMode::Exact, rate);
+    EXPECT_GT(domain.least_area_ratio(), 0.0);
+    EXPECT_LE(domain.least_area_ratio(), 1.0 + 1e-9) << "some triangle is at most its share";
+    EXPECT_NEAR(domain.least_area_ratio(), least_area_ratio_of_tessellation(domain), 1e-12) << "rate " << rate;
+  }
+}
+
 TEST_P(EveryDomain, Deterministic) {
   const ShapeDomain a = make_domain(GetParam()), b = make_domain(GetParam());
   EXPECT_EQ(a.tessellation_points(), b.tessellation_points());
@@ -280,6 +307,8 @@ TEST(ShapeDomainFolds, KeyframesSurviveAFoldedDomain) {
   for (const InterpolationMode mode : {InterpolationMode::Exact, InterpolationMode::Progressive}) {
     const ShapeDomain domain = make_domain({"horse_layout", points, triangles}, mode);
     EXPECT_GT(domain.folded_triangle_count(), 0) << "this layout's domain folds";
+    EXPECT_LT(domain.least_area_ratio(), 0.0);
+    EXPECT_NEAR(domain.least_area_ratio(), least_area_ratio_of_tessellation(domain), 1e-12);
     for (int j = 0; j < 11; ++j) {
       const auto [face, u, v] = domain.surface().vertex_location(j);
       const Eigen::VectorXd expected = weights_of(domain.surface(), face, u, v);  // e_j in exact mode

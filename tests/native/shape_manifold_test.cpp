@@ -168,9 +168,9 @@ double relaxation_amount(const Points2& points, const Points2& layout, const Tri
   return -1.0;
 }
 
-bool folds(const LoopSurface& surface, const Points2& points) {
+bool folds_or_nearly(const LoopSurface& surface, const Points2& points) {
   try {
-    return ShapeDomain(surface, points).folded_triangle_count() > 0;
+    return ShapeDomain(surface, points).least_area_ratio() < kNearlyFoldedAreaRatio;
   } catch (const std::invalid_argument&) {
     return true;  // a flipped control triangle
   }
@@ -192,13 +192,14 @@ TEST(ShapeManifold, RelaxesAComputedLayoutOnlyAsFarAsItsDomainNeeds) {
     const ShapeManifold relaxed(set.bar.mesh.topology(), set.keyframes);
     EXPECT_EQ(relaxed.control_triangles(), raw.control_triangles());
     EXPECT_EQ(relaxed.domain().folded_triangle_count(), 0);
+    EXPECT_GE(relaxed.domain().least_area_ratio(), kNearlyFoldedAreaRatio);
     const double amount = relaxation_amount(relaxed.keyframe_points(), raw.keyframe_points(), raw.control_triangles());
     ASSERT_GE(amount, 0.0) << "the keyframe points are no quarter-step blend towards the relaxed drawing";
-    if (!folds(raw.surface(), raw.keyframe_points())) EXPECT_EQ(amount, 0.0);
+    if (!folds_or_nearly(raw.surface(), raw.keyframe_points())) EXPECT_EQ(amount, 0.0);
     if (amount > 0.0) {
       const Points2 less = (1.0 - (amount - 0.25)) * raw.keyframe_points() +
                            (amount - 0.25) * relax_layout(raw.keyframe_points(), raw.control_triangles());
-      EXPECT_TRUE(folds(raw.surface(), less)) << "relaxed by " << amount << " where " << amount - 0.25 << " sufficed";
+      EXPECT_TRUE(folds_or_nearly(raw.surface(), less)) << "relaxed by " << amount << " where " << amount - 0.25 << " sufficed";
     }
   }
 }

@@ -83,6 +83,7 @@ def test_domain_shapes(domain):
     assert domain.tessellation_points.shape[1] == 2
     assert domain.tessellation_triangles.max() < len(domain.tessellation_points)
     assert domain.folded_triangle_count == 0
+    assert 0.0 < domain.least_area_ratio <= 1.0
     outline = domain.outline()
     assert outline.shape[1] == 2 and len(outline) % 8 == 0
     assert domain.point(0, 0.1, 0.1).shape == (2,)

@@ -46,6 +46,8 @@ def test_a_computed_layout_is_relaxed_where_its_domain_folds_unless_the_options_
     blends = [(1 - a) * raw.keyframe_points + a * drawing for a in (0.0, 0.25, 0.5, 0.75, 1.0)]
     assert any(np.abs(blend - relaxed.keyframe_points).max() < 1e-12 for blend in blends)
     assert relaxed.domain.folded_triangle_count == 0
+    assert relaxed.domain.least_area_ratio >= 1e-3
+    assert raw.domain.least_area_ratio < 0.0 < raw.domain.folded_triangle_count
 
 
 def test_a_path_through_the_keyframes_passes_every_keyframe():

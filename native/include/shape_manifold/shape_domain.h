@@ -20,6 +20,10 @@ namespace detail {
 struct ShapeDomainData;
 }  // namespace detail
 
+/// A domain whose least_area_ratio() is below this has nearly folded: it squeezes some tessellation
+/// triangle to under a thousandth of its share of its control triangle, and weights change steeply there.
+inline constexpr double kNearlyFoldedAreaRatio = 1e-3;
+
 /// The 2D domain of a LoopSurface over the keyframe points, with point location.
 ///
 /// Point location tessellates each control face uniformly, buckets the tessellation triangles in a
@@ -86,6 +90,11 @@ class ShapeDomain {
   /// which the limit of a control mesh with sliver triangles (thin Delaunay triangles along the hull of
   /// a layout) can do. Where it folds, nearby points may locate on different sheets of the fold.
   int folded_triangle_count() const;
+  /// Least ratio, over the tessellation triangles, of a triangle's area to its share of its control
+  /// triangle's area in the keyframe points (that area times the triangle's fraction of the (u, v)
+  /// parameter triangle): 1 where the map is affine, <= 0 where it folds (folded_triangle_count() > 0),
+  /// near 0 where it nearly folds, and weights_at() changes fast across that triangle.
+  double least_area_ratio() const;
 
  private:
   std::shared_ptr<const detail::ShapeDomainData> data_;

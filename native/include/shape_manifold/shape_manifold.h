@@ -22,9 +22,10 @@ namespace shape_manifold {
 struct ShapeManifoldOptions {
   /// How keyframes are laid out in 2D (LLE with k = ceil(n/2) by default, paper 4.1 and 5.2).
   LayoutOptions layout;
-  /// Where the domain over a computed layout folds, move its points towards relax_layout()'s drawing
-  /// of the control mesh, by the least of 1/4, 1/2, 3/4 or all of the way that unfolds it (a layout
-  /// whose domain does not fold stays as the paper draws it); false keeps the raw layout always.
+  /// Where the domain over a computed layout folds or nearly folds (ShapeDomain::least_area_ratio()
+  /// below kNearlyFoldedAreaRatio), move its points towards relax_layout()'s drawing of the control
+  /// mesh, by the least of 1/4, 1/2, 3/4 or all of the way that clears it (a layout whose domain does
+  /// neither stays as the paper draws it); false keeps the raw layout always.
   /// Caller-given points are always used as given.
   bool relax_layout = true;
   /// Exact interpolation of the keyframes (default) or the paper's progressive iteration.

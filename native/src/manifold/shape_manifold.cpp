@@ -42,20 +42,20 @@ void floor_lengths(RowMatrix& features, const Eigen::RowVectorXd& floor) {
   }
 }
 
-/// The domain over `points`, or null where it folds or has a flipped or degenerate control triangle
-/// (which ShapeDomain refuses).
+/// The domain over `points`, or null where it folds or nearly folds (least_area_ratio() below
+/// kNearlyFoldedAreaRatio) or has a flipped or degenerate control triangle (which ShapeDomain refuses).
 std::unique_ptr<ShapeDomain> unfolded_domain(const LoopSurface& surface, const Points2& points, int tessellation) {
   try {
     auto domain = std::make_unique<ShapeDomain>(surface, points, tessellation);
-    if (domain->folded_triangle_count() == 0) return domain;
+    if (domain->least_area_ratio() >= kNearlyFoldedAreaRatio) return domain;
   } catch (const std::invalid_argument&) {
   }
   return nullptr;
 }
 
 /// The domain over (1 - a) layout + a relax_layout(layout) for the smallest a in {0, 1/4, 1/2, 3/4, 1}
-/// whose domain does not fold: the paper's drawing where it works, the least departure from it where
-/// not. An in-between drawing may flip a control triangle (ShapeDomain refuses it): the next a is tried.
+/// whose domain neither folds nor nearly folds: the paper's drawing where it works, the least departure
+/// from it where not. An in-between drawing may flip a control triangle (ShapeDomain refuses it): the next a is tried.
 std::unique_ptr<ShapeDomain> least_relaxed_domain(const LoopSurface& surface, const Points2& layout, int tessellation) {
   if (auto domain = unfolded_domain(surface, layout, tessellation)) return domain;
   const Points2 relaxed = relax_layout(layout, surface.triangles());  // only where the paper's drawing folds

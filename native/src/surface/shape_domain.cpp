@@ -66,6 +66,7 @@ struct ShapeDomainData {
   std::vector<PatchTriangle> patch_triangles;  // one per tessellation triangle
   TriangleGrid grid;
   int folded_triangle_count = 0;
+  double least_area_ratio = 1.0;
   // rate points per boundary side: point s lies on boundary side s / rate at t = (s % rate) / rate
   Points2 outline;
 };
@@ -367,6 +368,28 @@ int count_folded_triangles(const Points2& points, const Triangles& triangles) {
   return folded;
 }
 
+double signed_area(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+}
+
+/// ShapeDomain::least_area_ratio() of the tessellation; the full (u, v) triangle has area 1/2.
+double tessellation_area_ratio(const Data& data) {
+  const Points2& points = data.tessellation_points;
+  const Points2& control = data.keyframe_points;
+  double least = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < data.tessellation_triangles.rows(); ++t) {
+    const auto corner = [&](int k) -> Eigen::Vector2d { return points.row(data.tessellation_triangles(t, k)); };
+    const PatchTriangle& patch = data.patch_triangles[t];
+    const auto control_corner = [&](int k) -> Eigen::Vector2d {
+      return control.row(data.surface.triangles()(patch.face, k));
+    };
+    const double share = signed_area(control_corner(0), control_corner(1), control_corner(2)) *
+                         std::abs(signed_area(patch.uv[0], patch.uv[1], patch.uv[2])) / 0.5;
+    least = std::min(least, signed_area(corner(0), corner(1), corner(2)) / share);
+  }
+  return least;
+}
+
 /// Barycentric coordinates of x in triangle (a, b, c); all -infinity for a degenerate triangle.
 Eigen::Vector3d barycentric(const Eigen::Vector2d& x, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                             const Eigen::Vector2d& c) {
@@ -609,6 +632,7 @@ ShapeDomain::ShapeDomain(const LoopSurface& surface, const Eigen::Ref<const Poin
   data->centre = 0.5 * (points.colwise().maxCoeff() + points.colwise().minCoeff()).transpose();
   data->grid = build_grid(points, data->tessellation_triangles);
   data->folded_triangle_count = count_folded_triangles(points, data->tessellation_triangles);
+  data->least_area_ratio = tessellation_area_ratio(*data);
   data_ = std::move(data);
 }
 
@@ -619,6 +643,7 @@ Points2 ShapeDomain::outline() const { return data_->outline; }
 const Points2& ShapeDomain::tessellation_points() const { return data_->tessellation_points; }
 const Triangles& ShapeDomain::tessellation_triangles() const { return data_->tessellation_triangles; }
 int ShapeDomain::folded_triangle_count() const { return data_->folded_triangle_count; }
+double ShapeDomain::least_area_ratio() const { return data_->least_area_ratio; }
 
 Eigen::Vector2d ShapeDomain::point(int face, double u, double v) const {
   Eigen::VectorXd weights;
