@@ -161,8 +161,10 @@ def mesh_features(topology: MeshTopology, positions: npt.ArrayLike) -> _Float64A
 def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array:
     """(n, 2#E) feature vectors of a stack of (n, #V, 3) poses, angles unwrapped across the poses.
 
-    Each edge's n angles are shifted by multiples of 2 pi onto the shortest arc holding them all, so
-    that no blend of them jumps by 2 pi. Use this rather than mesh_features() per pose for keyframes
+    Each edge's n angles are shifted by multiples of 2 pi onto an arc holding them all: the shortest,
+    or, where the other edges of its triangles turn alike, one within a half turn or the one that does
+    not pass +-pi (a crease folding both ways opens through flat), so that no blend of them jumps by
+    2 pi. Use this rather than mesh_features() per pose for keyframes
     that will be blended. Raises ValueError naming the pose for a NaN, infinite or too large
     coordinate (magnitude above 1e30). Releases the GIL.
     """

@@ -191,8 +191,10 @@ double shortest_arc_by_brute_force(const Eigen::VectorXd& values) {
 // The documented result of unwrapping: same angles mod 2 pi, on the shortest arc, centred in (-pi, pi].
 // Reports the number of columns that break each rule and the first of them, not every column.
 // Each column of `unwrapped` is its `original` column plus multiples of 2 pi, on the shortest arc holding
-// the values or one no longer than `longest_other`, with the arc's middle in (-pi, pi].
-void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped, double longest_other = 0.0) {
+// the values or one no longer than `longest_other` or, if `fold_free` allows it, the arc that does not pass
+// +-pi, with the arc's middle in (-pi, pi].
+void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped, double longest_other = 0.0,
+                      bool fold_free = false) {
   struct Rule {
     const char* name;
     int broken = 0;
@@ -200,7 +202,7 @@ void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped, dou
     void check(bool holds, Eigen::Index column) {
       if (!holds && broken++ == 0) first = column;
     }
-  } congruent{"congruent mod 2 pi"}, shortest{"on the shortest arc or one no longer than allowed"},
+  } congruent{"congruent mod 2 pi"}, shortest{"on the shortest arc or another one allowed"},
       centred{"arc middle in (-pi, pi]"};
   for (Eigen::Index c = 0; c < original.cols(); ++c) {
     const Eigen::VectorXd column = unwrapped.col(c);
@@ -212,7 +214,10 @@ void expect_unwrapped(const RowMatrix& original, const RowMatrix& unwrapped, dou
     const double middle = 0.5 * (column.maxCoeff() + column.minCoeff());
     congruent.check(drift < 1e-9, c);
     const double least = shortest_arc_by_brute_force(original.col(c));
-    shortest.check(std::abs(spread - least) < 1e-9 || (spread > least && spread < longest_other + 1e-9), c);
+    const bool passes_no_fold = column.cwiseAbs().maxCoeff() <= M_PI + 1e-9;
+    shortest.check(std::abs(spread - least) < 1e-9 || (spread > least && spread < longest_other + 1e-9) ||
+                       (fold_free && passes_no_fold),
+                   c);
     centred.check(middle > -M_PI - 1e-9 && middle <= M_PI + 1e-9, c);
   }
   for (const Rule& rule : {congruent, shortest, centred}) {
@@ -291,14 +296,15 @@ TEST(MeshFeatures, ConsistentUnwrappingStaysWithinAHalfTurnAndAgreesBetterWithNe
     unwrap_angles_across_rows(shortest);
     unwrap_angles_consistently(consistent, neighbours);
     SCOPED_TRACE(testing::Message() << rows << " rows");
-    expect_unwrapped(angles, consistent, M_PI + kUnwrappingTolerance);
+    expect_unwrapped(angles, consistent, M_PI + kUnwrappingTolerance, true);
     EXPECT_LE(total_disagreement(consistent, neighbours), total_disagreement(shortest, neighbours) + 1e-9);
     RowMatrix alone = angles;
     unwrap_angles_consistently(alone, std::vector<std::vector<int>>(200));
     EXPECT_EQ(alone, shortest) << "without neighbours every column keeps its shortest arc";
     RowMatrix strict = angles;
     unwrap_angles_consistently(strict, neighbours, 0.0);
-    EXPECT_EQ(strict, shortest) << "with no tolerance every column keeps its shortest arc";
+    SCOPED_TRACE("with no tolerance every column keeps its shortest arc or the one that does not pass +-pi");
+    expect_unwrapped(angles, strict, 0.0, true);
   }
 }
 
@@ -330,6 +336,33 @@ TEST(MeshFeatures, ConsistentUnwrappingTurnsEveryEdgeOfAFoldThroughPiTheSameWay)
   }
 }
 
+TEST(MeshFeatures, ConsistentUnwrappingOpensACreaseThatFoldsBothWaysThroughFlatAsItsBandDoes) {
+  // A band of 6 crease edges that folds by 2.6 one way in pose 1 and the other way in pose 2 (flat in
+  // pose 0), its two border edges by 1.2. The crease's shortest arc, 2 pi - 2.6, passes +-pi, longer
+  // than a half turn and the tolerance: alone, each crease edge would turn from one fold to the other
+  // through +-pi, where its triangles lie on each other, while the border opens through flat.
+  const int crease = 6;
+  RowMatrix angles(3, crease + 2);
+  for (int c = 0; c < crease; ++c) angles.col(c) << 0.01 * c, 2.6 - 0.01 * c, -2.6 + 0.01 * c;
+  angles.col(crease) << 0.0, 1.2, -1.2;
+  angles.col(crease + 1) << 0.0, 1.1, -1.3;
+  std::vector<std::vector<int>> neighbours(crease + 2);
+  auto join = [&](int a, int b) {
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  };
+  for (int c = 0; c + 1 < crease; ++c) join(c, c + 1);
+  join(0, crease);
+  join(crease - 1, crease + 1);
+  RowMatrix shortest = angles;
+  unwrap_angles_across_rows(shortest);
+  ASSERT_GT(shortest.leftCols(crease).cwiseAbs().maxCoeff(), M_PI) << "the shortest arcs pass +-pi";
+  RowMatrix consistent = angles;
+  unwrap_angles_consistently(consistent, neighbours);
+  EXPECT_EQ(consistent, angles) << "every edge keeps its angles in [-pi, pi]: the crease opens through flat";
+  expect_unwrapped(angles, consistent, M_PI + kUnwrappingTolerance, true);
+}
+
 TEST(MeshFeatures, ConsistentUnwrappingRejectsBadNeighbourLists) {
   RowMatrix angles = RowMatrix::Zero(2, 3);
   using Lists = std::vector<std::vector<int>>;
@@ -341,7 +374,7 @@ TEST(MeshFeatures, ConsistentUnwrappingRejectsBadNeighbourLists) {
   expect_invalid([&] { unwrap_angles_consistently(angles, Lists(3), std::nan("")); }, {"tolerance"});
 }
 
-TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArcOrWithinAHalfTurn) {
+TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArcWithinAHalfTurnOrThroughFlat) {
   SKIP_WITHOUT_DATASET("lion-poses");
   const PoseSet lion = load_pose_set("lion-poses");
   const MeshTopology topology = lion.topology();
@@ -349,7 +382,7 @@ TEST(MeshFeatures, PoseFeaturesOfTheLionPutEveryEdgeOnItsShortestArcOrWithinAHal
   const RowMatrix features = pose_features(topology, stack_poses(lion.poses));
   RowMatrix raw(lion.poses.size(), E);
   for (std::size_t j = 0; j < lion.poses.size(); ++j) raw.row(j) = angles_of(topology, lion.poses[j]).transpose();
-  expect_unwrapped(raw, features.leftCols(E), M_PI + kUnwrappingTolerance);
+  expect_unwrapped(raw, features.leftCols(E), M_PI + kUnwrappingTolerance, true);
 }
 
 TEST(MeshFeatures, RejectsWrongSizesAndNonFiniteCoordinates) {

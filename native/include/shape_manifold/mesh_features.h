@@ -34,7 +34,8 @@ Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<con
 /// unwrap_angles_consistently(), neighbours being the other edges of an edge's triangles: the n values
 /// are shifted by multiples of 2 pi onto an arc of the circle that holds them all, so that no blend of
 /// them jumps by 2 pi (an angle near +-pi in one pose and its wrapped twin in another stay neighbours),
-/// and where a fold passes through +-pi the edges along it turn the same way.
+/// where a fold passes through +-pi the edges along it turn the same way, and a crease that folds one
+/// way in some poses and the other way in others opens through flat as its surroundings do.
 /// @param poses n x 3#V, row j the #V x 3 positions of pose j flattened row-major.
 /// @throws std::invalid_argument if n < 1, the width is not 3 * vertex_count(), or a coordinate is
 ///         NaN, infinite or too large (see require_computable(); the message names the pose).
@@ -50,12 +51,15 @@ void unwrap_angles_across_rows(Eigen::Ref<RowMatrix> angles);
 inline constexpr double kUnwrappingTolerance = 0.5;
 
 /// Unwraps each column of `angles` (n x m, radians) in place as unwrap_angles_across_rows() does, except
-/// where another arc no longer than pi + `tolerance` holds the values too: such a column takes the arc,
+/// where another arc no longer than pi + `tolerance`, or the arc that does not pass +-pi (from the least
+/// of the values taken in [-pi, pi] to the greatest), holds the values too: such a column takes the arc,
 /// among those, along which its values change across the rows most like its neighbours' values do
 /// (least sum of squared differences of the values less their column means). Columns are chosen in
 /// waves outward from those with a single arc (each against its neighbours chosen before it), then edge
 /// by edge against all neighbours until no choice changes. That keeps the edges of a fold that passes
-/// through +-pi turning one way instead of half of them each way. Every value stays its input plus a
+/// through +-pi turning one way instead of half of them each way, and lets the edges of a crease that
+/// folds both ways over the rows open through flat where their neighbours do, rather than through +-pi
+/// (where two triangles lie on each other) because that way is shorter. Every value stays its input plus a
 /// multiple of 2 pi; each arc's middle lies in (-pi, pi].
 void unwrap_angles_consistently(Eigen::Ref<RowMatrix> angles, const std::vector<std::vector<int>>& neighbours,
                                 double tolerance = kUnwrappingTolerance);

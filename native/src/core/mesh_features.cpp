@@ -156,14 +156,19 @@ const Arc& shortest(const std::vector<Arc>& arcs) {
   return *std::min_element(arcs.begin(), arcs.end(), [](const Arc& a, const Arc& b) { return a.length < b.length; });
 }
 
-// Every way of unwrapping a column on an arc no longer than pi + tolerance, the shortest arc first (it is
-// the only one when the values do not sit in two clusters about pi apart).
+// Every way of unwrapping a column worth weighing, the shortest arc first: the arcs no longer than
+// pi + tolerance (two of them when the values sit in two clusters about pi apart), and the arc that does
+// not pass +-pi. The last of arcs_holding() is that one: it runs from the least angle in [-pi, pi] to the
+// greatest. A surface that does not pass through itself reaches +-pi only where two triangles lie on each
+// other, so this arc is the way a crease that folds one way in some poses and the other way in others
+// really turns, through flat, even where the way through +-pi is shorter.
 std::vector<Eigen::VectorXd> unwrappings_within(const Eigen::Ref<const Eigen::VectorXd>& column, double tolerance) {
   const std::vector<Arc> arcs = arcs_holding(column);
   const Arc& best = shortest(arcs);
   std::vector<Eigen::VectorXd> unwrappings{values_on(column, best)};
   for (const Arc& arc : arcs) {
-    if (&arc != &best && arc.length <= M_PI + tolerance) unwrappings.push_back(values_on(column, arc));
+    const bool fold_free = &arc == &arcs.back();
+    if (&arc != &best && (arc.length <= M_PI + tolerance || fold_free)) unwrappings.push_back(values_on(column, arc));
   }
   return unwrappings;
 }
