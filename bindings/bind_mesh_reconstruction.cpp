@@ -25,13 +25,15 @@ py::tuple positions_and_report(ReconstructionResult result) {
   return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
 }
 
-ReconstructionOptions make_options(ReconstructionMode mode, double bending_weight, double area_weight, int max_shell_iterations,
+ReconstructionOptions make_options(ReconstructionMode mode, double bending_weight, double area_weight,
+                                   double anchor_weight, int max_shell_iterations,
                                    double shell_tolerance, double min_relative_height,
                                    const std::optional<ArrayLike>& placement_weights, int threads) {
   ReconstructionOptions options;
   options.mode = mode;
   options.bending_weight = bending_weight;
   options.area_weight = area_weight;
+  options.anchor_weight = anchor_weight;
   options.max_shell_iterations = max_shell_iterations;
   options.shell_tolerance = shell_tolerance;
   options.min_relative_height = min_relative_height;
@@ -42,7 +44,8 @@ ReconstructionOptions make_options(ReconstructionMode mode, double bending_weigh
 
 std::string options_repr(const ReconstructionOptions& o) {
   return "ReconstructionOptions(mode=" + std::string(py::str(py::cast(o.mode))) + ", " + field("bending_weight", o.bending_weight) + ", " +
-         field("area_weight", o.area_weight) + ", " + field("max_shell_iterations", o.max_shell_iterations) + ", " +
+         field("area_weight", o.area_weight) + ", " + field("anchor_weight", o.anchor_weight) + ", " +
+         field("max_shell_iterations", o.max_shell_iterations) + ", " +
          field("shell_tolerance", o.shell_tolerance) + ", " + field("min_relative_height", o.min_relative_height) +
          ", placement_weights=<" + std::to_string(o.placement_weights.size()) + " values>, " +
          field("threads", o.threads) + ")";
@@ -110,7 +113,7 @@ void bind_options(py::module_& module) {
   py::class_<ReconstructionOptions>(module, "ReconstructionOptions", "Settings of a reconstruction.")
       .def(py::init(&make_options), py::kw_only(), py::arg("mode") = defaults.mode,
            py::arg("bending_weight") = defaults.bending_weight, py::arg("area_weight") = defaults.area_weight,
-           py::arg("max_shell_iterations") = defaults.max_shell_iterations,
+           py::arg("anchor_weight") = defaults.anchor_weight, py::arg("max_shell_iterations") = defaults.max_shell_iterations,
            py::arg("shell_tolerance") = defaults.shell_tolerance,
            py::arg("min_relative_height") = defaults.min_relative_height, py::arg("placement_weights") = py::none(),
            py::arg("threads") = defaults.threads,
@@ -121,6 +124,10 @@ void bind_options(py::module_& module) {
       .def_readwrite("area_weight", &ReconstructionOptions::area_weight,
                      "weight kappa of the triangle-area term in the shell energy, which keeps accurate mode from "
                      "pressing thin triangles flat; 0 leaves lengths and angles alone")
+      .def_readwrite("anchor_weight", &ReconstructionOptions::anchor_weight,
+                     "weight rho of accurate mode's pull towards the frame's fast result (per vertex, in units of "
+                     "its mean edge length), which keeps a sequence of frames from jumping between far-apart "
+                     "minima of the shell energy; 0: the shell energy alone")
       .def_readwrite("max_shell_iterations", &ReconstructionOptions::max_shell_iterations,
                      "most Levenberg-Marquardt iterations in accurate mode")
       .def_readwrite("shell_tolerance", &ReconstructionOptions::shell_tolerance,
@@ -168,7 +175,7 @@ void bind_reconstructor(py::module_& module) {
            py::arg("options") = ReconstructionOptions(),
            "Raises ValueError naming the field if options.placement_weights has the wrong size or a negative "
            "entry, options.min_relative_height is outside (0, 0.5), max_shell_iterations is negative, "
-           "shell_tolerance, bending_weight or area_weight is negative or not finite, or threads is not 0, 1 or 2.")
+           "shell_tolerance, bending_weight, area_weight or anchor_weight is negative or not finite, or threads is not 0, 1 or 2.")
       .def("reconstruct", &reconstruct_frame, py::arg("features"), py::arg("reference"), py::arg("warm_start") = true,
            "Reconstructs one frame from a (2#E,) feature vector (e.g. a blend sum_j c_j F_j), placed per piece on "
            "the (#V, 3) reference (normally the vertex blend sum_j c_j X_j), which loose vertices copy. warm_start: "

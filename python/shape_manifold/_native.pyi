@@ -188,6 +188,10 @@ class ReconstructionOptions:
     area_weight: float
     """Weight kappa of the triangle-area term in the shell energy, which keeps accurate mode from
     pressing thin triangles flat; 0 leaves lengths and angles alone."""
+    anchor_weight: float
+    """Weight rho of accurate mode's pull towards the frame's fast result (per vertex, in units of its
+    mean edge length), which keeps a sequence of frames from jumping between far-apart minima of the
+    shell energy; 0: the shell energy alone."""
     max_shell_iterations: int
     """Most Levenberg-Marquardt iterations in accurate mode."""
     shell_tolerance: float
@@ -205,6 +209,7 @@ class ReconstructionOptions:
         mode: ReconstructionMode = ...,
         bending_weight: float = ...,
         area_weight: float = ...,
+        anchor_weight: float = ...,
         max_shell_iterations: int = ...,
         shell_tolerance: float = ...,
         min_relative_height: float = ...,
@@ -256,7 +261,7 @@ class Reconstructor:
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
         """Raises ValueError naming the field if options.placement_weights has the wrong size or a
         negative entry, options.min_relative_height lies outside (0, 0.5), max_shell_iterations is
-        negative, shell_tolerance, bending_weight or area_weight is negative or not finite, or threads is not
+        negative, shell_tolerance, bending_weight, area_weight or anchor_weight is negative or not finite, or threads is not
         0, 1 or 2."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True

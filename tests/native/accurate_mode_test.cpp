@@ -100,7 +100,11 @@ TEST_P(AccurateModeTest, ThreeFrameBlendsConvergeToTheMinimumADenseGaussNewtonFi
     const ReconstructionResult result = accurate.reconstruct(features, reference, false);
     const ShellEnergy energy(topology, features);
     const Points start = fast.reconstruct(features, reference, false).positions;
-    Points minimum = dense_gauss_newton(topology, energy, start);
+    // Pulled towards the fast result as accurate mode is; both energies are the same up to the rigid
+    // motion that places the fast result, which the minimum inherits and align_pieces() takes out.
+    ShellEnergy objective = energy;
+    objective.anchor(start, options.anchor_weight);
+    Points minimum = dense_gauss_newton(topology, objective, start);
     align_pieces(topology, minimum, reference, Eigen::VectorXd());  // each piece placed as the reconstruction places it
     const double minimum_energy = energy.value(minimum), diagonal = bounding_box_diagonal(minimum);
     ASSERT_GT(minimum_energy, 1e-8) << "the blend must not be realisable, or there is nothing to find";
@@ -171,6 +175,36 @@ TEST_P(AccurateModeFamilyTest, DefaultBendingWeightKeepsLengthsAndAreasBetterTha
     const double stiff_stretching = stretching.value(stiff_reconstructor.reconstruct(features, reference, false).positions);
     ASSERT_GT(stiff_stretching, 1e-8) << "the blend must not be realisable, t = " << t;
     EXPECT_LE(soft_stretching, stiff_stretching) << "t = " << t;
+  }
+}
+
+// For minimisers of S + rho D (S the shell energy, D the pull's distance to the fast result), a larger
+// rho cannot give a larger D, nor a smaller S; and from the fast result, accurate mode only lowers S.
+TEST_P(AccurateModeFamilyTest, ThePullKeepsFramesNearerTheirFastResultsThanTheShellEnergyAlone) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  const Points a = mesh.positions, b = rough_pose(topology, a, 47);
+  const RowMatrix keys = pose_features(topology, stack_poses({a, b}));
+  ReconstructionOptions pulled, free;
+  pulled.mode = free.mode = ReconstructionMode::Accurate;
+  pulled.shell_tolerance = free.shell_tolerance = 1e-12;  // the minima themselves
+  free.anchor_weight = 0.0;
+  ASSERT_GT(pulled.anchor_weight, 0.0);
+  Reconstructor pulled_reconstructor(topology, pulled), free_reconstructor(topology, free), fast(topology);
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const Eigen::VectorXd features = ((1.0 - t) * keys.row(0) + t * keys.row(1)).transpose();
+    const Points reference = (1.0 - t) * a + t * b;
+    const ReconstructionResult fast_result = fast.reconstruct(features, reference, false);
+    const ReconstructionResult with_pull = pulled_reconstructor.reconstruct(features, reference, false);
+    const ReconstructionResult without = free_reconstructor.reconstruct(features, reference, false);
+    ShellEnergy distance(topology, features, 0.0, 0.0);  // D alone: the length terms subtracted below
+    distance.anchor(fast_result.positions, 1.0);
+    const ShellEnergy lengths(topology, features, 0.0, 0.0);
+    auto pull_distance = [&](const Points& x) { return distance.value(x) - lengths.value(x); };
+    ASSERT_GT(without.report.energy, 1e-8) << "the blend must not be realisable, t = " << t;
+    EXPECT_LE(pull_distance(with_pull.positions), pull_distance(without.positions) * (1.0 + 1e-6)) << "t = " << t;
+    EXPECT_GE(with_pull.report.energy, without.report.energy * (1.0 - 1e-6)) << "t = " << t;
+    EXPECT_LT(with_pull.report.energy, fast_result.report.energy) << "t = " << t;
   }
 }
 

@@ -284,26 +284,33 @@ Sequence sphere_walk(int count) {
   return sequence;
 }
 
+// With the pull towards each frame's fast result (the default), that result is already a good start
+// and a warm one saves little on this short walk: the iteration count is compared for the shell
+// energy alone, where the previous frame's minimum is the far better start.
 TEST_P(ModeTest, WarmStartsAlongABlendSequenceMatchColdStartsWithNoMoreIterations) {
   const Sequence sequence = sphere_walk(8);
-  Reconstructor warm(sequence.topology, converged_options_for(GetParam())),
-      cold(sequence.topology, converged_options_for(GetParam()));
-  int warm_iterations = 0, cold_iterations = 0, warm_started = 0;
-  for (Eigen::Index f = 0; f < sequence.features.rows(); ++f) {
-    const Eigen::VectorXd features = sequence.features.row(f).transpose();
-    const Points reference = unstack_pose(sequence.references, f);
-    const ReconstructionResult w = warm.reconstruct(features, reference, true);
-    const ReconstructionResult c = cold.reconstruct(features, reference, false);
-    EXPECT_FALSE(c.report.warm_started);
-    EXPECT_LE(max_vertex_distance(w.positions, c.positions), kRelativeTolerance * sequence.diagonal) << "frame " << f;
-    warm_iterations += w.report.shell_iterations;
-    cold_iterations += c.report.shell_iterations;
-    warm_started += w.report.warm_started;
+  for (const double anchor_weight : {ReconstructionOptions().anchor_weight, 0.0}) {
+    ReconstructionOptions options = converged_options_for(GetParam());
+    options.anchor_weight = anchor_weight;
+    Reconstructor warm(sequence.topology, options), cold(sequence.topology, options);
+    int warm_iterations = 0, cold_iterations = 0, warm_started = 0;
+    for (Eigen::Index f = 0; f < sequence.features.rows(); ++f) {
+      const Eigen::VectorXd features = sequence.features.row(f).transpose();
+      const Points reference = unstack_pose(sequence.references, f);
+      const ReconstructionResult w = warm.reconstruct(features, reference, true);
+      const ReconstructionResult c = cold.reconstruct(features, reference, false);
+      EXPECT_FALSE(c.report.warm_started);
+      EXPECT_LE(max_vertex_distance(w.positions, c.positions), kRelativeTolerance * sequence.diagonal)
+          << "frame " << f << ", anchor weight " << anchor_weight;
+      warm_iterations += w.report.shell_iterations;
+      cold_iterations += c.report.shell_iterations;
+      warm_started += w.report.warm_started;
+    }
+    if (anchor_weight == 0.0) EXPECT_LE(warm_iterations, cold_iterations);
+    // The fast mode is a direct solve; the accurate mode should take up the previous frame on this walk.
+    if (GetParam() == ReconstructionMode::Fast) EXPECT_EQ(warm_started, 0);
+    else EXPECT_GT(warm_started, 0) << "the walk did not exercise warm starts, anchor weight " << anchor_weight;
   }
-  EXPECT_LE(warm_iterations, cold_iterations);
-  // The fast mode is a direct solve; the accurate mode should take up the previous frame on this walk.
-  if (GetParam() == ReconstructionMode::Fast) EXPECT_EQ(warm_started, 0);
-  else EXPECT_GT(warm_started, 0) << "the walk did not exercise warm starts";
 }
 
 // At the default tolerance a warm start stops elsewhere than a cold one, but not visibly so: the

@@ -144,6 +144,49 @@ TEST_P(ShellEnergyFamilyTest, GradientsMatchCentralDifferencesOfTheResiduals) {
       << "area residuals";
 }
 
+TEST_P(ShellEnergyFamilyTest, AnchorAddsThePullTermByTermWithItsGradients) {
+  const TestMesh& mesh = GetParam().mesh;
+  const MeshTopology topology = mesh.topology();
+  std::mt19937 random(41);
+  const double unit = mean_edge_length(topology, mesh.positions);
+  const Points x = jittered(mesh.positions, 0.15 * unit, random), anchor = jittered(mesh.positions, 0.2 * unit, random);
+  const Eigen::VectorXd goal = mesh_features(topology, jittered(mesh.positions, 0.1 * unit, random));
+  const ShellEnergy shell(topology, goal);
+  const int V = topology.vertex_count(), E = topology.edge_count();
+  // rho sum_v |x_v - a_v|^2 / h_v^2, h_v the mean target length of v's edges, written out.
+  Eigen::VectorXd length_sum = Eigen::VectorXd::Zero(V), edges_at = Eigen::VectorXd::Zero(V);
+  for (int e = 0; e < E; ++e) {
+    for (int side = 0; side < 2; ++side) {
+      length_sum[topology.edges()(e, side)] += goal[E + e];
+      edges_at[topology.edges()(e, side)] += 1.0;
+    }
+  }
+  double pull = 0.0;
+  for (int v = 0; v < V; ++v) {
+    if (edges_at[v] > 0.0) pull += (x.row(v) - anchor.row(v)).squaredNorm() * std::pow(edges_at[v] / length_sum[v], 2);
+  }
+  for (double rho : {1e-3, 0.5}) {
+    ShellEnergy anchored = shell;
+    anchored.anchor(anchor, rho);
+    EXPECT_EQ(anchored.residual_count(), shell.residual_count() + 3 * V);
+    EXPECT_NEAR(anchored.value(x), shell.value(x) + rho * pull, 1e-10 * (shell.value(x) + rho * pull)) << "rho " << rho;
+    EXPECT_EQ(anchored.max_relative_length_error(x), shell.max_relative_length_error(x));
+    const DenseJacobian analytic = analytic_jacobian(anchored, x);
+    const DenseJacobian numeric = finite_difference_jacobian(anchored, x, 1e-6 * unit);
+    EXPECT_LT(worst_relative_row_error(analytic, numeric, shell.residual_count(), 3 * V), 1e-6) << "anchor residuals";
+    anchored.anchor(anchor, 0.0);
+    EXPECT_EQ(anchored.residual_count(), shell.residual_count());
+    EXPECT_EQ(anchored.value(x), shell.value(x)) << "rho 0 takes the pull out";
+  }
+  ShellEnergy anchored = shell;
+  EXPECT_THROW(anchored.anchor(anchor.topRows(V - 1), 1.0), std::invalid_argument);
+  EXPECT_THROW(anchored.anchor(anchor, -1.0), std::invalid_argument);
+  EXPECT_THROW(anchored.anchor(anchor, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  Points broken = anchor;
+  broken(0, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(anchored.anchor(broken, 1.0), std::invalid_argument);
+}
+
 INSTANTIATE_TEST_SUITE_P(Families, ShellEnergyFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
 
 TEST(ShellEnergy, RejectsBadFeaturesWeightsAndPositions) {

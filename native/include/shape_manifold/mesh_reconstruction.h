@@ -40,6 +40,12 @@ struct ReconstructionOptions {
   /// Weight kappa of the triangle-area term in the shell energy (accurate mode and reported energy):
   /// what keeps accurate mode from pressing thin triangles flat; 0 leaves lengths and angles alone.
   double area_weight = ShellEnergy::kDefaultAreaWeight;
+  /// Weight rho of accurate mode's pull towards the frame's fast result (ShellEnergy::anchor(), in
+  /// units of each vertex's mean edge length): where a blend's lengths and angles contradict each
+  /// other, the shell energy has minima far apart, and without the pull a sequence of frames slides a
+  /// part far from the fast result and jumps between those minima; with it, each frame refines its own
+  /// fast result, and the motion is as even as fast mode's. 0: the shell energy alone.
+  double anchor_weight = 1e-3;
   /// Most Levenberg-Marquardt iterations in accurate mode.
   int max_shell_iterations = 100;
   /// Accurate mode has converged when the model of its next step promises to lower the energy by
@@ -88,8 +94,8 @@ class Reconstructor {
  public:
   /// @throws std::invalid_argument naming the ReconstructionOptions field if placement_weights has the
   ///         wrong size or a negative entry, min_relative_height is outside (0, 0.5),
-  ///         max_shell_iterations is negative, shell_tolerance, bending_weight or area_weight is negative or not
-  ///         finite, or threads is not 0, 1 or 2.
+  ///         max_shell_iterations is negative, shell_tolerance, bending_weight, area_weight or anchor_weight
+  ///         is negative or not finite, or threads is not 0, 1 or 2.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);
   Reconstructor& operator=(const Reconstructor& other);

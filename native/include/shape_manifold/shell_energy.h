@@ -51,9 +51,15 @@ class ShellEnergy {
   /// kappa of a ShellEnergy unless told otherwise.
   static constexpr double kDefaultAreaWeight = 30.0;
 
-  /// Number of residuals: #E length terms, one bending term per interior edge, then one area term per
-  /// triangle (zero when kappa is 0).
-  int residual_count() const { return static_cast<int>(weights_.size()); }
+  /// Adds rho sum_v |x_v - a_v|^2 / h_v^2 to the energy, a pull towards `anchor` (#V x 3), h_v the
+  /// mean target length of v's edges (vertices on no edge are not pulled): scale-free like the other
+  /// terms. rho = 0 takes the pull out again.
+  /// @throws std::invalid_argument if anchor has other than #V x 3 entries or a non-finite one, or rho
+  ///         is negative or not finite.
+  void anchor(const Eigen::Ref<const Points>& anchor, double rho);
+  /// Number of residuals: #E length terms, one bending term per interior edge, one area term per
+  /// triangle (zero when kappa is 0), then, once anchor() has been called, 3 per vertex.
+  int residual_count() const { return static_cast<int>(weights_.size() + 3 * anchor_weights_.size()); }
 
   /// E(x) for #V x 3 positions.
   double value(const Eigen::Ref<const Points>& positions) const;
@@ -75,6 +81,8 @@ class ShellEnergy {
   Eigen::VectorXd target_lengths_;  // #E, floored positive
   Eigen::VectorXd target_areas_;    // #T, of the repaired target triangles
   Eigen::VectorXd weights_;         // sqrt of a_e, sqrt of mu b_e per interior edge, sqrt(kappa) / |T_t|
+  Points anchor_;                   // #V x 3 once anchored, else empty
+  Eigen::VectorXd anchor_weights_;  // sqrt(rho) / h_v per vertex once anchored, else empty
 };
 
 /// One-shot E(x): see ShellEnergy.

@@ -171,6 +171,7 @@ void Reconstructor::check_options() const {
   detail::require_finite_non_negative(options_.shell_tolerance, "ReconstructionOptions.shell_tolerance");
   detail::require_finite_non_negative(options_.bending_weight, "ReconstructionOptions.bending_weight");
   detail::require_finite_non_negative(options_.area_weight, "ReconstructionOptions.area_weight");
+  detail::require_finite_non_negative(options_.anchor_weight, "ReconstructionOptions.anchor_weight");
   if (options_.threads < 0 || options_.threads > 2) {
     throw std::invalid_argument("ReconstructionOptions.threads must be 0, 1 or 2, got " +
                                 std::to_string(options_.threads));
@@ -230,13 +231,15 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
   const ShellEnergy energy(topology, features, options_.bending_weight, options_.area_weight,
                            options_.min_relative_height);
   if (options_.mode == ReconstructionMode::Accurate) {
-    if (warm_start && workspace_->has_previous && energy.value(workspace_->previous) < energy.value(result.positions)) {
+    ShellEnergy objective = energy;
+    objective.anchor(result.positions, options_.anchor_weight);  // this frame's fast result
+    if (warm_start && workspace_->has_previous && objective.value(workspace_->previous) < objective.value(result.positions)) {
       result.positions = workspace_->previous;
       report.warm_started = true;
     }
     if (!workspace_->shell) workspace_->shell = std::make_unique<detail::ShellSolver>(topology);
     const detail::ShellSolveReport shell = workspace_->shell->minimize(
-        energy, result.positions, options_.max_shell_iterations, options_.shell_tolerance, threads);
+        objective, result.positions, options_.max_shell_iterations, options_.shell_tolerance, threads);
     report.shell_iterations = shell.iterations;
     report.converged = shell.converged;
   }

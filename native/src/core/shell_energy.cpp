@@ -60,6 +60,33 @@ ShellEnergy::ShellEnergy(const MeshTopology& topology, const Eigen::Ref<const Ei
   }
 }
 
+void ShellEnergy::anchor(const Eigen::Ref<const Points>& anchor, double rho) {
+  const MeshTopology& topology = *topology_;
+  const int V = topology.vertex_count();
+  if (anchor.rows() != V) throw std::invalid_argument("anchor needs " + std::to_string(V) + " rows");
+  require_finite(anchor, "anchor");
+  if (!(std::isfinite(rho) && rho >= 0.0)) {
+    throw std::invalid_argument("anchor weight must be finite and >= 0, got " + std::to_string(rho));
+  }
+  if (rho == 0.0) {
+    anchor_.resize(0, 3);
+    anchor_weights_.resize(0);
+    return;
+  }
+  Eigen::VectorXd length_sum = Eigen::VectorXd::Zero(V), edge_count = Eigen::VectorXd::Zero(V);
+  for (int e = 0; e < topology.edge_count(); ++e) {
+    for (int side = 0; side < 2; ++side) {
+      length_sum[topology.edges()(e, side)] += target_lengths_[e];
+      edge_count[topology.edges()(e, side)] += 1.0;
+    }
+  }
+  anchor_ = anchor;
+  anchor_weights_.resize(V);
+  for (int v = 0; v < V; ++v) {
+    anchor_weights_[v] = edge_count[v] > 0.0 ? std::sqrt(rho) * edge_count[v] / length_sum[v] : 0.0;
+  }
+}
+
 void ShellEnergy::linearize(const Eigen::Ref<const Points>& x, Eigen::VectorXd& residuals,
                             std::vector<ResidualGradient>* gradients) const {
   const MeshTopology& topology = *topology_;
@@ -131,6 +158,19 @@ void ShellEnergy::linearize(const Eigen::Ref<const Points>& x, Eigen::VectorXd& 
     g.gradient[1] = 0.5 * weights_[r] * unit.cross(a - c);
     g.gradient[2] = 0.5 * weights_[r] * unit.cross(b - a);
     g.gradient[3].setZero();
+  }
+  const int first_anchor = static_cast<int>(weights_.size());
+  for (Eigen::Index v = 0; v < anchor_weights_.size(); ++v) {
+    for (int c = 0; c < 3; ++c) {
+      const int r = first_anchor + 3 * static_cast<int>(v) + c;
+      residuals[r] = anchor_weights_[v] * (x(v, c) - anchor_(v, c));
+      if (!gradients) continue;
+      ResidualGradient& g = (*gradients)[r];
+      g.count = 1;
+      g.vertices = {static_cast<int>(v), 0, 0, 0};
+      g.gradient.fill(Eigen::Vector3d::Zero());
+      g.gradient[0][c] = anchor_weights_[v];
+    }
   }
 }
 

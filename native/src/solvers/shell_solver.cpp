@@ -47,7 +47,8 @@ constexpr int kLineSearchHalvings = 12;
 ShellSolver::ShellSolver(const MeshTopology& topology) : edge_count_(topology.edge_count()) {
   const int V = topology.vertex_count();
   // The vertices each residual couples, in the order ShellEnergy::linearize reports them.
-  const ShellEnergy probe(topology, Eigen::VectorXd::Ones(2 * topology.edge_count()));
+  ShellEnergy probe(topology, Eigen::VectorXd::Ones(2 * topology.edge_count()));
+  probe.anchor(Points::Zero(V, 3), 1.0);  // an anchored energy has the most residuals
   Eigen::VectorXd residuals;
   std::vector<ResidualGradient> layout;
   probe.linearize(Points::Zero(V, 3), residuals, &layout);
