@@ -107,8 +107,8 @@ class Reconstructor {
   /// @param features 2#E feature vector (angles, then lengths), e.g. sum_j c_j F_j.
   /// @param reference #V x 3 positions to place the result on (per piece) and to give loose vertices.
   /// @param warm_start accurate mode: start from the previous call's result when its energy for
-  ///        these features is lower than the fast result's (fast mode is a direct solve and needs
-  ///        no start).
+  ///        these features, pull towards this frame's fast result included, is lower than the fast
+  ///        result's (fast mode is a direct solve and needs no start).
   /// @throws std::invalid_argument on wrong sizes, non-finite input, reference coordinates too large to
   ///         compute with (see require_computable()) or a negative target length (the message names
   ///         the edge); std::runtime_error if a solve fails.
