@@ -1,12 +1,14 @@
-// Evenness and edge lengths of fast-mode two-pose sweeps over every consecutive pair of a pose set.
+// Evenness and edge lengths of two-pose sweeps over every consecutive pair of a pose set.
 //
-//   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps]
+//   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]
 //
 // Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order.
 // Their features are taken together (pose_features: angles unwrapped across the whole set, as a
 // manifold or a piecewise blend of the set uses them). For every consecutive pair (i, i + 1), or the
 // pairs --pairs names, N frames (default 65) of t in [0, 1] blend the pair's features linearly and are
-// reconstructed in fast mode and placed as the manifold places its frames: solved against the
+// reconstructed in fast mode (--accurate: accurate mode, each frame warm-starting from the one before as
+// a bake does, with ReconstructionOptions.anchor_weight W, default the library's) and placed as the
+// manifold places its frames: solved against the
 // vertex-space blend (1 - t) X_i + t X_{i+1}, then turned by the mean of its fits onto X_i and X_{i+1}
 // (place_on_keyframes).
 // Printed per pair:
@@ -45,6 +47,7 @@ struct Arguments {
   int frames = 65;
   std::vector<std::pair<int, int>> pairs;  // empty: every consecutive pair
   bool steps = false;                       // print the steps of every sweep
+  ReconstructionOptions options;            // fast mode unless --accurate
 };
 
 std::vector<std::pair<int, int>> parse_pairs(const std::string& text) {
@@ -68,9 +71,14 @@ Arguments parse(int argc, char** argv) {
     if (flag == "--frames") args.frames = std::max(3, static_cast<int>(benchmarks::flag_number(argc, argv, i)));
     else if (flag == "--pairs") args.pairs = parse_pairs(benchmarks::flag_value(argc, argv, i));
     else if (flag == "--steps") args.steps = true;
+    else if (flag == "--accurate") args.options.mode = ReconstructionMode::Accurate;
+    else if (flag == "--anchor-weight") args.options.anchor_weight = std::stod(benchmarks::flag_value(argc, argv, i));
     else args.folders.push_back(flag);
   }
-  if (args.folders.empty()) throw std::invalid_argument("usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps]");
+  if (args.folders.empty()) {
+    throw std::invalid_argument(
+        "usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]");
+  }
   return args;
 }
 
@@ -108,6 +116,7 @@ PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, co
   const int V = topology.vertex_count(), E = topology.edge_count();
   const Eigen::Map<const Points> a(poses.row(i).data(), V, 3), b(poses.row(j).data(), V, 3);
   PairFigures figures;
+  reconstructor.reset_warm_start();  // each sweep is a bake of its own
   Points previous;
   std::vector<double> steps, shape_steps;
   double largest = -1.0;
@@ -148,7 +157,12 @@ PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, co
 int main(int argc, char** argv) try {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
   const Arguments args = parse(argc, argv);
-  std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
+  if (args.options.mode == ReconstructionMode::Accurate) {
+    std::printf("accurate-mode sweeps (anchor weight %g), warm-started, %d frames of t in [0, 1] per pair\n",
+                args.options.anchor_weight, args.frames);
+  } else {
+    std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
+  }
   std::printf("%-14s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
               "lendev us", "lendev lin", "ms/frame");
   for (const std::string& folder : args.folders) {
@@ -161,7 +175,7 @@ int main(int argc, char** argv) try {
     if (pairs.empty()) {
       for (int i = 0; i + 1 < n; ++i) pairs.emplace_back(i, i + 1);
     }
-    Reconstructor reconstructor(topology);
+    Reconstructor reconstructor(topology, args.options);
     double worst = 0.0, worst_shape = 0.0, ours = 0.0, linear = 0.0;
     for (const auto& [i, j] : pairs) {
       if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
