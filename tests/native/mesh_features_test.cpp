@@ -308,6 +308,20 @@ TEST(MeshFeatures, ConsistentUnwrappingStaysWithinAHalfTurnAndAgreesBetterWithNe
   }
 }
 
+// Neighbour lists of a crease of `crease` edges in a row (columns 0 .. crease - 1) with one edge across
+// it at each end (columns crease and crease + 1).
+std::vector<std::vector<int>> crease_neighbours(int crease) {
+  std::vector<std::vector<int>> neighbours(crease + 2);
+  auto join = [&](int a, int b) {
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  };
+  for (int c = 0; c + 1 < crease; ++c) join(c, c + 1);
+  join(0, crease);
+  join(crease - 1, crease + 1);
+  return neighbours;
+}
+
 TEST(MeshFeatures, ConsistentUnwrappingTurnsEveryEdgeOfAFoldThroughPiTheSameWay) {
   // A crease of 6 edges, closed shut (angles just short of +-pi, signs alternating as in a mesh whose
   // two sides touch) in pose 0 and flat in pose 1; the edges across it at both ends open from 2.0 to
@@ -318,14 +332,7 @@ TEST(MeshFeatures, ConsistentUnwrappingTurnsEveryEdgeOfAFoldThroughPiTheSameWay)
   for (int c = 0; c < crease; ++c) angles.col(c) << (c % 2 == 0 ? 3.1 : -3.1), 0.0;
   angles.col(crease) << 2.0, 0.5;
   angles.col(crease + 1) << 2.0, 0.5;
-  std::vector<std::vector<int>> neighbours(crease + 2);
-  auto join = [&](int a, int b) {
-    neighbours[a].push_back(b);
-    neighbours[b].push_back(a);
-  };
-  for (int c = 0; c + 1 < crease; ++c) join(c, c + 1);
-  join(0, crease);
-  join(crease - 1, crease + 1);
+  const std::vector<std::vector<int>> neighbours = crease_neighbours(crease);
   RowMatrix shortest = angles;
   unwrap_angles_across_rows(shortest);
   EXPECT_LT(shortest(1, 0) - shortest(0, 0), 0.0);
@@ -346,14 +353,7 @@ TEST(MeshFeatures, ConsistentUnwrappingOpensACreaseThatFoldsBothWaysThroughFlatA
   for (int c = 0; c < crease; ++c) angles.col(c) << 0.01 * c, 2.6 - 0.01 * c, -2.6 + 0.01 * c;
   angles.col(crease) << 0.0, 1.2, -1.2;
   angles.col(crease + 1) << 0.0, 1.1, -1.3;
-  std::vector<std::vector<int>> neighbours(crease + 2);
-  auto join = [&](int a, int b) {
-    neighbours[a].push_back(b);
-    neighbours[b].push_back(a);
-  };
-  for (int c = 0; c + 1 < crease; ++c) join(c, c + 1);
-  join(0, crease);
-  join(crease - 1, crease + 1);
+  const std::vector<std::vector<int>> neighbours = crease_neighbours(crease);
   RowMatrix shortest = angles;
   unwrap_angles_across_rows(shortest);
   ASSERT_GT(shortest.leftCols(crease).cwiseAbs().maxCoeff(), M_PI) << "the shortest arcs pass +-pi";
