@@ -34,9 +34,11 @@ else()
   message(STATUS "CHOLMOD not found (Debian: libsuitesparse-dev): solver_comparison_benchmark is not built")
 endif()
 
+find_package(CGAL CONFIG REQUIRED)   # edge collapse for --decimate
 add_executable(sweep_benchmark
   sweep_benchmark.cpp
   benchmark_meshes.cpp
+  pose_set_decimation.cpp
 )
 target_include_directories(sweep_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweep_benchmark PRIVATE shape_manifold_core)
+target_link_libraries(sweep_benchmark PRIVATE shape_manifold_core CGAL::CGAL)

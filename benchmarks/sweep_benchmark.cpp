@@ -1,8 +1,11 @@
 // Evenness and edge lengths of two-pose sweeps over every consecutive pair of a pose set.
 //
 //   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]
+//                   [--decimate V]
 //
-// Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order.
+// Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order;
+// --decimate collapses edges of the first pose down to about V vertices and moves the survivors with
+// every pose (decimate_pose_set), a low-poly version of the same motion.
 // Their features are taken together (pose_features: angles unwrapped across the whole set, as a
 // manifold or a piecewise blend of the set uses them). For every consecutive pair (i, i + 1), or the
 // pairs --pairs names, N frames (default 65) of t in [0, 1] blend the pair's features linearly and are
@@ -25,6 +28,7 @@
 // pair's steps over the median step, frame by frame.
 
 #include "benchmark_meshes.h"
+#include "pose_set_decimation.h"
 
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/rigid_alignment.h"
@@ -47,6 +51,7 @@ struct Arguments {
   int frames = 65;
   std::vector<std::pair<int, int>> pairs;  // empty: every consecutive pair
   bool steps = false;                       // print the steps of every sweep
+  int decimate = 0;                          // vertices of the decimated sets; 0: as read
   ReconstructionOptions options;            // fast mode unless --accurate
 };
 
@@ -72,12 +77,14 @@ Arguments parse(int argc, char** argv) {
     else if (flag == "--pairs") args.pairs = parse_pairs(benchmarks::flag_value(argc, argv, i));
     else if (flag == "--steps") args.steps = true;
     else if (flag == "--accurate") args.options.mode = ReconstructionMode::Accurate;
+    else if (flag == "--decimate") args.decimate = static_cast<int>(benchmarks::flag_number(argc, argv, i));
     else if (flag == "--anchor-weight") args.options.anchor_weight = std::stod(benchmarks::flag_value(argc, argv, i));
     else args.folders.push_back(flag);
   }
   if (args.folders.empty()) {
     throw std::invalid_argument(
-        "usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]");
+        "usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]] "
+        "[--decimate V]");
   }
   return args;
 }
@@ -163,11 +170,12 @@ int main(int argc, char** argv) try {
   } else {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
-  std::printf("%-14s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
+  std::printf("%-20s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
               "lendev us", "lendev lin", "ms/frame");
   for (const std::string& folder : args.folders) {
-    const std::string name = folder_name(folder);
-    const benchmarks::PoseSet set = benchmarks::read_pose_set(name, folder);
+    benchmarks::PoseSet set = benchmarks::read_pose_set(folder_name(folder), folder);
+    if (args.decimate > 0) set = benchmarks::decimate_pose_set(set, args.decimate);
+    const std::string name = folder_name(folder) + (args.decimate > 0 ? "-" + std::to_string(set.vertex_count()) : "");
     const MeshTopology topology = MeshTopology::from_polygons(set.vertex_count(), set.corner_vertices, set.polygon_sizes);
     const RowMatrix features = pose_features(topology, set.poses);
     const int n = static_cast<int>(set.poses.rows());
@@ -185,7 +193,7 @@ int main(int argc, char** argv) try {
       const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
                                set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
                                set.files[j].substr(set.files[j].find_last_of('/') + 1) + ")";
-      std::printf("%-14s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f\n", name.c_str(), pair.c_str(), figures.ratio,
+      std::printf("%-20s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f\n", name.c_str(), pair.c_str(), figures.ratio,
                   figures.t_at_largest, figures.vertex_at_largest, figures.shape_ratio, 100 * figures.lendev_ours,
                   100 * figures.lendev_linear, ms);
       if (args.steps) {
@@ -198,7 +206,7 @@ int main(int argc, char** argv) try {
       ours += figures.lendev_ours / pairs.size();
       linear += figures.lendev_linear / pairs.size();
     }
-    std::printf("%-14s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%   (worst ratios, mean lendev over %zu pairs)\n",
+    std::printf("%-20s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%   (worst ratios, mean lendev over %zu pairs)\n",
                 name.c_str(), "ALL", worst, "", "", worst_shape, 100 * ours, 100 * linear, pairs.size());
   }
   return 0;
