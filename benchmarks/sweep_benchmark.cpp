@@ -1,7 +1,7 @@
 // Evenness and edge lengths of two-pose sweeps over every consecutive pair of a pose set.
 //
 //   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]
-//                   [--decimate V]
+//                   [--cold] [--decimate V]
 //
 // Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order;
 // --decimate collapses edges of the first pose down to about V vertices and moves the survivors with
@@ -10,7 +10,8 @@
 // manifold or a piecewise blend of the set uses them). For every consecutive pair (i, i + 1), or the
 // pairs --pairs names, N frames (default 65) of t in [0, 1] blend the pair's features linearly and are
 // reconstructed in fast mode (--accurate: accurate mode, each frame warm-starting from the one before as
-// a bake does, with ReconstructionOptions.anchor_weight W, default the library's) and placed as the
+// a bake does, or with --cold from its own fast result, with ReconstructionOptions.anchor_weight W,
+// default the library's) and placed as the
 // manifold places its frames: solved against the
 // vertex-space blend (1 - t) X_i + t X_{i+1}, then turned by the mean of its fits onto X_i and X_{i+1}
 // (place_on_keyframes).
@@ -52,6 +53,7 @@ struct Arguments {
   std::vector<std::pair<int, int>> pairs;  // empty: every consecutive pair
   bool steps = false;                       // print the steps of every sweep
   int decimate = 0;                          // vertices of the decimated sets; 0: as read
+  bool warm_start = true;                    // accurate mode: start each frame from the one before
   ReconstructionOptions options;            // fast mode unless --accurate
 };
 
@@ -77,6 +79,7 @@ Arguments parse(int argc, char** argv) {
     else if (flag == "--pairs") args.pairs = parse_pairs(benchmarks::flag_value(argc, argv, i));
     else if (flag == "--steps") args.steps = true;
     else if (flag == "--accurate") args.options.mode = ReconstructionMode::Accurate;
+    else if (flag == "--cold") args.warm_start = false;
     else if (flag == "--decimate") args.decimate = static_cast<int>(benchmarks::flag_number(argc, argv, i));
     else if (flag == "--anchor-weight") args.options.anchor_weight = std::stod(benchmarks::flag_value(argc, argv, i));
     else args.folders.push_back(flag);
@@ -84,7 +87,7 @@ Arguments parse(int argc, char** argv) {
   if (args.folders.empty()) {
     throw std::invalid_argument(
         "usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]] "
-        "[--decimate V]");
+        "[--cold] [--decimate V]");
   }
   return args;
 }
@@ -119,7 +122,7 @@ struct PairFigures {
 };
 
 PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, const RowMatrix& features,
-                  const RowMatrix& poses, int i, int j, int frames) {
+                  const RowMatrix& poses, int i, int j, int frames, bool warm_start) {
   const int V = topology.vertex_count(), E = topology.edge_count();
   const Eigen::Map<const Points> a(poses.row(i).data(), V, 3), b(poses.row(j).data(), V, 3);
   PairFigures figures;
@@ -131,7 +134,7 @@ PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, co
     const double t = static_cast<double>(f) / (frames - 1);
     const Eigen::VectorXd blend = ((1 - t) * features.row(i) + t * features.row(j)).transpose();
     const Points reference = (1 - t) * a + t * b;
-    Points x = reconstructor.reconstruct(blend, reference).positions;
+    Points x = reconstructor.reconstruct(blend, reference, warm_start).positions;
     Eigen::VectorXd weights = Eigen::VectorXd::Zero(poses.rows());
     weights[i] += 1.0 - t;
     weights[j] += t;
@@ -165,8 +168,9 @@ int main(int argc, char** argv) try {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
   const Arguments args = parse(argc, argv);
   if (args.options.mode == ReconstructionMode::Accurate) {
-    std::printf("accurate-mode sweeps (anchor weight %g), warm-started, %d frames of t in [0, 1] per pair\n",
-                args.options.anchor_weight, args.frames);
+    std::printf("accurate-mode sweeps (anchor weight %g), %s, %d frames of t in [0, 1] per pair\n",
+                args.options.anchor_weight, args.warm_start ? "warm-started" : "each frame from its fast result",
+                args.frames);
   } else {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
@@ -188,7 +192,7 @@ int main(int argc, char** argv) try {
     for (const auto& [i, j] : pairs) {
       if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
       const auto start = std::chrono::steady_clock::now();
-      const PairFigures figures = sweep(topology, reconstructor, features, set.poses, i, j, args.frames);
+      const PairFigures figures = sweep(topology, reconstructor, features, set.poses, i, j, args.frames, args.warm_start);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / args.frames;
       const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
                                set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
