@@ -48,7 +48,7 @@ bpy.context.preferences.filepaths.save_version = 0          # no .blend1 backup 
 bpy.ops.wm.save_as_mainfile(filepath=str(out / "blender_twisted_bar.blend"))
 sm = native.module()   # the add-on's bundled package
 
-mode = sm.automatic_mode(len(obj.data.vertices)).name.lower()  # the bake's default quality, 'AUTO'
+mode = sm.reconstruction_mode(obj.shape_manifold.reconstruction).name.lower()  # the bake's quality
 lines.append(f"baked {count} frames from frame {start} in {bake_seconds:.2f} s ({mode} mode), path "
              f"{' -> '.join(PATH)}, arc-length spacing; keys {api.baked_key_names(obj)[0]} .. "
              f"{api.baked_key_names(obj)[-1]}")

@@ -163,7 +163,7 @@ def _layout_order(settings, names):
     return tuple(names.index(name) for name in order), settings.path_closed
 
 
-def _options(sm, settings, names, vertex_count):
+def _options(sm, settings, names):
     method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA,
               'SEQUENCE': sm.LayoutMethod.Sequence}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
@@ -174,12 +174,12 @@ def _options(sm, settings, names, vertex_count):
         relax_layout=settings.relax_layout,
         surface=sm.LoopSurfaceOptions(interpolation=interpolation[settings.interpolation],
                                       progressive_steps=settings.progressive_steps),
-        reconstruction=_reconstruction_options(sm, settings, vertex_count),
+        reconstruction=_reconstruction_options(sm, settings),
         domain_tessellation=settings.domain_tessellation)
 
 
-def _reconstruction_options(sm, settings, vertex_count):
-    return sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction, vertex_count))
+def _reconstruction_options(sm, settings):
+    return sm.ReconstructionOptions(mode=sm.reconstruction_mode(settings.reconstruction))
 
 
 def read_keyframes(obj, names):
@@ -228,11 +228,11 @@ def build(obj, force=False):
         if entry.reconstruction == settings.reconstruction:
             return entry
         if not _being_baked(entry):   # Quality: the same manifold, another solver
-            entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings, entry.vertex_count))
+            entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings))
             entry.reconstruction = settings.reconstruction
             return entry
         # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
-    options = _options(sm, settings, names, keyframes.vertex_count)
+    options = _options(sm, settings, names)
     manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(settings, names))
     # Only now, with everything checked, change the settings.
     sync_keyframes(obj)

@@ -18,10 +18,10 @@ INTERPOLATION_MODES = (
     ('PROGRESSIVE', "Progressive", "The paper's progressive interpolation (smoother, keyframes nearly reproduced)"),
 )
 RECONSTRUCTION_MODES = (
-    ('AUTO', "Automatic", "Accurate for small meshes, fast above (accurate takes seconds to minutes per "
-     "frame on large meshes; the limit is shape_manifold.quality.ACCURATE_VERTEX_LIMIT vertices)"),
-    ('ACCURATE', "Accurate", "Refine every frame on the shell energy (slower, best quality)"),
-    ('FAST', "Fast", "The live preview's solver (quick)"),
+    ('AUTO', "Automatic", "The recommended solver for animation: fast, at every size"),
+    ('ACCURATE', "Accurate", "Refine every frame on the shell energy: edge lengths a little closer to the blend's, "
+     "but patches can snap between frames, and seconds to minutes a frame on large meshes (for stills)"),
+    ('FAST', "Fast", "The live preview's solver: quick, and its motion is even"),
 )
 FRAME_MODES = (
     ('COUNT', "Frame Count", "A number of frames along the whole path"),

@@ -109,11 +109,10 @@ except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
 from .mesh_files import keyframe_files, read_keyframes  # noqa: E402
-from .quality import ACCURATE_VERTEX_LIMIT, automatic_mode, reconstruction_mode  # noqa: E402
+from .quality import reconstruction_mode  # noqa: E402
 from . import domain_scene, sampling  # noqa: E402,F401  (for the add-on too: what a domain picture shows, a path's frames)
 
 __all__ = [
-    "ACCURATE_VERTEX_LIMIT",
     "EdgeKind",
     "InterpolatingSpline",
     "InterpolationMode",
@@ -134,7 +133,6 @@ __all__ = [
     "ShapeManifoldOptions",
     "TopologyReport",
     "align_pieces",
-    "automatic_mode",
     "bounding_box_diagonal",
     "compute_layout",
     "delaunay_triangulation",

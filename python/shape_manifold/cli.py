@@ -19,7 +19,6 @@ import time
 
 import numpy as np
 
-from . import quality
 from .mesh_files import keyframe_files, read_keyframes
 
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
@@ -67,9 +66,9 @@ def parse_arguments(argv):
                         help="exact interpolation of the keyframes (default) or the paper's progressive iteration")
     parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
     parser.add_argument("--mode", choices=["auto", "fast", "accurate"], default="auto",
-                        help="reconstruction: accurate, fast, or auto (default: accurate up to "
-                             f"{quality.ACCURATE_VERTEX_LIMIT:,} vertices, fast above, where accurate takes "
-                             "seconds to minutes per frame)")
+                        help="reconstruction: fast, accurate (each frame refined on the shell energy; patches can "
+                             "snap between frames, and it takes seconds to minutes a frame on large meshes), or "
+                             "auto (default: fast)")
     parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
@@ -195,7 +194,7 @@ def main(argv=None):
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
         topology, keyframes, corners, sizes = read_keyframes(paths)
-        mode = sm.reconstruction_mode(args.mode, topology.vertex_count)
+        mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))

@@ -62,11 +62,11 @@ def test_npz_output_from_a_folder_and_points(keyframe_files, tmp_path):
         assert np.isfinite(data["frames"]).all()
 
 
-def test_default_mode_is_chosen_by_size_and_said(keyframe_files, tmp_path):
+def test_default_mode_is_fast_and_said(keyframe_files, tmp_path):
     result = run_cli(*keyframe_files, "--path", "0,0", "0.1,0.1", "--frames", "2", "-o", tmp_path / "auto",
                      cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    assert "(accurate reconstruction)" in result.stderr  # a small bar: accurate by automatic choice
+    assert "(fast reconstruction)" in result.stderr  # automatic: fast mode, whose motion is even
 
 
 @pytest.mark.parametrize("arguments, message", [

@@ -117,18 +117,10 @@ def test_degenerate_or_mismatched_keyframe_points_raise_value_error():
         sm.ShapeManifold(topology, poses, keyframe_points=[[0, 0], [1, 0]])
 
 
-def test_automatic_mode_is_accurate_up_to_the_limit_and_fast_above():
-    assert sm.automatic_mode(0) == sm.ReconstructionMode.Accurate
-    assert sm.automatic_mode(sm.ACCURATE_VERTEX_LIMIT) == sm.ReconstructionMode.Accurate
-    assert sm.automatic_mode(sm.ACCURATE_VERTEX_LIMIT + 1) == sm.ReconstructionMode.Fast
-    with pytest.raises(ValueError, match="vertex_count must be >= 0"):
-        sm.automatic_mode(-1)
-
-
-def test_reconstruction_mode_follows_a_choice_or_the_size():
-    assert sm.reconstruction_mode("FAST", 10) == sm.ReconstructionMode.Fast
-    assert sm.reconstruction_mode("accurate", 10**6) == sm.ReconstructionMode.Accurate
-    assert sm.reconstruction_mode("AUTO", 10**6) == sm.automatic_mode(10**6)
-    assert sm.reconstruction_mode("auto", 10) == sm.automatic_mode(10)
+def test_reconstruction_mode_follows_the_choice_and_automatic_is_fast_mode():
+    assert sm.reconstruction_mode("FAST") == sm.ReconstructionMode.Fast
+    assert sm.reconstruction_mode("accurate") == sm.ReconstructionMode.Accurate
+    for automatic in ("AUTO", "auto"):  # accurate mode's patches snap between frames: never the default
+        assert sm.reconstruction_mode(automatic) == sm.ReconstructionMode.Fast
     with pytest.raises(ValueError, match="must be 'auto', 'accurate' or 'fast', got 'best'"):
-        sm.reconstruction_mode("best", 10)
+        sm.reconstruction_mode("best")
