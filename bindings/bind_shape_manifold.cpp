@@ -140,8 +140,9 @@ void bind_manifold(py::module_& module) {
              Eigen::VectorXd f = m.features_for(vector_view(weights, "weights", {"n", m.keyframe_count()}).map);
              const py::ssize_t size = f.size();
              return owning_array(std::move(f), {size});
-           }, py::arg("weights"), "(2#E,) features sum_j c_j F_j; a length that negative weights push below half "
-             "its edge's shortest keyframe length h is bent smoothly (C2) to stay above h / 2.")
+           }, py::arg("weights"), "(2#E,) features sum_j c_j F_j; where negative weights would flip a triangle "
+             "that is thin in the keyframes, its edges are pulled towards the convex blend of the keyframes of positive "
+             "weight until its tangent lengths keep half of that blend's (convex blends are never changed).")
       .def("reference_for", [](const ShapeManifold& m, const ArrayLike& weights) {
              Points p = m.reference_for(vector_view(weights, "weights", {"n", m.keyframe_count()}).map);
              const py::ssize_t rows = p.rows();

@@ -755,8 +755,10 @@ class ShapeManifold:
     def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
         """(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline)."""
     def features_for(self, weights: npt.ArrayLike) -> _Float64Array:
-        """(2#E,) features sum_j c_j F_j; a length that negative weights push below half its edge's shortest
-        keyframe length h is bent smoothly (C2) to stay above h / 2 (convex blends are never changed)."""
+        """(2#E,) features sum_j c_j F_j; where negative weights would flip a triangle that is thin in the keyframes
+        (lengths breaking a triangle inequality), its edges are pulled towards the convex blend of the keyframes of
+        positive weight until its tangent lengths keep half of that blend's (continuous in the weights; convex
+        blends are never changed)."""
     def reference_for(self, weights: npt.ArrayLike) -> _Float64Array:
         """(#V, 3) vertex-space blend sum_j c_j X_j."""
     def set_reconstruction_options(self, options: ReconstructionOptions) -> None:

@@ -90,26 +90,6 @@ TEST(ShapeManifold, ConvexBlendsKeepTheirLengthsAndNegativeWeightsNeverReachZero
   }
 }
 
-TEST(ShapeManifold, FlooredLengthsStayC2AcrossTheFloor) {
-  const Bar bar = box_bar(10, 1.0, 0.1);
-  const ShapeManifold manifold(bar.mesh.topology(), scaled_and_twisted_keyframes(bar));
-  const Eigen::Index E = manifold.features().cols() / 2;
-  // Largest |second difference| / h^2 of every length along weights (1 + t, -t, 0), t in [0, 0.6]:
-  // it converges as h halves for a C2 map and doubles at a kink.
-  auto largest_second_derivative = [&](int steps) {
-    const double h = 0.6 / steps;
-    auto lengths = [&](int i) { return Eigen::VectorXd(manifold.features_for(Eigen::Vector3d(1.0 + i * h, -i * h, 0.0)).tail(E)); };
-    double largest = 0.0;
-    for (int i = 1; i < steps; ++i) {
-      largest = std::max(largest, (lengths(i + 1) - 2.0 * lengths(i) + lengths(i - 1)).cwiseAbs().maxCoeff() / (h * h));
-    }
-    return largest;
-  };
-  const double coarse = largest_second_derivative(600), fine = largest_second_derivative(1200);
-  EXPECT_GT(coarse, 0.0);  // the floor bends the lengths
-  EXPECT_LT(fine / coarse, 1.1);
-}
-
 TEST(ShapeManifold, ThreeKeyframesWork) {
   const TwistSet set = twist_set({0, 150, 300});
   const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);

@@ -17,6 +17,9 @@
 #include <memory>
 
 namespace shape_manifold {
+namespace detail {
+class FeatureBlend;
+}
 
 /// Settings of a shape manifold.
 struct ShapeManifoldOptions {
@@ -52,6 +55,7 @@ class ShapeManifold {
   ///         points coincide or lie on a line.
   ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                 const ShapeManifoldOptions& options = {}, const Points2& keyframe_points = Points2(0, 2));
+  ~ShapeManifold();
   ShapeManifold(const ShapeManifold&) = delete;
   ShapeManifold& operator=(const ShapeManifold&) = delete;
 
@@ -83,11 +87,14 @@ class ShapeManifold {
   /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
   Eigen::VectorXd weights_at(const Eigen::Vector2d& point) const;
   /// 2#E features sum_j c_j F_j for n weights. A blend with negative weights (outside the keyframes'
-  /// convex hull, as an interpolating surface has between keyframes) can push an edge's length towards
-  /// zero or below, which no triangle has: below half of the edge's shortest keyframe length h, a
-  /// length x becomes h (1 + tanh(2 (x - h) / h) / 2), which stays above h / 2 and meets x with its
-  /// first two derivatives at x = h, so shapes stay C2 over the domain. Convex blends (keyframes
-  /// included) are never floored. @throws std::invalid_argument on a wrong size or a non-finite weight.
+  /// convex hull, as an interpolating surface or sequence has next to a keyframe) can flip a triangle
+  /// that is thin in the keyframes: its lengths break a triangle inequality, which no mesh has. Such a
+  /// triangle's edges (lengths and angles) are pulled towards the convex blend of the keyframes of
+  /// positive weight, just far enough that each of its tangent lengths (semi-perimeter minus a side)
+  /// keeps half of that blend's; so no edge falls below half of its shortest keyframe length. The
+  /// pull is continuous in the weights and zero wherever the triangle keeps that margin; convex blends
+  /// (keyframes included) are never changed. @throws std::invalid_argument on a wrong size or a
+  /// non-finite weight.
   Eigen::VectorXd features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
   /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size
   /// or a non-finite weight.
@@ -126,7 +133,7 @@ class ShapeManifold {
  private:
   RowMatrix keyframes_;
   RowMatrix features_;
-  Eigen::RowVectorXd length_floor_;  // per edge: half its shortest keyframe length
+  std::unique_ptr<const detail::FeatureBlend> blend_;  // sum_j c_j F_j with lengths every triangle can take
   Points2 keyframe_points_;
   Eigen::MatrixXd shape_metric_;
   ShapeManifoldOptions options_;

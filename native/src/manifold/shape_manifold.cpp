@@ -1,5 +1,7 @@
 #include "shape_manifold/shape_manifold.h"
 
+#include "manifold/feature_blend.h"
+
 #include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
 
@@ -27,19 +29,6 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
   }
   require_computable(keyframes, "keyframes");
   return topology;
-}
-
-/// Length x of a blend, bent smoothly above floor / 2 where it drops below `floor` (see features_for()).
-double floored_length(double x, double floor) {
-  return x >= floor ? x : floor * (1.0 + 0.5 * std::tanh(2.0 * (x - floor) / floor));
-}
-
-/// Rows of 2#E blended features with their lengths (the last #E columns) floored per edge.
-void floor_lengths(RowMatrix& features, const Eigen::RowVectorXd& floor) {
-  const Eigen::Index E = floor.size();
-  for (Eigen::Index row = 0; row < features.rows(); ++row) {
-    for (Eigen::Index e = 0; e < E; ++e) features(row, E + e) = floored_length(features(row, E + e), floor[e]);
-  }
 }
 
 /// The domain over `points`, or null where it folds or nearly folds (least_area_ratio() below
@@ -115,7 +104,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
-  length_floor_ = 0.5 * features_.rightCols(features_.cols() / 2).colwise().minCoeff();
+  blend_ = std::make_unique<detail::FeatureBlend>(topology, features_);
   if (keyframe_points.rows() != 0 && keyframe_points.rows() != n) {
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
                                 "), got " + std::to_string(keyframe_points.rows()));
@@ -149,6 +138,8 @@ void ShapeManifold::set_reconstruction_options(const ReconstructionOptions& opti
   options_.reconstruction = options;
 }
 
+ShapeManifold::~ShapeManifold() = default;
+
 Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
   if (!point.allFinite()) throw std::invalid_argument("domain point holds a NaN or infinite coordinate");
   return domain_->weights_at(point);
@@ -160,9 +151,7 @@ Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::Vector
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
                                 std::to_string(weights.size()));
   }
-  RowMatrix blend = weights.transpose() * features_;
-  floor_lengths(blend, length_floor_);
-  return blend.transpose();
+  return blend_->blend(weights);
 }
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
@@ -197,8 +186,7 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
                                 std::to_string(weights.cols()));
   }
   require_finite(weights, "weights");
-  RowMatrix features = weights * features_;
-  floor_lengths(features, length_floor_);
+  const RowMatrix features = blend_->blend_rows(weights);
   const RowMatrix references = weights * keyframes_;
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {

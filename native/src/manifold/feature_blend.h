@@ -1,0 +1,38 @@
+#pragma once
+// Blends of keyframe features with signed weights whose lengths every triangle can take. Internal to
+// the manifold.
+
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+namespace shape_manifold::detail {
+
+// sum_j c_j F_j over n keyframe feature rows F (n x 2#E: angles, then lengths) for weights c summing
+// to 1, with the lengths of each triangle kept inside the triangle inequalities. A convex blend
+// (c >= 0) always satisfies them and is returned as it is. Negative weights (an interpolating
+// surface or sequence overshooting next to a keyframe) extrapolate, and a triangle that is thin in the
+// keys can flip: its lengths break an inequality, which no triangle can have. There the edges are
+// pulled from the linear blend towards the convex blend of the keys of positive weight (c+ / sum c+),
+// each edge keeping a share of the change, its angle by the same share: first the largest share that
+// keeps every tangent length (semi-perimeter minus a side) of its triangles at half of the convex
+// blend's, then, where a triangle whose edges keep different shares still falls short, its shares
+// scaled down together until no triangle does. Continuous in c, and the linear blend wherever every
+// triangle keeps that margin.
+class FeatureBlend {
+ public:
+  // features: n x 2#E keyframe features of `topology` (pose_features()).
+  FeatureBlend(const MeshTopology& topology, const RowMatrix& features);
+
+  // 2#E features of n weights (the caller checks their size and finiteness).
+  Eigen::VectorXd blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+  // m x 2#E features, row f of m x n weights row f.
+  RowMatrix blend_rows(const Eigen::Ref<const RowMatrix>& weights) const;
+
+ private:
+  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangle_edges_;  // #T x 3
+  RowMatrix features_;
+};
+
+}  // namespace shape_manifold::detail
