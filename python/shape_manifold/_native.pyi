@@ -758,9 +758,9 @@ class ShapeManifold:
         """(2#E,) features sum_j c_j F_j; where negative weights would flip a triangle that is thin in the keyframes
         (lengths breaking a triangle inequality), its edges are pulled towards the convex blend of the keyframes of
         positive weight until its tangent lengths keep half of that blend's (continuous in the weights; convex
-        blends are never changed)."""
+        blends are never changed). Raises ValueError unless the weights are finite, one per keyframe, summing to 1."""
     def reference_for(self, weights: npt.ArrayLike) -> _Float64Array:
-        """(#V, 3) vertex-space blend sum_j c_j X_j."""
+        """(#V, 3) vertex-space blend sum_j c_j X_j. Raises ValueError as features_for()."""
     def set_reconstruction_options(self, options: ReconstructionOptions) -> None:
         """Changes the reconstruction options of sample() and preview() (preview stays fast) without rebuilding:
         the factorisations are kept, warm starts forgotten. Raises ValueError for options the constructor refuses."""
@@ -769,9 +769,10 @@ class ShapeManifold:
     def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
         """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all)."""
     def sample_weights(self, weights: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
-        """Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample()."""
+        """Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample().
+        Raises ValueError naming the row whose weights do not sum to 1 (to 1e-6 of the sum of their magnitudes)."""
     def preview_weights(self, weights: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
-        """Fast, warm-started shape of (n,) weights. Releases the GIL."""
+        """Fast, warm-started shape of (n,) weights (summing to 1, else ValueError). Releases the GIL."""
     @property
     def shape_metric(self) -> _Float64Array:
         """(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a step d."""

@@ -138,6 +138,21 @@ TEST(ShapeManifold, RefusesAKeyframePointWithOneNaN) {
   expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, points); }, {"keyframe_points"});
 }
 
+TEST(ShapeManifold, RefusesWeightsThatDoNotSumToOne) {
+  // Every entry point that takes blend weights: a sum other than 1 would scale lengths and positions.
+  const TwistSet set = twist_set({0, 120, 240});
+  ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  for (const Eigen::Vector3d& weights : {Eigen::Vector3d(0.5, 0.2, 0.0), Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero().eval()}) {
+    expect_invalid([&] { manifold.features_for(weights); }, {"weights sum to", "must sum to 1"});
+    expect_invalid([&] { manifold.reference_for(weights); }, {"weights sum to"});
+    expect_invalid([&] { manifold.preview_weights(weights); }, {"weights sum to"});
+  }
+  RowMatrix rows(2, 3);
+  rows << 0.2, 0.3, 0.5, 0.2, 0.3, 0.6;
+  expect_invalid([&] { manifold.sample_weights(rows); }, {"weights of row 1 sum to"});
+  EXPECT_NO_THROW(manifold.features_for(Eigen::Vector3d(3.0, -1.0, -1.0 + 1e-9)));  // signed, summing to 1 within 1e-6
+}
+
 /// The blend (1 - a) layout + a relax_layout(layout), a in {0, 1/4, ..., 1}, that `points` equals, or -1.
 double relaxation_amount(const Points2& points, const Points2& layout, const Triangles& triangles) {
   const Points2 relaxed = relax_layout(layout, triangles);

@@ -308,6 +308,18 @@ def test_non_finite_weights_never_give_nan_shapes(mesh):
             manifold.reference_for(bad)
 
 
+def test_blend_weights_must_sum_to_one(mesh):
+    poses = np.stack([mesh.positions, procedural_meshes.bend(mesh.positions, 0.8),
+                      procedural_meshes.bend(mesh.positions, -0.6)])
+    manifold = sm.ShapeManifold(mesh.topology(), poses)
+    for bad in ([0.5, 0.2, 0.0], [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]):
+        for call in (manifold.features_for, manifold.reference_for, manifold.preview_weights):
+            with pytest.raises(ValueError, match="must sum to 1"):
+                call(bad)
+    with pytest.raises(ValueError, match="row 1 sum to"):
+        manifold.sample_weights(np.array([[0.2, 0.3, 0.5], [0.2, 0.3, 0.6]]))
+
+
 def test_rigid_fits_refuse_nan_and_negative_weights(mesh, topology):
     source = mesh.positions.copy()
     with_nan = source.copy()

@@ -93,18 +93,18 @@ class ShapeManifold {
   /// positive weight, just far enough that each of its tangent lengths (semi-perimeter minus a side)
   /// keeps half of that blend's; so no edge falls below half of its shortest keyframe length. The
   /// pull is continuous in the weights and zero wherever the triangle keeps that margin; convex blends
-  /// (keyframes included) are never changed. @throws std::invalid_argument on a wrong size or a
-  /// non-finite weight.
+  /// (keyframes included) are never changed. @throws std::invalid_argument on a wrong size, a
+  /// non-finite weight or weights that do not sum to 1.
   Eigen::VectorXd features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
-  /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size
-  /// or a non-finite weight.
+  /// #V x 3 vertex-space blend sum_j c_j X_j for n weights. @throws std::invalid_argument on a wrong size,
+  /// a non-finite weight or weights that do not sum to 1.
   Points reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
 
   /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
   /// display under a moving cursor. Calls from several threads at once run one after another.
   ReconstructionResult preview(const Eigen::Vector2d& point);
   /// The shape of n weights over the keyframes (for example a KeyframeSequence's), as preview().
-  /// @throws std::invalid_argument on a wrong size or a non-finite weight.
+  /// @throws std::invalid_argument on a wrong size, a non-finite weight or weights that do not sum to 1.
   ReconstructionResult preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights);
 
   /// Frames at m domain points (m x 2), reconstructed with the options' mode on `threads` threads
@@ -114,7 +114,8 @@ class ShapeManifold {
   /// Frames of m x n weights over the keyframes (row f: frame f's weights, each summing to 1), as
   /// sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j, so a KeyframeSequence's frames blend and
   /// are placed on the sequence's neighbouring keys only.
-  /// @throws std::invalid_argument on a wrong number of columns or a non-finite weight.
+  /// @throws std::invalid_argument on a wrong number of columns, a non-finite weight or a row that
+  /// does not sum to 1 (to 1e-6 of the sum of its magnitudes).
   SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;
 
   /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features(), centred on

@@ -19,6 +19,9 @@ ReconstructionOptions fast_mode(ReconstructionOptions options) {
   return options;
 }
 
+// Largest |sum - 1| of blend weights, relative to the sum of their magnitudes (at least 1).
+constexpr double kWeightSumTolerance = 1e-6;
+
 const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes) {
   if (keyframes.rows() < 3) {
     throw std::invalid_argument("a shape manifold needs at least 3 keyframes, got " + std::to_string(keyframes.rows()));
@@ -29,6 +32,20 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
   }
   require_computable(keyframes, "keyframes");
   return topology;
+}
+
+/// Throws std::invalid_argument unless `weights` (named `what` in the message) holds one finite weight
+/// per keyframe summing to 1: other sums would scale the blended lengths and positions.
+void check_weights(const Eigen::Ref<const Eigen::VectorXd>& weights, int keyframes, const std::string& what) {
+  if (!weights.allFinite()) throw std::invalid_argument(what + " hold a NaN or infinite value");
+  if (weights.size() != keyframes) {
+    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframes) + "), got " +
+                                std::to_string(weights.size()));
+  }
+  const double sum = weights.sum();
+  if (!(std::abs(sum - 1.0) <= kWeightSumTolerance * std::max(1.0, weights.cwiseAbs().sum()))) {
+    throw std::invalid_argument(what + " sum to " + std::to_string(sum) + "; blend weights over the keyframes must sum to 1");
+  }
 }
 
 /// The domain over `points`, or null where it folds or nearly folds (least_area_ratio() below
@@ -146,20 +163,12 @@ Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
 }
 
 Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
-  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
-  if (weights.size() != keyframe_count()) {
-    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
-                                std::to_string(weights.size()));
-  }
+  check_weights(weights, keyframe_count(), "weights");
   return blend_->blend(weights);
 }
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
-  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
-  if (weights.size() != keyframe_count()) {
-    throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + "), got " +
-                                std::to_string(weights.size()));
-  }
+  check_weights(weights, keyframe_count(), "weights");
   const Eigen::RowVectorXd blend = weights.transpose() * keyframes_;
   return Eigen::Map<const Points>(blend.data(), keyframes_.cols() / 3, 3);
 }
@@ -167,7 +176,7 @@ Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& wei
 ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) { return preview_weights(weights_at(point)); }
 
 ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
-  if (!weights.allFinite()) throw std::invalid_argument("weights hold a NaN or infinite value");
+  check_weights(weights, keyframe_count(), "weights");
   ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
   place_on_keyframes(reconstructor_.topology(), result.positions, keyframes_, weights, options_.reconstruction.placement_weights);
   return result;
@@ -186,6 +195,7 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
                                 std::to_string(weights.cols()));
   }
   require_finite(weights, "weights");
+  for (Eigen::Index f = 0; f < weights.rows(); ++f) check_weights(weights.row(f).transpose(), keyframe_count(), "weights of row " + std::to_string(f));
   const RowMatrix features = blend_->blend_rows(weights);
   const RowMatrix references = weights * keyframes_;
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
