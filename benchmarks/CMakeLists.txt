@@ -41,4 +41,4 @@ add_executable(sweep_benchmark
   pose_set_decimation.cpp
 )
 target_include_directories(sweep_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweep_benchmark PRIVATE shape_manifold_core CGAL::CGAL)
+target_link_libraries(sweep_benchmark PRIVATE shape_manifold CGAL::CGAL)

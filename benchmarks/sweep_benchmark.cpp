@@ -1,7 +1,7 @@
 // Evenness and edge lengths of two-pose sweeps over every consecutive pair of a pose set.
 //
 //   sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]]
-//                   [--cold] [--decimate V]
+//                   [--cold] [--decimate V] [--sequence]
 //
 // Each FOLDER holds the poses of one character (../shared/datasets/<set>), read in file-name order;
 // --decimate collapses edges of the first pose down to about V vertices and moves the survivors with
@@ -15,6 +15,10 @@
 // manifold places its frames: solved against the
 // vertex-space blend (1 - t) X_i + t X_{i+1}, then turned by the mean of its fits onto X_i and X_{i+1}
 // (place_on_keyframes).
+// --sequence sweeps the keys in order instead, as Through Keyframes bakes them: a ShapeManifold over the
+// set, sampled at KeyframeSequence weights (C2, each step blending the pair and its neighbours in the
+// order, negative weights included), N - 1 steps per pair; lendev is then against the linear blend of the
+// pair's lengths, as before, although the C2 weights themselves leave it.
 // Printed per pair:
 //   ratio   the largest per-frame step over the median step, where the step of frame k is the largest
 //           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
@@ -31,13 +35,16 @@
 #include "benchmark_meshes.h"
 #include "pose_set_decimation.h"
 
+#include "shape_manifold/keyframe_sequence.h"
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/rigid_alignment.h"
+#include "shape_manifold/shape_manifold.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -54,6 +61,7 @@ struct Arguments {
   bool steps = false;                       // print the steps of every sweep
   int decimate = 0;                          // vertices of the decimated sets; 0: as read
   bool warm_start = true;                    // accurate mode: start each frame from the one before
+  bool sequence = false;                     // the keys in order through a manifold, not two-pose blends
   ReconstructionOptions options;            // fast mode unless --accurate
 };
 
@@ -80,6 +88,7 @@ Arguments parse(int argc, char** argv) {
     else if (flag == "--steps") args.steps = true;
     else if (flag == "--accurate") args.options.mode = ReconstructionMode::Accurate;
     else if (flag == "--cold") args.warm_start = false;
+    else if (flag == "--sequence") args.sequence = true;
     else if (flag == "--decimate") args.decimate = static_cast<int>(benchmarks::flag_number(argc, argv, i));
     else if (flag == "--anchor-weight") args.options.anchor_weight = std::stod(benchmarks::flag_value(argc, argv, i));
     else args.folders.push_back(flag);
@@ -87,7 +96,7 @@ Arguments parse(int argc, char** argv) {
   if (args.folders.empty()) {
     throw std::invalid_argument(
         "usage: sweep_benchmark FOLDER... [--frames N] [--pairs I-J,...] [--steps] [--accurate [--anchor-weight W]] "
-        "[--cold] [--decimate V]");
+        "[--cold] [--decimate V] [--sequence]");
   }
   return args;
 }
@@ -121,15 +130,14 @@ struct PairFigures {
   std::vector<double> steps;  // over the median step
 };
 
-PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, const RowMatrix& features,
-                  const RowMatrix& poses, int i, int j, int frames, bool warm_start) {
-  const int V = topology.vertex_count(), E = topology.edge_count();
+// The placed frames of the two-pose sweep i -> j: features blended linearly, solved against the vertex
+// blend, turned by the mean of the fits onto X_i and X_j.
+std::vector<Points> pair_frames(const MeshTopology& topology, Reconstructor& reconstructor, const RowMatrix& features,
+                                const RowMatrix& poses, int i, int j, int frames, bool warm_start) {
+  const int V = topology.vertex_count();
   const Eigen::Map<const Points> a(poses.row(i).data(), V, 3), b(poses.row(j).data(), V, 3);
-  PairFigures figures;
   reconstructor.reset_warm_start();  // each sweep is a bake of its own
-  Points previous;
-  std::vector<double> steps, shape_steps;
-  double largest = -1.0;
+  std::vector<Points> result;
   for (int f = 0; f < frames; ++f) {
     const double t = static_cast<double>(f) / (frames - 1);
     const Eigen::VectorXd blend = ((1 - t) * features.row(i) + t * features.row(j)).transpose();
@@ -139,20 +147,44 @@ PairFigures sweep(const MeshTopology& topology, Reconstructor& reconstructor, co
     weights[i] += 1.0 - t;
     weights[j] += t;
     place_on_keyframes(topology, x, poses, weights, Eigen::VectorXd());
-    const Eigen::VectorXd linear = blend.tail(E);
-    figures.lendev_ours += mean_length_deviation(topology, x, linear) / frames;
-    figures.lendev_linear += mean_length_deviation(topology, reference, linear) / frames;
-    if (f > 0) {
-      Eigen::Index vertex = 0;
-      steps.push_back((x - previous).rowwise().norm().maxCoeff(&vertex));
-      shape_steps.push_back(max_distance_after_alignment(x, previous));
-      if (steps.back() > largest) {
-        largest = steps.back();
-        figures.t_at_largest = static_cast<double>(f - 1) / (frames - 1);
-        figures.vertex_at_largest = static_cast<int>(vertex);
-      }
+    result.push_back(std::move(x));
+  }
+  return result;
+}
+
+// The frames of step `segment` of the keys in file order, sampled as a bake does (sample_weights).
+std::vector<Points> sequence_frames(const ShapeManifold& manifold, const KeyframeSequence& sequence, int segment, int frames) {
+  std::vector<double> parameters;
+  for (int f = 0; f < frames; ++f) parameters.push_back(segment + static_cast<double>(f) / (frames - 1));
+  const SequenceResult sampled = manifold.sample_weights(sequence.weights(parameters));
+  std::vector<Points> result;
+  for (int f = 0; f < frames; ++f) result.push_back(Eigen::Map<const Points>(sampled.positions.row(f).data(), manifold.topology().vertex_count(), 3));
+  return result;
+}
+
+// Evenness and lengths of a pair's frames (t = f / (frames - 1) from pose i to pose j).
+PairFigures measure(const MeshTopology& topology, const std::vector<Points>& frames, const RowMatrix& features,
+                    const RowMatrix& poses, int i, int j) {
+  const int V = topology.vertex_count(), E = topology.edge_count();
+  const int count = static_cast<int>(frames.size());
+  const Eigen::Map<const Points> a(poses.row(i).data(), V, 3), b(poses.row(j).data(), V, 3);
+  PairFigures figures;
+  std::vector<double> steps, shape_steps;
+  double largest = -1.0;
+  for (int f = 0; f < count; ++f) {
+    const double t = static_cast<double>(f) / (count - 1);
+    const Eigen::VectorXd linear = ((1 - t) * features.row(i).tail(E) + t * features.row(j).tail(E)).transpose();
+    figures.lendev_ours += mean_length_deviation(topology, frames[f], linear) / count;
+    figures.lendev_linear += mean_length_deviation(topology, (1 - t) * a + t * b, linear) / count;
+    if (f == 0) continue;
+    Eigen::Index vertex = 0;
+    steps.push_back((frames[f] - frames[f - 1]).rowwise().norm().maxCoeff(&vertex));
+    shape_steps.push_back(max_distance_after_alignment(frames[f], frames[f - 1]));
+    if (steps.back() > largest) {
+      largest = steps.back();
+      figures.t_at_largest = static_cast<double>(f - 1) / (count - 1);
+      figures.vertex_at_largest = static_cast<int>(vertex);
     }
-    previous = std::move(x);
   }
   const double typical = median(steps), typical_shape = median(shape_steps);
   figures.ratio = typical > 0.0 ? largest / typical : 1.0;
@@ -174,6 +206,7 @@ int main(int argc, char** argv) try {
   } else {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
+  if (args.sequence) std::printf("keys in order through a shape manifold (KeyframeSequence weights)\n");
   std::printf("%-20s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
               "lendev us", "lendev lin", "ms/frame");
   for (const std::string& folder : args.folders) {
@@ -188,11 +221,25 @@ int main(int argc, char** argv) try {
       for (int i = 0; i + 1 < n; ++i) pairs.emplace_back(i, i + 1);
     }
     Reconstructor reconstructor(topology, args.options);
+    std::unique_ptr<ShapeManifold> manifold;
+    std::unique_ptr<KeyframeSequence> sequence;
+    if (args.sequence) {
+      ShapeManifoldOptions options;
+      options.reconstruction = args.options;
+      manifold = std::make_unique<ShapeManifold>(topology, set.poses, options);
+      std::vector<int> order(n);
+      for (int k = 0; k < n; ++k) order[k] = k;
+      sequence = std::make_unique<KeyframeSequence>(n, order);
+    }
     double worst = 0.0, worst_shape = 0.0, ours = 0.0, linear = 0.0;
     for (const auto& [i, j] : pairs) {
       if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
       const auto start = std::chrono::steady_clock::now();
-      const PairFigures figures = sweep(topology, reconstructor, features, set.poses, i, j, args.frames, args.warm_start);
+      if (args.sequence && j != i + 1) throw std::invalid_argument("--sequence measures consecutive pairs only");
+      const std::vector<Points> frames =
+          args.sequence ? sequence_frames(*manifold, *sequence, i, args.frames)
+                        : pair_frames(topology, reconstructor, features, set.poses, i, j, args.frames, args.warm_start);
+      const PairFigures figures = measure(topology, frames, features, set.poses, i, j);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / args.frames;
       const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
                                set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
