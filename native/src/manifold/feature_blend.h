@@ -22,7 +22,8 @@ namespace shape_manifold::detail {
 // triangle keeps that margin.
 class FeatureBlend {
  public:
-  // features: n x 2#E keyframe features of `topology` (pose_features()).
+  // features: n x 2#E keyframe features of `topology` (pose_features()), kept by reference (the owner's
+  // copy, which must outlive the blend).
   FeatureBlend(const MeshTopology& topology, const RowMatrix& features);
 
   // 2#E features of n weights (the caller checks their size and finiteness).
@@ -32,7 +33,7 @@ class FeatureBlend {
 
  private:
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangle_edges_;  // #T x 3
-  RowMatrix features_;
+  const RowMatrix& features_;
 };
 
 }  // namespace shape_manifold::detail
