@@ -7,19 +7,21 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace shape_manifold::detail {
 
 // sum_j c_j F_j over n keyframe feature rows F (n x 2#E: angles, then lengths) for weights c summing
 // to 1, with the lengths of each triangle kept inside the triangle inequalities. A convex blend
 // (c >= 0) always satisfies them and is returned as it is. Negative weights (an interpolating
 // surface or sequence overshooting next to a keyframe) extrapolate, and a triangle that is thin in the
-// keys can flip: its lengths break an inequality, which no triangle can have. There the edges are
-// pulled from the linear blend towards the convex blend of the keys of positive weight (c+ / sum c+),
-// each edge keeping a share of the change, its angle by the same share: first the largest share that
-// keeps every tangent length (semi-perimeter minus a side) of its triangles at half of the convex
-// blend's, then, where a triangle whose edges keep different shares still falls short, its shares
-// scaled down together until no triangle does. Continuous in c, and the linear blend wherever every
-// triangle keeps that margin.
+// keys can flip: its lengths break an inequality, which no triangle can have. There each edge keeps a
+// share k_e in [0, 1] of the change from the convex blend of the keys of positive weight (c+ / sum c+)
+// to the linear blend, its angle by the same share. The shares minimise sum_e q_e (1 - k_e)^2 (q_e:
+// the squared length change, so that edges the blend hardly moves give way last) plus a barrier that
+// keeps every tangent length (semi-perimeter minus a side) above half of the convex blend's and is 0
+// above three quarters of it: a strictly convex problem, so the shares are unique and move
+// continuously with c, and the blend is linear wherever every triangle keeps three quarters.
 class FeatureBlend {
  public:
   // features: n x 2#E keyframe features of `topology` (pose_features()), kept by reference (the owner's
@@ -33,6 +35,7 @@ class FeatureBlend {
 
  private:
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangle_edges_;  // #T x 3
+  std::vector<int> edge_triangle_start_, edge_triangle_list_;            // triangles of edge e: CSR
   const RowMatrix& features_;
 };
 
