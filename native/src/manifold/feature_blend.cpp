@@ -26,6 +26,8 @@ constexpr double kLengthScale = 1e-3;
 // Newton's stopping test (decrement below this fraction of the sum of the free edges' weights) and limits.
 constexpr double kTolerance = 1e-12;
 constexpr int kMaxNewtonSteps = 200;
+// A step that lowers the objective by less than this fraction of it ends the search.
+constexpr double kStall = 1e-14;
 constexpr int kMaxGrowth = 20;
 constexpr int kMaxStartPasses = 64;
 
@@ -273,7 +275,9 @@ class SharePull {
       }
       if (length <= 1e-12) return;
       shares_.swap(trial);
+      const bool stalled = value - trial_value <= kStall * value;  // rounding, not progress
       value = trial_value;
+      if (stalled) return;
     }
   }
 
