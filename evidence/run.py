@@ -9,8 +9,9 @@ The targets (issue 9) hold ours_sequence, the product's default for keys in orde
 Catmull-Rom keys. Writes into --out:
 
   evidence.json        every figure: per-frame curves and per-sequence summaries of every method and
-                       case, the targets and whether they are met, the timing rows
-  summary.md           the summary table and the targets
+                       case (and of a captured case's true frames, "truth"), the targets and whether they
+                       are met, the timing rows
+  summary.md           the summary table (with the true frames of captured cases, measured alike) and the targets
   curves_<case>.png    per-frame edge-length deviation, smoothness (and volume, ground truth) per method
   strip_<case>.png     key frames and halfway frames of every method, for the cases where a part turns by
                        more than 180 degrees (or those named by --strip)
@@ -35,6 +36,7 @@ DATASETS = REPOSITORY.parent / "shared" / "datasets"
 REFERENCE_METHOD = "blender_linear"
 CATMULL_ROM = "blender_catmull_rom"
 OURS_EXACT = "ours_exact"
+TRUTH_ROW = "captured truth"  # the true frames of a captured case, measured as the methods are
 # Targets of ours_sequence: the largest multiple of Catmull-Rom's figure it may reach, and the keyframe error.
 TRUTH_FACTORS = {gallop_name(3): 1.0, gallop_name(4): 0.85, gallop_name(6): 1.0}
 ORDER_FACTORS = {"smooth_max": 1.5, "length_deviation_mean": 0.5}
@@ -127,6 +129,10 @@ def evaluate_case(case, accurate, threads):
         if "domain" in result:
             report["methods"][method]["domain"] = result["domain"]
         frames_of[method] = result["frames"]
+    if case.truth is not None:
+        curves = per_frame_measures(case, case.truth, topology, diagonal, closed_surface)
+        report["truth"] = {"summary": sequence_summary(case, case.truth, curves, diagonal),
+                           "per_frame": {name: finite_or_none(values) for name, values in curves.items()}}
     return report, frames_of
 
 
@@ -194,6 +200,9 @@ def summary_markdown(report):
                 continue
             cells = [f"{result['summary'][c]:.3g}" if c in result["summary"] else "" for c in columns]
             lines.append(f"| {name} | {method} | " + " | ".join(cells) + f" | {1e3 * result['seconds_per_frame']:.3g} |")
+        if "truth" in case:
+            cells = [f"{case['truth']['summary'][c]:.3g}" if c in case["truth"]["summary"] else "" for c in columns]
+            lines.append(f"| {name} | {TRUTH_ROW} | " + " | ".join(cells) + " |  |")
     lines += ["", f"Domain of {OURS_EXACT} along the path (folds and outline snapping break smoothness):", "",
               "| case | folded tessellation triangles | samples outside the domain | most negative weight |",
               "|---|---|---|---|"]

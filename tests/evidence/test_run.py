@@ -32,6 +32,19 @@ def test_every_case_has_every_method_measured(report):
             assert len(result["per_frame"]["length_deviation_max"]) == case["frames"]
 
 
+def test_captured_cases_measure_their_true_frames_alike(report):
+    # The keys are frames of the truth, so measured as a method it hits them and is at distance 0.
+    out, data = report
+    captured = [name for name, case in data["cases"].items() if "truth" in case]
+    assert set(captured) == {"bar_twist", "column_loop"}
+    for name in captured:
+        truth = data["cases"][name]["truth"]
+        assert truth["summary"]["keyframe_error"] == 0.0, name
+        assert truth["summary"]["truth_distance_rms"] == 0.0, name
+        assert len(truth["per_frame"]["smoothness_max"]) == data["cases"][name]["frames"], name
+    assert (out / "summary.md").read_text().count(f"| {run.TRUTH_ROW} |") == len(captured)
+
+
 def test_ours_hits_the_keyframes(report):
     _, data = report
     for name, case in data["cases"].items():
