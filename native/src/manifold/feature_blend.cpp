@@ -116,29 +116,39 @@ class SharePull {
   Eigen::VectorXd feasible_start() const {
     const Eigen::Index T = triangle_edges_.rows();
     Eigen::VectorXd shares = Eigen::VectorXd::Ones(convex_.size());
-    for (int pass = 0; pass <= kMaxStartPasses; ++pass) {
+    std::vector<double> fraction(T, 1.0);  // of each triangle at the shares it last saw
+    std::vector<Eigen::Index> pending(T);  // the triangles whose shares changed in the last pass
+    for (Eigen::Index t = 0; t < T; ++t) pending[t] = t;
+    std::vector<int> queued(T, 0);
+    for (int pass = 1; pass <= kMaxStartPasses + 1; ++pass) {
       Eigen::VectorXd scaled = shares;
-      double least = 1.0;
-      bool unsettled = false;
-      for (Eigen::Index t = 0; t < T; ++t) {
+      std::vector<int> changed;
+      for (Eigen::Index t : pending) {
         const Eigen::Vector3d x_convex = tangents(triangle_edges_, convex_, t), x = tangents_at(shares, t);
         bool settled = true;
-        double fraction = 1.0;
+        fraction[t] = 1.0;
         for (int i = 0; i < 3; ++i) {
           settled = settled && x[i] >= kStartTangent * x_convex[i];
-          fraction = std::min(fraction, kept_fraction(x_convex[i], x[i], kFreeTangent));
+          fraction[t] = std::min(fraction[t], kept_fraction(x_convex[i], x[i], kFreeTangent));
         }
-        least = std::min(least, fraction);
         if (settled) continue;
-        unsettled = true;
         for (int j = 0; j < 3; ++j) {
           const int e = triangle_edges_(t, j);
-          scaled[e] = std::min(scaled[e], fraction * shares[e]);
+          const double share = fraction[t] * shares[e];
+          if (share >= scaled[e]) continue;
+          if (scaled[e] == shares[e]) changed.push_back(e);
+          scaled[e] = share;
         }
       }
-      if (!unsettled) break;
-      if (pass == kMaxStartPasses) return least * shares;
+      if (changed.empty()) break;
+      if (pass == kMaxStartPasses + 1) return *std::min_element(fraction.begin(), fraction.end()) * shares;
       shares = scaled;
+      pending.clear();
+      for (int e : changed) {
+        for (int i = start_[e]; i < start_[e + 1]; ++i) {
+          if (queued[list_[i]] != pass) queued[list_[i]] = pass, pending.push_back(list_[i]);
+        }
+      }
     }
     return shares;
   }
