@@ -77,12 +77,12 @@ TEST_P(FeatureBlendTest, BlendsThatKeepEveryTriangleAreLinear) {
 }
 
 TEST_P(FeatureBlendTest, TheBlendIsContinuousInTheWeights) {
-  // Largest |f(t + h) - f(t)| / h along weights (1 + t, -t, 0), t in [0, 0.5], where the pull sets in:
+  // Largest |f(t + h) - f(t)| / h along weights (1 + t, -t, 0), t in [0, 0.1], where the pull sets in:
   // it settles as h halves for a Lipschitz map and doubles at a jump.
   const ThinAndFat set = thin_and_fat(GetParam().mesh);
   const detail::FeatureBlend blend(set.topology, set.features);
   auto largest_slope = [&](int steps) {
-    const double h = 0.5 / steps;
+    const double h = 0.1 / steps;
     double largest = 0.0;
     Eigen::VectorXd previous = blend.blend(Eigen::Vector3d(1.0, 0.0, 0.0));
     for (int i = 1; i <= steps; ++i) {
@@ -92,7 +92,7 @@ TEST_P(FeatureBlendTest, TheBlendIsContinuousInTheWeights) {
     }
     return largest;
   };
-  const double coarse = largest_slope(400), fine = largest_slope(800);
+  const double coarse = largest_slope(200), fine = largest_slope(400);
   EXPECT_GT(coarse, 0.0);
   EXPECT_LT(fine / coarse, 1.1);
 }

@@ -56,11 +56,13 @@ double kept_fraction(double x_convex, double x_linear, double share) {
   return drop > 0.0 ? std::clamp((x_convex - bound) / drop, 0.0, 1.0) : 0.0;
 }
 
-// One blend's share problem: edges' shares k (#E), of which `free` edges move.
+// One blend's share problem: edges' shares k (#E) of the change (lengths `change`, angles
+// `angle_change`) from the convex blend's `convex_lengths`, of which `free` edges move.
 class SharePull {
  public:
   SharePull(const TriangleEdges& triangle_edges, const std::vector<int>& edge_triangle_start,
-            const std::vector<int>& edge_triangle_list, const Eigen::VectorXd& convex_lengths, const Eigen::VectorXd& change)
+            const std::vector<int>& edge_triangle_list, const Eigen::VectorXd& convex_lengths, const Eigen::VectorXd& change,
+            const Eigen::VectorXd& angle_change)
       : triangle_edges_(triangle_edges), start_(edge_triangle_start), list_(edge_triangle_list),
         convex_(convex_lengths), change_(change) {
     const Eigen::Index T = triangle_edges.rows();
@@ -72,7 +74,9 @@ class SharePull {
       floor_.row(t) = (kFloorTangent * x.array() - slack).transpose();
       width_.row(t) = ((kFreeTangent - kFloorTangent) * x.array() + slack).transpose();
     }
-    weight_ = change.cwiseAbs2() + (kLengthScale * convex_lengths).cwiseAbs2();
+    // q_e: the squares of the length change and of the angle change times the length (a distance)
+    weight_ = change.cwiseAbs2() + convex_lengths.cwiseProduct(angle_change).cwiseAbs2() +
+              (kLengthScale * convex_lengths).cwiseAbs2();
   }
 
   // The shares (#E): 1 wherever every triangle keeps kFreeTangent of the convex blend's tangents.
@@ -360,7 +364,8 @@ Eigen::VectorXd FeatureBlend::blend(const Eigen::Ref<const Eigen::VectorXd>& wei
   const Eigen::Index E = features_.cols() / 2;
   const Eigen::VectorXd convex_lengths = convex.tail(E), change = linear.tail(E) - convex_lengths;
   const Eigen::VectorXd kept =
-      SharePull(triangle_edges_, edge_triangle_start_, edge_triangle_list_, convex_lengths, change).solve();
+      SharePull(triangle_edges_, edge_triangle_start_, edge_triangle_list_, convex_lengths, change,
+                Eigen::VectorXd(linear.head(E) - convex.head(E))).solve();
   for (Eigen::Index e = 0; e < E; ++e) {
     for (Eigen::Index row : {e, E + e}) linear[row] = convex[row] + kept[e] * (linear[row] - convex[row]);
   }

@@ -18,7 +18,8 @@ namespace shape_manifold::detail {
 // keys can flip: its lengths break an inequality, which no triangle can have. There each edge keeps a
 // share k_e in [0, 1] of the change from the convex blend of the keys of positive weight (c+ / sum c+)
 // to the linear blend, its angle by the same share. The shares minimise sum_e q_e (1 - k_e)^2 (q_e:
-// the squared length change, so that edges the blend hardly moves give way last) plus a barrier that
+// the squared change of its length plus that of its angle times its length, so that the edges the blend
+// moves least give way first, and an angle that turns far is not pulled for a small length) plus a barrier that
 // keeps every tangent length (semi-perimeter minus a side) above half of the convex blend's and is 0
 // above three quarters of it: a strictly convex problem, so the shares are unique and move
 // continuously with c, and the blend is linear wherever every triangle keeps three quarters.
