@@ -26,10 +26,10 @@ constexpr double kLengthScale = 1e-3;
 // Newton's stopping test (decrement below this fraction of the sum of the free edges' weights) and limits.
 constexpr double kTolerance = 1e-12;
 constexpr int kMaxNewtonSteps = 200;
-// A step that lowers the objective by less than this fraction of it ends the search.
-constexpr double kStall = 1e-14;
 constexpr int kMaxGrowth = 20;
 constexpr int kMaxStartPasses = 64;
+// A step that lowers the objective by less than this fraction of it ends the search.
+constexpr double kStall = 1e-14;
 
 using TriangleEdges = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
@@ -157,7 +157,8 @@ class SharePull {
     return shares;
   }
 
-  // free_index_ / free_edges_ for the free edges, triangles_ the triangles that touch one.
+  // free_index_ (the free edges) and free_position_ (each edge's place among them, -1 if fixed);
+  // triangles_, the triangles that touch a free edge, and their barrier weights.
   void index_free() {
     free_index_.clear();
     free_position_.assign(shares_.size(), -1);
