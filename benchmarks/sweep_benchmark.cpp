@@ -18,7 +18,9 @@
 // --sequence sweeps the keys in order instead, as Through Keyframes bakes them: a ShapeManifold over the
 // set, sampled at KeyframeSequence weights (C2, each step blending the pair and its neighbours in the
 // order, negative weights included), N - 1 steps per pair; lendev is then against the linear blend of the
-// pair's lengths, as before, although the C2 weights themselves leave it.
+// pair's lengths, as before, although the C2 weights themselves leave it. "vb ratio" is then the ratio of
+// the vertex blend of the same weights (Blender's absolute keys with these weights), the evenness the
+// weights themselves allow: ours above it is unevenness of our own.
 // Printed per pair:
 //   ratio   the largest per-frame step over the median step, where the step of frame k is the largest
 //           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
@@ -152,13 +154,27 @@ std::vector<Points> pair_frames(const MeshTopology& topology, Reconstructor& rec
   return result;
 }
 
-// The frames of step `segment` of the keys in file order, sampled as a bake does (sample_weights).
-std::vector<Points> sequence_frames(const ShapeManifold& manifold, const KeyframeSequence& sequence, int segment, int frames) {
+// KeyframeSequence weights of step `segment`, frames x n, at `frames` even parameters through it.
+RowMatrix segment_weights(const KeyframeSequence& sequence, int segment, int frames) {
   std::vector<double> parameters;
   for (int f = 0; f < frames; ++f) parameters.push_back(segment + static_cast<double>(f) / (frames - 1));
-  const SequenceResult sampled = manifold.sample_weights(sequence.weights(parameters));
+  return sequence.weights(parameters);
+}
+
+// The frames of step `segment` of the keys in file order, sampled as a bake does (sample_weights).
+std::vector<Points> sequence_frames(const ShapeManifold& manifold, const KeyframeSequence& sequence, int segment, int frames) {
+  const SequenceResult sampled = manifold.sample_weights(segment_weights(sequence, segment, frames));
   std::vector<Points> result;
   for (int f = 0; f < frames; ++f) result.push_back(Eigen::Map<const Points>(sampled.positions.row(f).data(), manifold.topology().vertex_count(), 3));
+  return result;
+}
+
+// The vertex blends of the poses with the weights of step `segment`.
+std::vector<Points> vertex_blend_frames(const RowMatrix& poses, const KeyframeSequence& sequence, int segment, int frames) {
+  const RowMatrix blended = segment_weights(sequence, segment, frames) * poses;
+  const int V = static_cast<int>(poses.cols() / 3);
+  std::vector<Points> result;
+  for (int f = 0; f < frames; ++f) result.push_back(Eigen::Map<const Points>(blended.row(f).data(), V, 3));
   return result;
 }
 
@@ -207,8 +223,8 @@ int main(int argc, char** argv) try {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
   if (args.sequence) std::printf("keys in order through a shape manifold (KeyframeSequence weights)\n");
-  std::printf("%-20s %-30s %7s %6s %7s %7s %10s %10s %8s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
-              "lendev us", "lendev lin", "ms/frame");
+  std::printf("%-20s %-30s %7s %6s %7s %7s %10s %10s %8s%s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
+              "lendev us", "lendev lin", "ms/frame", args.sequence ? " vb ratio" : "");
   for (const std::string& folder : args.folders) {
     benchmarks::PoseSet set = benchmarks::read_pose_set(folder_name(folder), folder);
     if (args.decimate > 0) set = benchmarks::decimate_pose_set(set, args.decimate);
@@ -231,7 +247,7 @@ int main(int argc, char** argv) try {
       for (int k = 0; k < n; ++k) order[k] = k;
       sequence = std::make_unique<KeyframeSequence>(n, order);
     }
-    double worst = 0.0, worst_shape = 0.0, ours = 0.0, linear = 0.0;
+    double worst = 0.0, worst_shape = 0.0, worst_vertex_blend = 0.0, ours = 0.0, linear = 0.0;
     for (const auto& [i, j] : pairs) {
       if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
       const auto start = std::chrono::steady_clock::now();
@@ -244,9 +260,16 @@ int main(int argc, char** argv) try {
       const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
                                set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
                                set.files[j].substr(set.files[j].find_last_of('/') + 1) + ")";
-      std::printf("%-20s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f\n", name.c_str(), pair.c_str(), figures.ratio,
+      std::printf("%-20s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f", name.c_str(), pair.c_str(), figures.ratio,
                   figures.t_at_largest, figures.vertex_at_largest, figures.shape_ratio, 100 * figures.lendev_ours,
                   100 * figures.lendev_linear, ms);
+      if (args.sequence) {
+        const double vertex_blend =
+            measure(topology, vertex_blend_frames(set.poses, *sequence, i, args.frames), features, set.poses, i, j).ratio;
+        worst_vertex_blend = std::max(worst_vertex_blend, vertex_blend);
+        std::printf(" %8.2f", vertex_blend);
+      }
+      std::printf("\n");
       if (args.steps) {
         std::printf("  steps / median:");
         for (double step : figures.steps) std::printf(" %.2f", step);
@@ -257,8 +280,10 @@ int main(int argc, char** argv) try {
       ours += figures.lendev_ours / pairs.size();
       linear += figures.lendev_linear / pairs.size();
     }
-    std::printf("%-20s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%   (worst ratios, mean lendev over %zu pairs)\n",
-                name.c_str(), "ALL", worst, "", "", worst_shape, 100 * ours, 100 * linear, pairs.size());
+    std::printf("%-20s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%", name.c_str(), "ALL", worst, "", "", worst_shape,
+                100 * ours, 100 * linear);
+    if (args.sequence) std::printf(" %8s %8.2f", "", worst_vertex_blend);
+    std::printf("   (worst ratios, mean lendev over %zu pairs)\n", pairs.size());
   }
   return 0;
 } catch (const std::exception& error) {

@@ -97,6 +97,31 @@ TEST_P(FeatureBlendTest, TheBlendIsContinuousInTheWeights) {
   EXPECT_LT(fine / coarse, 1.1);
 }
 
+TEST_P(FeatureBlendTest, TheBlendIsSmoothBetweenKinks) {
+  // Largest |f(t + h) - 2 f(t) + f(t - h)| along weights (1 + t, -0.8 t, -0.2 t), t in [0.05, 0.1] past
+  // the onset: it falls as h^2 where the blend is smooth and as h at a kink (where a share reaches a
+  // bound: by 2 to 8 times for h / 4, with where the kink falls between samples); shares short of
+  // the optimum (a solver that stops early) leave it where it is.
+  const ThinAndFat set = thin_and_fat(GetParam().mesh);
+  const detail::FeatureBlend blend(set.topology, set.features);
+  auto largest_second_difference = [&](int steps) {
+    const double h = 0.05 / steps;
+    auto at = [&](int i) { const double t = 0.05 + i * h; return blend.blend(Eigen::Vector3d(1.0 + t, -0.8 * t, -0.2 * t)); };
+    double largest = 0.0;
+    Eigen::VectorXd before = at(0), here = at(1);
+    for (int i = 2; i <= steps; ++i) {
+      const Eigen::VectorXd after = at(i);
+      largest = std::max(largest, (after - 2.0 * here + before).cwiseAbs().maxCoeff());
+      before = here;
+      here = after;
+    }
+    return largest;
+  };
+  const double coarse = largest_second_difference(100), fine = largest_second_difference(400);
+  EXPECT_GT(coarse, 0.0);
+  EXPECT_LE(fine / coarse, 0.5) << "coarse " << coarse << " fine " << fine;
+}
+
 INSTANTIATE_TEST_SUITE_P(Families, FeatureBlendTest, ::testing::ValuesIn(mesh_families()),
                          param_name<MeshFamily>);
 

@@ -231,7 +231,8 @@ class SharePull {
     }
   }
 
-  // Projected Newton on the free shares, within [0, 1], from a feasible shares_.
+  // Projected Newton on the free shares, within [0, 1], from a feasible shares_ (Bertsekas 1982: Newton on
+  // the shares off their bounds, the held ones taken to their bound).
   void newton() {
     const Eigen::Index F = static_cast<Eigen::Index>(free_index_.size());
     double total_weight = 0.0;
@@ -241,7 +242,7 @@ class SharePull {
     std::vector<Eigen::Triplet<double>> hessian;
     for (int step = 0; step < kMaxNewtonSteps; ++step) {
       derivatives(gradient, hessian);
-      // Shares at a bound that the gradient pushes outward stay there (within the projected gradient).
+      // Shares at or near a bound (within the projected gradient) that the gradient pushes outward are held.
       double projected = 0.0;
       for (Eigen::Index f = 0; f < F; ++f) {
         const double k = shares_[free_index_[f]];
@@ -255,24 +256,28 @@ class SharePull {
         const bool held = (k <= near && gradient[f] > 0.0) || (k >= 1.0 - near && gradient[f] < 0.0);
         if (!held) moving[f] = M++;
       }
-      if (M == 0) return;
-      std::vector<Eigen::Triplet<double>> reduced;
-      reduced.reserve(hessian.size());
-      for (const auto& entry : hessian) {
-        if (moving[entry.row()] >= 0 && moving[entry.col()] >= 0) reduced.emplace_back(moving[entry.row()], moving[entry.col()], entry.value());
+      Eigen::VectorXd reduced_step = Eigen::VectorXd::Zero(M);
+      if (M > 0) {
+        std::vector<Eigen::Triplet<double>> reduced;
+        reduced.reserve(hessian.size());
+        for (const auto& entry : hessian) {
+          if (moving[entry.row()] >= 0 && moving[entry.col()] >= 0) reduced.emplace_back(moving[entry.row()], moving[entry.col()], entry.value());
+        }
+        Eigen::SparseMatrix<double> matrix(M, M);
+        matrix.setFromTriplets(reduced.begin(), reduced.end());
+        Eigen::VectorXd rhs(M);
+        for (Eigen::Index f = 0; f < F; ++f) {
+          if (moving[f] >= 0) rhs[moving[f]] = -gradient[f];
+        }
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(matrix);
+        if (factor.info() != Eigen::Success) return;  // shares_ stay feasible
+        reduced_step = factor.solve(rhs);
       }
-      Eigen::SparseMatrix<double> matrix(M, M);
-      matrix.setFromTriplets(reduced.begin(), reduced.end());
-      Eigen::VectorXd rhs(M);
+      // Held shares go to their bound along the same path (the projected gradient step).
+      Eigen::VectorXd direction(F);
       for (Eigen::Index f = 0; f < F; ++f) {
-        if (moving[f] >= 0) rhs[moving[f]] = -gradient[f];
-      }
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(matrix);
-      if (factor.info() != Eigen::Success) return;  // shares_ stay feasible
-      const Eigen::VectorXd reduced_step = factor.solve(rhs);
-      Eigen::VectorXd direction = Eigen::VectorXd::Zero(F);
-      for (Eigen::Index f = 0; f < F; ++f) {
-        if (moving[f] >= 0) direction[f] = reduced_step[moving[f]];
+        const double k = shares_[free_index_[f]];
+        direction[f] = moving[f] >= 0 ? reduced_step[moving[f]] : (gradient[f] > 0.0 ? 0.0 : 1.0) - k;
       }
       if (-gradient.dot(direction) < kTolerance * total_weight) return;
       // Backtracking along the projected path: sufficient decrease and every tangent above its floor.
