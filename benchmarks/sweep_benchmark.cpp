@@ -26,6 +26,9 @@
 //           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
 //           1 means even motion, a pop shows as a large ratio
 //   at t    where the largest step starts, and the vertex that moves most there
+//   spike   the largest step over the smaller of its two neighbours: near 1 where the speed changes
+//           smoothly, however much (a part swinging faster through the middle of a pair), large at a
+//           frame or two that jump out of the motion
 //   shape   the same ratio for the change of shape alone: the step of frame k is then the largest
 //           vertex distance between frames k and k + 1 after the best rigid fit of one onto the other,
 //           which leaves out the rigid placement
@@ -125,7 +128,7 @@ double mean_length_deviation(const MeshTopology& topology, const Points& x, cons
 }
 
 struct PairFigures {
-  double ratio = 0.0, shape_ratio = 0.0;
+  double ratio = 0.0, shape_ratio = 0.0, spike = 1.0;
   double t_at_largest = 0.0;
   int vertex_at_largest = -1;
   double lendev_ours = 0.0, lendev_linear = 0.0;
@@ -206,6 +209,10 @@ PairFigures measure(const MeshTopology& topology, const std::vector<Points>& fra
   figures.ratio = typical > 0.0 ? largest / typical : 1.0;
   const double largest_shape = *std::max_element(shape_steps.begin(), shape_steps.end());
   figures.shape_ratio = typical_shape > 0.0 ? largest_shape / typical_shape : 1.0;
+  for (size_t k = 1; k + 1 < steps.size(); ++k) {
+    const double neighbour = std::min(steps[k - 1], steps[k + 1]);
+    if (neighbour > 0.0) figures.spike = std::max(figures.spike, steps[k] / neighbour);
+  }
   for (double step : steps) figures.steps.push_back(typical > 0.0 ? step / typical : 1.0);
   return figures;
 }
@@ -223,8 +230,8 @@ int main(int argc, char** argv) try {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
   if (args.sequence) std::printf("keys in order through a shape manifold (KeyframeSequence weights)\n");
-  std::printf("%-20s %-30s %7s %6s %7s %7s %10s %10s %8s%s\n", "set", "pair", "ratio", "at t", "vertex", "shape",
-              "lendev us", "lendev lin", "ms/frame", args.sequence ? " vb ratio" : "");
+  std::printf("%-20s %-30s %7s %6s %7s %6s %7s %10s %10s %8s%s\n", "set", "pair", "ratio", "at t", "vertex", "spike",
+              "shape", "lendev us", "lendev lin", "ms/frame", args.sequence ? " vb ratio" : "");
   for (const std::string& folder : args.folders) {
     benchmarks::PoseSet set = benchmarks::read_pose_set(folder_name(folder), folder);
     if (args.decimate > 0) set = benchmarks::decimate_pose_set(set, args.decimate);
@@ -247,7 +254,7 @@ int main(int argc, char** argv) try {
       for (int k = 0; k < n; ++k) order[k] = k;
       sequence = std::make_unique<KeyframeSequence>(n, order);
     }
-    double worst = 0.0, worst_shape = 0.0, worst_vertex_blend = 0.0, ours = 0.0, linear = 0.0;
+    double worst = 0.0, worst_spike = 1.0, worst_shape = 0.0, worst_vertex_blend = 0.0, ours = 0.0, linear = 0.0;
     for (const auto& [i, j] : pairs) {
       if (i < 0 || j < 0 || i >= n || j >= n) throw std::invalid_argument(name + ": pair outside the set's poses");
       const auto start = std::chrono::steady_clock::now();
@@ -260,8 +267,8 @@ int main(int argc, char** argv) try {
       const std::string pair = std::to_string(i) + "->" + std::to_string(j) + " (" +
                                set.files[i].substr(set.files[i].find_last_of('/') + 1) + ">" +
                                set.files[j].substr(set.files[j].find_last_of('/') + 1) + ")";
-      std::printf("%-20s %-30s %7.2f %6.3f %7d %7.2f %9.3f%% %9.3f%% %8.0f", name.c_str(), pair.c_str(), figures.ratio,
-                  figures.t_at_largest, figures.vertex_at_largest, figures.shape_ratio, 100 * figures.lendev_ours,
+      std::printf("%-20s %-30s %7.2f %6.3f %7d %6.2f %7.2f %9.3f%% %9.3f%% %8.0f", name.c_str(), pair.c_str(), figures.ratio,
+                  figures.t_at_largest, figures.vertex_at_largest, figures.spike, figures.shape_ratio, 100 * figures.lendev_ours,
                   100 * figures.lendev_linear, ms);
       if (args.sequence) {
         const double vertex_blend =
@@ -277,10 +284,11 @@ int main(int argc, char** argv) try {
       }
       worst = std::max(worst, figures.ratio);
       worst_shape = std::max(worst_shape, figures.shape_ratio);
+      worst_spike = std::max(worst_spike, figures.spike);
       ours += figures.lendev_ours / pairs.size();
       linear += figures.lendev_linear / pairs.size();
     }
-    std::printf("%-20s %-30s %7.2f %6s %7s %7.2f %9.3f%% %9.3f%%", name.c_str(), "ALL", worst, "", "", worst_shape,
+    std::printf("%-20s %-30s %7.2f %6s %7s %6.2f %7.2f %9.3f%% %9.3f%%", name.c_str(), "ALL", worst, "", "", worst_spike, worst_shape,
                 100 * ours, 100 * linear);
     if (args.sequence) std::printf(" %8s %8.2f", "", worst_vertex_blend);
     std::printf("   (worst ratios, mean lendev over %zu pairs)\n", pairs.size());
