@@ -25,7 +25,7 @@ constexpr double kSlack = 1e-6;
 constexpr double kLengthScale = 1e-3;
 // Newton's stopping test (decrement below this fraction of the sum of the free edges' weights) and limits.
 constexpr double kTolerance = 1e-12;
-constexpr int kMaxNewtonSteps = 200;
+constexpr int kMaxNewtonSteps = 400;
 constexpr int kMaxGrowth = 20;
 constexpr int kMaxStartPasses = 64;
 // A step that lowers the objective by less than this fraction of it ends the search.
