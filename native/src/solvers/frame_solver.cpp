@@ -92,7 +92,7 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
 namespace {
 
 // Singular value ratio s_3 / s_1 below which a solved block counts as collapsing (soft_rotation).
-constexpr double kCollapsed = 0.25;
+constexpr double kCollapsed = 0.4;
 
 // The rotation part of m where m is clearly one, fading to m itself along directions in which m
 // collapses: A diag(h(s_i / s_1)) B^T from the SVD m = A diag(s) B^T, the sign of the last column
