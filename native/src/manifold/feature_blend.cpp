@@ -256,23 +256,8 @@ class SharePull {
         const bool held = (k <= near && gradient[f] > 0.0) || (k >= 1.0 - near && gradient[f] < 0.0);
         if (!held) moving[f] = M++;
       }
-      Eigen::VectorXd reduced_step = Eigen::VectorXd::Zero(M);
-      if (M > 0) {
-        std::vector<Eigen::Triplet<double>> reduced;
-        reduced.reserve(hessian.size());
-        for (const auto& entry : hessian) {
-          if (moving[entry.row()] >= 0 && moving[entry.col()] >= 0) reduced.emplace_back(moving[entry.row()], moving[entry.col()], entry.value());
-        }
-        Eigen::SparseMatrix<double> matrix(M, M);
-        matrix.setFromTriplets(reduced.begin(), reduced.end());
-        Eigen::VectorXd rhs(M);
-        for (Eigen::Index f = 0; f < F; ++f) {
-          if (moving[f] >= 0) rhs[moving[f]] = -gradient[f];
-        }
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(matrix);
-        if (factor.info() != Eigen::Success) return;  // shares_ stay feasible
-        reduced_step = factor.solve(rhs);
-      }
+      Eigen::VectorXd reduced_step;
+      if (!moving_step(gradient, hessian, moving, M, reduced_step)) return;  // shares_ stay feasible
       // Held shares go to their bound along the same path (the projected gradient step).
       Eigen::VectorXd direction(F);
       for (Eigen::Index f = 0; f < F; ++f) {
@@ -299,6 +284,29 @@ class SharePull {
       value = trial_value;
       if (stalled) return;
     }
+  }
+
+  // The Newton step (M) of the `moving` shares (their place among the M, -1 for held ones) over the
+  // Hessian restricted to them; false if it is not positive definite.
+  static bool moving_step(const Eigen::VectorXd& gradient, const std::vector<Eigen::Triplet<double>>& hessian,
+                          const std::vector<int>& moving, int M, Eigen::VectorXd& step) {
+    step = Eigen::VectorXd::Zero(M);
+    if (M == 0) return true;
+    std::vector<Eigen::Triplet<double>> reduced;
+    reduced.reserve(hessian.size());
+    for (const auto& entry : hessian) {
+      if (moving[entry.row()] >= 0 && moving[entry.col()] >= 0) reduced.emplace_back(moving[entry.row()], moving[entry.col()], entry.value());
+    }
+    Eigen::SparseMatrix<double> matrix(M, M);
+    matrix.setFromTriplets(reduced.begin(), reduced.end());
+    Eigen::VectorXd rhs(M);
+    for (size_t f = 0; f < moving.size(); ++f) {
+      if (moving[f] >= 0) rhs[moving[f]] = -gradient[static_cast<Eigen::Index>(f)];
+    }
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(matrix);
+    if (factor.info() != Eigen::Success) return false;
+    step = factor.solve(rhs);
+    return true;
   }
 
   // Frees the fixed edges of triangles whose barrier is on, and those of `rings` rings of triangles
