@@ -193,16 +193,18 @@ def summary_markdown(report):
     columns = ["length_deviation_mean", "length_deviation_max", "smooth_mean", "smooth_max", "keyframe_jump_max",
                "keyframe_error", "volume_change", "truth_distance_mean", "truth_distance_rms"]
     lines = ["| case | method | " + " | ".join(columns) + " | ms / frame |", "|---|---|" + "---|" * (len(columns) + 1)]
+    def row(name, method, summary, milliseconds):
+        cells = [f"{summary[c]:.3g}" if c in summary else "" for c in columns]
+        return f"| {name} | {method} | " + " | ".join(cells) + f" | {milliseconds} |"
+
     for name, case in report["cases"].items():
         for method, result in case["methods"].items():
             if "error" in result:
                 lines.append(f"| {name} | {method} | failed: {result['error'][:80]} |")
                 continue
-            cells = [f"{result['summary'][c]:.3g}" if c in result["summary"] else "" for c in columns]
-            lines.append(f"| {name} | {method} | " + " | ".join(cells) + f" | {1e3 * result['seconds_per_frame']:.3g} |")
+            lines.append(row(name, method, result["summary"], f"{1e3 * result['seconds_per_frame']:.3g}"))
         if "truth" in case:
-            cells = [f"{case['truth']['summary'][c]:.3g}" if c in case["truth"]["summary"] else "" for c in columns]
-            lines.append(f"| {name} | {TRUTH_ROW} | " + " | ".join(cells) + " |  |")
+            lines.append(row(name, TRUTH_ROW, case["truth"]["summary"], ""))
     lines += ["", f"Domain of {OURS_EXACT} along the path (folds and outline snapping break smoothness):", "",
               "| case | folded tessellation triangles | samples outside the domain | most negative weight |",
               "|---|---|---|---|"]
