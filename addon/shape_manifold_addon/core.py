@@ -467,10 +467,15 @@ def write_preview(obj, positions):
         obj.data.update()
 
 
+def solve_preview(entry, point):
+    """(positions (#V, 3), report) of the fast shape at a domain point of an entry's manifold; touches no
+    Blender data (any thread: the path editor solves its previews on preview_job's thread)."""
+    return entry.manifold.preview(np.asarray(point, dtype=np.float64))
+
+
 def preview_at(obj, point, entry=None):
     """The fast shape at a domain point written to the preview key; returns the report."""
-    entry = entry or build(obj)
-    positions, report = entry.manifold.preview(np.asarray(point, dtype=np.float64))
+    positions, report = solve_preview(entry or build(obj), point)
     write_preview(obj, positions)
     return report
 

@@ -2,13 +2,14 @@
 overlay, edits the path with the mouse and keys, and shows the shape under the cursor live through the
 preview shape key. The editing logic lives in path_state.py and is tested headless.
 
+The shape under the cursor is solved on a worker thread (preview_job.py) and written when it is done,
+so a mesh whose preview takes longer than a mouse move keeps Blender responsive.
+
 Left click adds a point, clicking on the curve inserts one, dragging moves a path point or a keyframe
 (moving a keyframe re-lays out and rebuilds the manifold), Backspace removes the last point, C opens or
 closes the path, Enter finishes (the path is stored on the object), Esc cancels and restores the path,
 the keyframe points and the preview as they were.
 """
-
-import time
 
 import bpy
 from bpy.props import StringProperty
@@ -18,6 +19,7 @@ from .session import session
 PASS_THROUGH_EVENTS = {'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE', 'WHEELINMOUSE', 'WHEELOUTMOUSE',
                        'TRACKPADPAN', 'TRACKPADZOOM', 'MOUSEROTATE', 'NDOF_MOTION', 'TIMER', 'TIMER_REPORT',
                        'WINDOW_DEACTIVATE', 'INBETWEEN_MOUSEMOVE'}
+PREVIEW_POLL_SECONDS = 0.02   # how often the editor looks for a finished preview while nothing else happens
 
 
 def active_state():
@@ -44,7 +46,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
 
     # No __init__: state is set up in invoke (Blender 4.4 requires super().__init__ in any __init__).
     def invoke(self, context, event):
-        from . import baking, blender_mesh, core, overlay, path_state
+        from . import baking, blender_mesh, core, overlay, path_state, preview_job
         obj = bpy.data.objects.get(self.object_name) if self.object_name else context.active_object
         try:
             core.check_object(obj)
@@ -84,6 +86,8 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._area.header_text_set(self._state.header_text())
         if context.workspace is not None:
             context.workspace.status_text_set(path_state.HELP)
+        self._previews = preview_job.PreviewJob()
+        self._timer = context.window_manager.event_timer_add(PREVIEW_POLL_SECONDS, window=context.window)
         context.window_manager.modal_handler_add(self)
         self._area.tag_redraw()
         return {'RUNNING_MODAL'}
@@ -95,19 +99,32 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
     def _pixel(self, event):
         return (event.mouse_x - self._region.x, event.mouse_y - self._region.y)
 
-    def _preview(self, obj, point):
+    def _preview(self, point):
+        """Asks for the shape at a domain point; _show_finished_preview writes it once solved."""
+        import numpy as np
         from . import core
-        started = time.perf_counter()
-        try:
-            core.preview_at(obj, point, self._entry)
-        except (core.UserError, ValueError, RuntimeError) as error:
-            self._state.message = str(error)
-            return
-        self._state.preview_ms = 1000.0 * (time.perf_counter() - started)
+        entry, point = self._entry, np.array(point, dtype=np.float64)   # a copy: the hover point moves on
+        self._previews.request(lambda: core.solve_preview(entry, point))
+
+    def _show_finished_preview(self, obj):
+        """Writes the newest solved preview into the preview key; whether there was one."""
+        from . import core
+        result = self._previews.take()
+        if result is None:
+            return False
+        if isinstance(result.error, (core.UserError, ValueError, RuntimeError)):
+            self._state.message = str(result.error)
+        elif result.error is not None:
+            raise result.error
+        else:
+            core.write_preview(obj, result.value[0])
+            self._state.preview_ms = 1000.0 * result.seconds
+        return True
 
     def _keyframe_moved(self, obj, index, point):
         from . import core
         name = self._state.names[index]
+        self._previews.invalidate()   # previews of the old manifold are not this one's
         try:
             entry = core.move_keyframe_point(obj, name, point)
         except core.UserError as error:
@@ -122,6 +139,8 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
 
     def _finish(self, context, obj, cancelled):
         from . import core
+        self._previews.stop()
+        context.window_manager.event_timer_remove(self._timer)
         session.editor_state = None
         bpy.types.SpaceView3D.draw_handler_remove(self._handle, 'WINDOW')
         from . import overlay
@@ -194,6 +213,9 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             from . import path_state
             self._region_size = (self._region.width, self._region.height)
             state.fit(path_state.overlay_rect(*self._region_size))
+        if self._show_finished_preview(obj):
+            self._area.header_text_set(state.header_text())
+            self._area.tag_redraw()
         pixel = self._pixel(event)
         kind, value = event.type, event.value
         result = {'RUNNING_MODAL'}
@@ -202,7 +224,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         if kind == 'MOUSEMOVE':
             what = state.move(pixel)
             if what in ('hover', 'drag_path'):
-                self._preview(obj, state.hover)
+                self._preview(state.hover)
             result = {'RUNNING_MODAL'} if state.drag is not None else {'PASS_THROUGH'}
         elif kind == 'LEFTMOUSE' and value == 'PRESS':
             what = state.press(pixel, move_keyframe=event.ctrl)
@@ -211,7 +233,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             if what in ('add', 'insert'):
                 state.hover = state.path_points()[state.drag[1]]
             if what in ('add', 'insert', 'add_keyframe'):
-                self._preview(obj, state.hover)
+                self._preview(state.hover)
         elif kind == 'LEFTMOUSE' and value == 'RELEASE':
             moved = state.release(pixel)
             if moved is not None:

@@ -5,7 +5,8 @@
 
 Opens the sidebar's Shape Manifold tab (screenshot at its default width), builds and opens the path
 editor through F3 menu search, opens the path editor over the 3D Viewport, clicks points
-on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview), finishes
+on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview; with the
+solve slowed down to 1.5 s a preview, Blender's loop keeps running and the mesh catches up), finishes
 with Enter and checks the stored path and that the mesh shows it; then checks that Esc restores the
 path; that a click on a keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
 global undo) and right click deletes it; that Ctrl+drag moves a keyframe; that Ctrl+Z undoes a bake in
@@ -177,6 +178,7 @@ def steps():
     yield 0.2
     bpy.ops.screen.screenshot(filepath=str(shots / "path_editor.png"))
     result["steps"].append("clicked")
+    yield from slow_preview_keeps_blender_responsive(window, region, state, obj, key_points)
     window.event_simulate(type='RET', value='PRESS', x=x, y=y)
     window.event_simulate(type='RET', value='RELEASE', x=x, y=y)
     yield 0.3
@@ -347,6 +349,45 @@ def steps():
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     result["steps"].append("long bake responsive, cancelled")
     finish(True)
+
+
+def slow_preview_keeps_blender_responsive(window, region, state, obj, key_points):
+    """Hovering where each preview takes 1.5 s (the solve slowed down, standing in for a mesh of 100k
+    vertices): Blender's loop keeps running while it is solved, and the mesh then shows the shape at the
+    last point hovered."""
+    import time
+    real = core.solve_preview
+
+    def slow(entry, point):
+        time.sleep(1.5)
+        return real(entry, point)
+
+    def shown():
+        return blender_mesh.key_positions(obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY])
+
+    core.solve_preview = slow
+    try:
+        ticks, ticking = [], [True]
+        bpy.app.timers.register(lambda: ticks.append(time.perf_counter()) or (0.05 if ticking[0] else None))
+        target = 0.5 * (key_points[0] + key_points.mean(axis=0))
+        x, y = window_xy(region, state.view.to_pixels(target.reshape(1, 2))[0])
+        for step in range(4):
+            window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x + step, y=y)
+            yield 0.1
+        expected, _ = real(core.current_entry(obj), np.array(state.hover, dtype=np.float64))
+        for _ in range(40):   # the first request's 1.5 s, then the newest one's
+            yield 0.25
+            if np.abs(shown() - expected).max() < 1e-5:
+                break
+        assert np.abs(shown() - expected).max() < 1e-5, "the mesh does not show the last point hovered"
+        gaps = np.diff(ticks)
+        result["tick_gaps_slow_preview"] = gaps.round(3).tolist()
+        # A preview solved in Blender's thread would stop every timer for 1.5 s at each mouse move.
+        assert len(ticks) >= 10 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} while previewing"
+    finally:
+        core.solve_preview = real
+        ticking[0] = False
+    result["steps"].append("slow preview responsive")
 
 
 def runner(generator):
