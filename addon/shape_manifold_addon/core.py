@@ -17,6 +17,7 @@ from .session import session
 PICTURE_SIZE = 256       # pixels of a new panel picture, until the panel reports its size on screen
 PICTURE_MIN_SIZE, PICTURE_MAX_SIZE = 128, 1024
 PICTURE_SIZE_STEP = 12   # pixels of difference from the size on screen that make it worth a redraw
+POSITION_PREVIEW_POLL_SECONDS = 0.02   # how often a solved Path Position preview is looked for
 
 
 class Entry:
@@ -57,6 +58,9 @@ def register_previews():
 
 def unregister_previews():
     session.clear()
+    if session.position_previews is not None:
+        session.position_previews.stop()
+        session.position_previews = None
     if session.previews is not None:
         import bpy.utils.previews
         bpy.utils.previews.remove(session.previews)
@@ -480,16 +484,62 @@ def preview_at(obj, point, entry=None):
     return report
 
 
-def preview_position(obj, position=None):
+def solve_weights_preview(entry, weights):
+    """(positions (#V, 3), report) of the fast shape of (n,) weights over an entry's keyframes; touches no
+    Blender data (any thread)."""
+    return entry.manifold.preview_weights(weights)
+
+
+def _position_preview_input(obj, position):
+    """(entry, weights) of the shape at a path position (default: the setting); builds the manifold."""
     if current_entry(obj) is None:
         validate(obj)
     if len(settings_of(obj).path_points) == 0:
         raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
-    at = position_weights(obj, entry, position)
-    positions, report = entry.manifold.preview_weights(at[0])
+    return entry, position_weights(obj, entry, position)[0]
+
+
+def preview_position(obj, position=None):
+    """The fast shape at a path position written to the preview key before returning; returns the report."""
+    if session.position_previews is not None:   # a slider preview still solving must not overwrite this one
+        session.position_previews.invalidate()
+    positions, report = solve_weights_preview(*_position_preview_input(obj, position))
     write_preview(obj, positions)
     return report
+
+
+def request_position_preview(obj):
+    """preview_position() at the slider's setting with the solve on a thread (session.position_previews):
+    _write_position_preview writes the newest solved shape from a timer, so dragging the slider over a
+    large mesh keeps Blender responsive."""
+    from . import preview_job
+    entry, weights = _position_preview_input(obj, None)
+    name = obj.name
+    if session.position_previews is None:
+        session.position_previews = preview_job.PreviewJob()
+    session.position_previews.request(lambda: solve_weights_preview(entry, weights)[0], tag=name)
+    if not bpy.app.timers.is_registered(_write_position_preview):
+        bpy.app.timers.register(_write_position_preview, first_interval=POSITION_PREVIEW_POLL_SECONDS)
+
+
+def _write_position_preview():
+    """Timer of request_position_preview: writes a solved shape; polls again while one is being solved."""
+    job = session.position_previews
+    if job is None:
+        return None
+    busy = job.busy   # read before take(): a solve that ends in between is taken on the next call
+    result = job.take()
+    if result is not None:
+        obj, entry = bpy.data.objects.get(result.tag), session.entries.get(result.tag)
+        if result.error is not None:
+            if entry is not None:
+                entry.message = f"Preview failed: {result.error}"
+            print(f"Shape Manifold: preview failed: {result.error}")
+        elif (obj is not None and obj.data is not None and obj.data.shape_keys is not None
+              and len(obj.data.vertices) == len(result.value)):   # the mesh may have changed meanwhile
+            write_preview(obj, result.value)
+    return POSITION_PREVIEW_POLL_SECONDS if busy else None
 
 
 def set_path_position_quietly(obj, position):
@@ -503,12 +553,16 @@ def set_path_position_quietly(obj, position):
 
 
 def path_position_changed(obj):
-    """Update of the path position slider: preview there (errors go to the panel's message line)."""
+    """Update of the path position slider: preview there (errors go to the panel's message line). With a
+    window the shape is solved on a thread and written when done; headless (scripts), before returning."""
     if session.quiet:
         return
     try:
         check_object(obj)
-        preview_position(obj)
+        if bpy.app.background:
+            preview_position(obj)
+        else:
+            request_position_preview(obj)
         entry = session.entries.get(obj.name)
         if entry is not None:
             entry.message = ""

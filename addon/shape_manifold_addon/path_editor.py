@@ -86,6 +86,8 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._area.header_text_set(self._state.header_text())
         if context.workspace is not None:
             context.workspace.status_text_set(path_state.HELP)
+        if session.position_previews is not None:   # a slider preview still solving must not overwrite ours
+            session.position_previews.invalidate()
         self._previews = preview_job.PreviewJob()
         self._timer = context.window_manager.event_timer_add(PREVIEW_POLL_SECONDS, window=context.window)
         context.window_manager.modal_handler_add(self)

@@ -10,10 +10,12 @@ import time
 
 
 class PreviewResult:
-    """A finished request: its value (what the solve returned) or the error it raised, and its seconds."""
+    """A finished request: its tag, its value (what the solve returned) or the error it raised, and its
+    seconds."""
 
-    def __init__(self, token, value, error, seconds):
+    def __init__(self, token, tag, value, error, seconds):
         self.token = token
+        self.tag = tag
         self.value = value
         self.error = error
         self.seconds = seconds
@@ -24,7 +26,7 @@ class PreviewJob:
 
     def __init__(self):
         self._condition = threading.Condition()
-        self._pending = None        # (token, solve) waiting for the thread
+        self._pending = None        # (token, tag, solve) waiting for the thread
         self._running = False       # the thread is solving a request now
         self._finished = None       # PreviewResult of the newest request solved so far
         self._next_token = 1
@@ -33,15 +35,16 @@ class PreviewJob:
         self._stopped = False
         self._thread = None
 
-    def request(self, solve):
+    def request(self, solve, tag=None):
         """Asks for solve() (no arguments; any return value) to run on the thread, replacing a request that
-        still waits. Returns the request's token (increasing). Raises RuntimeError once stopped."""
+        still waits; tag (anything) comes back with its result. Returns the request's token (increasing).
+        Raises RuntimeError once stopped."""
         with self._condition:
             if self._stopped:
                 raise RuntimeError("the preview job is stopped")
             token = self._next_token
             self._next_token += 1
-            self._pending = (token, solve)
+            self._pending = (token, tag, solve)
             if self._thread is None:
                 self._thread = threading.Thread(target=self._run, name="Shape Manifold preview", daemon=True)
                 self._thread.start()
@@ -93,7 +96,7 @@ class PreviewJob:
                 self._condition.wait_for(lambda: self._pending is not None or self._stopped)
                 if self._stopped:
                     return
-                token, solve = self._pending
+                token, tag, solve = self._pending
                 self._pending = None
                 self._running = True
             started = time.perf_counter()
@@ -102,7 +105,7 @@ class PreviewJob:
                 value = solve()
             except Exception as raised:   # handed to Blender's thread with the result, reported there
                 error = raised
-            result = PreviewResult(token, value, error, time.perf_counter() - started)
+            result = PreviewResult(token, tag, value, error, time.perf_counter() - started)
             with self._condition:
                 self._running = False
                 if self._finished is None or token > self._finished.token:

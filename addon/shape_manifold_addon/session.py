@@ -1,6 +1,6 @@
 """Everything the add-on keeps for the length of a Blender session, in one registry: the keyframes read
-per object, the manifolds built from them, the panel pictures, the running bakes, the path editor and
-the import of the shape_manifold package.
+per object, the manifolds built from them, the panel pictures, the running bakes, the path editor, the
+slider's preview thread and the import of the shape_manifold package.
 Nothing here is saved with the file or holds Blender data; a loaded file starts a clean registry.
 
 The keyframes of an object are read from Blender once and used until Blender reports a change to the
@@ -24,6 +24,7 @@ class Session:
         self.quiet = False           # the add-on sets the path position itself: no preview from its update
         self.bake_jobs = weakref.WeakSet()   # bake_job.BakeJob whose thread may still run
         self.editor_state = None     # path_state.EditorState of the running path editor
+        self.position_previews = None   # preview_job.PreviewJob of the Path Position slider (with a window)
         self.overlay_batches = {}    # id(editor state) -> (static version, GPU batches, labels)
         self.native_import = None    # (module, error, source) of native.py's import, once attempted
         self._own = None             # (object name, data pointers) whose own writes are being absorbed
@@ -32,6 +33,8 @@ class Session:
         """Forgets every object's keyframes, manifold and picture (a new file, or unregistering)."""
         self.keyframes.clear()
         self.entries.clear()
+        if self.position_previews is not None:   # its objects may be another file's now
+            self.position_previews.invalidate()
         if self.previews is not None:
             self.previews.clear()
 

@@ -42,7 +42,7 @@ def test_requests_made_while_one_runs_are_dropped_but_the_newest(job):
     first = job.request(gated("first", ran, gate))
     while not ran:   # the thread has taken the first request
         threading.Event().wait(0.001)
-    tokens = [job.request(gated(name, ran)) for name in ("second", "third", "newest")]
+    tokens = [job.request(gated(name, ran), tag=name.upper()) for name in ("second", "third", "newest")]
     assert job.busy
     assert tokens == sorted(tokens) and tokens[0] > first
     gate.set()
@@ -50,7 +50,7 @@ def test_requests_made_while_one_runs_are_dropped_but_the_newest(job):
     assert not job.busy
     assert ran == ["first", "newest"]
     result = job.take()
-    assert result.value == "newest" and result.error is None and result.token == tokens[-1]
+    assert result.value == "newest" and result.tag == "NEWEST" and result.error is None and result.token == tokens[-1]
     assert result.seconds >= 0.0
     assert job.take() is None, "a result is handed out once"
 

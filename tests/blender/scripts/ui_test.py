@@ -7,7 +7,8 @@ Opens the sidebar's Shape Manifold tab (screenshot at its default width), builds
 editor through F3 menu search, opens the path editor over the 3D Viewport, clicks points
 on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview; with the
 solve slowed down to 1.5 s a preview, Blender's loop keeps running and the mesh catches up), finishes
-with Enter and checks the stored path and that the mesh shows it; then checks that Esc restores the
+with Enter and checks the stored path and that the mesh shows it; that the Path Position slider keeps
+Blender running likewise; then checks that Esc restores the
 path; that a click on a keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
 global undo) and right click deletes it; that Ctrl+drag moves a keyframe; that Ctrl+Z undoes a bake in
 one step; that a long bake leaves Blender running and Esc cancels it with nothing changed; and saves
@@ -15,9 +16,11 @@ screenshots. Writes R.json and exits (code 1 on a failed check).
 """
 
 import argparse
+import contextlib
 import json
 import pathlib
 import sys
+import time
 import traceback
 
 import addon_utils
@@ -178,7 +181,7 @@ def steps():
     yield 0.2
     bpy.ops.screen.screenshot(filepath=str(shots / "path_editor.png"))
     result["steps"].append("clicked")
-    yield from slow_preview_keeps_blender_responsive(window, region, state, obj, key_points)
+    yield from slow_hover_keeps_blender_responsive(window, region, state, obj, key_points)
     window.event_simulate(type='RET', value='PRESS', x=x, y=y)
     window.event_simulate(type='RET', value='RELEASE', x=x, y=y)
     yield 0.3
@@ -194,6 +197,7 @@ def steps():
     assert not obj.show_only_shape_key
     result["path"] = stored.tolist()
     result["steps"].append("finished")
+    yield from slow_slider_keeps_blender_responsive(obj)
 
     # -- Esc restores the path ---------------------------------------------------------------------
     with bpy.context.temp_override(window=window, area=area, region=region):
@@ -325,13 +329,11 @@ def steps():
         if bake_job.running_jobs():
             break
     assert bake_job.running_jobs(), "no bake is running"
-    import time as _time
-    ticks = []
-    bpy.app.timers.register(lambda: ticks.append(_time.perf_counter()) or (0.05 if len(ticks) < 10_000 else None))
-    for _ in range(12):    # at least 3 s, and until 3 ticks (another job on the machine slows redraws down)
-        yield 0.5
-        if len(ticks) >= 3 and _time.perf_counter() - ticks[0] >= 3.0:
-            break
+    with timer_ticks() as ticks:
+        for _ in range(12):    # at least 3 s, and until 3 ticks (another job on the machine slows redraws down)
+            yield 0.5
+            if len(ticks) >= 3 and time.perf_counter() - ticks[0] >= 3.0:
+                break
     assert bake_job.running_jobs(), "the bake finished too soon"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
     gaps = np.diff(ticks)
@@ -351,43 +353,73 @@ def steps():
     finish(True)
 
 
-def slow_preview_keeps_blender_responsive(window, region, state, obj, key_points):
-    """Hovering where each preview takes 1.5 s (the solve slowed down, standing in for a mesh of 100k
-    vertices): Blender's loop keeps running while it is solved, and the mesh then shows the shape at the
-    last point hovered."""
-    import time
-    real = core.solve_preview
+@contextlib.contextmanager
+def slowed(solve_name):
+    """core.<solve_name> takes 1.5 s more a call (standing in for a mesh of 100k vertices) meanwhile."""
+    real = getattr(core, solve_name)
 
-    def slow(entry, point):
+    def slow(*arguments):
         time.sleep(1.5)
-        return real(entry, point)
+        return real(*arguments)
 
-    def shown():
-        return blender_mesh.key_positions(obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY])
-
-    core.solve_preview = slow
+    setattr(core, solve_name, slow)
     try:
-        ticks, ticking = [], [True]
-        bpy.app.timers.register(lambda: ticks.append(time.perf_counter()) or (0.05 if ticking[0] else None))
+        yield
+    finally:
+        setattr(core, solve_name, real)
+
+
+@contextlib.contextmanager
+def timer_ticks():
+    """The times at which a 0.05 s timer ran meanwhile: a list that grows while Blender's loop runs."""
+    ticks, ticking = [], [True]
+    bpy.app.timers.register(lambda: ticks.append(time.perf_counter()) or (0.05 if ticking[0] else None))
+    try:
+        yield ticks
+    finally:
+        ticking[0] = False
+
+
+def until_previewed(obj, expected, ticks, what):
+    """Waits (at most 10 s) until the preview key shows expected; asserts that Blender's timers ran
+    throughout (a preview solved in Blender's thread would stop them for 1.5 s at every request)."""
+    def error():
+        shown = blender_mesh.key_positions(obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY])
+        return np.abs(shown - expected).max()
+    for _ in range(40):
+        yield 0.25
+        if error() < 1e-5:
+            break
+    assert error() < 1e-5, f"the mesh does not show the {what}"
+    gaps = np.diff(ticks)
+    result[f"tick_gaps, {what}"] = gaps.round(3).tolist()
+    assert len(ticks) >= 10 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} while previewing the {what}"
+
+
+def slow_hover_keeps_blender_responsive(window, region, state, obj, key_points):
+    """Hovering while each preview takes 1.5 s: the mesh then shows the shape at the last point hovered."""
+    with slowed("solve_preview"), timer_ticks() as ticks:
         target = 0.5 * (key_points[0] + key_points.mean(axis=0))
         x, y = window_xy(region, state.view.to_pixels(target.reshape(1, 2))[0])
         for step in range(4):
             window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x + step, y=y)
             yield 0.1
-        expected, _ = real(core.current_entry(obj), np.array(state.hover, dtype=np.float64))
-        for _ in range(40):   # the first request's 1.5 s, then the newest one's
-            yield 0.25
-            if np.abs(shown() - expected).max() < 1e-5:
-                break
-        assert np.abs(shown() - expected).max() < 1e-5, "the mesh does not show the last point hovered"
-        gaps = np.diff(ticks)
-        result["tick_gaps_slow_preview"] = gaps.round(3).tolist()
-        # A preview solved in Blender's thread would stop every timer for 1.5 s at each mouse move.
-        assert len(ticks) >= 10 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} while previewing"
-    finally:
-        core.solve_preview = real
-        ticking[0] = False
+        expected, _ = core.current_entry(obj).manifold.preview(np.array(state.hover, dtype=np.float64))
+        yield from until_previewed(obj, expected, ticks, "last point hovered")
     result["steps"].append("slow preview responsive")
+
+
+def slow_slider_keeps_blender_responsive(obj):
+    """Dragging the Path Position slider while each preview takes 1.5 s: the mesh then shows the last
+    position."""
+    with slowed("solve_weights_preview"), timer_ticks() as ticks:
+        for position in (0.2, 0.25, 0.3, 0.35):
+            obj.shape_manifold.path_position = position
+            yield 0.1
+        entry = core.current_entry(obj)
+        expected, _ = entry.manifold.preview_weights(core.position_weights(obj, entry)[0])
+        yield from until_previewed(obj, expected, ticks, "last path position")
+    result["steps"].append("slow slider responsive")
 
 
 def runner(generator):
