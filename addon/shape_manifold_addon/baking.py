@@ -73,6 +73,8 @@ def remove_bake(obj):
 
 def remove_preview_key(obj):
     """Removes the add-on's preview key; returns whether there was one."""
+    from .session import session
+    session.drop_position_previews()   # a slider preview still solving must not bring it back
     block = preview_block(obj)
     obj.shape_manifold.preview_key = ""
     if block is None:

@@ -232,6 +232,7 @@ def build(obj, force=False):
         if entry.reconstruction == settings.reconstruction:
             return entry
         if not _being_baked(entry):   # Quality: the same manifold, another solver
+            session.wait_for_previews()   # no preview may solve on the manifold while its solver changes
             entry.manifold.set_reconstruction_options(_reconstruction_options(sm, settings))
             entry.reconstruction = settings.reconstruction
             return entry
@@ -502,8 +503,7 @@ def _position_preview_input(obj, position):
 
 def preview_position(obj, position=None):
     """The fast shape at a path position written to the preview key before returning; returns the report."""
-    if session.position_previews is not None:   # a slider preview still solving must not overwrite this one
-        session.position_previews.invalidate()
+    session.drop_position_previews()   # a slider preview still solving must not overwrite this one
     positions, report = solve_weights_preview(*_position_preview_input(obj, position))
     write_preview(obj, positions)
     return report
@@ -515,10 +515,11 @@ def request_position_preview(obj):
     large mesh keeps Blender responsive."""
     from . import preview_job
     entry, weights = _position_preview_input(obj, None)
-    name = obj.name
     if session.position_previews is None:
         session.position_previews = preview_job.PreviewJob()
-    session.position_previews.request(lambda: solve_weights_preview(entry, weights)[0], tag=name)
+        session.preview_jobs.add(session.position_previews)
+    target = (obj.name, obj.as_pointer(), entry)   # written only to this object while this entry is its own
+    session.position_previews.request(lambda: solve_weights_preview(entry, weights)[0], tag=target)
     if not bpy.app.timers.is_registered(_write_position_preview):
         bpy.app.timers.register(_write_position_preview, first_interval=POSITION_PREVIEW_POLL_SECONDS)
 
@@ -531,13 +532,15 @@ def _write_position_preview():
     busy = job.busy   # read before take(): a solve that ends in between is taken on the next call
     result = job.take()
     if result is not None:
-        obj, entry = bpy.data.objects.get(result.tag), session.entries.get(result.tag)
-        if result.error is not None:
-            if entry is not None:
-                entry.message = f"Preview failed: {result.error}"
+        name, pointer, entry = result.tag
+        obj = bpy.data.objects.get(name)
+        current = (obj is not None and obj.as_pointer() == pointer and session.entries.get(name) is entry
+                   and obj.data is not None and obj.data.shape_keys is not None
+                   and len(obj.data.vertices) == entry.vertex_count)
+        if current and result.error is not None:
+            entry.message = f"Preview failed: {result.error}"
             print(f"Shape Manifold: preview failed: {result.error}")
-        elif (obj is not None and obj.data is not None and obj.data.shape_keys is not None
-              and len(obj.data.vertices) == len(result.value)):   # the mesh may have changed meanwhile
+        elif current:
             write_preview(obj, result.value)
     return POSITION_PREVIEW_POLL_SECONDS if busy else None
 

@@ -86,9 +86,10 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._area.header_text_set(self._state.header_text())
         if context.workspace is not None:
             context.workspace.status_text_set(path_state.HELP)
-        if session.position_previews is not None:   # a slider preview still solving must not overwrite ours
-            session.position_previews.invalidate()
+        session.drop_position_previews()   # a slider preview still solving must not overwrite ours
         self._previews = preview_job.PreviewJob()
+        session.preview_jobs.add(self._previews)
+        self._finished = False
         self._timer = context.window_manager.event_timer_add(PREVIEW_POLL_SECONDS, window=context.window)
         context.window_manager.modal_handler_add(self)
         self._area.tag_redraw()
@@ -139,8 +140,19 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._state.set_domain(entry.keyframe_points, entry.outline, entry.tessellation_points,
                                entry.tessellation_triangles, entry.control_triangles)
 
+    def cancel(self, context):
+        """Blender ends the editor itself (a file loaded, the area closed): cleans up as Esc does, as far as
+        what it touched still exists (the thread, the timer and the draw handler go first)."""
+        try:
+            self._finish(context, self._object(), cancelled=True)
+        except (ReferenceError, RuntimeError, AttributeError):
+            pass
+
     def _finish(self, context, obj, cancelled):
         from . import core
+        if self._finished:   # modal() cleans up after an error in here too
+            return
+        self._finished = True
         self._previews.stop()
         context.window_manager.event_timer_remove(self._timer)
         session.editor_state = None

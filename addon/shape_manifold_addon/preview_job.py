@@ -100,14 +100,15 @@ class PreviewJob:
                 self._pending = None
                 self._running = True
             started = time.perf_counter()
-            value = error = None
+            outcome = None   # (value, error) once solve() returned or raised an Exception
             try:
-                value = solve()
-            except Exception as raised:   # handed to Blender's thread with the result, reported there
-                error = raised
-            result = PreviewResult(token, tag, value, error, time.perf_counter() - started)
-            with self._condition:
-                self._running = False
-                if self._finished is None or token > self._finished.token:
-                    self._finished = result
-                self._condition.notify_all()
+                try:
+                    outcome = (solve(), None)
+                except Exception as raised:   # handed to Blender's thread with the result, reported there
+                    outcome = (None, raised)
+            finally:
+                with self._condition:
+                    self._running = False
+                    if outcome is not None:
+                        self._finished = PreviewResult(token, tag, *outcome, time.perf_counter() - started)
+                    self._condition.notify_all()

@@ -25,6 +25,7 @@ class Session:
         self.bake_jobs = weakref.WeakSet()   # bake_job.BakeJob whose thread may still run
         self.editor_state = None     # path_state.EditorState of the running path editor
         self.position_previews = None   # preview_job.PreviewJob of the Path Position slider (with a window)
+        self.preview_jobs = weakref.WeakSet()   # every preview_job.PreviewJob alive (slider's, path editor's)
         self.overlay_batches = {}    # id(editor state) -> (static version, GPU batches, labels)
         self.native_import = None    # (module, error, source) of native.py's import, once attempted
         self._own = None             # (object name, data pointers) whose own writes are being absorbed
@@ -33,8 +34,7 @@ class Session:
         """Forgets every object's keyframes, manifold and picture (a new file, or unregistering)."""
         self.keyframes.clear()
         self.entries.clear()
-        if self.position_previews is not None:   # its objects may be another file's now
-            self.position_previews.invalidate()
+        self.drop_position_previews()   # its objects may be another file's now
         if self.previews is not None:
             self.previews.clear()
 
@@ -64,9 +64,22 @@ class Session:
                     value.current = False
 
     def everything_changed(self):
-        """An undo or redo may have changed any data: every object's keyframes are read again."""
+        """An undo or redo may have changed any data: every object's keyframes are read again, and a slider
+        preview still being solved is not written over what it restored."""
         for value in self.keyframes.values():
             value.current = False
+        self.drop_position_previews()
+
+    def drop_position_previews(self):
+        """A Path Position preview still waiting or being solved is never written (something else wrote or
+        removed the preview key since it was asked for)."""
+        if self.position_previews is not None:
+            self.position_previews.invalidate()
+
+    def wait_for_previews(self):
+        """Until no preview job solves: before the manifolds they solve on change (Quality)."""
+        for job in list(self.preview_jobs):
+            job.wait()
 
     @contextlib.contextmanager
     def own_writes(self, obj):

@@ -1,9 +1,10 @@
 """The path editor's preview thread (addon/shape_manifold_addon/preview_job.py, which needs no Blender):
-newest request first, results handed out in order and never from a replaced manifold, errors carried
-over to the caller's thread."""
+newest request first, each result handed out once, never from a replaced manifold, errors carried over
+to the caller's thread."""
 
 import importlib.util
 import threading
+import time
 
 import pytest
 
@@ -37,11 +38,18 @@ def gated(name, ran, gate=None):
     return solve
 
 
+def until(condition):
+    """Waits for condition() (at most WAIT seconds); fails the test if it never holds."""
+    deadline = time.monotonic() + WAIT
+    while not condition():
+        assert time.monotonic() < deadline, "the preview thread did not get there"
+        time.sleep(0.001)
+
+
 def test_requests_made_while_one_runs_are_dropped_but_the_newest(job):
     ran, gate = [], threading.Event()
     first = job.request(gated("first", ran, gate))
-    while not ran:   # the thread has taken the first request
-        threading.Event().wait(0.001)
+    until(lambda: ran)   # the thread has taken the first request
     tokens = [job.request(gated(name, ran), tag=name.upper()) for name in ("second", "third", "newest")]
     assert job.busy
     assert tokens == sorted(tokens) and tokens[0] > first
@@ -52,29 +60,30 @@ def test_requests_made_while_one_runs_are_dropped_but_the_newest(job):
     result = job.take()
     assert result.value == "newest" and result.tag == "NEWEST" and result.error is None and result.token == tokens[-1]
     assert result.seconds >= 0.0
-    assert job.take() is None, "a result is handed out once"
 
 
-def test_a_result_older_than_one_handed_out_is_never_returned(job):
+def test_each_result_is_handed_out_once(job):
     ran = []
     job.request(gated("a", ran))
     assert job.wait(WAIT)
     assert job.take().value == "a"
+    assert job.take() is None
     job.request(gated("b", ran))
     assert job.wait(WAIT)
     assert job.take().value == "b"
     assert job.take() is None
 
 
-def test_invalidate_drops_what_was_asked_before(job):
+def test_invalidate_drops_the_running_and_the_waiting_request(job):
     ran, gate = [], threading.Event()
-    job.request(gated("old manifold", ran, gate))
+    job.request(gated("old manifold, running", ran, gate))
+    until(lambda: ran)
     job.request(gated("old manifold, waiting", ran))
     job.invalidate()
     gate.set()
     assert job.wait(WAIT)
-    assert job.take() is None
-    assert "old manifold, waiting" not in ran
+    assert job.take() is None, "the running request's result was handed out"
+    assert ran == ["old manifold, running"], "the waiting request ran"
     job.request(gated("new manifold", ran))
     assert job.wait(WAIT)
     assert job.take().value == "new manifold"
@@ -96,8 +105,7 @@ def test_an_error_reaches_the_caller_as_a_result(job):
 def test_stop_waits_for_the_running_solve_and_drops_its_result(job):
     ran, gate = [], threading.Event()
     job.request(gated("running", ran, gate))
-    while not ran:
-        threading.Event().wait(0.001)
+    until(lambda: ran)
     stopper = threading.Thread(target=job.stop)
     stopper.start()
     stopper.join(0.05)

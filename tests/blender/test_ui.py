@@ -25,7 +25,7 @@ def test_path_editor_in_a_real_window(blender, results_dir, tmp_path):
             timeout=240)
     result = json.loads((tmp_path / "ui.json").read_text())
     assert result["ok"], result.get("error")
-    assert result["steps"] == ["built and editor opened from F3", "clicked", "slow preview responsive", "finished", "slow slider responsive", "cancelled", "keyframe click, undo, redo, delete",
+    assert result["steps"] == ["built and editor opened from F3", "clicked", "slow preview responsive", "finished", "slow slider responsive", "slider preview gives way", "cancelled", "keyframe click, undo, redo, delete",
                                "keyframe moved", "undone", "long bake responsive, cancelled"]
     assert len(result["path"]) == 4
     for picture in ("panel_default_width", "panel_built_default_width", "panel_path_bake_default_width",

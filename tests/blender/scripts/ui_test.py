@@ -198,6 +198,7 @@ def steps():
     result["path"] = stored.tolist()
     result["steps"].append("finished")
     yield from slow_slider_keeps_blender_responsive(obj)
+    yield from slider_preview_gives_way(obj)
 
     # -- Esc restores the path ---------------------------------------------------------------------
     with bpy.context.temp_override(window=window, area=area, region=region):
@@ -420,6 +421,25 @@ def slow_slider_keeps_blender_responsive(obj):
         expected, _ = entry.manifold.preview_weights(core.position_weights(obj, entry)[0])
         yield from until_previewed(obj, expected, ticks, "last path position")
     result["steps"].append("slow slider responsive")
+
+
+def slider_preview_gives_way(obj):
+    """A Path Position preview still being solved (1.5 s) when Quality changes and a bake is written: the
+    change waits for it, and it does not bring back the preview key that the bake removed."""
+    from shape_manifold_addon import api, baking
+    settings = obj.shape_manifold
+    with slowed("solve_weights_preview"):
+        settings.path_position = 0.6
+        settings.reconstruction = 'FAST'   # the same manifold with another solver, while the preview solves
+        core.build(obj)
+        api.bake(obj)
+        assert baking.preview_block(obj) is None, "the bake left the preview key"
+        yield 2.5   # the slowed preview has finished meanwhile
+        assert baking.preview_block(obj) is None, "a slider preview solved before the bake brought its key back"
+    assert settings.baked_count > 0
+    api.clear_bake(obj)
+    settings.reconstruction = 'AUTO'
+    result["steps"].append("slider preview gives way")
 
 
 def runner(generator):
