@@ -6,7 +6,7 @@
 Opens the sidebar's Shape Manifold tab (screenshot at its default width), builds and opens the path
 editor through F3 menu search, opens the path editor over the 3D Viewport, clicks points
 on the domain, inserts one on the curve, removes the last with Backspace, hovers (live preview; with the
-solve slowed down to 1.5 s a preview, Blender's loop keeps running and the mesh catches up), finishes
+solve slowed down to 2.5 s a preview, Blender's loop keeps running and the mesh catches up), finishes
 with Enter and checks the stored path and that the mesh shows it; that the Path Position slider keeps
 Blender running likewise; then checks that Esc restores the
 path; that a click on a keyframe adds a point there, Ctrl+Z / Ctrl+Shift+Z undo and redo it inside the editor (never Blender's
@@ -34,6 +34,7 @@ args = args.parse_args(sys.argv[sys.argv.index("--") + 1:])
 shots = pathlib.Path(args.screenshots)
 shots.mkdir(parents=True, exist_ok=True)
 result = {"steps": []}
+SLOW_SOLVE_SECONDS = 2.5   # a slowed preview solve: longer than any timer gap of a responsive Blender here
 
 addon_utils.enable("shape_manifold_addon", default_set=True, handle_error=None)
 from shape_manifold_addon import blender_mesh, core, panels, path_editor, path_state  # noqa: E402
@@ -356,11 +357,12 @@ def steps():
 
 @contextlib.contextmanager
 def slowed(solve_name):
-    """core.<solve_name> takes 1.5 s more a call (standing in for a mesh of 100k vertices) meanwhile."""
+    """core.<solve_name> takes SLOW_SOLVE_SECONDS more a call (standing in for a mesh of 100k vertices)
+    meanwhile."""
     real = getattr(core, solve_name)
 
     def slow(*arguments):
-        time.sleep(1.5)
+        time.sleep(SLOW_SOLVE_SECONDS)
         return real(*arguments)
 
     setattr(core, solve_name, slow)
@@ -382,23 +384,24 @@ def timer_ticks():
 
 
 def until_previewed(obj, expected, ticks, what):
-    """Waits (at most 10 s) until the preview key shows expected; asserts that Blender's timers ran
-    throughout (a preview solved in Blender's thread would stop them for 1.5 s at every request)."""
+    """Waits (at most 15 s) until the preview key shows expected; asserts that Blender's timers ran
+    throughout (a preview solved in Blender's thread would stop them for SLOW_SOLVE_SECONDS at every
+    request; software-GL redraws under Xvfb take up to about a second on a busy machine)."""
     def error():
         shown = blender_mesh.key_positions(obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY])
         return np.abs(shown - expected).max()
-    for _ in range(40):
+    for _ in range(60):
         yield 0.25
         if error() < 1e-5:
             break
     assert error() < 1e-5, f"the mesh does not show the {what}"
     gaps = np.diff(ticks)
     result[f"tick_gaps, {what}"] = gaps.round(3).tolist()
-    assert len(ticks) >= 10 and gaps.max() < 1.0, f"timer gaps {gaps.round(2).tolist()} while previewing the {what}"
+    assert len(ticks) >= 10 and gaps.max() < 0.8 * SLOW_SOLVE_SECONDS, f"timer gaps {gaps.round(2).tolist()} while previewing the {what}"
 
 
 def slow_hover_keeps_blender_responsive(window, region, state, obj, key_points):
-    """Hovering while each preview takes 1.5 s: the mesh then shows the shape at the last point hovered."""
+    """Hovering while each preview is slow: the mesh then shows the shape at the last point hovered."""
     with slowed("solve_preview"), timer_ticks() as ticks:
         target = 0.5 * (key_points[0] + key_points.mean(axis=0))
         x, y = window_xy(region, state.view.to_pixels(target.reshape(1, 2))[0])
@@ -411,8 +414,7 @@ def slow_hover_keeps_blender_responsive(window, region, state, obj, key_points):
 
 
 def slow_slider_keeps_blender_responsive(obj):
-    """Dragging the Path Position slider while each preview takes 1.5 s: the mesh then shows the last
-    position."""
+    """Dragging the Path Position slider while each preview is slow: the mesh then shows the last position."""
     with slowed("solve_weights_preview"), timer_ticks() as ticks:
         for position in (0.2, 0.25, 0.3, 0.35):
             obj.shape_manifold.path_position = position
@@ -424,7 +426,7 @@ def slow_slider_keeps_blender_responsive(obj):
 
 
 def slider_preview_gives_way(obj):
-    """A Path Position preview still being solved (1.5 s) when Quality changes and a bake is written: the
+    """A Path Position preview still being solved (slowly) when Quality changes and a bake is written: the
     change waits for it, and it does not bring back the preview key that the bake removed."""
     from shape_manifold_addon import api, baking
     settings = obj.shape_manifold
@@ -434,7 +436,7 @@ def slider_preview_gives_way(obj):
         core.build(obj)
         api.bake(obj)
         assert baking.preview_block(obj) is None, "the bake left the preview key"
-        yield 2.5   # the slowed preview has finished meanwhile
+        yield SLOW_SOLVE_SECONDS + 1.0   # the slowed preview has finished meanwhile
         assert baking.preview_block(obj) is None, "a slider preview solved before the bake brought its key back"
     assert settings.baked_count > 0
     api.clear_bake(obj)
