@@ -83,14 +83,16 @@ py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
 void bind_options(py::module_& module) {
   py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
       .def(py::init([](const LayoutOptions& layout, bool relax_layout, const LoopSurfaceOptions& surface,
-                       const ReconstructionOptions& reconstruction, int domain_tessellation) {
+                       const ReconstructionOptions& reconstruction, int domain_tessellation, bool hold_still_vertices) {
              if (domain_tessellation < 1) throw py::value_error("domain_tessellation must be >= 1");
-             return ShapeManifoldOptions{layout, relax_layout, surface, reconstruction, domain_tessellation};
+             return ShapeManifoldOptions{layout, relax_layout, surface, reconstruction, domain_tessellation,
+                                         hold_still_vertices};
            }),
            py::kw_only(), py::arg("layout") = LayoutOptions(),
            py::arg("relax_layout") = ShapeManifoldOptions().relax_layout, py::arg("surface") = LoopSurfaceOptions(),
            py::arg("reconstruction") = ReconstructionOptions(),
-           py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation)
+           py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation,
+           py::arg("hold_still_vertices") = ShapeManifoldOptions().hold_still_vertices)
       .def_readwrite("layout", &ShapeManifoldOptions::layout, "LayoutOptions: keyframe layout (LLE by default)")
       .def_readwrite("relax_layout", &ShapeManifoldOptions::relax_layout,
                      "where the domain over a computed layout folds, move its points towards relax_layout()'s drawing by "
@@ -100,7 +102,10 @@ void bind_options(py::module_& module) {
       .def_readwrite("reconstruction", &ShapeManifoldOptions::reconstruction,
                      "ReconstructionOptions of sample(); preview() always runs fast mode")
       .def_readwrite("domain_tessellation", &ShapeManifoldOptions::domain_tessellation,
-                     "tessellation rate of each control face, for point location and drawing");
+                     "tessellation rate of each control face, for point location and drawing")
+      .def_readwrite("hold_still_vertices", &ShapeManifoldOptions::hold_still_vertices,
+                     "hold the vertices that no keyframe moves (within 1e-3 of their mean edge length) exactly where "
+                     "the keyframes have them in every frame, the rest following smoothly (default True)");
 }
 
 void bind_manifold(py::module_& module) {

@@ -721,8 +721,12 @@ class ShapeManifoldOptions:
     """reconstruction of sample(); preview() always runs fast mode"""
     domain_tessellation: int
     """tessellation rate of each control face, for point location and drawing"""
+    hold_still_vertices: bool
+    """hold the vertices that no keyframe moves (within 1e-3 of their mean edge length) exactly where the
+    keyframes have them in every frame, the rest following smoothly (default True)"""
     def __init__(self, *, layout: LayoutOptions = ..., relax_layout: bool = ..., surface: LoopSurfaceOptions = ...,
-                 reconstruction: ReconstructionOptions = ..., domain_tessellation: int = ...) -> None: ...
+                 reconstruction: ReconstructionOptions = ..., domain_tessellation: int = ...,
+                 hold_still_vertices: bool = ...) -> None: ...
 
 class ShapeManifold:
     """Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space -> 2D domain

@@ -124,3 +124,36 @@ def test_reconstruction_mode_follows_the_choice_and_automatic_is_fast_mode():
         assert sm.reconstruction_mode(automatic) == sm.ReconstructionMode.Fast
     with pytest.raises(ValueError, match="must be 'auto', 'accurate' or 'fast', got 'best'"):
         sm.reconstruction_mode("best")
+
+
+def local_shape_keys(mesh):
+    """Shape keys that bend one end of a cloth each, as face keys move brows or mouth only: (keys (4, #V, 3),
+    flags of the vertices that no key moves, nor any of their neighbours)."""
+    rest = mesh.positions
+    x = rest[:, 0]
+    lift_left = np.where(x < x.min() + 0.25 * np.ptp(x), 0.3 * (x.min() + 0.25 * np.ptp(x) - x) + 0.05, 0.0)
+    lift_right = np.where(x > x.max() - 0.25 * np.ptp(x), 0.2 * (x - x.max() + 0.25 * np.ptp(x)) + 0.05, 0.0)
+    left, right = rest.copy(), rest.copy()
+    left[:, 2] += lift_left
+    right[:, 2] += lift_right
+    keys = np.stack([rest, left, right, left + right - rest])
+    still = (lift_left == 0) & (lift_right == 0)
+    edges = mesh.topology().edges
+    moving_edge = ~(still[edges[:, 0]] & still[edges[:, 1]])
+    untouched = still.copy()
+    untouched[edges[moving_edge].ravel()] = False
+    return keys, untouched
+
+
+def test_what_no_shape_key_moves_stays_in_every_frame_unless_the_options_say_not():
+    mesh = pm.cloth(8, 16)
+    keys, untouched = local_shape_keys(mesh)
+    assert untouched.sum() > 10
+    sequence = sm.KeyframeSequence(4, [0, 1, 2, 3], False)
+    weights = sequence.weights_along(sequence.parameters_per_segment(6))
+    assert sm.ShapeManifoldOptions().hold_still_vertices
+    held, _ = sm.ShapeManifold(mesh.topology(), keys).sample_weights(weights)
+    free, _ = sm.ShapeManifold(mesh.topology(), keys, sm.ShapeManifoldOptions(hold_still_vertices=False)).sample_weights(weights)
+    diagonal = sm.bounding_box_diagonal(keys[0])
+    assert np.abs(held[:, untouched] - keys[0][untouched]).max() <= 1e-9 * diagonal
+    assert np.abs(free - held).max() <= 0.1 * diagonal, "holding moved the frames far"

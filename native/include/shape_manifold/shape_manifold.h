@@ -19,6 +19,7 @@
 namespace shape_manifold {
 namespace detail {
 class FeatureBlend;
+class StillRegions;
 }
 
 /// Settings of a shape manifold.
@@ -37,6 +38,11 @@ struct ShapeManifoldOptions {
   ReconstructionOptions reconstruction;
   /// Tessellation rate of each control face for locating points in the domain and for drawing it.
   int domain_tessellation = 16;
+  /// Hold the vertices that no keyframe moves (within 1e-3 of their mean edge length of keyframe 0's
+  /// position in every keyframe: what no shape key touches) exactly where the keyframes have them in
+  /// every frame, the rest of their piece following smoothly; false leaves them to the reconstruction,
+  /// which sways them a little where the moving parts' blends are not realisable.
+  bool hold_still_vertices = true;
 };
 
 /// Keyframes -> manifold -> frames. Everything after construction is linear in the keyframes: a
@@ -132,9 +138,14 @@ class ShapeManifold {
   std::vector<double> path_parameters(const InterpolatingSpline& path, int count, PathSpacing spacing) const;
 
  private:
+  // place_on_keyframes() of a frame of these weights, then its still vertices held on vertex_blend.
+  void place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
+             const Eigen::Ref<const Points>& vertex_blend) const;
+
   RowMatrix keyframes_;
   RowMatrix features_;
   std::unique_ptr<const detail::FeatureBlend> blend_;  // sum_j c_j F_j with lengths every triangle can take
+  std::unique_ptr<const detail::StillRegions> still_;  // what no keyframe moves, or null (hold_still_vertices off)
   Points2 keyframe_points_;
   Eigen::MatrixXd shape_metric_;
   ShapeManifoldOptions options_;

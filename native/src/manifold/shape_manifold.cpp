@@ -1,6 +1,7 @@
 #include "shape_manifold/shape_manifold.h"
 
 #include "manifold/feature_blend.h"
+#include "manifold/still_regions.h"
 
 #include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
@@ -122,6 +123,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
   blend_ = std::make_unique<detail::FeatureBlend>(topology, features_);
+  if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(topology, keyframes_);
   if (keyframe_points.rows() != 0 && keyframe_points.rows() != n) {
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
                                 "), got " + std::to_string(keyframe_points.rows()));
@@ -177,8 +179,9 @@ ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) { retu
 
 ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
   check_weights(weights, keyframe_count(), "weights");
-  ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference_for(weights), true);
-  place_on_keyframes(reconstructor_.topology(), result.positions, keyframes_, weights, options_.reconstruction.placement_weights);
+  const Points reference = reference_for(weights);
+  ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference, true);
+  place(result.positions, weights, reference);
   return result;
 }
 
@@ -199,11 +202,18 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
   const RowMatrix features = blend_->blend_rows(weights);
   const RowMatrix references = weights * keyframes_;
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
+  const int V = reconstructor_.topology().vertex_count();
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {
-    Eigen::Map<Points> frame(result.positions.row(f).data(), reconstructor_.topology().vertex_count(), 3);
-    place_on_keyframes(reconstructor_.topology(), frame, keyframes_, weights.row(f).transpose(), options_.reconstruction.placement_weights);
+    Eigen::Map<Points> frame(result.positions.row(f).data(), V, 3);
+    place(frame, weights.row(f).transpose(), Eigen::Map<const Points>(references.row(f).data(), V, 3));
   }
   return result;
+}
+
+void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
+                          const Eigen::Ref<const Points>& vertex_blend) const {
+  place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
+  if (still_) still_->hold(positions, vertex_blend);
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,

@@ -1,0 +1,169 @@
+#include "manifold/still_regions.h"
+
+#include "shape_manifold/keyframe_sequence.h"
+#include "shape_manifold/rigid_alignment.h"
+#include "shape_manifold/shape_manifold.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// Keyframes that move two separate parts of a mesh, as face shape keys move brows or mouth only: the
+// rest pose, each part bent on its own, and both together. One part lies near the first corner of piece
+// 0's bounding box, the other near the opposite corner; what lies between stays, and so do other pieces.
+struct LocalKeys {
+  MeshTopology topology;
+  RowMatrix keyframes;
+  std::vector<char> untouched;  // on a face, and every keyframe has it and its neighbours at the rest pose
+};
+
+Points bent_near(const Points& rest, const Eigen::RowVector3d& centre, double radius, double amount) {
+  Points moved = rest;
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    const double r = (rest.row(v) - centre).norm() / radius;
+    if (r >= 1.0) continue;
+    const double falloff = 1.0 - 0.5 * r * r;  // at least 1/2 inside: every moved vertex moves clearly
+    moved(v, 0) += amount * falloff * rest(v, 1);
+    moved(v, 2) += amount * falloff * (0.5 + rest(v, 0) - centre.x());
+  }
+  return moved;
+}
+
+// The vertex of piece 0 nearest to `corner`.
+Eigen::RowVector3d nearest_in_piece(const MeshTopology& topology, const Points& rest, const Eigen::RowVector3d& corner) {
+  int best = -1;
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    if (topology.vertex_piece()[v] == 0 && (best < 0 || (rest.row(v) - corner).norm() < (rest.row(best) - corner).norm())) best = v;
+  }
+  return rest.row(best);
+}
+
+LocalKeys local_keys(const TestMesh& mesh) {
+  const Points& rest = mesh.positions;
+  const MeshTopology topology = mesh.topology();
+  Eigen::RowVector3d low = Eigen::RowVector3d::Constant(1e300), high = -low;
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    if (topology.vertex_piece()[v] == 0) low = low.cwiseMin(rest.row(v)), high = high.cwiseMax(rest.row(v));
+  }
+  const double radius = 0.25 * (high - low).norm(), amount = 0.3 * mean_edge_length(topology, rest);
+  const Points first = bent_near(rest, nearest_in_piece(topology, rest, low), radius, amount);
+  const Points second = bent_near(rest, nearest_in_piece(topology, rest, high), radius, -amount);
+  LocalKeys keys{topology, stack_poses({rest, first, second, first + second - rest}), {}};
+  const int V = keys.topology.vertex_count();
+  std::vector<char> still(V);
+  for (int v = 0; v < V; ++v) {
+    still[v] = keys.topology.vertex_piece()[v] >= 0 && first.row(v) == rest.row(v) && second.row(v) == rest.row(v);
+  }
+  keys.untouched = still;
+  for (int e = 0; e < keys.topology.edge_count(); ++e) {
+    const int a = keys.topology.edges()(e, 0), b = keys.topology.edges()(e, 1);
+    if (!still[a] || !still[b]) keys.untouched[a] = keys.untouched[b] = 0;
+  }
+  return keys;
+}
+
+int count(const std::vector<char>& flags) { return static_cast<int>(std::count(flags.begin(), flags.end(), 1)); }
+
+// Weights of the keys in order 0, 1, 2, 3 at `steps` parameters per segment (negative weights included).
+RowMatrix keys_in_order(int steps) {
+  const KeyframeSequence sequence(4, {0, 1, 2, 3}, false);
+  return sequence.weights(sequence.parameters_per_segment(steps));
+}
+
+double worst_untouched_distance(const LocalKeys& keys, const RowMatrix& frames) {
+  const Points rest = unstack_pose(keys.keyframes, 0);
+  double worst = 0.0;
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    const Points frame = unstack_pose(frames, f);
+    for (int v = 0; v < keys.topology.vertex_count(); ++v) {
+      if (keys.untouched[v]) worst = std::max(worst, (frame.row(v) - rest.row(v)).norm());
+    }
+  }
+  return worst / bounding_box_diagonal(rest);
+}
+
+ShapeManifoldOptions holding(bool hold) {
+  ShapeManifoldOptions options;
+  options.hold_still_vertices = hold;
+  return options;
+}
+
+class StillRegionsTest : public ::testing::TestWithParam<MeshFamily> {};
+
+TEST_P(StillRegionsTest, HeldVerticesAreTheUntouchedOnes) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const detail::StillRegions still(keys.topology, keys.keyframes);
+  ASSERT_GT(count(keys.untouched), 0) << "the family has no vertex far from both bent parts";
+  for (int v = 0; v < keys.topology.vertex_count(); ++v) {
+    EXPECT_EQ(still.held()[v], keys.untouched[v] ? 1.0 : 0.0) << "vertex " << v;
+  }
+  EXPECT_EQ(still.held_count(), count(keys.untouched));
+}
+
+TEST_P(StillRegionsTest, UntouchedVerticesStayInEveryFrame) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  ShapeManifold manifold(keys.topology, keys.keyframes, holding(true));
+  const RowMatrix weights = keys_in_order(6);
+  EXPECT_LE(worst_untouched_distance(keys, manifold.sample_weights(weights).positions), 1e-9);
+  RowMatrix previews(weights.rows(), keys.keyframes.cols());
+  for (Eigen::Index f = 0; f < weights.rows(); ++f) {
+    const Points frame = manifold.preview_weights(weights.row(f).transpose()).positions;
+    previews.row(f) = Eigen::Map<const Eigen::RowVectorXd>(frame.data(), frame.size());
+  }
+  EXPECT_LE(worst_untouched_distance(keys, previews), 1e-9);
+}
+
+TEST_P(StillRegionsTest, KeyframesAreStillReproduced) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const ShapeManifold manifold(keys.topology, keys.keyframes, holding(true));
+  const SequenceResult frames = manifold.sample_weights(RowMatrix::Identity(4, 4));
+  for (int j = 0; j < 4; ++j) {
+    const Points key = unstack_pose(keys.keyframes, j);
+    EXPECT_LE(max_vertex_distance(unstack_pose(frames.positions, j), key) / bounding_box_diagonal(key), 1e-9) << "key " << j;
+  }
+}
+
+TEST_P(StillRegionsTest, HoldingMovesFramesByLittleAndEvenly) {
+  // Held or not, a frame differs by what the reconstruction would sway the untouched part: a small
+  // share of how far the keys move; and no frame-to-frame step grows by much (no frame jumps).
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const RowMatrix weights = keys_in_order(16);
+  const RowMatrix held = ShapeManifold(keys.topology, keys.keyframes, holding(true)).sample_weights(weights).positions;
+  const RowMatrix free = ShapeManifold(keys.topology, keys.keyframes, holding(false)).sample_weights(weights).positions;
+  const Points rest = unstack_pose(keys.keyframes, 0);
+  double reach = 0.0;
+  for (int j = 1; j < 4; ++j) reach = std::max(reach, max_vertex_distance(unstack_pose(keys.keyframes, j), rest));
+  double held_step = 0.0, free_step = 0.0;
+  for (Eigen::Index f = 0; f < weights.rows(); ++f) {
+    EXPECT_LE(max_vertex_distance(unstack_pose(held, f), unstack_pose(free, f)), 0.5 * reach) << "frame " << f;
+    if (f == 0) continue;
+    held_step = std::max(held_step, max_vertex_distance(unstack_pose(held, f), unstack_pose(held, f - 1)));
+    free_step = std::max(free_step, max_vertex_distance(unstack_pose(free, f), unstack_pose(free, f - 1)));
+  }
+  EXPECT_LE(held_step, 1.25 * free_step);
+}
+
+TEST_P(StillRegionsTest, WithoutUntouchedVerticesNothingChanges) {
+  const TestMesh& mesh = GetParam().mesh;
+  std::mt19937 random(11);
+  const double step = 0.1 * mean_edge_length(mesh.topology(), mesh.positions);
+  const RowMatrix keyframes = stack_poses({mesh.positions, jittered(mesh.positions, step, random),
+                                           jittered(mesh.positions, step, random), jittered(mesh.positions, step, random)});
+  const MeshTopology topology = mesh.topology();
+  EXPECT_EQ(detail::StillRegions(topology, keyframes).held_count(), 0);
+  const RowMatrix weights = keys_in_order(3);
+  EXPECT_EQ(ShapeManifold(topology, keyframes, holding(true)).sample_weights(weights).positions,
+            ShapeManifold(topology, keyframes, holding(false)).sample_weights(weights).positions);
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, StillRegionsTest, ::testing::ValuesIn(mesh_families()),
+                         param_name<MeshFamily>);
+
+}  // namespace
+}  // namespace shape_manifold::test
