@@ -35,5 +35,6 @@ def test_held_untouched_vertices_do_not_sway():
     held = local_keys.sway(topology, keys, untouched, hold=True, frames_per_step=4)
     free = local_keys.sway(topology, keys, untouched, hold=False, frames_per_step=4)
     assert held["untouched_sway"] <= 1e-12
-    assert free["untouched_sway"] >= held["untouched_sway"]
-    assert held["seconds_per_frame"] > 0.0 and 0.0 <= held["from_vertex_blend"] < 0.5
+    assert free["untouched_sway"] >= 1e-3, "unheld, the band sways on these keys"
+    assert held["seconds_per_frame"] > 0.0
+    assert 0.0 < held["from_vertex_blend"] < 0.5 and 0.0 < free["from_vertex_blend"] < 0.5

@@ -113,10 +113,49 @@ TEST_P(StillRegionsTest, UntouchedVerticesStayInEveryFrame) {
   EXPECT_LE(worst_untouched_distance(keys, manifold.sample_weights(weights).positions), 1e-9);
   RowMatrix previews(weights.rows(), keys.keyframes.cols());
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {
-    const Points frame = manifold.preview_weights(weights.row(f).transpose()).positions;
+    // Weights that sum to 1 only within the tolerance the manifold accepts hold them as well.
+    const Points frame = manifold.preview_weights((1.0 + 5e-7) * weights.row(f).transpose()).positions;
     previews.row(f) = Eigen::Map<const Eigen::RowVectorXd>(frame.data(), frame.size());
   }
   EXPECT_LE(worst_untouched_distance(keys, previews), 1e-9);
+}
+
+TEST_P(StillRegionsTest, UnheldTheUntouchedVerticesSway) {
+  // What the option is for: the reconstruction alone moves them.
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const ShapeManifold manifold(keys.topology, keys.keyframes, holding(false));
+  EXPECT_GE(worst_untouched_distance(keys, manifold.sample_weights(keys_in_order(6)).positions), 1e-6);
+}
+
+// Largest relative error against the blend's target lengths over the edges from a held vertex to a
+// free one, over the frames.
+double worst_border_length_error(const LocalKeys& keys, const ShapeManifold& manifold, const RowMatrix& weights,
+                                 const RowMatrix& frames) {
+  const detail::StillRegions still(keys.topology, keys.keyframes);
+  const Eigen::Index E = keys.topology.edge_count();
+  double worst = 0.0;
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    const Eigen::VectorXd target = manifold.features_for(weights.row(f).transpose()).tail(E);
+    const Points frame = unstack_pose(frames, f);
+    for (Eigen::Index e = 0; e < E; ++e) {
+      const int a = keys.topology.edges()(e, 0), b = keys.topology.edges()(e, 1);
+      if (still.held()[a] == still.held()[b]) continue;
+      worst = std::max(worst, std::abs((frame.row(b) - frame.row(a)).norm() - target[e]) / target[e]);
+    }
+  }
+  return worst;
+}
+
+TEST_P(StillRegionsTest, NoSeamWhereHeldAndFreeVerticesMeet) {
+  // The offset that puts the held vertices on the blend is spread over the free ones: the edges between
+  // the two keep their lengths about as well as without holding. (Moving the held vertices alone, or
+  // spreading the offset the wrong way, makes them up to 1.7 and 2.4 times worse on these families.)
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const RowMatrix weights = keys_in_order(6);
+  const ShapeManifold held(keys.topology, keys.keyframes, holding(true)), free(keys.topology, keys.keyframes, holding(false));
+  const double with = worst_border_length_error(keys, held, weights, held.sample_weights(weights).positions);
+  const double without = worst_border_length_error(keys, free, weights, free.sample_weights(weights).positions);
+  EXPECT_LE(with, 1.4 * without + 1e-9);
 }
 
 TEST_P(StillRegionsTest, KeyframesAreStillReproduced) {

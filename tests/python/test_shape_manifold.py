@@ -156,4 +156,5 @@ def test_what_no_shape_key_moves_stays_in_every_frame_unless_the_options_say_not
     free, _ = sm.ShapeManifold(mesh.topology(), keys, sm.ShapeManifoldOptions(hold_still_vertices=False)).sample_weights(weights)
     diagonal = sm.bounding_box_diagonal(keys[0])
     assert np.abs(held[:, untouched] - keys[0][untouched]).max() <= 1e-9 * diagonal
+    assert np.abs(free[:, untouched] - keys[0][untouched]).max() >= 1e-4 * diagonal, "unheld, they should sway here"
     assert np.abs(free - held).max() <= 0.1 * diagonal, "holding moved the frames far"

@@ -213,7 +213,7 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
 void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
                           const Eigen::Ref<const Points>& vertex_blend) const {
   place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
-  if (still_) still_->hold(positions, vertex_blend);
+  if (still_) still_->hold(positions, vertex_blend / weights.sum(), options_.reconstruction.placement_weights);
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,

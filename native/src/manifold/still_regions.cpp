@@ -11,8 +11,9 @@ namespace {
 // Pull of every free vertex towards no correction, against the Laplacian's unit edge weights: keeps
 // the matrix definite on pieces without held vertices, where the correction is then 0.
 constexpr double kRestPull = 1e-9;
-// Weight of every vertex in the rigid fit beside the held ones (weight 1): decides the turn about an
-// axis that the held vertices alone leave open (two of them, or all on a line).
+// Weight of all other vertices together in the rigid fit, against the held ones' (1 each, times the
+// placement weights): decides the turn about an axis that the held vertices alone leave open (two of
+// them, or all on a line), and nothing else.
 constexpr double kFitBackground = 1e-3;
 
 }  // namespace
@@ -104,9 +105,12 @@ void StillRegions::factor_correction(const MeshTopology& topology) {
   if (correction_.info() != Eigen::Success) throw std::runtime_error("still regions: the correction's matrix cannot be factored");
 }
 
-void StillRegions::hold(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend) const {
+void StillRegions::hold(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend,
+                        const Eigen::Ref<const Eigen::VectorXd>& placement_weights) const {
   if (held_count_ == 0) return;
-  const Eigen::VectorXd fit_weights = (held_.array() + kFitBackground).matrix();
+  const double background = kFitBackground * held_count_ / static_cast<double>(held_.size());
+  Eigen::VectorXd fit_weights = (held_.array() + background).matrix();
+  if (placement_weights.size()) fit_weights = fit_weights.cwiseProduct(placement_weights);
   for (const std::vector<int>& rows : held_pieces_) {
     const RigidMotion motion = fit_rigid_motion(positions, vertex_blend, fit_weights, rows);
     for (int v : rows) positions.row(v) = (motion.rotation * positions.row(v).transpose() + motion.translation).transpose();

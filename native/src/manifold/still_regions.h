@@ -35,9 +35,11 @@ class StillRegions {
   const Eigen::VectorXd& held() const { return held_; }
 
   // Moves positions (#V x 3, a placed frame) so that held vertices take their positions in
-  // vertex_blend (the same frame's sum_j c_j X_j) and the rest follows smoothly. At a keyframe, where
+  // vertex_blend (the same frame's sum_j c_j X_j / sum_j c_j) and the rest follows smoothly; the rigid
+  // fit weighs each vertex by placement_weights too (#V, or empty for all 1). At a keyframe, where
   // positions and vertex_blend agree, nothing moves.
-  void hold(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend) const;
+  void hold(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend,
+            const Eigen::Ref<const Eigen::VectorXd>& placement_weights) const;
 
  private:
   Eigen::VectorXd held_;
