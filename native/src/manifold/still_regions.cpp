@@ -16,8 +16,6 @@ constexpr double kRestPull = 1e-9;
 // them, or all on a line), and nothing else.
 constexpr double kFitBackground = 1e-3;
 
-}  // namespace
-
 // Vertices on a face that no keyframe puts further than StillRegions::kStill of their mean edge length
 // (in keyframe 0) from their place in keyframe 0.
 std::vector<char> still_vertices(const MeshTopology& topology, const RowMatrix& keyframes) {
@@ -41,6 +39,8 @@ std::vector<char> still_vertices(const MeshTopology& topology, const RowMatrix& 
   }
   return still;
 }
+
+}  // namespace
 
 StillRegions::StillRegions(const MeshTopology& topology, const RowMatrix& keyframes) {
   const int V = topology.vertex_count();
