@@ -68,6 +68,29 @@ PoseSet refine_midpoints(const PoseSet& set) {
   return refined;
 }
 
+PoseSet add_cards(const PoseSet& set, int count) {
+  const int V = set.vertex_count();
+  const Eigen::Map<const Points> first(set.poses.row(0).data(), V, 3);
+  const double side = (first.colwise().maxCoeff() - first.colwise().minCoeff()).norm() / 200.0;
+  const Eigen::Matrix<double, 4, 3> square = side * (Eigen::Matrix<double, 4, 3>() << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0).finished();
+  PoseSet carded = set;
+  carded.name = set.name + "-cards";
+  carded.poses.resize(set.poses.rows(), 3 * (static_cast<Eigen::Index>(V) + 4 * count));
+  carded.poses.leftCols(3 * static_cast<Eigen::Index>(V)) = set.poses;
+  for (int card = 0; card < count; ++card) {
+    const int carrier = static_cast<int>(static_cast<long>(card) * V / count);
+    const int base = V + 4 * card;
+    for (int corner = 0; corner < 4; ++corner) carded.corner_vertices.push_back(base + corner);
+    carded.polygon_sizes.push_back(4);
+    for (Eigen::Index pose = 0; pose < set.poses.rows(); ++pose) {
+      for (int corner = 0; corner < 4; ++corner) {
+        carded.poses.row(pose).segment<3>(3 * (base + corner)) = set.poses.row(pose).segment<3>(3 * carrier) + square.row(corner);
+      }
+    }
+  }
+  return carded;
+}
+
 std::string flag_value(int argc, char** argv, int& i) {
   if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
   return argv[++i];

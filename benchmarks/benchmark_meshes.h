@@ -26,6 +26,11 @@ PoseSet read_pose_set(const std::string& name, const std::string& folder);
 // Requires a triangle mesh (polygon sizes all 3).
 PoseSet refine_midpoints(const PoseSet& set);
 
+// Adds `count` separate small quads (a character's hair cards or eyelashes: many pieces of a few
+// vertices), each a square of 1/200 of the first pose's bounding-box diagonal carried, unturned, by one
+// vertex of the set (spread evenly over the vertex order) in every pose.
+PoseSet add_cards(const PoseSet& set, int count);
+
 // The command-line argument after flag argv[i], advancing i to it. Throws std::invalid_argument naming
 // the flag when there is none.
 std::string flag_value(int argc, char** argv, int& i);

@@ -1,7 +1,9 @@
 // Speed of the shape manifold (paper sections 3-4) on a real pose set, printed as a table:
 //
-//   manifold_benchmark FOLDER [--frames N] [--queries N]
+//   manifold_benchmark FOLDER [--frames N] [--queries N] [--cards N]
 //
+// --cards N adds N separate small quads that follow the set's vertices (hair cards, eyelashes): many
+// pieces of a few vertices each, which a rig carries beside its main mesh.
 // build: features, layout, Delaunay control mesh, Loop surface and domain from the set's poses;
 // weights: one domain point to keyframe weights (what the live preview does per cursor move);
 // sequence: N frames along a closed path through every keyframe, sampled end to end on all cores.
@@ -37,19 +39,23 @@ double median(std::vector<double> values) {
 int main(int argc, char** argv) try {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines appear as measured, also when piped to a file
   std::string folder;
-  int frames = 120, queries = 20000;
+  int frames = 120, queries = 20000, cards = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if ((flag == "--frames" || flag == "--queries") && i + 1 < argc) {
-      (flag == "--frames" ? frames : queries) = std::max(1, std::atoi(argv[++i]));
+    if (flag == "--frames" || flag == "--queries") {
+      (flag == "--frames" ? frames : queries) = std::max<int>(1, benchmarks::flag_number(argc, argv, i));
+    } else if (flag == "--cards") {
+      cards = std::max<int>(0, benchmarks::flag_number(argc, argv, i));
     } else {
       folder = flag;
     }
   }
-  if (folder.empty()) throw std::invalid_argument("usage: manifold_benchmark FOLDER [--frames N] [--queries N]");
-  const benchmarks::PoseSet set = benchmarks::read_pose_set(folder, folder);
+  if (folder.empty()) throw std::invalid_argument("usage: manifold_benchmark FOLDER [--frames N] [--queries N] [--cards N]");
+  benchmarks::PoseSet set = benchmarks::read_pose_set(folder, folder);
+  if (cards > 0) set = benchmarks::add_cards(set, cards);
   const MeshTopology topology = MeshTopology::from_polygons(set.vertex_count(), set.corner_vertices, set.polygon_sizes);
-  std::printf("%s: %d keyframes, %d vertices\n", folder.c_str(), static_cast<int>(set.poses.rows()), set.vertex_count());
+  std::printf("%s: %d keyframes, %d vertices, %d pieces\n", folder.c_str(), static_cast<int>(set.poses.rows()),
+              set.vertex_count(), topology.report().piece_count);
 
   std::vector<double> builds;
   for (int k = 0; k < 5; ++k) {

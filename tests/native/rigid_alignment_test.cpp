@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 #include <stdexcept>
@@ -62,6 +63,29 @@ TEST(RigidAlignment, WeightedFitOverListedRowsIgnoresEveryOtherRow) {
   }
   expect_same_motion(fit_rigid_motion(source, target, weights, rows), motion);
   expect_same_motion(fit_rigid_motion(source, target, weights), motion);  // outliers weigh 0
+}
+
+// A fit over listed rows reads only them: values outside them, however bad, change nothing, and a bad
+// value inside them is refused, naming its row.
+TEST(RigidAlignment, FitOverRowsReadsOnlyThem) {
+  std::mt19937 random(11);
+  const Points source = random_points(12, random);
+  const RigidMotion motion = random_motion(random, 2.0);
+  const Points target = moved(source, motion);
+  const std::vector<int> rows = {1, 2, 4, 5, 7, 8, 10};
+  Points bad_source = source;
+  Points bad_target = target;
+  Eigen::VectorXd weights = Eigen::VectorXd::Ones(source.rows());
+  bad_source(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  bad_target(3, 2) = 1e80;
+  weights[6] = -1.0;
+  expect_same_motion(fit_rigid_motion(bad_source, bad_target, weights, rows), motion);
+  bad_source(4, 1) = std::numeric_limits<double>::infinity();
+  expect_invalid([&] { fit_rigid_motion(bad_source, target, weights, rows); }, {"fit_rigid_motion: source row 4", "NaN or infinite"});
+  bad_target(8, 0) = -1e80;
+  expect_invalid([&] { fit_rigid_motion(source, bad_target, weights, rows); }, {"fit_rigid_motion: target row 8", "too large"});
+  weights[7] = -1.0;
+  expect_invalid([&] { fit_rigid_motion(source, target, weights, rows); }, {"weights must be finite and non-negative"});
 }
 
 TEST(RigidAlignment, ZeroTotalWeightGivesTheIdentity) {

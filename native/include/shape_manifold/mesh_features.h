@@ -77,4 +77,8 @@ inline constexpr double kLargestCoordinate = 1e30;
 /// or one whose magnitude exceeds kLargestCoordinate.
 void require_computable(const Eigen::Ref<const RowMatrix>& values, const char* what);
 
+/// require_computable() for one row of `values` (the message names it): for callers that read only some
+/// rows, so that checking stays proportional to what they read. @pre 0 <= row < values.rows().
+void require_computable_row(const Eigen::Ref<const RowMatrix>& values, Eigen::Index row, const char* what);
+
 }  // namespace shape_manifold

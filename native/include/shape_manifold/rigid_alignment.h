@@ -23,9 +23,9 @@ struct RigidMotion {
 /// weight returns the identity.
 /// @param source, target #V x 3 positions; @param weights #V non-negative weights, or empty for all 1;
 /// @param rows the row indices that take part (all rows when empty).
-/// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size, a negative
-///         or non-finite weight, a NaN, infinite or too large coordinate (see require_computable()), or
-///         a row index out of range.
+/// @throws std::invalid_argument on mismatched row counts, a weight vector of the wrong size, a row index
+///         out of range, or, in a row that takes part, a negative or non-finite weight or a NaN, infinite
+///         or too large coordinate (see require_computable()). Rows that do not take part are not read.
 RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
                              const Eigen::Ref<const Eigen::VectorXd>& weights,
                              const std::vector<int>& rows = {});

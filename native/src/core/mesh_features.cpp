@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -69,29 +70,43 @@ void check_positions(const MeshTopology& topology, const Eigen::Ref<const Points
 
 }  // namespace
 
+namespace {
+
+[[noreturn]] void throw_not_finite(const char* what, Eigen::Index row) {
+  throw std::invalid_argument(std::string(what) + " row " + std::to_string(row) + " holds a NaN or infinite value");
+}
+
+// Throws if row `row` of `values` (finite) holds a magnitude above kLargestCoordinate.
+void require_not_too_large(const Eigen::Ref<const RowMatrix>& values, Eigen::Index row, const char* what) {
+  Eigen::Index column = 0;
+  const double largest = values.row(row).size() == 0 ? 0.0 : values.row(row).cwiseAbs().maxCoeff(&column);
+  if (largest > kLargestCoordinate) {
+    std::ostringstream message;
+    message << what << " row " << row << " holds " << values(row, column)
+            << ", too large to compute with (magnitude above " << kLargestCoordinate << ")";
+    throw std::invalid_argument(message.str());
+  }
+}
+
+}  // namespace
+
 void require_finite(const Eigen::Ref<const RowMatrix>& values, const char* what) {
   if (!values.allFinite()) {
     for (Eigen::Index i = 0; i < values.rows(); ++i) {
-      if (!values.row(i).allFinite()) {
-        throw std::invalid_argument(std::string(what) + " row " + std::to_string(i) +
-                                    " holds a NaN or infinite value");
-      }
+      if (!values.row(i).allFinite()) throw_not_finite(what, i);
     }
   }
 }
 
 void require_computable(const Eigen::Ref<const RowMatrix>& values, const char* what) {
   require_finite(values, what);
-  for (Eigen::Index i = 0; i < values.rows(); ++i) {
-    Eigen::Index column = 0;
-    const double largest = values.row(i).size() == 0 ? 0.0 : values.row(i).cwiseAbs().maxCoeff(&column);
-    if (largest > kLargestCoordinate) {
-      std::ostringstream message;
-      message << what << " row " << i << " holds " << values(i, column)
-              << ", too large to compute with (magnitude above " << kLargestCoordinate << ")";
-      throw std::invalid_argument(message.str());
-    }
-  }
+  for (Eigen::Index i = 0; i < values.rows(); ++i) require_not_too_large(values, i, what);
+}
+
+void require_computable_row(const Eigen::Ref<const RowMatrix>& values, Eigen::Index row, const char* what) {
+  assert(row >= 0 && row < values.rows());
+  if (!values.row(row).allFinite()) throw_not_finite(what, row);
+  require_not_too_large(values, row, what);
 }
 
 double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge) {

@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -65,14 +66,18 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
   for (int v : rows) {
     if (v < 0 || v >= source.rows()) throw std::invalid_argument("fit_rigid_motion: row index " + std::to_string(v) + " out of range");
   }
-  require_computable(source, "fit_rigid_motion: source");
-  require_computable(target, "fit_rigid_motion: target");
-  if (!weights.allFinite() || (weights.array() < 0.0).any()) {
-    throw std::invalid_argument("fit_rigid_motion: weights must be finite and non-negative");
-  }
   const Eigen::Index count = rows.empty() ? source.rows() : static_cast<Eigen::Index>(rows.size());
   auto index = [&](Eigen::Index i) { return rows.empty() ? i : static_cast<Eigen::Index>(rows[i]); };
   auto weight = [&](Eigen::Index v) { return weights.size() == 0 ? 1.0 : weights[v]; };
+  // Only the rows that take part are checked, so that fitting each piece of a mesh stays linear in its size.
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const Eigen::Index v = index(i);
+    require_computable_row(source, v, "fit_rigid_motion: source");
+    require_computable_row(target, v, "fit_rigid_motion: target");
+    if (!std::isfinite(weight(v)) || weight(v) < 0.0) {
+      throw std::invalid_argument("fit_rigid_motion: weights must be finite and non-negative");
+    }
+  }
   double total = 0.0;
   Eigen::Vector3d source_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_mean = Eigen::Vector3d::Zero();
