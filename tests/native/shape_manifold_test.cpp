@@ -5,10 +5,12 @@
 #include "expect_invalid.h"
 #include "test_support.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -273,6 +275,97 @@ TEST(ShapeManifold, RejectsTooFewKeyframesIdenticalShapesAndBadPoints) {
   const ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
   EXPECT_THROW(manifold.weights_at(Eigen::Vector2d(std::nan(""), 0.0)), std::invalid_argument);
   EXPECT_THROW(manifold.features_for(Eigen::VectorXd::Ones(4)), std::invalid_argument);
+}
+
+// A bar twisted by several angles with a ball beside it (a rig's eyeball): keyframe j holds the bar's
+// twist j and the ball as `ball_turns[j]` turns it about its centre (degrees, about a tilted axis).
+struct BarAndBall {
+  TestMesh mesh;
+  int ball_first_vertex = 0;
+  RowMatrix keyframes;
+};
+
+BarAndBall bar_and_ball(const std::vector<double>& twists, const std::vector<double>& ball_turns) {
+  const Bar bar = box_bar(20, 1.0, 0.1);
+  TestMesh ball = icosphere(1);
+  ball.positions = 0.2 * ball.positions;
+  ball.positions.col(1).array() += 0.6;
+  BarAndBall set{combined(bar.mesh, ball), bar.mesh.vertex_count(), {}};
+  const Eigen::Vector3d centre = ball.positions.colwise().mean().transpose();
+  std::vector<Points> poses;
+  for (std::size_t j = 0; j < twists.size(); ++j) {
+    Points pose = set.mesh.positions;
+    pose.topRows(set.ball_first_vertex) = twisted(bar, twists[j] * M_PI / 180.0);
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(ball_turns[j] * M_PI / 180.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    for (int v = set.ball_first_vertex; v < set.mesh.vertex_count(); ++v) {
+      pose.row(v) = (turn * (pose.row(v).transpose() - centre) + centre).transpose();
+    }
+    poses.push_back(pose);
+  }
+  set.keyframes = stack_poses(poses);
+  return set;
+}
+
+TEST(LayoutFeatures, AMeshOfOnePieceGetsItsLengthsAndAnglesOnly) {
+  for (const MeshFamily& family : mesh_families()) {
+    const MeshTopology topology = family.mesh.topology();
+    if (topology.report().piece_count != 1) continue;
+    std::mt19937 random(3);
+    const RowMatrix keyframes = stack_poses({family.mesh.positions, jittered(family.mesh.positions, 0.05, random),
+                                             jittered(family.mesh.positions, 0.05, random)});
+    const RowMatrix features = pose_features(topology, keyframes);
+    EXPECT_EQ(layout_features(topology, keyframes, features), layout_features(features)) << family.name;
+  }
+}
+
+// The placement columns measure how far the ball turns and moves against the bar, by two routes: the
+// turn and shift that made the keyframes, and the columns.
+TEST(LayoutFeatures, PiecesAreToldApartByHowTheySitAgainstTheLargest) {
+  const BarAndBall set = bar_and_ball({0, 0, 0, 0}, {0, 0, 25, 0});
+  RowMatrix keyframes = set.keyframes;
+  std::mt19937 random(5);
+  const RigidMotion whole = random_motion(random, 2.0);
+  keyframes.row(1) = stack_poses({moved(unstack_pose(keyframes, 1), whole)});  // all of it moved: no change
+  Points shifted = unstack_pose(keyframes, 3);
+  const Eigen::RowVector3d shift(0.05, -0.02, 0.01);
+  shifted.bottomRows(set.mesh.vertex_count() - set.ball_first_vertex).rowwise() += shift;
+  keyframes.row(3) = stack_poses({moved(shifted, whole)});
+  const MeshTopology topology = set.mesh.topology();
+  const RowMatrix features = pose_features(topology, keyframes);
+  const RowMatrix combined = layout_features(topology, keyframes, features);
+  ASSERT_EQ(combined.cols(), features.cols() + 6);
+  const Eigen::Index E = topology.edge_count();
+  int ball_edges = 0;
+  for (Eigen::Index e = 0; e < E; ++e) ball_edges += topology.edges()(e, 0) >= set.ball_first_vertex;
+  const double weight = std::sqrt(static_cast<double>(ball_edges));
+  const double mean_length = features.rightCols(E).mean();
+  const RowMatrix placement = combined.rightCols(6);
+  EXPECT_LT(placement.row(1).norm(), 1e-9 * weight);
+  EXPECT_NEAR(placement.row(2).head<3>().norm(), weight * 25.0 * M_PI / 180.0, 1e-9 * weight);
+  EXPECT_LT(placement.row(2).tail<3>().norm(), 1e-9 * weight);
+  EXPECT_LT(placement.row(3).head<3>().norm(), 1e-9 * weight);
+  EXPECT_NEAR(placement.row(3).tail<3>().norm(), weight * shift.norm() / mean_length, 1e-9 * weight);
+  EXPECT_EQ(combined.leftCols(features.cols()), layout_features(features));
+}
+
+// Keys that differ only in how a piece sits (a rig's "eyes look left" against its rest) are laid out
+// apart, and the manifold passes through each of them.
+TEST(ShapeManifold, BuildsKeysThatDifferOnlyInHowAPieceSits) {
+  const BarAndBall set = bar_and_ball({0, 90, 200, 0, 300}, {0, 0, 0, 25, 0});
+  const MeshTopology topology = set.mesh.topology();
+  const RowMatrix features = pose_features(topology, set.keyframes);
+  EXPECT_LT((features.row(3) - features.row(0)).norm(), 1e-9 * features.row(0).norm()) << "only the ball turns";
+  for (LayoutMethod method : {LayoutMethod::LLE, LayoutMethod::Isomap, LayoutMethod::LTSA}) {
+    ShapeManifoldOptions options;
+    options.layout.method = method;
+    options.reconstruction.mode = ReconstructionMode::Fast;
+    const ShapeManifold manifold(topology, set.keyframes, options);
+    EXPECT_GT((manifold.keyframe_points().row(3) - manifold.keyframe_points().row(0)).norm(), 1e-3);
+    const SequenceResult frames = manifold.sample(manifold.keyframe_points());
+    for (int j = 0; j < manifold.keyframe_count(); ++j) {
+      EXPECT_LT(max_vertex_distance(unstack_pose(frames.positions, j), unstack_pose(set.keyframes, j)), 1e-6) << j;
+    }
+  }
 }
 
 TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {

@@ -124,8 +124,8 @@ class ShapeManifold {
   /// does not sum to 1 (to 1e-6 of the sum of its magnitudes).
   SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;
 
-  /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features(), centred on
-  /// their mean): sqrt(d^T G d) is the shape change of a step d of the weights, in the units of the
+  /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features() with the
+  /// pieces' placement, centred on their mean): sqrt(d^T G d) is the shape change of a step d of the weights, in the units of the
   /// layout features (radians, lengths over their mean).
   const Eigen::MatrixXd& shape_metric() const { return shape_metric_; }
   /// `count` parameters of `sequence` (whose keyframe_count() must be n) in equal steps of s
@@ -159,5 +159,17 @@ class ShapeManifold {
 /// their mean over all keyframes, so that the layout does not depend on the model's size or units.
 /// @param features n x 2#E.
 RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features);
+
+/// layout_features(features) followed by columns that tell keyframes apart by how the mesh's
+/// connected pieces sit relative to each other, which lengths and angles do not see (an eyeball turned
+/// in its socket, teeth carried by a jaw): for each piece but the largest, its rigid motion from
+/// keyframe 0 to keyframe j relative to the largest piece's, as a rotation vector (radians) and the
+/// displacement of its centroid over the mean edge length, times the square root of the piece's edge
+/// count (so that it weighs as much as its edges changing by as much would). A mesh of one piece gets
+/// no more columns. What ShapeManifold lays out and measures shape change in.
+/// @param keyframes n x 3#V positions; @param features n x 2#E, their pose_features().
+/// @throws std::invalid_argument if the sizes disagree with the topology.
+RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                          const Eigen::Ref<const RowMatrix>& features);
 
 }  // namespace shape_manifold

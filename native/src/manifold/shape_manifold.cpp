@@ -6,6 +6,8 @@
 #include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -113,11 +115,71 @@ RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
   return scaled;
 }
 
+namespace {
+
+// The largest piece of the topology (most vertices; the first of equals), -1 for a mesh of one piece or none.
+int largest_piece(const MeshTopology& topology, std::vector<std::vector<int>>& rows) {
+  rows.assign(static_cast<std::size_t>(topology.report().piece_count), {});
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    if (topology.vertex_piece()[v] >= 0) rows[static_cast<std::size_t>(topology.vertex_piece()[v])].push_back(v);
+  }
+  if (rows.size() < 2) return -1;
+  return static_cast<int>(std::max_element(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+                            return a.size() < b.size();
+                          }) - rows.begin());
+}
+
+}  // namespace
+
+RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                          const Eigen::Ref<const RowMatrix>& features) {
+  const Eigen::Index n = keyframes.rows(), V = topology.vertex_count(), E = topology.edge_count();
+  if (keyframes.cols() != 3 * V || features.rows() != n || features.cols() != 2 * E) {
+    throw std::invalid_argument("layout_features: need n x " + std::to_string(3 * V) + " keyframes and n x " +
+                                std::to_string(2 * E) + " features of the same n keyframes");
+  }
+  std::vector<std::vector<int>> rows;
+  const int base = largest_piece(topology, rows);
+  RowMatrix scaled = layout_features(features);
+  if (base < 0) return scaled;
+  std::vector<int> piece_edges(rows.size(), 0);
+  for (Eigen::Index e = 0; e < E; ++e) ++piece_edges[static_cast<std::size_t>(topology.vertex_piece()[topology.edges()(e, 0)])];
+  const double mean_length = features.rightCols(E).cwiseAbs().mean();
+  const double unit = mean_length > 0.0 ? mean_length : 1.0;
+  auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
+  const Eigen::VectorXd unweighted;
+  RowMatrix placement = RowMatrix::Zero(n, 6 * static_cast<Eigen::Index>(rows.size() - 1));
+  for (Eigen::Index j = 1; j < n; ++j) {
+    const RigidMotion base_motion = fit_rigid_motion(pose(0), pose(j), unweighted, rows[static_cast<std::size_t>(base)]);
+    Eigen::Index column = 0;
+    for (std::size_t p = 0; p < rows.size(); ++p) {
+      if (static_cast<int>(p) == base) continue;
+      const RigidMotion motion = fit_rigid_motion(pose(0), pose(j), unweighted, rows[p]);
+      Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
+      for (int v : rows[p]) {
+        start += pose(0).row(v).transpose();
+        end += pose(j).row(v).transpose();
+      }
+      start /= static_cast<double>(rows[p].size());
+      end /= static_cast<double>(rows[p].size());
+      const Eigen::AngleAxisd turn(base_motion.rotation.transpose() * motion.rotation);
+      const Eigen::Vector3d moved = base_motion.rotation.transpose() * (end - base_motion.translation) - start;
+      const double weight = std::sqrt(static_cast<double>(piece_edges[p]));
+      placement.row(j).segment<3>(column) = weight * turn.angle() * turn.axis().transpose();
+      placement.row(j).segment<3>(column + 3) = weight / unit * moved.transpose();
+      column += 6;
+    }
+  }
+  RowMatrix combined(n, scaled.cols() + placement.cols());
+  combined << scaled, placement;
+  return combined;
+}
+
 ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                              const ShapeManifoldOptions& options, const Points2& keyframe_points)
     : keyframes_(keyframes),
       features_(pose_features(checked(topology, keyframes), keyframes)),
-      shape_metric_(gram_matrix(layout_features(features_))),
+      shape_metric_(gram_matrix(layout_features(topology, keyframes_, features_))),
       options_(options),
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
@@ -132,7 +194,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   if (std::count(given.begin(), given.end(), 1) < n) {
     // Paper 4.1, eqs. (1)-(2): the computed layout; section 3 step 2: its Delaunay triangulation is the
     // control mesh; step 3 (section 4.2): the limit surface over it.
-    keyframe_points_ = compute_layout(layout_features(features_), options.layout);
+    keyframe_points_ = compute_layout(layout_features(topology, keyframes_, features_), options.layout);
     surface_ = std::make_unique<LoopSurface>(n, delaunay_triangulation(keyframe_points_), options.surface);
     domain_ = options.relax_layout ? least_relaxed_domain(*surface_, keyframe_points_, options.domain_tessellation)
                                    : std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
