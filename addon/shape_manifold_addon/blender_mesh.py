@@ -44,10 +44,43 @@ def set_key_positions(key_block, positions):
     key_block.data.foreach_set("co", np.ascontiguousarray(positions, dtype=np.float32).ravel())
 
 
-def keyframe_stack(mesh, names):
-    """(n, #V, 3) float64 coordinates of the named shape keys, in the order given."""
-    blocks = mesh.shape_keys.key_blocks
-    return np.stack([key_positions(blocks[name]) for name in names])
+def vertex_group_weights(obj, name):
+    """(#V,) float64 weights of the object's vertex group `name` (0 where a vertex is not in it), or None if
+    the object has no such group. Blender 3.4 gives vertex-group weights per vertex only, not in bulk."""
+    group = obj.vertex_groups.get(name)
+    if group is None:
+        return None
+    weights = np.zeros(len(obj.data.vertices))
+    for vertex in obj.data.vertices:
+        for element in vertex.groups:
+            if element.group == group.index:
+                weights[vertex.index] = element.weight
+    return weights
+
+
+def shown_key_positions(obj, key_block):
+    """(#V, 3) float64 shape that a shape key shows when it alone is at value 1, as Blender blends relative
+    keys: the reference key plus the key's difference from its relative key, scaled by its vertex group's
+    weights (a group the object lacks scales nothing, as in Blender). Muting does not matter."""
+    shape_keys = obj.data.shape_keys
+    reference = shape_keys.reference_key
+    positions = key_positions(key_block)
+    if not shape_keys.use_relative or key_block == reference:
+        return positions
+    relative = key_block.relative_key
+    weights = vertex_group_weights(obj, key_block.vertex_group) if key_block.vertex_group else None
+    if relative == reference and weights is None:
+        return positions
+    difference = positions - key_positions(relative)
+    if weights is not None:
+        difference *= weights[:, None]
+    return key_positions(reference) + difference
+
+
+def keyframe_stack(obj, names):
+    """(n, #V, 3) float64 shapes of the object's named shape keys (shown_key_positions()), in the order given."""
+    blocks = obj.data.shape_keys.key_blocks
+    return np.stack([shown_key_positions(obj, blocks[name]) for name in names])
 
 
 def ensure_key(obj, name):

@@ -48,7 +48,7 @@ def read(sm, obj, names):
     if len(mesh.polygons) == 0:
         raise UserError(f"Degenerate mesh: '{obj.name}' has no faces")
     corners, sizes = blender_mesh.polygons(mesh)
-    positions = blender_mesh.keyframe_stack(mesh, names)
+    positions = blender_mesh.keyframe_stack(obj, names)
     if not np.all(np.isfinite(positions)):
         raise UserError("A keyframe holds a NaN or infinite coordinate")
     for i in range(len(names)):

@@ -123,6 +123,17 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
     assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max()   # float32 shape keys
 
 
+def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
+    """A key relative to another key and one limited by a vertex group are baked as Blender shows them
+    alone at value 1, not as their stored coordinates; a muted key as if it were not muted."""
+    blender("key_semantics.py", "--out", tmp_path / "keys.json")
+    result = json.loads((tmp_path / "keys.json").read_text())
+    assert result["frames"] == 13
+    assert max(result["errors"].values()) < 1e-5, result["errors"]
+    assert result["stored_gaps"]["Push"] > 0.1 and result["stored_gaps"]["S Curve"] > 0.05, result["stored_gaps"]
+    assert max(result["stored_gaps"]["Basis"], result["stored_gaps"]["Bend Forward"]) < 1e-6   # float32 rounding
+
+
 def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     blender("data_loss.py", "--out", tmp_path / "loss.json", "--dir", tmp_path / "files")
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]

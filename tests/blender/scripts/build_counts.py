@@ -59,7 +59,7 @@ plan = core.plan_bake(obj)
 sm = core._native()
 options = core._options(sm, obj.shape_manifold, entry.names)
 assert options.reconstruction.mode == sm.ReconstructionMode.Accurate
-fresh = sm.ShapeManifold(entry.manifold.topology, blender_mesh.keyframe_stack(obj.data, entry.names), options,
+fresh = sm.ShapeManifold(entry.manifold.topology, blender_mesh.keyframe_stack(obj, entry.names), options,
                          entry.keyframe_points)
 expected, _ = fresh.sample_weights(plan.weights)
 difference = float(np.abs(np.asarray(expected) - accurate).max())

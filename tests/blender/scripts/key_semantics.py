@@ -1,0 +1,64 @@
+"""A keyframe is the shape its shape key shows alone at value 1, as Blender blends relative keys: a key
+relative to another key, or limited by a vertex group, is baked as the artist sees it, not as its stored
+coordinates; muting a ticked key does not matter.
+
+    blender -b --factory-startup --python-exit-code 1 --python key_semantics.py -- --out R.json
+"""
+
+import pathlib
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import common  # noqa: E402
+
+args = common.arguments()
+obj = common.new_example("column")
+from shape_manifold_addon import api  # noqa: E402
+
+blocks = obj.data.shape_keys.key_blocks
+basis = common.key_coordinates(obj, "Basis").astype(np.float64)
+height = basis[:, 2]
+# A key relative to another: stored as Bend Left plus a sideways push, so that it shows only the push.
+pushed = obj.shape_key_add(name="Push", from_mix=False)
+pushed.data.foreach_set("co", (common.key_coordinates(obj, "Bend Left") + [0.0, 0.3, 0.0]).ravel())
+pushed.relative_key = blocks["Bend Left"]
+# A key limited by a vertex group: the upper half of S Curve's change, fading in over the middle.
+group = obj.vertex_groups.new(name="Upper")
+share = np.clip((height - height.min()) / np.ptp(height) * 2.0 - 0.5, 0.0, 1.0)
+for vertex, weight in enumerate(share):
+    if weight > 0.0:
+        group.add([vertex], float(weight), 'REPLACE')
+blocks["S Curve"].vertex_group = "Upper"
+blocks["Bend Forward"].mute = True
+keys = ["Basis", "Push", "S Curve", "Bend Forward"]
+
+
+def shown(name):
+    """What Blender itself shows for key `name` alone at value 1 (the column has no modifiers)."""
+    values = {block.name: (block.value, block.mute) for block in blocks}
+    for block in blocks:
+        block.value, block.mute = (1.0, False) if block.name == name else (0.0, block.mute)
+    try:
+        return common.evaluated(obj, bpy.context.scene.frame_current).astype(np.float64)
+    finally:
+        for block in blocks:
+            block.value, block.mute = values[block.name]
+
+
+expected = {name: shown(name) for name in keys}
+stored = {name: common.key_coordinates(obj, name).astype(np.float64) for name in keys}
+api.set_keyframes(obj, keys)
+api.build(obj)
+api.path_through_keyframes(obj, keys)
+per_segment = 4
+api.bake(obj, frame_mode='PER_SEGMENT', frames_per_segment=per_segment, spacing='PARAMETER', reconstruction='FAST')
+frames = common.baked_frames(obj).astype(np.float64)
+errors, stored_gaps = {}, {}
+for j, name in enumerate(keys):
+    frame = frames[j * per_segment]
+    errors[name] = float(np.abs(frame - expected[name]).max())
+    stored_gaps[name] = float(np.abs(stored[name] - expected[name]).max())
+common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames))
