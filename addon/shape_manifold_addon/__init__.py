@@ -47,9 +47,36 @@ def _notice_undo(*_args):
     session.everything_changed()
 
 
+@persistent
+def _show_bakes_on_the_timeline(scene, *_args):
+    """The timeline moved: a preview key left showing over a bake is hidden, so that the bake plays as baked."""
+    from . import baking
+    baking.hide_previews_over_bakes(scene.objects)
+
+
+# Preview keys hidden while a file is written (save_pre), shown again once it is (save_post).
+_hidden_while_saving = []
+
+
+@persistent
+def _hide_previews_in_saved_files(*_args):
+    """A saved file plays its bakes as baked, also in a Blender without the add-on."""
+    from . import baking
+    _hidden_while_saving[:] = baking.hide_previews_over_bakes(bpy.data.objects)
+
+
+@persistent
+def _show_previews_after_saving(*_args):
+    from . import baking
+    baking.show_previews(_hidden_while_saving)
+    _hidden_while_saving.clear()
+
+
 # (handler list, function) pairs, appended at registration and removed in reverse.
 _HANDLERS = (("load_post", _forget_manifolds), ("depsgraph_update_post", _notice_changes),
-             ("undo_post", _notice_undo), ("redo_post", _notice_undo))
+             ("undo_post", _notice_undo), ("redo_post", _notice_undo),
+             ("frame_change_pre", _show_bakes_on_the_timeline), ("save_pre", _hide_previews_in_saved_files),
+             ("save_post", _show_previews_after_saving))
 
 
 def register():

@@ -129,7 +129,7 @@ def bake(obj, **settings):
 
 
 def clear_bake(obj):
-    """Removes the baked keys (or the PC2 modifier); returns how many keys were removed."""
+    """Removes the baked keys (or the PC2 modifier) and the preview key; returns how many baked keys were removed."""
     return core.clear_bake(obj)
 
 

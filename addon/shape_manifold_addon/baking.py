@@ -71,6 +71,40 @@ def remove_bake(obj):
     return len(names)
 
 
+def has_bake(obj):
+    """Whether the object holds the add-on's bake (its keys, or its Mesh Cache modifier)."""
+    return bool(bake_key_names(obj)) or obj.modifiers.get(blender_mesh.CACHE_MODIFIER) is not None
+
+
+def hide_previews_over_bakes(objects):
+    """Sets to 0 the preview key of each mesh object whose preview shows over its bake (the two would add
+    up: the timeline and a Blender without the add-on would play the bake off by the preview); returns
+    [(object name, preview value)] of those changed, for show_previews()."""
+    from .session import session
+    hidden = []
+    for obj in objects:
+        if obj.type != 'MESH' or not obj.shape_manifold.preview_key:
+            continue
+        block = preview_block(obj)
+        if block is None or block.value == 0.0 or not has_bake(obj):
+            continue
+        with session.own_writes(obj):
+            hidden.append((obj.name, block.value))
+            block.value = 0.0
+    return hidden
+
+
+def show_previews(hidden):
+    """Gives the preview keys that hide_previews_over_bakes() set to 0 their values back."""
+    from .session import session
+    for name, value in hidden:
+        obj = bpy.data.objects.get(name)
+        block = preview_block(obj) if obj is not None and obj.type == 'MESH' else None
+        if block is not None:
+            with session.own_writes(obj):
+                block.value = value
+
+
 def remove_preview_key(obj):
     """Removes the add-on's preview key; returns whether there was one."""
     from .session import session

@@ -480,6 +480,7 @@ def solve_preview(entry, point):
 
 def preview_at(obj, point, entry=None):
     """The fast shape at a domain point written to the preview key; returns the report."""
+    check_single_user(obj, "a preview")
     positions, report = solve_preview(entry or build(obj), point)
     write_preview(obj, positions)
     return report
@@ -495,6 +496,7 @@ def _position_preview_input(obj, position):
     """(entry, weights) of the shape at a path position (default: the setting); builds the manifold."""
     if current_entry(obj) is None:
         validate(obj)
+    check_single_user(obj, "a preview")
     if len(settings_of(obj).path_points) == 0:
         raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
@@ -596,15 +598,21 @@ def sample_frames(entry, weights, progress=None, chunk=None):
     return np.concatenate(frames) if frames else np.zeros((0, entry.vertex_count, 3))
 
 
+def check_single_user(obj, what):
+    """Raises UserError if other objects share obj's mesh: `what` (a bake, a preview) writes shape keys, which
+    belong to the mesh, so it would change them all."""
+    sharing = [other.name for other in bpy.data.objects if other.data == obj.data and other != obj]
+    if sharing:
+        raise UserError(f"'{obj.name}' shares its mesh '{obj.data.name}' with {', '.join(repr(n) for n in sharing)}: "
+                        f"shape keys belong to the mesh, so {what} would change them all. Make it single-user first "
+                        "(Object > Relations > Make Single User > Object & Data)")
+
+
 def check_bake(obj):
     """Every check of a bake that needs no solving (raises UserError)."""
     check_object(obj)
     settings = settings_of(obj)
-    sharing = [other.name for other in bpy.data.objects if other.data == obj.data and other != obj]
-    if sharing:
-        raise UserError(f"'{obj.name}' shares its mesh '{obj.data.name}' with {', '.join(repr(n) for n in sharing)}: "
-                        "shape keys belong to the mesh, so a bake would change them all. Make it single-user first "
-                        "(Object > Relations > Make Single User > Object & Data)")
+    check_single_user(obj, "a bake")
     if settings.output == 'SHAPE_KEYS' and not obj.data.shape_keys.use_relative:
         raise UserError("The shape keys are absolute (Relative is off): bake to PC2, or turn Relative on")
     if settings.output == 'PC2':
@@ -696,6 +704,7 @@ def clear_bake(obj):
     check_object(obj)
     with session.own_writes(obj):
         removed = baking.remove_bake(obj)
+        baking.remove_preview_key(obj)
     settings = settings_of(obj)
     settings.baked_count = 0
     entry = session.entries.get(obj.name)

@@ -301,7 +301,7 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
 
 
 class OBJECT_OT_shape_manifold_clear_bake(bpy.types.Operator):
-    """Remove the baked shape keys (and their animation) or the PC2 modifier; the user's keys stay"""
+    """Remove the baked shape keys (and their animation) or the PC2 modifier, and the preview key; the user's keys stay"""
     bl_idname = "object.shape_manifold_clear_bake"
     bl_label = "Clear Bake"
     bl_options = {'REGISTER', 'UNDO'}

@@ -134,6 +134,20 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert max(result["stored_gaps"]["Basis"], result["stored_gaps"]["Bend Forward"]) < 1e-6   # float32 rounding
 
 
+def test_a_preview_never_spoils_a_bake(blender, tmp_path):
+    """A preview over a bake: hidden on the timeline and in the saved file (shown on in the open one), removed
+    by Clear Bake; a mesh shared by two objects gets no preview."""
+    blender("preview_over_bake.py", "--out", tmp_path / "preview.json", "--dir", tmp_path / "files")
+    result = json.loads((tmp_path / "preview.json").read_text())
+    assert result["preview_moves"] > 0.01, "the preview must differ from the frames for this test to see it"
+    assert result["value_after_saving"] == 1.0
+    assert result["playback_error"] < 1e-5 and result["value_after_playing"] == 0.0
+    assert result["saved_value"] == 0.0 and result["saved_playback_error"] < 1e-5
+    assert not result["preview_after_clear"] and result["rest_error"] < 1e-6
+    assert "shares its mesh" in result["shared_mesh"] and "a preview" in result["shared_mesh"]
+    assert "Shape Manifold Preview" not in result["keys_after_shared"]
+
+
 def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     blender("data_loss.py", "--out", tmp_path / "loss.json", "--dir", tmp_path / "files")
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
