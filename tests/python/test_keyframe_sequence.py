@@ -81,6 +81,22 @@ def test_keys_are_frames_exactly_and_the_frames_never_stand_still(bar):
     assert sampling.samples_outside(manifold, domain_path) > 0   # what the domain path would have done
 
 
+@pytest.mark.parametrize("closed", [False, True])
+@pytest.mark.parametrize("frames", [48, 37, 23])
+def test_a_frame_count_that_does_not_divide_into_the_steps_still_shows_every_key(bar, closed, frames):
+    """A bake's frame count (48 by default) over keys in order, in equal steps of the path: each key is the
+    frame nearest its share of them, exactly, however the count divides."""
+    topology, keys = bar
+    order = [0, 2, 1, 4, 3]
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence = sm.KeyframeSequence(len(keys), order, closed)
+    weights = sampling.sequence_weights(manifold, sequence, frames=frames)
+    steps = frames if closed else frames - 1
+    for i, key in enumerate(order):
+        nearest = int(np.floor(i * steps / sequence.segment_count + 0.5))   # halves round up
+        np.testing.assert_array_equal(weights[nearest], np.eye(len(keys))[key])
+
+
 def test_shape_change_spacing_gives_even_motion_over_uneven_key_gaps(bar):
     topology, keys = bar
     manifold = sm.ShapeManifold(topology, keys)

@@ -50,7 +50,11 @@ class KeyframeSequence {
   /// is exactly sample i * frames_per_segment. @throws std::invalid_argument if frames_per_segment < 1.
   std::vector<double> parameters_per_segment(int frames_per_segment) const;
   /// `count` parameters from the first key to the end (open: the last key included; closed: one step
-  /// short of the first key, so that the samples loop cleanly), in equal steps of s.
+  /// short of the first key, so that the samples loop cleanly), in equal steps of s, so far as every key
+  /// can be a sample: where the steps do not divide into the segments, key j is sample round(j steps /
+  /// segments) and s runs between the keys along the cubic spline through those points (natural at an
+  /// open sequence's ends, periodic round a closed one), so that the speed changes smoothly. Fewer steps
+  /// than segments: equal steps of s.
   /// @throws std::invalid_argument if count < 1.
   std::vector<double> sample_parameters(int count) const;
   /// As sample_parameters(count), in equal steps of the length of the weight curve under `metric`:

@@ -1,5 +1,7 @@
 #include "shape_manifold/keyframe_sequence.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -102,10 +104,44 @@ std::vector<double> KeyframeSequence::parameters_per_segment(int frames_per_segm
 
 std::vector<double> KeyframeSequence::sample_parameters(int count) const {
   require_count(count, "count");
-  const double end = segment_count();
+  const int segments = segment_count();
   const int steps = closed_ ? count : count - 1;
   std::vector<double> parameters(count, 0.0);
-  for (int f = 1; f < count; ++f) parameters[f] = std::min(end, end * f / steps);
+  if (steps < segments || steps % segments == 0) {
+    for (int f = 1; f < count; ++f) parameters[f] = std::min<double>(segments, static_cast<double>(segments) * f / steps);
+    return parameters;
+  }
+  // Key j on frame round(j steps / segments), so that every key is a frame; between keys, s follows the
+  // cubic spline through those (frame, key) points, natural at an open sequence's ends and periodic round
+  // a closed one: the least bent curve through them, so that the speed changes smoothly.
+  const int N = segments;
+  std::vector<double> knots(N + 1);
+  for (int j = 0; j <= N; ++j) knots[j] = std::round(static_cast<double>(j) * steps / N);
+  auto gap = [&](int j) { return knots[(j + N) % N + 1] - knots[(j + N) % N]; };  // frames of segment j
+  // Second derivatives at the knots: h_{j-1} M_{j-1} + 2 (h_{j-1} + h_j) M_j + h_j M_{j+1} = 6 (1 / h_j - 1 / h_{j-1}).
+  const int unknowns = closed_ ? N : N + 1;
+  Eigen::MatrixXd system = Eigen::MatrixXd::Zero(unknowns, unknowns);
+  Eigen::VectorXd right = Eigen::VectorXd::Zero(unknowns);
+  for (int j = 0; j < unknowns; ++j) {
+    if (!closed_ && (j == 0 || j == N)) {
+      system(j, j) = 1.0;  // natural ends
+      continue;
+    }
+    system(j, (j - 1 + unknowns) % unknowns) += gap(j - 1);
+    system(j, j) += 2.0 * (gap(j - 1) + gap(j));
+    system(j, (j + 1) % unknowns) += gap(j);
+    right[j] = 6.0 * (1.0 / gap(j) - 1.0 / gap(j - 1));
+  }
+  const Eigen::VectorXd bends = system.partialPivLu().solve(right);
+  auto bend = [&](int j) { return bends[j % unknowns]; };
+  int segment = 0;
+  for (int f = 1; f < count; ++f) {
+    while (segment + 1 < N && f >= knots[segment + 1]) ++segment;
+    const double h = gap(segment), before = f - knots[segment], after = knots[segment + 1] - f;
+    const double value = bend(segment) * after * after * after / (6 * h) + bend(segment + 1) * before * before * before / (6 * h) +
+                         (segment - bend(segment) * h * h / 6) * after / h + (segment + 1 - bend(segment + 1) * h * h / 6) * before / h;
+    parameters[f] = before == 0.0 ? segment : std::min<double>(N, value);
+  }
   return parameters;
 }
 
