@@ -14,7 +14,7 @@ import warnings
 
 import numpy as np
 
-from . import core
+from . import baking, core
 
 ShapeManifoldError = core.UserError
 
@@ -120,11 +120,14 @@ def bake(obj, **settings):
     try:
         count, start, _ = core.bake(obj)
         outside = core.build(obj).samples_outside   # the bake's manifold, before its options are restored
+        adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
     finally:
         _apply(obj, kept)
     if outside:
         warnings.warn(f"{outside} of {count} frames lie outside the domain and show the shape at its nearest outline "
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
+    if adding:
+        warnings.warn(adding[0].upper() + adding[1:], stacklevel=2)
     return count, start
 
 

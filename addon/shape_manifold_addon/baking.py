@@ -71,6 +71,31 @@ def remove_bake(obj):
     return len(names)
 
 
+def keys_adding_to_bake(obj):
+    """What of the user's shape keys adds to a shape-key bake as Blender blends relative keys: a message
+    naming each key that is not muted and has a value other than 0, a driver or an animated value (the
+    bake then plays off by them), or None."""
+    key = obj.data.shape_keys
+    if key is None or not key.use_relative:
+        return None
+    own = own_key_names(obj)
+    driven = {driver.data_path for driver in key.animation_data.drivers} if key.animation_data else set()
+    animated = {fcurve.data_path for fcurve in (animation.fcurves_of(key) or ())}
+    adding = []
+    for block in key.key_blocks:
+        if block == key.reference_key or block.mute or block.name in own:
+            continue
+        path = animation.value_path(block.name)
+        reason = ("driven" if path in driven else "animated" if path in animated
+                  else f"value {block.value:.2f}" if block.value != 0.0 else None)
+        if reason:
+            adding.append(f"'{block.name}' ({reason})")
+    if not adding:
+        return None
+    return (f"other shape keys add to the baked frames: {', '.join(adding)}; set them to 0 or mute them to play "
+            "the bake as baked")
+
+
 def has_bake(obj):
     """Whether the object holds the add-on's bake (its keys, or its Mesh Cache modifier)."""
     return bool(bake_key_names(obj)) or obj.modifiers.get(blender_mesh.CACHE_MODIFIER) is not None

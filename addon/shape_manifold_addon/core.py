@@ -680,6 +680,9 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
     if plan.entry.samples_outside:
         written += (f"; {plan.entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
                     "nearest outline point: keep the path inside, or use Through Keyframes")
+    adding = baking.keys_adding_to_bake(obj) if settings.output == 'SHAPE_KEYS' else None
+    if adding:
+        written += f"; {adding}"
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
         scene = scene or bpy.context.scene

@@ -125,13 +125,16 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
 
 def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
-    alone at value 1, not as their stored coordinates; a muted key as if it were not muted."""
+    alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
+    which other keys add to its frames."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
     assert max(result["errors"].values()) < 1e-5, result["errors"]
     assert result["stored_gaps"]["Push"] > 0.1 and result["stored_gaps"]["S Curve"] > 0.05, result["stored_gaps"]
     assert max(result["stored_gaps"]["Basis"], result["stored_gaps"]["Bend Forward"]) < 1e-6   # float32 rounding
+    assert result["quiet"] == [] and len(result["loud"]) == 1, result
+    assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):

@@ -61,4 +61,20 @@ for j, name in enumerate(keys):
     frame = frames[j * per_segment]
     errors[name] = float(np.abs(frame - expected[name]).max())
     stored_gaps[name] = float(np.abs(stored[name] - expected[name]).max())
-common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames))
+
+# Keys left at a value, or driven, add to the baked frames: the bake says so.
+import warnings  # noqa: E402
+
+
+def bake_warnings():
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        api.bake(obj, frame_mode='PER_SEGMENT', frames_per_segment=2, reconstruction='FAST')
+    return [str(warning.message) for warning in caught]
+
+
+quiet = bake_warnings()
+blocks["Bend Right"].value = 0.4
+blocks["Push"].driver_add("value").driver.expression = "0.5"
+loud = bake_warnings()
+common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud)
