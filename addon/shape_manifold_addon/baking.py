@@ -61,6 +61,7 @@ def remove_bake(obj):
     if key is not None and names:
         ours = {animation.value_path(name) for name in names}
         animation.remove_fcurves(key, lambda path: path in ours)
+        _remove_bake_action(obj)
         for name in names:
             obj.shape_key_remove(key.key_blocks[name])
     obj.shape_manifold.bake_keys.clear()
@@ -130,6 +131,18 @@ def show_previews(hidden):
                 block.value = value
 
 
+def _remove_bake_action(obj):
+    """Unassigns and removes the action a bake created (bake_action) once it animates nothing."""
+    key = obj.data.shape_keys
+    name, obj.shape_manifold.bake_action = obj.shape_manifold.bake_action, ""
+    action = key.animation_data.action if key.animation_data else None
+    if not name or action is None or action.name != name or animation.fcurves_of(key):
+        return
+    key.animation_data.action = None
+    if action.users == 0:
+        bpy.data.actions.remove(action)
+
+
 def remove_preview_key(obj):
     """Removes the add-on's preview key; returns whether there was one."""
     from .session import session
@@ -158,7 +171,11 @@ def write_keys(obj, frames, start_frame, progress=None):
         recorded.add().name = block.name
         if progress is not None:
             progress(index + 1)
-    animation.key_pulses(obj.data.shape_keys, names, [start_frame + i for i in range(len(names))])
+    key = obj.data.shape_keys
+    had_action = key.animation_data is not None and key.animation_data.action is not None
+    animation.key_pulses(key, names, [start_frame + i for i in range(len(names))])
+    if not had_action:
+        obj.shape_manifold.bake_action = key.animation_data.action.name
     _restore_active(obj, active)
     obj.data.update()
     return names

@@ -137,6 +137,8 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                                   "or Clear Bake removes")
     preview_key: StringProperty(name="Preview Key", description="The shape key the add-on shows previews in "
                                 "(empty: none)", default="")
+    bake_action: StringProperty(name="Bake Action", description="The action a bake created on shape keys that had "
+                                "none, removed with the bake once it animates nothing else (empty: none)", default="")
     baked_start: IntProperty(name="Baked Start", description="First frame of the last bake", default=0)
     baked_count: IntProperty(name="Baked Frames", description="Frames written by the last bake (0: none)",
                              default=0, min=0)

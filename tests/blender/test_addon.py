@@ -147,6 +147,7 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
     assert result["playback_error"] < 1e-5 and result["value_after_playing"] == 0.0
     assert result["saved_value"] == 0.0 and result["saved_playback_error"] < 1e-5
     assert not result["preview_after_clear"] and result["rest_error"] < 1e-6
+    assert not result["action_after_clear"] and not result["action_left"] and result["users_action_kept"]
     assert "shares its mesh" in result["shared_mesh"] and "a preview" in result["shared_mesh"]
     assert "Shape Manifold Preview" not in result["keys_after_shared"]
 

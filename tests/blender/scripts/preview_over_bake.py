@@ -1,6 +1,6 @@
 """A preview shown over a bake does not spoil the bake: the timeline hides it, a saved file holds it
-hidden (and the open file keeps showing it), Clear Bake removes it with the bake, and a mesh shared by
-two objects gets no preview.
+hidden (and the open file keeps showing it), Clear Bake removes it with the bake (and the action the bake
+created), and a mesh shared by two objects gets no preview.
 
     blender -b --factory-startup --python-exit-code 1 --python preview_over_bake.py -- --out R.json --dir DIR
 """
@@ -16,7 +16,7 @@ import common  # noqa: E402
 
 args = common.arguments(("--dir", {"required": True}))
 obj = common.new_example("column")
-from shape_manifold_addon import api, baking  # noqa: E402
+from shape_manifold_addon import animation, api, baking  # noqa: E402
 
 folder = pathlib.Path(args.dir)
 folder.mkdir(parents=True, exist_ok=True)
@@ -38,9 +38,22 @@ result["value_after_playing"] = baking.preview_block(obj).value
 
 # Clear Bake takes the preview with it: the object is back at its rest shape.
 api.preview(obj, 0.6)
+action = obj.data.shape_keys.animation_data.action.name   # the bake's: the column's keys had no action
 api.clear_bake(obj)
+animation_data = obj.data.shape_keys.animation_data
+result["action_after_clear"] = animation_data.action is not None if animation_data else False
+result["action_left"] = action in bpy.data.actions
 result["preview_after_clear"] = baking.preview_block(obj) is not None
 result["rest_error"] = float(np.abs(common.evaluated(obj, 2) - common.key_coordinates(obj, "Basis")).max())
+
+# An action of the user's stays, with its F-curves, through a bake and its clearing.
+obj.data.shape_keys.key_blocks["Bend Left"].keyframe_insert("value", frame=3)
+users_action = obj.data.shape_keys.animation_data.action
+api.bake(obj, start_frame=1, frame_count=6, reconstruction='FAST')
+api.clear_bake(obj)
+result["users_action_kept"] = (obj.data.shape_keys.animation_data.action == users_action
+                               and [f.data_path for f in animation.fcurves_of(obj.data.shape_keys)]
+                               == ['key_blocks["Bend Left"].value'])
 
 # Two objects sharing one mesh: a preview would change both, so it is refused.
 twin = obj.copy()
