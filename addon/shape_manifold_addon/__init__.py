@@ -32,6 +32,7 @@ def _forget_manifolds(*_args):
     """A loaded file has other objects: drop the session's keyframes and manifolds (rebuilt on demand)."""
     from .session import session
     session.clear()
+    _hidden_while_saving.clear()   # names of the file that was open
 
 
 @persistent
@@ -49,27 +50,38 @@ def _notice_undo(*_args):
 
 @persistent
 def _show_bakes_on_the_timeline(scene, *_args):
-    """The timeline moved: a preview key left showing over a bake is hidden, so that the bake plays as baked."""
+    """The timeline moved: a preview key left showing over a bake is hidden, so that the bake plays as baked.
+    Not while a render job runs: its frame changes come from the render's thread, which must not write
+    data the viewport reads."""
+    if bpy.app.is_job_running('RENDER'):
+        return
     from . import baking
-    baking.hide_previews_over_bakes(scene.objects)
+    baking.hide_previews(scene.objects)
 
 
-# Preview keys hidden while a file is written (save_pre), shown again once it is (save_post).
+# Preview keys hidden while a file is written (save_pre), shown again once it is (save_post, or a timer
+# after a save that failed, which calls no save_post).
 _hidden_while_saving = []
 
 
 @persistent
 def _hide_previews_in_saved_files(*_args):
-    """A saved file plays its bakes as baked, also in a Blender without the add-on."""
+    """A saved file plays its bakes as baked, also in a Blender without the add-on, and holds no pinned preview."""
     from . import baking
-    _hidden_while_saving[:] = baking.hide_previews_over_bakes(bpy.data.objects)
+    _show_previews_after_saving()
+    _hidden_while_saving[:] = baking.hide_previews(bpy.data.objects, unpin=True)
+    if _hidden_while_saving and not bpy.app.timers.is_registered(_show_previews_after_saving):
+        bpy.app.timers.register(_show_previews_after_saving, first_interval=0.0)
 
 
 @persistent
 def _show_previews_after_saving(*_args):
+    """Shows again what _hide_previews_in_saved_files hid (once); as a timer, runs once."""
     from . import baking
-    baking.show_previews(_hidden_while_saving)
+    hidden = list(_hidden_while_saving)
     _hidden_while_saving.clear()
+    baking.show_previews(hidden)
+    return None
 
 
 # (handler list, function) pairs, appended at registration and removed in reverse.

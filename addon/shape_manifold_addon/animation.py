@@ -15,8 +15,10 @@ LINEAR = 1
 
 
 def value_path(key_name):
-    """RNA path of a shape key's value on its Key datablock."""
-    return f'key_blocks["{key_name}"].value'
+    """RNA path of a shape key's value on its Key datablock, the name escaped as Blender writes it in paths
+    (a backslash or a double quote behind a backslash)."""
+    escaped = key_name.replace("\\", "\\\\").replace('"', '\\"')
+    return f'key_blocks["{escaped}"].value'
 
 
 def fcurves_of(id_data):

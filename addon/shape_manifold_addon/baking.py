@@ -102,33 +102,47 @@ def has_bake(obj):
     return bool(bake_key_names(obj)) or obj.modifiers.get(blender_mesh.CACHE_MODIFIER) is not None
 
 
-def hide_previews_over_bakes(objects):
-    """Sets to 0 the preview key of each mesh object whose preview shows over its bake (the two would add
-    up: the timeline and a Blender without the add-on would play the bake off by the preview); returns
-    [(object name, preview value)] of those changed, for show_previews()."""
-    from .session import session
+def _editable(obj):
+    """Whether the object and its mesh are this file's own (not linked from a library, where a write is not saved)."""
+    return obj.library is None and obj.data.library is None
+
+
+def hide_previews(objects, unpin=False):
+    """Hides the preview key of each mesh object where it shows over the object's bake (the two would add up:
+    the timeline and a Blender without the add-on would play the bake off by the preview): its value goes
+    to 0. With unpin, also unpins a pinned preview (the path editor shows it alone, whatever its value,
+    through Shape Key Lock), bake or not. Returns [(object name, preview value, pinned)] for show_previews().
+    Writes outside the add-on's own writes: the keyframes are then read again (cheaply; the manifold stays)."""
     hidden = []
     for obj in objects:
-        if obj.type != 'MESH' or not obj.shape_manifold.preview_key:
+        if obj.type != 'MESH' or not obj.shape_manifold.preview_key or not _editable(obj):
             continue
         block = preview_block(obj)
-        if block is None or block.value == 0.0 or not has_bake(obj):
+        if block is None:
             continue
-        with session.own_writes(obj):
-            hidden.append((obj.name, block.value))
+        key = obj.data.shape_keys
+        pinned = unpin and obj.show_only_shape_key and key.key_blocks[obj.active_shape_key_index] == block
+        showing = block.value != 0.0 and has_bake(obj)
+        if not (pinned or showing):
+            continue
+        hidden.append((obj.name, block.value, pinned))
+        if showing:
             block.value = 0.0
+        if pinned:
+            obj.show_only_shape_key = False
     return hidden
 
 
 def show_previews(hidden):
-    """Gives the preview keys that hide_previews_over_bakes() set to 0 their values back."""
-    from .session import session
-    for name, value in hidden:
+    """Gives the preview keys that hide_previews() hid their values and pins back."""
+    for name, value, pinned in hidden:
         obj = bpy.data.objects.get(name)
         block = preview_block(obj) if obj is not None and obj.type == 'MESH' else None
-        if block is not None:
-            with session.own_writes(obj):
-                block.value = value
+        if block is None:
+            continue
+        block.value = value
+        if pinned:
+            obj.show_only_shape_key = True
 
 
 def _remove_bake_action(obj):

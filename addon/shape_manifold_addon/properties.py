@@ -28,7 +28,8 @@ FRAME_MODES = (
     ('PER_SEGMENT', "Per Segment", "A number of frames between consecutive path points"),
 )
 SPACINGS = (
-    ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames"),
+    ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames "
+     "(through keyframes, each key on the frame nearest its share where the frames do not divide evenly)"),
     ('ARC_LENGTH', "Arc Length", "Equal steps of length along the path: constant speed through the domain"),
     ('SHAPE_CHANGE', "Shape Change", "Equal steps of shape change: keyframe gaps of equal size give even motion"),
 )

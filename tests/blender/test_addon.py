@@ -135,6 +135,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert max(result["stored_gaps"]["Basis"], result["stored_gaps"]["Bend Forward"]) < 1e-6   # float32 rounding
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
+    assert """'Brow "Up"' (animated)""" in result["loud"][0]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):
@@ -143,7 +144,8 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
     blender("preview_over_bake.py", "--out", tmp_path / "preview.json", "--dir", tmp_path / "files")
     result = json.loads((tmp_path / "preview.json").read_text())
     assert result["preview_moves"] > 0.01, "the preview must differ from the frames for this test to see it"
-    assert result["value_after_saving"] == 1.0
+    assert result["failed_save"] and result["value_after_saving"] == 1.0 and result["pinned_after_saving"]
+    assert not result["saved_pinned"]
     assert result["playback_error"] < 1e-5 and result["value_after_playing"] == 0.0
     assert result["saved_value"] == 0.0 and result["saved_playback_error"] < 1e-5
     assert not result["preview_after_clear"] and result["rest_error"] < 1e-6

@@ -76,5 +76,11 @@ def bake_warnings():
 quiet = bake_warnings()
 blocks["Bend Right"].value = 0.4
 blocks["Push"].driver_add("value").driver.expression = "0.5"
+quoted = obj.shape_key_add(name='Brow "Up"', from_mix=False)   # animated, at 0 on the current frame
+for frame, value in ((1, 0.0), (10, 1.0)):
+    quoted.value = value
+    quoted.keyframe_insert("value", frame=frame)
+bpy.context.scene.frame_set(1)
+api.set_keyframes(obj, keys)   # a key added later is no keyframe of this bake
 loud = bake_warnings()
 common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud)

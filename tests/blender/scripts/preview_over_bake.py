@@ -29,9 +29,19 @@ preview = baking.preview_block(obj)
 assert preview is not None and preview.value == 1.0
 result = {"preview_moves": float(np.abs(common.key_coordinates(obj, preview.name) - frames[2]).max())}
 
-# Saving writes the preview hidden and leaves it showing in the open file.
+# A save that fails (no save_post follows) leaves nothing hidden once the next save is done.
+try:
+    bpy.ops.wm.save_as_mainfile(filepath=str(folder / "no such folder" / "failed.blend"))
+except RuntimeError:
+    result["failed_save"] = True
+# Saving writes the preview hidden and unpinned (as the path editor pins it), and leaves it showing and
+# pinned in the open file.
+obj.active_shape_key_index = obj.data.shape_keys.key_blocks.find(preview.name)
+obj.show_only_shape_key = True
 bpy.ops.wm.save_as_mainfile(filepath=str(folder / "saved.blend"))
 result["value_after_saving"] = baking.preview_block(obj).value
+result["pinned_after_saving"] = obj.show_only_shape_key
+obj.show_only_shape_key = False
 # The timeline plays the bake as baked.
 result["playback_error"] = max(float(np.abs(common.evaluated(obj, frame) - frames[frame - 1]).max()) for frame in (3, 5))
 result["value_after_playing"] = baking.preview_block(obj).value
@@ -68,5 +78,6 @@ result["keys_after_shared"] = [block.name for block in obj.data.shape_keys.key_b
 bpy.ops.wm.open_mainfile(filepath=str(folder / "saved.blend"))
 saved = bpy.data.objects["Column"]
 result["saved_value"] = saved.data.shape_keys.key_blocks[saved.shape_manifold.preview_key].value
+result["saved_pinned"] = saved.show_only_shape_key
 result["saved_playback_error"] = float(np.abs(common.evaluated(saved, 4) - frames[3]).max())
 common.write_result(args.out, **result)
