@@ -333,19 +333,32 @@ TEST(LayoutFeatures, PiecesAreToldApartByHowTheySitAgainstTheLargest) {
   const MeshTopology topology = set.mesh.topology();
   const RowMatrix features = pose_features(topology, keyframes);
   const RowMatrix combined = layout_features(topology, keyframes, features);
-  ASSERT_EQ(combined.cols(), features.cols() + 6);
+  ASSERT_EQ(combined.cols(), features.cols() + 12);
   const Eigen::Index E = topology.edge_count();
   int ball_edges = 0;
   for (Eigen::Index e = 0; e < E; ++e) ball_edges += topology.edges()(e, 0) >= set.ball_first_vertex;
   const double weight = std::sqrt(static_cast<double>(ball_edges));
   const double mean_length = features.rightCols(E).mean();
-  const RowMatrix placement = combined.rightCols(6);
+  const RowMatrix placement = combined.rightCols(12);
   EXPECT_LT(placement.row(1).norm(), 1e-9 * weight);
-  EXPECT_NEAR(placement.row(2).head<3>().norm(), weight * 25.0 * M_PI / 180.0, 1e-9 * weight);
+  EXPECT_NEAR(placement.row(2).head<9>().norm(), weight * 2.0 * std::sin(12.5 * M_PI / 180.0), 1e-9 * weight);
   EXPECT_LT(placement.row(2).tail<3>().norm(), 1e-9 * weight);
-  EXPECT_LT(placement.row(3).head<3>().norm(), 1e-9 * weight);
+  EXPECT_LT(placement.row(3).head<9>().norm(), 1e-9 * weight);
   EXPECT_NEAR(placement.row(3).tail<3>().norm(), weight * shift.norm() / mean_length, 1e-9 * weight);
   EXPECT_EQ(combined.leftCols(features.cols()), layout_features(features));
+}
+
+// Turns just short of and just past half a turn are near each other (a rotation vector would put them
+// 2 pi apart), and a turn counts as much as the same turn back.
+TEST(LayoutFeatures, TurnsThroughHalfATurnStayClose) {
+  const BarAndBall set = bar_and_ball({0, 0, 0, 0}, {0, 179, 181, -179});
+  const MeshTopology topology = set.mesh.topology();
+  const RowMatrix placement = layout_features(topology, set.keyframes, pose_features(topology, set.keyframes)).rightCols(12);
+  int ball_edges = 0;
+  for (Eigen::Index e = 0; e < topology.edge_count(); ++e) ball_edges += topology.edges()(e, 0) >= set.ball_first_vertex;
+  const double weight = std::sqrt(static_cast<double>(ball_edges));
+  EXPECT_NEAR((placement.row(1) - placement.row(2)).norm(), weight * 2.0 * std::sin(M_PI / 180.0), 1e-9 * weight);
+  EXPECT_NEAR(placement.row(3).norm(), placement.row(1).norm(), 1e-9 * weight);
 }
 
 // Keys that differ only in how a piece sits (a rig's "eyes look left" against its rest) are laid out

@@ -163,10 +163,11 @@ RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features);
 /// layout_features(features) followed by columns that tell keyframes apart by how the mesh's
 /// connected pieces sit relative to each other, which lengths and angles do not see (an eyeball turned
 /// in its socket, teeth carried by a jaw): for each piece but the largest, its rigid motion from
-/// keyframe 0 to keyframe j relative to the largest piece's, as a rotation vector (radians) and the
-/// displacement of its centroid over the mean edge length, times the square root of the piece's edge
-/// count (so that it weighs as much as its edges changing by as much would). A mesh of one piece gets
-/// no more columns. What ShapeManifold lays out and measures shape change in.
+/// keyframe 0 to keyframe j relative to the largest piece's, as the 9 entries of R - I over sqrt(2)
+/// (norm 2 sin(angle / 2): the angle in radians for small turns, continuous through half a turn) and the
+/// 3 of the displacement of its centroid over the mean edge length, times the square root of the piece's
+/// edge count (so that it weighs as much as its edges changing by as much would). A mesh of one piece
+/// gets no more columns. What ShapeManifold lays out and measures shape change in.
 /// @param keyframes n x 3#V positions; @param features n x 2#E, their pose_features().
 /// @throws std::invalid_argument if the sizes disagree with the topology.
 RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,

@@ -6,8 +6,6 @@
 #include "shape_manifold/layout_relaxation.h"
 #include "shape_manifold/rigid_alignment.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -148,7 +146,7 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
   const double unit = mean_length > 0.0 ? mean_length : 1.0;
   auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
   const Eigen::VectorXd unweighted;
-  RowMatrix placement = RowMatrix::Zero(n, 6 * static_cast<Eigen::Index>(rows.size() - 1));
+  RowMatrix placement = RowMatrix::Zero(n, 12 * static_cast<Eigen::Index>(rows.size() - 1));
   for (Eigen::Index j = 1; j < n; ++j) {
     const RigidMotion base_motion = fit_rigid_motion(pose(0), pose(j), unweighted, rows[static_cast<std::size_t>(base)]);
     Eigen::Index column = 0;
@@ -162,12 +160,14 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
       }
       start /= static_cast<double>(rows[p].size());
       end /= static_cast<double>(rows[p].size());
-      const Eigen::AngleAxisd turn(base_motion.rotation.transpose() * motion.rotation);
+      // The turn as R - I over sqrt(2) (|.| = 2 sin(angle / 2), the angle for small turns), continuous
+      // through half a turn, where a rotation vector jumps.
+      const Eigen::Matrix3d turn = base_motion.rotation.transpose() * motion.rotation - Eigen::Matrix3d::Identity();
       const Eigen::Vector3d moved = base_motion.rotation.transpose() * (end - base_motion.translation) - start;
       const double weight = std::sqrt(static_cast<double>(piece_edges[p]));
-      placement.row(j).segment<3>(column) = weight * turn.angle() * turn.axis().transpose();
-      placement.row(j).segment<3>(column + 3) = weight / unit * moved.transpose();
-      column += 6;
+      placement.row(j).segment<9>(column) = weight / std::sqrt(2.0) * turn.reshaped<Eigen::RowMajor>().transpose();
+      placement.row(j).segment<3>(column + 9) = weight / unit * moved.transpose();
+      column += 12;
     }
   }
   RowMatrix combined(n, scaled.cols() + placement.cols());
