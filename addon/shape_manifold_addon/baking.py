@@ -80,8 +80,13 @@ def keys_adding_to_bake(obj):
     if key is None or not key.use_relative:
         return None
     own = own_key_names(obj)
-    driven = {driver.data_path for driver in key.animation_data.drivers} if key.animation_data else set()
-    animated = {fcurve.data_path for fcurve in (animation.fcurves_of(key) or ())}
+    anim = key.animation_data
+    driven = {driver.data_path for driver in anim.drivers if not driver.mute} if anim else set()
+    animated = {fcurve.data_path for fcurve in (animation.fcurves_of(key) or ()) if not fcurve.mute}
+    for track in (anim.nla_tracks if anim else ()):
+        for strip in track.strips:
+            if not (track.mute or strip.mute) and strip.action is not None:
+                animated |= {fcurve.data_path for fcurve in getattr(strip.action, "fcurves", ()) if not fcurve.mute}
     adding = []
     for block in key.key_blocks:
         if block == key.reference_key or block.mute or block.name in own:
@@ -93,8 +98,8 @@ def keys_adding_to_bake(obj):
             adding.append(f"'{block.name}' ({reason})")
     if not adding:
         return None
-    return (f"other shape keys add to the baked frames: {', '.join(adding)}; set them to 0 or mute them to play "
-            "the bake as baked")
+    return (f"other shape keys add to the baked frames where they are not 0: {', '.join(adding)}; mute them (or "
+            "set them, their drivers or their animation to 0) to play the bake as baked")
 
 
 def has_bake(obj):

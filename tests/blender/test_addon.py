@@ -135,7 +135,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert max(result["stored_gaps"]["Basis"], result["stored_gaps"]["Bend Forward"]) < 1e-6   # float32 rounding
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
-    assert """'Brow "Up"' (animated)""" in result["loud"][0]
+    assert """'Brow "Up"' (animated)""" in result["loud"][0] and "'Strip Key' (animated)" in result["loud"][0]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):

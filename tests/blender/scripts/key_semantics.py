@@ -80,7 +80,13 @@ quoted = obj.shape_key_add(name='Brow "Up"', from_mix=False)   # animated, at 0 
 for frame, value in ((1, 0.0), (10, 1.0)):
     quoted.value = value
     quoted.keyframe_insert("value", frame=frame)
+stripped = obj.shape_key_add(name="Strip Key", from_mix=False)   # animated by an NLA strip only
+strip_action = bpy.data.actions.new("Strip")
+curve = strip_action.fcurves.new('key_blocks["Strip Key"].value')
+curve.keyframe_points.insert(1, 0.0)
+curve.keyframe_points.insert(10, 1.0)
+obj.data.shape_keys.animation_data.nla_tracks.new().strips.new("Strip", 1, strip_action)
 bpy.context.scene.frame_set(1)
-api.set_keyframes(obj, keys)   # a key added later is no keyframe of this bake
+api.set_keyframes(obj, keys)   # keys added later are no keyframes of this bake
 loud = bake_warnings()
 common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud)
