@@ -83,16 +83,18 @@ py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
 void bind_options(py::module_& module) {
   py::class_<ShapeManifoldOptions>(module, "ShapeManifoldOptions", "Settings of a shape manifold.")
       .def(py::init([](const LayoutOptions& layout, bool relax_layout, const LoopSurfaceOptions& surface,
-                       const ReconstructionOptions& reconstruction, int domain_tessellation, bool hold_still_vertices) {
+                       const ReconstructionOptions& reconstruction, int domain_tessellation, bool hold_still_vertices,
+                       bool carry_small_pieces) {
              if (domain_tessellation < 1) throw py::value_error("domain_tessellation must be >= 1");
              return ShapeManifoldOptions{layout, relax_layout, surface, reconstruction, domain_tessellation,
-                                         hold_still_vertices};
+                                         hold_still_vertices, carry_small_pieces};
            }),
            py::kw_only(), py::arg("layout") = LayoutOptions(),
            py::arg("relax_layout") = ShapeManifoldOptions().relax_layout, py::arg("surface") = LoopSurfaceOptions(),
            py::arg("reconstruction") = ReconstructionOptions(),
            py::arg("domain_tessellation") = ShapeManifoldOptions().domain_tessellation,
-           py::arg("hold_still_vertices") = ShapeManifoldOptions().hold_still_vertices)
+           py::arg("hold_still_vertices") = ShapeManifoldOptions().hold_still_vertices,
+           py::arg("carry_small_pieces") = ShapeManifoldOptions().carry_small_pieces)
       .def_readwrite("layout", &ShapeManifoldOptions::layout, "LayoutOptions: keyframe layout (LLE by default)")
       .def_readwrite("relax_layout", &ShapeManifoldOptions::relax_layout,
                      "where the domain over a computed layout folds, move its points towards relax_layout()'s drawing by "
@@ -105,7 +107,10 @@ void bind_options(py::module_& module) {
                      "tessellation rate of each control face, for point location and drawing")
       .def_readwrite("hold_still_vertices", &ShapeManifoldOptions::hold_still_vertices,
                      "hold the vertices that no keyframe moves (within 1e-3 of their mean edge length) exactly where "
-                     "the keyframes have them in every frame, the rest following smoothly (default True)");
+                     "the keyframes have them in every frame, the rest following smoothly (default True)")
+      .def_readwrite("carry_small_pieces", &ShapeManifoldOptions::carry_small_pieces,
+                     "carry each piece that sits next to a larger one (eyelash cards, eyes) with the larger piece's "
+                     "surface there, so that it neither sinks into nor floats off it between keys (default True)");
 }
 
 void bind_manifold(py::module_& module) {

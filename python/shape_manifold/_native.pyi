@@ -724,9 +724,12 @@ class ShapeManifoldOptions:
     hold_still_vertices: bool
     """hold the vertices that no keyframe moves (within 1e-3 of their mean edge length) exactly where the
     keyframes have them in every frame, the rest following smoothly (default True)"""
+    carry_small_pieces: bool
+    """carry each piece that sits next to a larger one (eyelash cards, eyes) with the larger piece's surface
+    there, so that it neither sinks into nor floats off it between keys (default True)"""
     def __init__(self, *, layout: LayoutOptions = ..., relax_layout: bool = ..., surface: LoopSurfaceOptions = ...,
                  reconstruction: ReconstructionOptions = ..., domain_tessellation: int = ...,
-                 hold_still_vertices: bool = ...) -> None: ...
+                 hold_still_vertices: bool = ..., carry_small_pieces: bool = ...) -> None: ...
 
 class ShapeManifold:
     """Keyframes -> layout -> Delaunay control mesh -> interpolating Loop surface in shape space -> 2D domain

@@ -19,6 +19,7 @@
 namespace shape_manifold {
 namespace detail {
 class FeatureBlend;
+class PieceAnchors;
 class StillRegions;
 }
 
@@ -43,6 +44,12 @@ struct ShapeManifoldOptions {
   /// every frame, the rest of their piece following smoothly; false leaves them to the reconstruction,
   /// which sways them a little where the moving parts' blends are not realisable.
   bool hold_still_vertices = true;
+  /// Carry each piece that sits next to a larger one (eyelash cards on a face, eyes in their sockets)
+  /// with the larger piece's surface there: the rigid motion of its nearest vertices of larger pieces
+  /// from the vertex blend to the frame. False places every piece on the keyframes on its own, which
+  /// puts a small piece where the vertex blend does while the surface next to it is rebuilt from
+  /// lengths and angles, so that between keys it sinks into or floats off that surface.
+  bool carry_small_pieces = true;
 };
 
 /// Keyframes -> manifold -> frames. Everything after construction is linear in the keyframes: a
@@ -146,6 +153,7 @@ class ShapeManifold {
   RowMatrix features_;
   std::unique_ptr<const detail::FeatureBlend> blend_;  // sum_j c_j F_j with lengths every triangle can take
   std::unique_ptr<const detail::StillRegions> still_;  // what no keyframe moves, or null (hold_still_vertices off)
+  std::unique_ptr<detail::PieceAnchors> anchors_;      // small pieces' anchors, or null (none, or carry_small_pieces off)
   Points2 keyframe_points_;
   Eigen::MatrixXd shape_metric_;
   ShapeManifoldOptions options_;

@@ -1,6 +1,7 @@
 #include "shape_manifold/shape_manifold.h"
 
 #include "manifold/feature_blend.h"
+#include "manifold/piece_anchors.h"
 #include "manifold/still_regions.h"
 
 #include "shape_manifold/layout_relaxation.h"
@@ -186,6 +187,10 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   const int n = keyframe_count();
   blend_ = std::make_unique<detail::FeatureBlend>(topology, features_);
   if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(topology, keyframes_);
+  if (options.carry_small_pieces) {
+    anchors_ = std::make_unique<detail::PieceAnchors>(topology, keyframes_);
+    if (anchors_->anchored_count() == 0) anchors_.reset();
+  }
   if (keyframe_points.rows() != 0 && keyframe_points.rows() != n) {
     throw std::invalid_argument("keyframe_points must hold one 2D point per keyframe (" + std::to_string(n) +
                                 "), got " + std::to_string(keyframe_points.rows()));
@@ -275,7 +280,9 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
 void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
                           const Eigen::Ref<const Points>& vertex_blend) const {
   place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
-  if (still_) still_->hold(positions, vertex_blend / weights.sum(), options_.reconstruction.placement_weights);
+  const Points blend = vertex_blend / weights.sum();
+  if (anchors_) anchors_->carry(positions, blend);
+  if (still_) still_->hold(positions, blend, options_.reconstruction.placement_weights);
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,

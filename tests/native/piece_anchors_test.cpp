@@ -1,0 +1,124 @@
+#include "manifold/piece_anchors.h"
+
+#include "shape_manifold/keyframe_sequence.h"
+#include "shape_manifold/shape_manifold.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// A bar twisted further at each key, with small square cards (a character's lashes) just off some of its
+// vertices, each carried by its vertex, unturned, in every key: what a rig's cards do at its keys. One
+// more card floats far from the bar (a prop of its own).
+struct CardedBar {
+  TestMesh mesh;
+  int bar_vertices = 0;
+  std::vector<int> carriers;  // the bar vertex of each card near it, in card order
+  RowMatrix keyframes;
+};
+
+constexpr double kGap = 0.01;
+
+CardedBar carded_bar(const std::vector<double>& degrees) {
+  const Bar bar = box_bar(20, 1.0, 0.1);
+  CardedBar set{bar.mesh, bar.mesh.vertex_count(), {}, {}};
+  for (int v = 3; v < set.bar_vertices; v += 9) set.carriers.push_back(v);
+  TestMesh card = open_grid(1, 1);
+  card.positions *= 0.01;
+  const int cards = static_cast<int>(set.carriers.size()) + 1;
+  for (int c = 0; c < cards; ++c) set.mesh = combined(set.mesh, card);
+  std::vector<Points> poses;
+  for (double d : degrees) {
+    Points pose = set.mesh.positions;
+    pose.topRows(set.bar_vertices) = twisted(bar, d * M_PI / 180.0);
+    for (int c = 0; c < cards; ++c) {
+      const bool far = c + 1 == cards;
+      const Eigen::RowVector3d root = far ? Eigen::RowVector3d(0.0, 5.0, 5.0)
+                                          : Eigen::RowVector3d(pose.row(set.carriers[c]) + Eigen::RowVector3d(0, 0, kGap));
+      for (int k = 0; k < 4; ++k) pose.row(set.bar_vertices + 4 * c + k) = root + card.positions.row(k);
+    }
+    poses.push_back(pose);
+  }
+  set.keyframes = stack_poses(poses);
+  return set;
+}
+
+// Frames of the keys in order, 8 a step, with or without carrying.
+RowMatrix frames_of(const CardedBar& set, bool carry) {
+  ShapeManifoldOptions options;
+  options.carry_small_pieces = carry;
+  options.reconstruction.mode = ReconstructionMode::Fast;
+  const ShapeManifold manifold(set.mesh.topology(), set.keyframes, options);
+  std::vector<int> order(static_cast<std::size_t>(manifold.keyframe_count()));
+  for (std::size_t j = 0; j < order.size(); ++j) order[j] = static_cast<int>(j);
+  const KeyframeSequence sequence(manifold.keyframe_count(), order, false);
+  return manifold.sample_weights(sequence.weights(sequence.parameters_per_segment(8))).positions;
+}
+
+// Largest change over the frames of the distance from each card's root to its carrier.
+double largest_gap_change(const CardedBar& set, const RowMatrix& frames) {
+  double largest = 0.0;
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    const Points frame = unstack_pose(frames, f);
+    for (std::size_t c = 0; c < set.carriers.size(); ++c) {
+      const double gap = (frame.row(set.bar_vertices + 4 * static_cast<int>(c)) - frame.row(set.carriers[c])).norm();
+      largest = std::max(largest, std::abs(gap - kGap));
+    }
+  }
+  return largest;
+}
+
+TEST(PieceAnchors, AnchorsEveryCardNearALargerPieceAndNothingElse) {
+  const CardedBar set = carded_bar({0, 90, 200, 300});
+  const detail::PieceAnchors anchors(set.mesh.topology(), set.keyframes);
+  EXPECT_EQ(anchors.anchored_count(), static_cast<int>(set.carriers.size())) << "the far card and the bar are free";
+  for (const MeshFamily& family : mesh_families()) {
+    const MeshTopology topology = family.mesh.topology();
+    const RowMatrix keyframes = stack_poses({family.mesh.positions, family.mesh.positions});
+    const detail::PieceAnchors own(topology, keyframes);
+    // two_pieces: a sphere and a cloth 5 apart, too far to ride on each other.
+    EXPECT_EQ(own.anchored_count(), 0) << family.name;
+  }
+}
+
+// Carried, the cards keep to the surface they sit on between keys; on their own they drift off it, as
+// far as the reconstruction departs from the vertex blend there. Keys are exact either way, the cards
+// stay rigid, and the far card and the bar do not change.
+TEST(PieceAnchors, CarriedCardsKeepToTheSurfaceTheySitOn) {
+  const CardedBar set = carded_bar({0, 90, 200, 300});
+  const RowMatrix carried = frames_of(set, true), alone = frames_of(set, false);
+  const double drift_carried = largest_gap_change(set, carried), drift_alone = largest_gap_change(set, alone);
+  EXPECT_GT(drift_alone, 0.3 * kGap) << "the test needs cards that drift on their own";
+  EXPECT_LT(drift_carried, 0.25 * drift_alone);
+  const MeshTopology topology = set.mesh.topology();
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_LT(max_vertex_distance(unstack_pose(carried, 8 * j), unstack_pose(set.keyframes, j)), 1e-9) << "key " << j;
+  }
+  for (Eigen::Index f = 0; f < carried.rows(); ++f) {
+    const Points frame = unstack_pose(carried, f), other = unstack_pose(alone, f);
+    for (int e = 0; e < topology.edge_count(); ++e) {
+      const int a = topology.edges()(e, 0), b = topology.edges()(e, 1);
+      if (a < set.bar_vertices) continue;
+      const double rest = (set.mesh.positions.row(a) - set.mesh.positions.row(b)).norm();
+      EXPECT_NEAR((frame.row(a) - frame.row(b)).norm(), rest, 1e-9) << "card edge " << e << " frame " << f;
+    }
+    EXPECT_EQ(frame.topRows(set.bar_vertices), other.topRows(set.bar_vertices));
+    EXPECT_EQ(frame.bottomRows(4), other.bottomRows(4)) << "the far card";
+  }
+}
+
+// A mesh of one piece comes out bitwise the same with carrying on or off.
+TEST(PieceAnchors, OnePieceIsUntouched) {
+  const Bar bar = box_bar(20, 1.0, 0.1);
+  CardedBar set{bar.mesh, bar.mesh.vertex_count(), {}, stack_poses({twisted(bar, 0.0), twisted(bar, 1.5), twisted(bar, 3.5)})};
+  EXPECT_EQ(frames_of(set, true), frames_of(set, false));
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
