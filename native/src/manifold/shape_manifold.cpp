@@ -281,8 +281,10 @@ void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const E
                           const Eigen::Ref<const Points>& vertex_blend) const {
   place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
   const Points blend = vertex_blend / weights.sum();
-  if (anchors_) anchors_->carry(positions, blend);
   if (still_) still_->hold(positions, blend, options_.reconstruction.placement_weights);
+  // After holding: a piece follows its anchors, held or not (held anchors sit on the blend, so a piece
+  // on them stays there too).
+  if (anchors_) anchors_->carry(positions, blend);
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,
