@@ -106,20 +106,39 @@ def keyframes_in_sync(obj):
     return [item.name for item in settings_of(obj).keyframes] == candidate_keys(obj)
 
 
+def _choices(settings, names):
+    """{name: (use, point, has_point, override)} for the shape keys `names` (key order) from the keyframe
+    list: a key keeps its entry; a key renamed since (a new name where the list had a name that is gone,
+    at the same place in the key order) keeps its old name's; a new key starts chosen only while the list
+    has never been filled (every key a keyframe), else not, so that adding or renaming a key never
+    changes the keyframes by itself."""
+    entries = {item.name: (item.use, tuple(item.point), item.has_point, item.override) for item in settings.keyframes}
+    listed = [item.name for item in settings.keyframes]
+    present = set(names)
+    choices = {}
+    for index, name in enumerate(names):
+        if name in entries:
+            choices[name] = entries[name]
+        elif index < len(listed) and listed[index] not in present:
+            choices[name] = entries[listed[index]]
+        else:
+            choices[name] = (not listed, (0.0, 0.0), False, False)
+    return choices
+
+
 def sync_keyframes(obj):
-    """Makes the keyframe list match the shape keys, keeping each kept key's choice, point and override;
-    new keys start chosen. Returns whether anything changed."""
+    """Makes the keyframe list match the shape keys, keeping each kept (or renamed) key's choice, point and
+    override (_choices()). Returns whether anything changed."""
     settings = settings_of(obj)
     names = candidate_keys(obj)
     if [item.name for item in settings.keyframes] == names:
         return False
-    old = {item.name: (item.use, tuple(item.point), item.has_point, item.override) for item in settings.keyframes}
+    choices = _choices(settings, names)
     settings.keyframes.clear()
     for name in names:
         item = settings.keyframes.add()
         item.name = name
-        if name in old:
-            item.use, item.point, item.has_point, item.override = old[name]
+        item.use, item.point, item.has_point, item.override = choices[name]
     settings.active_keyframe = min(settings.active_keyframe, max(len(names) - 1, 0))
     return True
 
@@ -128,10 +147,8 @@ def chosen_keyframes(obj):
     """Names of the chosen keyframes in key order (every candidate while the list has never been filled)."""
     settings = settings_of(obj)
     names = candidate_keys(obj)
-    if len(settings.keyframes) == 0:
-        return names
-    use = {item.name: item.use for item in settings.keyframes}
-    return [name for name in names if use.get(name, True)]
+    choices = _choices(settings, names)
+    return [name for name in names if choices[name][0]]
 
 
 def set_keyframes(obj, names):

@@ -126,7 +126,7 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
 def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
     alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
-    which other keys add to its frames."""
+    which other keys add to its frames. Renaming or adding keys leaves the keyframes as they were."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
@@ -136,6 +136,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
     assert """'Brow "Up"' (animated)""" in result["loud"][0] and "'Strip Key' (animated)" in result["loud"][0]
+    assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):

@@ -89,4 +89,11 @@ obj.data.shape_keys.animation_data.nla_tracks.new().strips.new("Strip", 1, strip
 bpy.context.scene.frame_set(1)
 api.set_keyframes(obj, keys)   # keys added later are no keyframes of this bake
 loud = bake_warnings()
-common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud)
+
+# Renaming or adding keys never changes which keys are keyframes by itself.
+blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
+blocks["Push"].name = "Pushed"                     # a keyframe
+obj.shape_key_add(name="New Sculpt", from_mix=False)
+after_renames = list(api.build(obj))
+common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud,
+                    after_renames=after_renames)
