@@ -119,15 +119,19 @@ def bake(obj, **settings):
     _apply(obj, one_off)
     try:
         count, start, _ = core.bake(obj)
-        outside = core.build(obj).samples_outside   # the bake's manifold, before its options are restored
+        entry = core.build(obj)   # the bake's manifold, before its options are restored
+        outside = entry.samples_outside
+        missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frame_weights(obj, entry)[0],
+                                          obj.shape_manifold.spacing)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
     finally:
         _apply(obj, kept)
     if outside:
         warnings.warn(f"{outside} of {count} frames lie outside the domain and show the shape at its nearest outline "
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
-    if adding:
-        warnings.warn(adding[0].upper() + adding[1:], stacklevel=2)
+    for warning in (missed, adding):
+        if warning:
+            warnings.warn(warning[0].upper() + warning[1:], stacklevel=2)
     return count, start
 
 

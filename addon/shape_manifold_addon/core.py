@@ -649,6 +649,7 @@ class BakePlan:
         self.object_name = obj.name
         self.vertex_count = len(obj.data.vertices)
         self.entry, self.weights, self.points, self.start = entry, weights, points, start
+        self.missed_keys = None   # missed_keys_warning() of the frames
 
 
 def plan_bake(obj):
@@ -660,7 +661,23 @@ def plan_bake(obj):
         raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
     weights, points, start = frame_weights(obj, entry)
-    return BakePlan(obj, entry, weights, points, start)
+    plan = BakePlan(obj, entry, weights, points, start)
+    plan.missed_keys = missed_keys_warning(keyframe_sequence(obj, entry), weights, settings_of(obj).spacing)
+    return plan
+
+
+def missed_keys_warning(sequence, weights, spacing):
+    """A sentence for the artist when frames (weights (m, n)) through keyframes in order show some of the
+    path's keys on no frame, else None (and None for a free path)."""
+    if sequence is None:
+        return None
+    visits = sequence.segment_count + (0 if sequence.closed else 1)
+    shown = int(np.count_nonzero(np.isclose(np.asarray(weights).max(axis=1), 1.0, rtol=0.0, atol=1e-12)))
+    if shown >= visits:
+        return None
+    remedy = (f"bake at least {visits} frames" if spacing == 'PARAMETER' and len(weights) < visits
+              else "use Uniform spacing")
+    return f"{visits - shown} of the path's {visits} keyframe visits fall between frames: {remedy} to show every key"
 
 
 def solve_bake(plan, first, last):
@@ -698,8 +715,9 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
         written += (f"; {plan.entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
                     "nearest outline point: keep the path inside, or use Through Keyframes")
     adding = baking.keys_adding_to_bake(obj) if settings.output == 'SHAPE_KEYS' else None
-    if adding:
-        written += f"; {adding}"
+    for warning in (plan.missed_keys, adding):
+        if warning:
+            written += f"; {warning}"
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
         scene = scene or bpy.context.scene

@@ -126,7 +126,8 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
 def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
     alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
-    which other keys add to its frames. Renaming or adding keys leaves the keyframes as they were."""
+    which other keys add to its frames, and which keys fall between its frames. Renaming or adding keys
+    leaves the keyframes as they were."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
@@ -136,6 +137,8 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
     assert """'Brow "Up"' (animated)""" in result["loud"][0] and "'Strip Key' (animated)" in result["loud"][0]
+    assert result["few_frames"] == ["2 of the path's 4 keyframe visits fall between frames: bake at least 4 frames "
+                                    "to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
 
 

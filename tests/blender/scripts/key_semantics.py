@@ -90,10 +90,16 @@ bpy.context.scene.frame_set(1)
 api.set_keyframes(obj, keys)   # keys added later are no keyframes of this bake
 loud = bake_warnings()
 
+# Fewer frames than the path visits keys: the bake says so.
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    api.bake(obj, frame_mode='COUNT', frame_count=3, spacing='PARAMETER', reconstruction='FAST')
+few_frames = [str(warning.message) for warning in caught if "keyframe visits" in str(warning.message)]
+
 # Renaming or adding keys never changes which keys are keyframes by itself.
 blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
 blocks["Push"].name = "Pushed"                     # a keyframe
 obj.shape_key_add(name="New Sculpt", from_mix=False)
 after_renames = list(api.build(obj))
 common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud,
-                    after_renames=after_renames)
+                    after_renames=after_renames, few_frames=few_frames)
