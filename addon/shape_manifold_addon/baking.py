@@ -125,8 +125,9 @@ def hide_previews(objects, unpin=False):
         block = preview_block(obj)
         if block is None:
             continue
-        key = obj.data.shape_keys
-        pinned = unpin and obj.show_only_shape_key and key.key_blocks[obj.active_shape_key_index] == block
+        blocks = obj.data.shape_keys.key_blocks
+        active = obj.active_shape_key_index
+        pinned = unpin and obj.show_only_shape_key and 0 <= active < len(blocks) and blocks[active] == block
         showing = block.value != 0.0 and has_bake(obj)
         if not (pinned or showing):
             continue
