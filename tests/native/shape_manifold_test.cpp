@@ -309,7 +309,7 @@ BarAndBall bar_and_ball(const std::vector<double>& twists, const std::vector<dou
 TEST(LayoutFeatures, AMeshOfOnePieceGetsItsLengthsAndAnglesOnly) {
   for (const MeshFamily& family : mesh_families()) {
     const MeshTopology topology = family.mesh.topology();
-    if (topology.report().piece_count != 1) continue;
+    if (topology.report().piece_count != 1 || topology.report().loose_vertex_count != 0) continue;
     std::mt19937 random(3);
     const RowMatrix keyframes = stack_poses({family.mesh.positions, jittered(family.mesh.positions, 0.05, random),
                                              jittered(family.mesh.positions, 0.05, random)});
@@ -359,6 +359,24 @@ TEST(LayoutFeatures, TurnsThroughHalfATurnStayClose) {
   const double weight = std::sqrt(static_cast<double>(ball_edges));
   EXPECT_NEAR((placement.row(1) - placement.row(2)).norm(), weight * 2.0 * std::sin(M_PI / 180.0), 1e-9 * weight);
   EXPECT_NEAR(placement.row(3).norm(), placement.row(1).norm(), 1e-9 * weight);
+}
+
+// A vertex on no face counts by its displacement against the largest piece, turned with it: keys that
+// move only it are told apart, and turning the whole mesh changes nothing.
+TEST(LayoutFeatures, LooseVerticesCountByTheirDisplacement) {
+  const TestMesh mesh = with_loose_vertex(icosphere(1), 20);
+  const MeshTopology topology = mesh.topology();
+  std::mt19937 random(9);
+  const RigidMotion whole = random_motion(random, 2.0);
+  Points shifted = mesh.positions;
+  shifted.row(20) += Eigen::RowVector3d(0.3, 0.0, 0.0);
+  const RowMatrix keyframes = stack_poses({mesh.positions, moved(mesh.positions, whole), moved(shifted, whole)});
+  const RowMatrix features = pose_features(topology, keyframes);
+  const RowMatrix combined = layout_features(topology, keyframes, features);
+  ASSERT_EQ(combined.cols(), features.cols() + 3);
+  const double mean_length = features.rightCols(topology.edge_count()).mean();
+  EXPECT_LT(combined.row(1).tail<3>().norm(), 1e-9);
+  EXPECT_NEAR(combined.row(2).tail<3>().norm(), 0.3 / mean_length, 1e-9);
 }
 
 // Keys that differ only in how a piece sits (a rig's "eyes look left" against its rest) are laid out

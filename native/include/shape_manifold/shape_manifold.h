@@ -174,8 +174,9 @@ RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features);
 /// keyframe 0 to keyframe j relative to the largest piece's, as the 9 entries of R - I over sqrt(2)
 /// (norm 2 sin(angle / 2): the angle in radians for small turns, continuous through half a turn) and the
 /// 3 of the displacement of its centroid over the mean edge length, times the square root of the piece's
-/// edge count (so that it weighs as much as its edges changing by as much would). A mesh of one piece
-/// gets no more columns. What ShapeManifold lays out and measures shape change in.
+/// edge count (so that it weighs as much as its edges changing by as much would); for each vertex on no
+/// face, its displacement against the largest piece over the mean edge length (3 columns). A mesh of one
+/// piece and no such vertex gets no more columns. What ShapeManifold lays out and measures shape change in.
 /// @param keyframes n x 3#V positions; @param features n x 2#E, their pose_features().
 /// @throws std::invalid_argument if the sizes disagree with the topology.
 RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,

@@ -116,13 +116,19 @@ RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
 
 namespace {
 
-// The largest piece of the topology (most vertices; the first of equals), -1 for a mesh of one piece or none.
-int largest_piece(const MeshTopology& topology, std::vector<std::vector<int>>& rows) {
+// The largest piece of the topology (most vertices; the first of equals), -1 for a mesh without faces;
+// rows gets each piece's vertices, loose the vertices on no face.
+int largest_piece(const MeshTopology& topology, std::vector<std::vector<int>>& rows, std::vector<int>& loose) {
   rows.assign(static_cast<std::size_t>(topology.report().piece_count), {});
   for (int v = 0; v < topology.vertex_count(); ++v) {
-    if (topology.vertex_piece()[v] >= 0) rows[static_cast<std::size_t>(topology.vertex_piece()[v])].push_back(v);
+    const int piece = topology.vertex_piece()[v];
+    if (piece >= 0) {
+      rows[static_cast<std::size_t>(piece)].push_back(v);
+    } else {
+      loose.push_back(v);
+    }
   }
-  if (rows.size() < 2) return -1;
+  if (rows.empty()) return -1;
   return static_cast<int>(std::max_element(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
                             return a.size() < b.size();
                           }) - rows.begin());
@@ -138,16 +144,17 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
                                 std::to_string(2 * E) + " features of the same n keyframes");
   }
   std::vector<std::vector<int>> rows;
-  const int base = largest_piece(topology, rows);
+  std::vector<int> loose;
+  const int base = largest_piece(topology, rows, loose);
   RowMatrix scaled = layout_features(features);
-  if (base < 0) return scaled;
+  if (base < 0 || (rows.size() < 2 && loose.empty())) return scaled;
   std::vector<int> piece_edges(rows.size(), 0);
   for (Eigen::Index e = 0; e < E; ++e) ++piece_edges[static_cast<std::size_t>(topology.vertex_piece()[topology.edges()(e, 0)])];
   const double mean_length = features.rightCols(E).cwiseAbs().mean();
   const double unit = mean_length > 0.0 ? mean_length : 1.0;
   auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
   const Eigen::VectorXd unweighted;
-  RowMatrix placement = RowMatrix::Zero(n, 12 * static_cast<Eigen::Index>(rows.size() - 1));
+  RowMatrix placement = RowMatrix::Zero(n, 12 * static_cast<Eigen::Index>(rows.size() - 1) + 3 * static_cast<Eigen::Index>(loose.size()));
   for (Eigen::Index j = 1; j < n; ++j) {
     const RigidMotion base_motion = fit_rigid_motion(pose(0), pose(j), unweighted, rows[static_cast<std::size_t>(base)]);
     Eigen::Index column = 0;
@@ -169,6 +176,12 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
       placement.row(j).segment<9>(column) = weight / std::sqrt(2.0) * turn.reshaped<Eigen::RowMajor>().transpose();
       placement.row(j).segment<3>(column + 9) = weight / unit * moved.transpose();
       column += 12;
+    }
+    for (int v : loose) {
+      const Eigen::Vector3d moved = base_motion.rotation.transpose() * (pose(j).row(v).transpose() - base_motion.translation) -
+                                    pose(0).row(v).transpose();
+      placement.row(j).segment<3>(column) = moved.transpose() / unit;
+      column += 3;
     }
   }
   RowMatrix combined(n, scaled.cols() + placement.cols());
