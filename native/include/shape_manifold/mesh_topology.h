@@ -111,4 +111,8 @@ class MeshTopology {
   TopologyReport report_;
 };
 
+/// The vertices of each connected piece (piece_count() lists, in increasing order) and, in `loose` if
+/// given, the vertices on no face.
+std::vector<std::vector<int>> piece_vertices(const MeshTopology& topology, std::vector<int>* loose = nullptr);
+
 }  // namespace shape_manifold

@@ -225,4 +225,17 @@ void MeshTopology::find_pieces() {
   report_.piece_count = pieces;
 }
 
+std::vector<std::vector<int>> piece_vertices(const MeshTopology& topology, std::vector<int>* loose) {
+  std::vector<std::vector<int>> pieces(static_cast<std::size_t>(topology.report().piece_count));
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    const int piece = topology.vertex_piece()[v];
+    if (piece >= 0) {
+      pieces[static_cast<std::size_t>(piece)].push_back(v);
+    } else if (loose != nullptr) {
+      loose->push_back(v);
+    }
+  }
+  return pieces;
+}
+
 }  // namespace shape_manifold

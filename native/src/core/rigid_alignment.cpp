@@ -38,20 +38,6 @@ void check_placement_weights(const Eigen::Ref<const Eigen::VectorXd>& weights, i
   }
 }
 
-// Rows of each piece (vertex_piece()), and the loose vertices.
-std::vector<std::vector<int>> piece_rows(const MeshTopology& topology, std::vector<int>& loose) {
-  std::vector<std::vector<int>> pieces(topology.report().piece_count);
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    const int piece = topology.vertex_piece()[v];
-    if (piece < 0) {
-      loose.push_back(v);
-    } else {
-      pieces[piece].push_back(v);
-    }
-  }
-  return pieces;
-}
-
 }  // namespace
 
 RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen::Ref<const Points>& target,
@@ -112,7 +98,7 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   require_computable(positions, "align_pieces: positions");
   require_computable(reference, "align_pieces: reference");
   std::vector<int> loose;
-  const std::vector<std::vector<int>> pieces = piece_rows(topology, loose);
+  const std::vector<std::vector<int>> pieces = piece_vertices(topology, &loose);
   for (int v : loose) positions.row(v) = reference.row(v);
   for (const auto& rows : pieces) {
     const RigidMotion motion = fit_rigid_motion(positions, reference, weights, rows);
@@ -197,7 +183,7 @@ void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positio
   require_computable(keyframes, "place_on_keyframes: keyframes");
   auto keyframe = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
   std::vector<int> loose;
-  const std::vector<std::vector<int>> pieces = piece_rows(topology, loose);
+  const std::vector<std::vector<int>> pieces = piece_vertices(topology, &loose);
   for (int v : loose) {
     Eigen::RowVector3d blend = Eigen::RowVector3d::Zero();
     for (Eigen::Index j = 0; j < keyframes.rows(); ++j) blend += blend_weights[j] * keyframe(j).row(v);

@@ -44,10 +44,7 @@ PieceAnchors::PieceAnchors(const MeshTopology& topology, const RowMatrix& keyfra
   const int V = topology.vertex_count();
   const int P = topology.report().piece_count;
   if (P < 2) return;
-  std::vector<std::vector<int>> rows(static_cast<std::size_t>(P));
-  for (int v = 0; v < V; ++v) {
-    if (topology.vertex_piece()[v] >= 0) rows[static_cast<std::size_t>(topology.vertex_piece()[v])].push_back(v);
-  }
+  const std::vector<std::vector<int>> rows = piece_vertices(topology);
   const Eigen::Map<const Points> rest(keyframes.row(0).data(), V, 3);
   const double edge = mean_edge_length(topology, rest);
   std::vector<int> order(static_cast<std::size_t>(P));

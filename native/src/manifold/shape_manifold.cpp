@@ -119,15 +119,7 @@ namespace {
 // The largest piece of the topology (most vertices; the first of equals), -1 for a mesh without faces;
 // rows gets each piece's vertices, loose the vertices on no face.
 int largest_piece(const MeshTopology& topology, std::vector<std::vector<int>>& rows, std::vector<int>& loose) {
-  rows.assign(static_cast<std::size_t>(topology.report().piece_count), {});
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    const int piece = topology.vertex_piece()[v];
-    if (piece >= 0) {
-      rows[static_cast<std::size_t>(piece)].push_back(v);
-    } else {
-      loose.push_back(v);
-    }
-  }
+  rows = piece_vertices(topology, &loose);
   if (rows.empty()) return -1;
   return static_cast<int>(std::max_element(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
                             return a.size() < b.size();

@@ -3,6 +3,7 @@
 #include "shape_manifold/rigid_alignment.h"
 
 #include <stdexcept>
+#include <algorithm>
 #include <vector>
 
 namespace shape_manifold::detail {
@@ -54,16 +55,8 @@ StillRegions::StillRegions(const MeshTopology& topology, const RowMatrix& keyfra
   }
   held_count_ = static_cast<int>(held_.sum());
   if (held_count_ == 0) return;
-  std::vector<std::vector<int>> pieces(topology.report().piece_count);
-  std::vector<char> piece_held(pieces.size(), 0);
-  for (int v = 0; v < V; ++v) {
-    const int piece = topology.vertex_piece()[v];
-    if (piece < 0) continue;
-    pieces[piece].push_back(v);
-    if (held_[v] > 0.0) piece_held[piece] = 1;
-  }
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
-    if (piece_held[p]) held_pieces_.push_back(std::move(pieces[p]));
+  for (std::vector<int>& piece : piece_vertices(topology)) {
+    if (std::any_of(piece.begin(), piece.end(), [&](int v) { return held_[v] > 0.0; })) held_pieces_.push_back(std::move(piece));
   }
   factor_correction(topology);
 }
