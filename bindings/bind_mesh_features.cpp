@@ -52,7 +52,8 @@ void bind_mesh_features(py::module_& module) {
   module.def("pose_features", &features_of_poses, py::arg("topology"), py::arg("poses"),
              "Feature vectors (n, 2#E) float64 of a stack of poses (n, #V, 3), each edge's angle unwrapped across "
              "the poses onto an arc holding them (the shortest, or where neighbouring edges turn alike one that "
-             "does not pass +-pi or one within a half turn), so that blends never jump by 2 pi. Raises ValueError "
+             "does not pass +-pi or one within a half turn; the one that does not pass +-pi where that makes every pose "
+             "close the rings of triangles round the edge's ends alike), so that blends never jump by 2 pi. Raises ValueError "
              "naming the pose for a NaN, infinite or too large coordinate (magnitude above 1e30). Releases the GIL.");
 }
 

@@ -23,6 +23,7 @@ shape_manifold_library(shape_manifold_core
   SOURCES
     src/core/mesh_topology.cpp
     src/core/mesh_features.cpp
+    src/core/ring_holonomy.cpp
     src/core/mesh_io.cpp
     src/core/rigid_alignment.cpp
     src/core/shell_energy.cpp

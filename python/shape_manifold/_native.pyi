@@ -164,7 +164,10 @@ def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array
     Each edge's n angles are shifted by multiples of 2 pi onto an arc holding them all: the shortest,
     or, where the other edges of its triangles turn alike, one within a half turn or the one that does
     not pass +-pi (a crease folding both ways opens through flat), so that no blend of them jumps by
-    2 pi. Use this rather than mesh_features() per pose for keyframes
+    2 pi. An edge whose angles pass +-pi in some poses takes the arc that does not where that makes
+    every pose close the rings of triangles round its ends alike (rebuilt from lengths and angles, a
+    ring closed one way in one pose and the other way in another passes a half turn in every blend of
+    the two). Use this rather than mesh_features() per pose for keyframes
     that will be blended. Raises ValueError naming the pose for a NaN, infinite or too large
     coordinate (magnitude above 1e30). Releases the GIL.
     """

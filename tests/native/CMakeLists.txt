@@ -9,6 +9,7 @@ add_executable(shape_manifold_tests
   test_support.cpp
   mesh_topology_test.cpp
   mesh_features_test.cpp
+  ring_holonomy_test.cpp
   mesh_io_test.cpp
   rigid_alignment_test.cpp
   shell_energy_test.cpp

@@ -35,7 +35,11 @@ Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<con
 /// are shifted by multiples of 2 pi onto an arc of the circle that holds them all, so that no blend of
 /// them jumps by 2 pi (an angle near +-pi in one pose and its wrapped twin in another stay neighbours),
 /// where a fold passes through +-pi the edges along it turn the same way, and a crease that folds one
-/// way in some poses and the other way in others opens through flat as its surroundings do.
+/// way in some poses and the other way in others opens through flat as its surroundings do. Then an edge
+/// whose angles pass +-pi in some poses takes the arc that does not (its values in [-pi, pi]) where that
+/// makes every pose walk the rings of triangles round both its ends the same way: rebuilt from lengths and
+/// angles alone, a vertex's ring closes with a turn of 0 or of a full 2 pi in the unit quaternions, and a
+/// blend of two poses that close it differently passes a half turn there, where no ring exists.
 /// @param poses n x 3#V, row j the #V x 3 positions of pose j flattened row-major.
 /// @throws std::invalid_argument if n < 1, the width is not 3 * vertex_count(), or a coordinate is
 ///         NaN, infinite or too large (see require_computable(); the message names the pose).

@@ -1,5 +1,7 @@
 #include "shape_manifold/mesh_features.h"
 
+#include "core/ring_holonomy.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -329,6 +331,9 @@ RowMatrix pose_features(const MeshTopology& topology, const Eigen::Ref<const Row
     features.row(j) = mesh_features(topology, positions).transpose();
   }
   unwrap_angles_consistently(features.leftCols(E), edge_neighbours(topology));
+  // Folds past +-pi that leave some vertex ring closed differently by two poses go back within [-pi, pi]
+  // where that closes the rings alike: a blend of such poses passes a half turn there (core/ring_holonomy.h).
+  detail::take_fold_free_arcs_where_rings_agree(topology, features);
   return features;
 }
 

@@ -1,0 +1,47 @@
+#pragma once
+// The turn that a vertex's ring of triangles makes when it is rebuilt from lengths and dihedral angles
+// alone. Internal to the core.
+//
+// Walking once round a vertex, triangle by triangle (a turn about the normal by the corner angle, then one
+// about the next spoke by its dihedral angle), composes to the identity on every real pose. Lifted to unit
+// quaternions, with each angle taken as the real number the features hold rather than modulo 2 pi, the walk
+// ends at +1 or -1, and adding 2 pi to one spoke's angle flips that sign. So two poses whose signs differ at
+// a vertex cannot be blended without the ring's walk passing a half turn somewhere between them (a path
+// in the quaternions from +1 to -1 crosses w = 0): there the lengths and angles describe no ring at all,
+// and the frame solve of every blend near it jumps.
+
+#include "shape_manifold/mesh_features.h"
+#include "shape_manifold/mesh_topology.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace shape_manifold::detail {
+
+// Every vertex whose triangles close up around it over interior edges, its ring as a cycle of spokes.
+struct VertexRings {
+  std::vector<int> vertex;   // the ring's vertex, one entry per ring
+  std::vector<int> offsets;  // ring k's steps are [offsets[k], offsets[k + 1]); #rings + 1 entries
+  // Step i of a ring goes through triangle (v, p_i, p_{i+1}): spoke[i] is edge (v, p_i), rim[i] edge
+  // (p_i, p_{i+1}); the step's dihedral angle is that of spoke[i + 1] (cyclically).
+  std::vector<int> spoke, rim;
+  int count() const { return static_cast<int>(vertex.size()); }
+};
+
+// The closed rings of `topology`. Vertices on a boundary, seam or non-manifold edge have none.
+VertexRings vertex_rings(const MeshTopology& topology);
+
+// The w component of each ring's walk (see above) for one feature vector (2#E: angles, then lengths):
+// +-1 on a real pose, in [-1, 1] for blends. A degenerate corner (a side of length 0) counts as angle 0.
+Eigen::VectorXd ring_walk_w(const VertexRings& rings, const Eigen::Ref<const Eigen::VectorXd>& features);
+
+// Where an edge's angles pass +-pi in some poses (a fold past flat-on-itself, as the unwrapping chose it to
+// follow its neighbours) and its principal values (in [-pi, pi], the arc that does not pass +-pi) would leave
+// the rings at both its ends walked alike by every pose where some pose walked them the other way, takes the
+// principal values. Rings with a degenerate corner in some pose (a walk further than 0.1 from +-1) do not
+// count. Edge by edge until none changes; each change lowers the number of rings whose poses disagree, so
+// the passes end. Returns the number of columns changed. @param features n x 2#E, angles then lengths.
+int take_fold_free_arcs_where_rings_agree(const MeshTopology& topology, Eigen::Ref<RowMatrix> features);
+
+}  // namespace shape_manifold::detail
