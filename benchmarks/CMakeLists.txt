@@ -40,5 +40,6 @@ add_executable(sweep_benchmark
   benchmark_meshes.cpp
   pose_set_decimation.cpp
 )
-target_include_directories(sweep_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# It counts the vertex rings two poses close differently through the core's internal ring walk.
+target_include_directories(sweep_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/native/src)
 target_link_libraries(sweep_benchmark PRIVATE shape_manifold CGAL::CGAL)

@@ -34,6 +34,9 @@
 //           which leaves out the rigid placement
 //   lendev  the mean over frames and edges of |l - l_lin| / l_lin, l_lin the linear blend of the two
 //           poses' lengths: for our frames and for the vertex-space blend (Blender's linear blend)
+//   rings   the vertex rings that the two poses' features close differently (core/ring_holonomy.h):
+//           every blend of the two passes a half turn at each of them, where its lengths and angles
+//           describe no ring; a pop where such rings lie on every route into a moving part
 // and per set the worst ratio and the mean of each lendev over its pairs. --steps also prints every
 // pair's steps over the median step, frame by frame.
 
@@ -44,6 +47,8 @@
 #include "shape_manifold/mesh_reconstruction.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "shape_manifold/shape_manifold.h"
+
+#include "core/ring_holonomy.h"
 
 #include <algorithm>
 #include <chrono>
@@ -217,6 +222,19 @@ PairFigures measure(const MeshTopology& topology, const std::vector<Points>& fra
   return figures;
 }
 
+// The vertex rings whose walks (core/ring_holonomy.h) poses i and j close to different signs, counted
+// where both walks close.
+int rings_closed_differently(const detail::VertexRings& rings, const RowMatrix& features, int i, int j) {
+  const Eigen::VectorXd a = detail::ring_walk_w(rings, features.row(i).transpose());
+  const Eigen::VectorXd b = detail::ring_walk_w(rings, features.row(j).transpose());
+  int count = 0;
+  for (int k = 0; k < rings.count(); ++k) {
+    const bool closed = std::abs(a[k]) >= 0.9 && std::abs(b[k]) >= 0.9;
+    count += closed && (a[k] > 0.0) != (b[k] > 0.0);
+  }
+  return count;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -230,14 +248,15 @@ int main(int argc, char** argv) try {
     std::printf("fast-mode sweeps, %d frames of t in [0, 1] per pair\n", args.frames);
   }
   if (args.sequence) std::printf("keys in order through a shape manifold (KeyframeSequence weights)\n");
-  std::printf("%-20s %-30s %7s %6s %7s %6s %7s %10s %10s %8s%s\n", "set", "pair", "ratio", "at t", "vertex", "spike",
-              "shape", "lendev us", "lendev lin", "ms/frame", args.sequence ? " vb ratio" : "");
+  std::printf("%-20s %-30s %7s %6s %7s %6s %7s %10s %10s %8s%s %6s\n", "set", "pair", "ratio", "at t", "vertex", "spike",
+              "shape", "lendev us", "lendev lin", "ms/frame", args.sequence ? " vb ratio" : "", "rings");
   for (const std::string& folder : args.folders) {
     benchmarks::PoseSet set = benchmarks::read_pose_set(folder_name(folder), folder);
     if (args.decimate > 0) set = benchmarks::decimate_pose_set(set, args.decimate);
     const std::string name = folder_name(folder) + (args.decimate > 0 ? "-" + std::to_string(set.vertex_count()) : "");
     const MeshTopology topology = MeshTopology::from_polygons(set.vertex_count(), set.corner_vertices, set.polygon_sizes);
     const RowMatrix features = pose_features(topology, set.poses);
+    const detail::VertexRings rings = detail::vertex_rings(topology);
     const int n = static_cast<int>(set.poses.rows());
     std::vector<std::pair<int, int>> pairs = args.pairs;
     if (pairs.empty()) {
@@ -276,7 +295,7 @@ int main(int argc, char** argv) try {
         worst_vertex_blend = std::max(worst_vertex_blend, vertex_blend);
         std::printf(" %8.2f", vertex_blend);
       }
-      std::printf("\n");
+      std::printf(" %6d\n", rings_closed_differently(rings, features, i, j));
       if (args.steps) {
         std::printf("  steps / median:");
         for (double step : figures.steps) std::printf(" %.2f", step);
