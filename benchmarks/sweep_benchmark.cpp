@@ -36,7 +36,7 @@
 //           poses' lengths: for our frames and for the vertex-space blend (Blender's linear blend)
 //   rings   the vertex rings that the two poses' features close differently (core/ring_holonomy.h):
 //           every blend of the two passes a half turn at each of them, where its lengths and angles
-//           describe no ring (a pop can follow where they ring a moving part)
+//           describe no ring (a pop can follow from a few of them, or none from many)
 // and per set the worst ratio and the mean of each lendev over its pairs. --steps also prints every
 // pair's steps over the median step, frame by frame.
 
