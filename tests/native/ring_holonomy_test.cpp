@@ -2,11 +2,11 @@
 
 #include "test_support.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <random>
 #include <set>
 #include <vector>
@@ -21,24 +21,33 @@ using detail::VertexRings;
 
 constexpr double kTwoPi = 2.0 * M_PI;
 
-// Vertices whose every edge is interior and whose triangles are as many as its edges: those a closed fan
-// of triangles surrounds (counted from the edge list, independently of the ring walk).
+// Vertices whose every edge is interior and whose triangles form one fan: their link (the far side of each
+// triangle round the vertex) is one connected cycle. Counted from the triangle list, independently of the
+// ring walk.
 std::set<int> surrounded_vertices(const MeshTopology& topology) {
-  std::vector<int> edges(topology.vertex_count(), 0), triangles(topology.vertex_count(), 0);
-  std::vector<char> open(topology.vertex_count(), 0);
+  const int V = topology.vertex_count();
+  std::vector<char> open(V, 0);
   for (int e = 0; e < topology.edge_count(); ++e) {
-    for (int side = 0; side < 2; ++side) {
-      const int v = topology.edges()(e, side);
-      ++edges[v];
-      if (topology.edge_kinds()[e] != EdgeKind::Interior) open[v] = 1;
+    if (topology.edge_kinds()[e] == EdgeKind::Interior) continue;
+    open[topology.edges()(e, 0)] = open[topology.edges()(e, 1)] = 1;
+  }
+  std::vector<std::vector<std::pair<int, int>>> link(V);
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      link[topology.triangles()(t, k)].emplace_back(topology.triangles()(t, (k + 1) % 3), topology.triangles()(t, (k + 2) % 3));
     }
   }
-  for (int t = 0; t < topology.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) ++triangles[topology.triangles()(t, k)];
-  }
   std::set<int> surrounded;
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    if (!open[v] && edges[v] >= 3 && edges[v] == triangles[v]) surrounded.insert(v);
+  for (int v = 0; v < V; ++v) {
+    if (open[v] || link[v].size() < 3) continue;
+    std::set<int> reached{link[v][0].first};
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const auto& [p, q] : link[v]) {
+        if (reached.count(p) != reached.count(q)) reached.insert({p, q}), grew = true;
+      }
+    }
+    if (reached.size() == link[v].size()) surrounded.insert(v);
   }
   return surrounded;
 }
@@ -90,6 +99,19 @@ TEST_P(RingHolonomyTest, RingsSurroundExactlyTheVerticesAClosedFanSurrounds) {
   }
 }
 
+TEST(RingHolonomy, AVertexTwoFansShareHasNoRing) {
+  // Two spheres touching at one vertex: every edge there is interior, but its triangles form two fans.
+  const TestMesh sphere = icosphere(1);
+  TestMesh pinched = combined(sphere, sphere);
+  const int shared = 0, twin = sphere.vertex_count();
+  for (int& corner : pinched.corners) corner = corner == twin ? shared : corner;
+  const MeshTopology topology = pinched.topology();
+  const VertexRings rings = vertex_rings(topology);
+  EXPECT_EQ(std::set<int>(rings.vertex.begin(), rings.vertex.end()), surrounded_vertices(topology));
+  EXPECT_EQ(std::count(rings.vertex.begin(), rings.vertex.end(), shared), 0);
+  EXPECT_EQ(rings.count(), 2 * sphere.vertex_count() - 2) << "every other vertex has its ring (the twin is on no face)";
+}
+
 TEST_P(RingHolonomyTest, TheWalkRoundEveryRingOfAPoseCloses) {
   const TestMesh& mesh = GetParam().mesh;
   const MeshTopology topology = mesh.topology();
@@ -97,7 +119,7 @@ TEST_P(RingHolonomyTest, TheWalkRoundEveryRingOfAPoseCloses) {
   std::mt19937 random(3);
   for (const Points& pose : three_poses(mesh, random)) {
     const Eigen::VectorXd w = ring_walk_w(rings, mesh_features(topology, pose));
-    for (int k = 0; k < rings.count(); ++k) EXPECT_NEAR(std::abs(w[k]), 1.0, 1e-9) << "ring of " << rings.vertex[k];
+    for (int k = 0; k < rings.count(); ++k) EXPECT_NEAR(std::abs(w[k]), 1.0, 1e-13) << "ring of " << rings.vertex[k];
   }
 }
 
@@ -187,8 +209,6 @@ TEST_P(RingHolonomyTest, BlendsOfPosesWhoseRingWalksAgreePassNoHalfTurn) {
   for (double t = 0.0; t <= 1.0; t += 1.0 / 64) EXPECT_GT(least_w(t), 0.9) << "t = " << t;
 }
 
-INSTANTIATE_TEST_SUITE_P(Families, RingHolonomyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
-
 // Pairs of consecutive poses and rings whose walks differ between the two.
 int differing_walks(const VertexRings& rings, const RowMatrix& features) {
   const std::vector<std::vector<bool>> signs = ring_signs(rings, features);
@@ -216,6 +236,54 @@ std::vector<std::vector<int>> triangle_neighbours(const MeshTopology& topology) 
   return neighbours;
 }
 
+// The open grid with the apex of one triangle of a middle edge turned about that edge by `angle` (a fold of
+// that one edge, the triangle folded over its neighbour as `angle` nears +-pi), every vertex then jittered.
+Points folded_grid(const TestMesh& grid, const MeshTopology& topology, int edge, double angle, std::mt19937& random) {
+  Points x = grid.positions;
+  const int a = topology.edges()(edge, 0), b = topology.edges()(edge, 1);
+  const int t = topology.edge_triangles()(edge, 0);
+  int apex = -1;
+  for (int k = 0; k < 3; ++k) {
+    const int v = topology.triangles()(t, k);
+    if (v != a && v != b) apex = v;
+  }
+  const Eigen::Vector3d axis = (x.row(b) - x.row(a)).normalized().transpose();
+  const Eigen::Vector3d from = (x.row(apex) - x.row(a)).transpose();
+  x.row(apex) = (x.row(a).transpose() + Eigen::AngleAxisd(angle, axis) * from).transpose();
+  return jittered(x, 0.02, random);
+}
+
+TEST(RingHolonomy, PoseFeaturesKeepsAFoldOfOneEdgeWithinPlusMinusPiWhereTheRingsAgreeThere) {
+  // One edge folded nearly shut one way in one pose and the other way in another: through +-pi the way is
+  // shorter, and the unwrapping by neighbours takes it, but then the rings at the edge's ends close one
+  // way in some poses and the other way in others; within [-pi, pi] every pose closes them alike.
+  const TestMesh grid = open_grid(6, 6);
+  const MeshTopology topology = grid.topology();
+  const VertexRings rings = vertex_rings(topology);
+  const int middle = 3 * 7 + 3, edge = [&] {
+    for (int e : topology.interior_edges()) {
+      if (topology.edges()(e, 0) == middle || topology.edges()(e, 1) == middle) return e;
+    }
+    return -1;
+  }();
+  ASSERT_GE(edge, 0);
+  std::mt19937 random(11);
+  const std::vector<Points> poses{folded_grid(grid, topology, edge, 0.0, random), folded_grid(grid, topology, edge, 2.9, random),
+                                  folded_grid(grid, topology, edge, -2.9, random)};
+  const int E = topology.edge_count();
+  RowMatrix by_neighbours(3, 2 * E);
+  for (int p = 0; p < 3; ++p) by_neighbours.row(p) = mesh_features(topology, poses[p]).transpose();
+  unwrap_angles_consistently(by_neighbours.leftCols(E), triangle_neighbours(topology));
+  ASSERT_GT(by_neighbours.col(edge).cwiseAbs().maxCoeff(), M_PI) << "the neighbours take the way through +-pi";
+  ASSERT_GT(differing_walks(rings, by_neighbours), 0);
+
+  const RowMatrix features = pose_features(topology, stack_poses(poses));
+  EXPECT_LE(features.col(edge).cwiseAbs().maxCoeff(), M_PI);
+  EXPECT_EQ(differing_walks(rings, features), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, RingHolonomyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
+
 TEST(RingHolonomy, ARealSetTakesFoldFreeArcsWhereTheRingsThenAgree) {
   if (!dataset_available("lion-poses")) GTEST_SKIP() << "lion-poses not found under " << datasets_root();
   const PoseSet set = load_pose_set("lion-poses");
@@ -230,7 +298,8 @@ TEST(RingHolonomy, ARealSetTakesFoldFreeArcsWhereTheRingsThenAgree) {
 
   const int now = differing_walks(rings, features), before = differing_walks(rings, by_neighbours);
   EXPECT_LT(now, before);
-  std::cout << "consecutive poses' differing ring walks: " << now << " (by neighbours alone: " << before << ")\n";
+  RecordProperty("differing_walks", now);
+  RecordProperty("differing_walks_by_neighbours", before);
   int changed = 0;
   for (int e = 0; e < E; ++e) {
     const Eigen::ArrayXd shift = (features.col(e) - by_neighbours.col(e)).array();

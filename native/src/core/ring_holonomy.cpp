@@ -64,8 +64,8 @@ Eigen::Quaterniond axis_turn(double angle, int axis) {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 
-// Walks round a ring closer than this to +-1 in every pose count; a ring with a degenerate corner in some
-// pose does not.
+// Walks round a ring closer than this to +-1 in every pose count. A ring round the collapsed corner of a
+// triangle squashed to a point or a segment ends far from +-1 and does not; rings next to it end near +-1.
 constexpr double kClosedWalk = 0.9;
 
 // Which poses walk each ring to +1, and how far each ring is from all poses agreeing.
@@ -74,12 +74,13 @@ struct RingWalkSigns {
   std::vector<int> ring_of;                 // #V: the vertex's ring, or -1
   std::vector<std::vector<char>> positive;  // #rings x n
   std::vector<int> plus;                    // #rings: poses walking it to +1
-  std::vector<char> counted;                // #rings: closed in every pose
+  std::vector<char> closed_in_every_pose;   // #rings
 
-  // Poses walking ring k the other way than most, were `plus` poses to walk it to +1.
-  int split(int k, int plus_count) const {
+  // Poses walking ring k the other way than most, were `plus_count` poses to walk it to +1 (0 for a ring
+  // not closed in every pose).
+  int minority(int k, int plus_count) const {
     const int n = static_cast<int>(positive[k].size());
-    return counted[k] ? std::min(plus_count, n - plus_count) : 0;
+    return closed_in_every_pose[k] ? std::min(plus_count, n - plus_count) : 0;
   }
 };
 
@@ -89,12 +90,12 @@ RingWalkSigns ring_walk_signs(const MeshTopology& topology, const Eigen::Ref<con
   const Eigen::Index n = features.rows();
   signs.positive.assign(R, std::vector<char>(n, 0));
   signs.plus.assign(R, 0);
-  signs.counted.assign(R, 1);
+  signs.closed_in_every_pose.assign(R, 1);
   for (int k = 0; k < R; ++k) signs.ring_of[signs.rings.vertex[k]] = k;
   for (Eigen::Index p = 0; p < n; ++p) {
     const Eigen::VectorXd w = ring_walk_w(signs.rings, features.row(p).transpose());
     for (int k = 0; k < R; ++k) {
-      if (std::abs(w[k]) < kClosedWalk) signs.counted[k] = 0;
+      if (std::abs(w[k]) < kClosedWalk) signs.closed_in_every_pose[k] = 0;
       signs.positive[k][p] = w[k] > 0.0;
       signs.plus[k] += w[k] > 0.0;
     }
@@ -103,7 +104,7 @@ RingWalkSigns ring_walk_signs(const MeshTopology& topology, const Eigen::Ref<con
 }
 
 // Takes interior edge e's column to its principal values (in [-pi, pi]: the arc that does not pass +-pi) when
-// that leaves every counted ring at its ends walked alike by all poses and at least one of them was not
+// that leaves every ring at its ends that closes in every pose walked alike by all poses, and one of them was not
 // before; returns whether it did. A value changes by 2 pi on some poses, and each such pose walks both
 // rings the other way.
 bool take_fold_free_arc(int e, const MeshTopology& topology, Eigen::Ref<RowMatrix> features, RingWalkSigns& signs) {
@@ -117,11 +118,11 @@ bool take_fold_free_arc(int e, const MeshTopology& topology, Eigen::Ref<RowMatri
   }
   bool mends = false;
   for (int k : ends) {
-    if (k < 0 || !signs.counted[k]) continue;
+    if (k < 0 || !signs.closed_in_every_pose[k]) continue;
     int plus = signs.plus[k];
     for (Eigen::Index p : turned) plus += signs.positive[k][p] ? -1 : 1;
-    if (signs.split(k, plus) != 0) return false;
-    mends |= signs.split(k, signs.plus[k]) != 0;
+    if (signs.minority(k, plus) != 0) return false;
+    mends |= signs.minority(k, signs.plus[k]) != 0;
   }
   if (!mends) return false;
   for (Eigen::Index p : turned) {
@@ -172,12 +173,7 @@ int take_fold_free_arcs_where_rings_agree(const MeshTopology& topology, Eigen::R
   if (features.rows() < 2) return 0;
   RingWalkSigns signs = ring_walk_signs(topology, features);
   int taken = 0;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int e : topology.interior_edges()) {
-      if (take_fold_free_arc(e, topology, features, signs)) changed = true, ++taken;
-    }
-  }
+  for (int e : topology.interior_edges()) taken += take_fold_free_arc(e, topology, features, signs);
   return taken;
 }
 

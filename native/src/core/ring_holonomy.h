@@ -8,7 +8,7 @@
 // ends at +1 or -1, and adding 2 pi to one spoke's angle flips that sign. So two poses whose signs differ at
 // a vertex cannot be blended without the ring's walk passing a half turn somewhere between them (a path
 // in the quaternions from +1 to -1 crosses w = 0): there the lengths and angles describe no ring at all,
-// and the frame solve of every blend near it jumps.
+// and the frame solve cannot close it.
 
 #include "shape_manifold/mesh_features.h"
 #include "shape_manifold/mesh_topology.h"
@@ -29,19 +29,22 @@ struct VertexRings {
   int count() const { return static_cast<int>(vertex.size()); }
 };
 
-// The closed rings of `topology`. Vertices on a boundary, seam or non-manifold edge have none.
+// The closed rings of `topology`. Vertices on a boundary, seam or non-manifold edge have none, and so do
+// vertices whose triangles form more than one fan (two pieces touching at a vertex).
 VertexRings vertex_rings(const MeshTopology& topology);
 
 // The w component of each ring's walk (see above) for one feature vector (2#E: angles, then lengths):
-// +-1 on a real pose, in [-1, 1] for blends. A degenerate corner (a side of length 0) counts as angle 0.
+// +-1 on a real pose without degenerate triangles, in [-1, 1] for blends. A corner next to a side of length
+// 0 counts as angle 0.
 Eigen::VectorXd ring_walk_w(const VertexRings& rings, const Eigen::Ref<const Eigen::VectorXd>& features);
 
-// Where an edge's angles pass +-pi in some poses (a fold past flat-on-itself, as the unwrapping chose it to
-// follow its neighbours) and its principal values (in [-pi, pi], the arc that does not pass +-pi) would leave
-// the rings at both its ends walked alike by every pose where some pose walked them the other way, takes the
-// principal values. Rings with a degenerate corner in some pose (a walk further than 0.1 from +-1) do not
-// count. Edge by edge until none changes; each change lowers the number of rings whose poses disagree, so
-// the passes end. Returns the number of columns changed. @param features n x 2#E, angles then lengths.
+// Where an edge's angles pass +-pi in some poses (a fold through itself) and its principal values (in
+// [-pi, pi], the arc that does not pass +-pi) would leave the rings at both its ends walked alike by every
+// pose where some pose walked them the other way, takes the principal values. Only walks within 0.1 of +-1
+// in every pose count. One pass over the edges in index order: an edge taken leaves its rings agreeing, and
+// no later edge can then mend its other end without breaking them, so a second pass would take nothing;
+// where two edges could each mend one ring, the first in index order does. Returns the number of columns
+// changed. @param features n x 2#E, angles then lengths.
 int take_fold_free_arcs_where_rings_agree(const MeshTopology& topology, Eigen::Ref<RowMatrix> features);
 
 }  // namespace shape_manifold::detail
