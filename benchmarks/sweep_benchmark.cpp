@@ -229,7 +229,7 @@ int rings_closed_differently(const detail::VertexRings& rings, const RowMatrix& 
   const Eigen::VectorXd b = detail::ring_walk_w(rings, features.row(j).transpose());
   int count = 0;
   for (int k = 0; k < rings.count(); ++k) {
-    const bool closed = std::abs(a[k]) >= 0.9 && std::abs(b[k]) >= 0.9;
+    const bool closed = std::abs(a[k]) >= detail::kClosedRingWalk && std::abs(b[k]) >= detail::kClosedRingWalk;
     count += closed && (a[k] > 0.0) != (b[k] > 0.0);
   }
   return count;

@@ -64,10 +64,6 @@ Eigen::Quaterniond axis_turn(double angle, int axis) {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 
-// Walks round a ring closer than this to +-1 in every pose count. A ring round the collapsed corner of a
-// triangle squashed to a point or a segment ends far from +-1 and does not; rings next to it end near +-1.
-constexpr double kClosedWalk = 0.9;
-
 // Which poses walk each ring to +1, and how far each ring is from all poses agreeing.
 struct RingWalkSigns {
   VertexRings rings;
@@ -95,7 +91,7 @@ RingWalkSigns ring_walk_signs(const MeshTopology& topology, const Eigen::Ref<con
   for (Eigen::Index p = 0; p < n; ++p) {
     const Eigen::VectorXd w = ring_walk_w(signs.rings, features.row(p).transpose());
     for (int k = 0; k < R; ++k) {
-      if (std::abs(w[k]) < kClosedWalk) signs.closed_in_every_pose[k] = 0;
+      if (std::abs(w[k]) < kClosedRingWalk) signs.closed_in_every_pose[k] = 0;
       signs.positive[k][p] = w[k] > 0.0;
       signs.plus[k] += w[k] > 0.0;
     }

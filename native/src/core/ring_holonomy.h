@@ -38,13 +38,17 @@ VertexRings vertex_rings(const MeshTopology& topology);
 // 0 counts as angle 0.
 Eigen::VectorXd ring_walk_w(const VertexRings& rings, const Eigen::Ref<const Eigen::VectorXd>& features);
 
+// A walk closer than this to +-1 counts as closed. A ring round the collapsed corner of a triangle squashed
+// to a point or a segment ends far from +-1 and does not; rings next to it end near +-1.
+inline constexpr double kClosedRingWalk = 0.9;
+
 // Where an edge's angles pass +-pi in some poses (a fold through itself) and its principal values (in
 // [-pi, pi], the arc that does not pass +-pi) would leave the rings at both its ends walked alike by every
-// pose where some pose walked them the other way, takes the principal values. Only walks within 0.1 of +-1
-// in every pose count. One pass over the edges in index order: an edge taken leaves its rings agreeing, and
-// no later edge can then mend its other end without breaking them, so a second pass would take nothing;
-// where two edges could each mend one ring, the first in index order does. Returns the number of columns
-// changed. @param features n x 2#E, angles then lengths.
+// pose where some pose walked them the other way, takes the principal values. Only rings whose walk closes
+// (kClosedRingWalk) in every pose count. One pass over the edges in index order: an edge taken leaves its
+// rings agreeing, and no later edge can then mend its other end without breaking them, so a second pass
+// would take nothing; where two edges could each mend one ring, the first in index order does. Returns the
+// number of columns changed. @param features n x 2#E, angles then lengths.
 int take_fold_free_arcs_where_rings_agree(const MeshTopology& topology, Eigen::Ref<RowMatrix> features);
 
 }  // namespace shape_manifold::detail
