@@ -132,18 +132,25 @@ def frame_weights(sm, manifold, names, args):
     return weights, sampling.drawing(manifold, path), samples, path_points
 
 
-def reconstruct_with_progress(manifold, weights, threads):
-    """Frames in chunks, printing progress; each chunk runs on all threads."""
-    chunk = 16
-    frames = []
-    start = time.monotonic()
-    for begin in range(0, len(weights), chunk):
-        positions, _ = manifold.sample_weights(weights[begin:begin + chunk], threads)
-        frames.append(positions)
-        done = begin + len(positions)
-        print(f"\rframes {done}/{len(weights)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
-    return np.concatenate(frames)
+def frame_count_of(args):
+    """Frames the run makes, known before anything is read: --frames, or --frames-per-segment times the
+    path's segments (one more at the end of an open path)."""
+    if not args.frames_per_segment:
+        return args.frames
+    points = len(args.through) if args.through else len(args.path)
+    segments = max(points if args.closed else points - 1, 1)
+    return args.frames_per_segment * segments + (0 if args.closed else 1)
+
+
+def check_route(args, names):
+    """Checks what the path asks for before anything is read or built: the --through names, and at most
+    MAX_FRAMES frames in all. Raises ValueError naming the problem."""
+    if args.through:
+        keyframe_order(names, args.through)
+    total = frame_count_of(args)
+    if total > MAX_FRAMES:
+        raise ValueError(f"--frames-per-segment {args.frames_per_segment} makes {total:,} frames along the path; "
+                         f"at most {MAX_FRAMES:,}")
 
 
 def frame_files(out, count, format):
@@ -156,56 +163,148 @@ def earlier_frames(out):
     return sorted(out.glob("frame_[0-9][0-9][0-9][0-9].obj")) + sorted(out.glob("frames.npz")) if out.is_dir() else []
 
 
-def prepare_output(args, keyframe_paths, frame_count):
-    """Checks that the run writes over none of its keyframes and, with --force, clears the frames of an
-    earlier run from OUT (without --force such a folder is refused). Raises ValueError naming the file."""
-    inputs = {path.resolve() for path in keyframe_paths}
-    for path in frame_files(args.out, frame_count, args.format) + [args.png or args.out / "domain.png"]:
-        if path.resolve() in inputs:
-            raise ValueError(f"{path} is a keyframe file: writing the frames there would replace it; choose "
-                             "another folder for -o")
-    earlier = [path for path in earlier_frames(args.out) if path.resolve() not in inputs]
+def picture_path(args):
+    return args.png or args.out / "domain.png"
+
+
+def check_output(args, keyframe_paths, frame_count):
+    """Checks, before anything is solved or written, that the run can write where it is told, over none of
+    its keyframes and none of its own files. Returns the frame files of an earlier run in OUT, which the
+    run replaces once all its files are written (--force; without it such a folder is refused). Raises
+    ValueError naming the path."""
+    out, picture = args.out, picture_path(args)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"-o {out} is a file, not a folder")
+    if out.resolve() in {path.resolve().parent for path in keyframe_paths}:
+        raise ValueError(f"-o {out} holds keyframe files: frames written there would be read as keyframes by the "
+                         "next run; choose another folder")
+    frames = frame_files(out, frame_count, args.format)
+    if picture.resolve() in {path.resolve() for path in keyframe_paths}:
+        raise ValueError(f"--png {picture} is a keyframe file: the picture would replace it; choose another name")
+    if picture.resolve() in {path.resolve() for path in frames}:
+        raise ValueError(f"--png {picture} is one of the frame files this run writes; choose another name")
+    if picture.is_dir():
+        raise ValueError(f"--png {picture} is a folder; give the picture's file name")
+    if picture.resolve().parent != out.resolve() and not picture.resolve().parent.is_dir():
+        raise ValueError(f"--png {picture}: there is no folder {picture.parent}")
+    earlier = earlier_frames(out)
     if earlier and not args.force:
-        raise ValueError(f"{args.out} holds {len(earlier)} frame file(s) of an earlier run ({earlier[0].name} ...): "
+        raise ValueError(f"{out} holds {len(earlier)} frame file(s) of an earlier run ({earlier[0].name} ...): "
                          "use --force to replace them, or another folder")
-    for path in earlier:
-        path.unlink()
+    return earlier
 
 
-def write_frames(sm, frames, corners, sizes, args):
-    args.out.mkdir(parents=True, exist_ok=True)
+class StagedFiles:
+    """Files written under hidden temporary names beside their places (staged()), moved into place together
+    by commit() once every one is written; discard() removes what was not committed. So a run that fails
+    or is interrupted leaves the folder as it found it."""
+
+    def __init__(self):
+        self._staged = []   # (temporary, final)
+
+    def staged(self, path):
+        """The name to write `path` under: a hidden temporary beside it (same suffix), or `path` itself
+        where it exists and is not a regular file (a device such as /dev/null, a pipe)."""
+        if path.exists() and not path.is_file():
+            return path
+        temporary = path.with_name(f".{path.stem}.partial{path.suffix}")
+        self._staged.append((temporary, path))
+        return temporary
+
+    def write(self, what, path, write):
+        """Calls write(name to write `path` under); raises OSError naming `what` and `path` if that fails."""
+        target = self.staged(path)
+        try:
+            write(str(target))
+        except (OSError, RuntimeError) as error:
+            reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+            raise OSError(f"could not write {what} {path} ({reason.replace(f'{target}: ', '')}); "
+                          "nothing was written") from None
+
+    def commit(self):
+        """Moves every staged file into place; returns their final paths."""
+        for temporary, final in self._staged:
+            temporary.replace(final)
+        finals = [final for _, final in self._staged]
+        self._staged = []
+        return finals
+
+    def discard(self):
+        for temporary, _ in self._staged:
+            temporary.unlink(missing_ok=True)
+        self._staged = []
+
+
+def solve_and_write(sm, manifold, weights, corners, sizes, args, files):
+    """Solves the frames in chunks, printing progress, and writes them as staged `files` (StagedFiles):
+    each OBJ as soon as its chunk is solved, an .npz once all are."""
+    chunk = 16
+    frame_paths = frame_files(args.out, len(weights), args.format)
+    solved = []
+    start = time.monotonic()
+    for begin in range(0, len(weights), chunk):
+        positions, _ = manifold.sample_weights(weights[begin:begin + chunk], args.threads)
+        if args.format == "npz":
+            solved.append(positions)
+        else:
+            for index, frame in enumerate(positions, begin):
+                files.write("frame", frame_paths[index], lambda path: sm.write_obj(path, frame, corners, sizes))
+        done = begin + len(positions)
+        print(f"\rframes {done}/{len(weights)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
     if args.format == "npz":
-        np.savez_compressed(args.out / "frames.npz", frames=frames, corner_vertices=corners, polygon_sizes=sizes)
-        return [args.out / "frames.npz"]
-    written = []
-    for index, positions in enumerate(frames):
-        path = args.out / f"frame_{index:04d}.obj"
-        sm.write_obj(str(path), positions, corners, sizes)
-        written.append(path)
-    return written
+        frames = np.concatenate(solved)
+        files.write("the frames", frame_paths[0], lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners,
+                                                                     polygon_sizes=sizes))
 
 
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
         sm = importlib.import_module(__package__)   # the package this command line belongs to
-        from .domain_picture import draw_domain
-
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
+        check_route(args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
         weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
-        prepare_output(args, paths, len(weights))
-        frames = reconstruct_with_progress(manifold, weights, args.threads)
-        written = write_frames(sm, frames, corners, sizes, args)
-        picture = args.png or args.out / "domain.png"
-        draw_domain(manifold, names, curve, args.closed, path_points, samples, picture)
+        earlier = check_output(args, paths, len(weights))
+        written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
+                                earlier, args)
     except (ValueError, RuntimeError, OSError) as error:
         print(f"shape_manifold: error: {error}", file=sys.stderr)
         return 2
-    print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print(f"\nshape_manifold: interrupted: nothing was written to {args.out}", file=sys.stderr)
+        return 130
+    print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture_path(args)}",
+          file=sys.stderr)
     return 0
+
+
+def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
+    """Solves and writes the frames and the domain picture, all staged and moved into place only when every
+    one is written; then removes the earlier run's frames that the new ones did not replace. Returns the
+    frame files. On any failure OUT is left as it was (a folder this run created is removed again)."""
+    from .domain_picture import draw_domain
+    created = not args.out.exists()
+    args.out.mkdir(parents=True, exist_ok=True)
+    files = StagedFiles()
+    try:
+        solve_and_write(sm, manifold, weights, *polygons, args, files)
+        names, curve, path_points, samples = drawing
+        files.write("the domain picture", picture_path(args),
+                    lambda path: draw_domain(manifold, names, curve, args.closed, path_points, samples, path))
+        files.commit()
+    except BaseException:
+        files.discard()
+        if created and not any(args.out.iterdir()):
+            args.out.rmdir()
+        raise
+    written = frame_files(args.out, len(weights), args.format)
+    for path in set(earlier) - set(written):
+        path.unlink(missing_ok=True)
+    return written

@@ -12,15 +12,22 @@ MESH_SUFFIXES = (".obj", ".off", ".ply")
 
 
 def keyframe_files(paths):
-    """The keyframe files of paths (pathlib.Path), or the mesh files of one folder in name order.
+    """The keyframe files of paths (a list of str or pathlib.Path, or one of them), or the mesh files of one
+    folder in name order, hidden files (names starting with a dot) left out.
 
     Raises ValueError for an empty folder, a missing file or two files of the same name (without suffix).
     """
+    paths = [pathlib.Path(paths)] if isinstance(paths, (str, pathlib.PurePath)) else [pathlib.Path(p) for p in paths]
+    if not paths:
+        raise ValueError("no keyframe files given")
     if len(paths) == 1 and paths[0].is_dir():
-        paths = sorted(p for p in paths[0].iterdir() if p.suffix.lower() in MESH_SUFFIXES)
+        folder = paths[0]
+        paths = sorted(p for p in folder.iterdir() if p.suffix.lower() in MESH_SUFFIXES and not p.name.startswith("."))
         if not paths:
-            raise ValueError(f"folder holds no {', '.join(MESH_SUFFIXES)} files")
+            raise ValueError(f"{folder} holds no {', '.join(MESH_SUFFIXES)} files")
     for path in paths:
+        if path.is_dir():
+            raise ValueError(f"{path} is a folder: give one folder of keyframes, or keyframe files")
         if not path.is_file():
             raise ValueError(f"{path}: no such file")
     names = [p.stem for p in paths]

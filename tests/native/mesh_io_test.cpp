@@ -104,6 +104,20 @@ TEST(MeshIo, ReadsObjCornerFormsNegativeIndicesAndUpperCaseExtension) {
   expect_same_mesh(read_mesh(folder.write("mixed.OBJ", obj)), mesh);
 }
 
+TEST(MeshIo, ReadsTextFilesAfterAUtf8ByteOrderMarkAndObjCommentsAtLineEnds) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string obj = vertex_lines(mesh.positions, "v ") + "f 1 2 3 # a triangle\nf 1 3 4 7\nf 2 5 6 3 4 # five\n";
+  const PolygonMesh plain = read_mesh(folder.write("plain.obj", obj));
+  EXPECT_EQ(plain.corner_vertices.size(), 12u);
+  const PolygonMesh marked = read_mesh(folder.write("marked.obj", bom + obj));
+  EXPECT_EQ(marked.positions, plain.positions);
+  EXPECT_EQ(marked.corner_vertices, plain.corner_vertices);
+  const std::string off = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(read_mesh(folder.write("marked.off", bom + off)).positions.rows(), 3);
+}
+
 TEST(MeshIo, ReadsAsciiOffWithCommentsAndCountsOnEitherLine) {
   const TempFolder folder;
   const TestMesh mesh = mixed_polygons();
@@ -241,6 +255,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"obj_fractional_corner", "fraction.obj", kTriangleVertices + "f 1 2.5 3\n",
                               "line 4: bad face corner '2.5'"},
                       BadFile{"obj_short_vertex", "short.obj", "v 0 0\n"},
+                      BadFile{"obj_nan_vertex", "nan.obj", "v 0 nan 0\n", "line 1: a vertex needs 3 finite numbers"},
+                      BadFile{"obj_huge_vertex", "huge.obj", "v 0 1e400 0\n", "line 1: a vertex needs 3 finite numbers"},
+                      BadFile{"bom_only", "bom.obj", "\xEF\xBB\xBF", "holds no vertices"},
                       BadFile{"obj_bad_corner", "corner.obj", kTriangleVertices + "f 1 x 3\n"},
                       BadFile{"obj_without_vertices", "empty.obj", "# nothing here\n"},
                       BadFile{"off_without_header", "header.off", "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},

@@ -123,8 +123,12 @@ def test_frames_never_replace_keyframes(tmp_path):
     before = [path.read_bytes() for path in keys]
     result = run_cli(tmp_path, "--through", "frame_0000", "frame_0002", "--frames", "3", "--mode", "fast",
                      "-o", tmp_path, cwd=tmp_path)
-    assert result.returncode == 2 and "is a keyframe file" in result.stderr
+    assert result.returncode == 2 and "holds keyframe files" in result.stderr
     assert [path.read_bytes() for path in keys] == before
+    picture = run_cli(tmp_path, "--through", "frame_0000", "frame_0002", "--frames", "3", "--mode", "fast",
+                      "-o", tmp_path / "out", "--png", keys[1], cwd=tmp_path)
+    assert picture.returncode == 2 and "is a keyframe file" in picture.stderr
+    assert [path.read_bytes() for path in keys] == before and not (tmp_path / "out").exists()
 
 
 def test_frames_of_an_earlier_run_are_replaced_only_with_force(keyframe_files, tmp_path):
@@ -135,6 +139,43 @@ def test_frames_of_an_earlier_run_are_replaced_only_with_force(keyframe_files, t
     assert refused.returncode == 2 and "--force" in refused.stderr and len(list(out.glob("frame_*.obj"))) == 7
     assert run_cli(*common, "--frames", "3", "--force", cwd=tmp_path).returncode == 0
     assert sorted(p.name for p in out.glob("frame_*.obj")) == ["frame_0000.obj", "frame_0001.obj", "frame_0002.obj"]
+
+
+@pytest.mark.parametrize("place, message", [("frame_0001.obj", "one of the frame files"), ("frames", "is a folder"),
+                                            ("missing/domain.png", "there is no folder")])
+def test_a_picture_where_it_cannot_go_is_refused_before_solving(keyframe_files, tmp_path, place, message):
+    out = tmp_path / "out"
+    (tmp_path / "frames").mkdir()
+    picture = out / place if place.startswith("frame_") else tmp_path / place
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast",
+                     "-o", out, "--png", picture, cwd=tmp_path)
+    assert result.returncode == 2 and message in result.stderr and "frames 3/3" not in result.stderr
+    assert not out.exists()
+
+
+def test_an_output_that_is_a_file_is_refused_before_solving(keyframe_files, tmp_path):
+    out = tmp_path / "taken"
+    out.write_text("someone's file")
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "-o", out, cwd=tmp_path)
+    assert result.returncode == 2 and "is a file, not a folder" in result.stderr and "frames 3/3" not in result.stderr
+    assert out.read_text() == "someone's file"
+
+
+@pytest.mark.skipif(not pathlib.Path("/dev/full").exists(), reason="no /dev/full on this system")
+def test_a_failed_run_with_force_keeps_the_earlier_frames(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    common = [*keyframe_files, "--through", "straight", "half", "--mode", "fast", "-o", out]
+    assert run_cli(*common, "--frames", "4", cwd=tmp_path).returncode == 0
+    before = {path.name: path.read_bytes() for path in out.iterdir()}
+    failed = run_cli(*common, "--frames", "6", "--force", "--png", "/dev/full", cwd=tmp_path)
+    assert failed.returncode == 2 and "nothing was written" in failed.stderr
+    assert {path.name: path.read_bytes() for path in out.iterdir()} == before   # no new frame, no temporary file
+
+
+def test_frames_per_segment_beyond_the_frame_limit_are_refused_before_reading(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--through", "straight", "quarter", "half", "--frames-per-segment", "600000",
+                     "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 2 and "1,200,001 frames" in result.stderr and "building" not in result.stderr
 
 
 @pytest.mark.parametrize("points", [["--path", "-0.05,0.03", "0.05,-0.02"], ["--path=-0.05,0.03", "--path=-0.02,0.01"]])
@@ -161,3 +202,4 @@ def test_a_picture_that_cannot_be_written_is_an_error(keyframe_files, tmp_path):
                      "-o", tmp_path / "out", "--png", "/dev/full", cwd=tmp_path)
     assert result.returncode == 2
     assert "could not write the domain picture /dev/full" in result.stderr and "No space left" in result.stderr
+    assert not (tmp_path / "out").exists()

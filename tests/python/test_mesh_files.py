@@ -52,3 +52,25 @@ def test_bad_file_lists_say_what_is_wrong(pose_folder, names, message):
 def test_an_empty_folder_is_refused(tmp_path):
     with pytest.raises(ValueError, match="no .obj"):
         sm.keyframe_files([tmp_path])
+
+
+def test_hidden_files_of_a_folder_are_no_keyframes(pose_folder):
+    (pose_folder / ".a_copy.obj").write_text((pose_folder / "a.obj").read_text())
+    (pose_folder / "._b.obj").write_bytes(b"\x00\x05\x16\x07")   # a macOS AppleDouble file
+    assert [path.name for path in sm.keyframe_files([pose_folder])] == ["a.obj", "b.obj", "c.obj"]
+
+
+def test_a_folder_or_files_may_be_given_as_strings(pose_folder):
+    expected = sm.keyframe_files([pose_folder])
+    assert sm.keyframe_files(str(pose_folder)) == expected
+    assert sm.keyframe_files(pose_folder) == expected
+    assert sm.keyframe_files([str(path) for path in expected]) == expected
+
+
+@pytest.mark.parametrize("paths, message", [([], "no keyframe files"), ("FOLDERS", "is a folder")])
+def test_no_files_or_two_folders_are_refused(pose_folder, paths, message):
+    if paths == "FOLDERS":
+        (pose_folder / "sub").mkdir()
+        paths = [pose_folder, pose_folder / "sub"]
+    with pytest.raises(ValueError, match=message):
+        sm.keyframe_files(paths)

@@ -100,12 +100,15 @@ PolygonMesh read_obj(const std::string& path, std::istream& in) {
   int line_number = 0;
   while (std::getline(in, line)) {
     ++line_number;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);  // a comment to the line's end
     std::istringstream fields(line);
     std::string tag;
     fields >> tag;
     if (tag == "v") {
       double x, y, z;
-      if (!(fields >> x >> y >> z)) fail(path, line_text(line_number) + ": a vertex needs 3 numbers");
+      if (!(fields >> x >> y >> z)) {
+        fail(path, line_text(line_number) + ": a vertex needs 3 finite numbers within the range of doubles");
+      }
       xyz.insert(xyz.end(), {x, y, z});
     } else if (tag == "f") {
       read_obj_face(path, line_number, fields, static_cast<long>(xyz.size() / 3), mesh, corner_lines);
@@ -404,6 +407,15 @@ PolygonMesh read_ply(const std::string& path, std::istream& in) {
   return mesh;
 }
 
+// A UTF-8 byte order mark, which some editors write at the start of a text file, is no part of the mesh.
+void skip_byte_order_mark(std::istream& in) {
+  char mark[3] = {};
+  if (!(in.read(mark, 3) && mark[0] == '\xEF' && mark[1] == '\xBB' && mark[2] == '\xBF')) {
+    in.clear();
+    in.seekg(0);
+  }
+}
+
 }  // namespace
 
 PolygonMesh read_mesh(const std::string& path) {
@@ -411,6 +423,7 @@ PolygonMesh read_mesh(const std::string& path) {
   if (ext != "obj" && ext != "off" && ext != "ply") fail(path, "unknown mesh format '." + ext + "' (use .obj, .off or .ply)");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file");
+  skip_byte_order_mark(in);
   PolygonMesh mesh = ext == "obj" ? read_obj(path, in) : ext == "off" ? read_off(path, in) : read_ply(path, in);
   if (mesh.positions.rows() == 0) fail(path, "holds no vertices");
   return mesh;
