@@ -32,7 +32,7 @@ def _forget_manifolds(*_args):
     """A loaded file has other objects: drop the session's keyframes and manifolds (rebuilt on demand)."""
     from .session import session
     session.clear()
-    _hidden_while_saving.clear()   # names of the file that was open
+    _released_while_saving.clear()   # names of the file that was open
 
 
 @persistent
@@ -49,46 +49,47 @@ def _notice_undo(*_args):
 
 
 @persistent
-def _show_bakes_on_the_timeline(scene, *_args):
-    """The timeline moved: a preview key left showing over a bake is hidden, so that the bake plays as baked.
-    Not while a render job runs: its frame changes come from the render's thread, which must not write
-    data the viewport reads."""
+def _release_previews_on_the_timeline(scene, *_args):
+    """The timeline moved: a preview shown alone gives way to the object's own keys and bake, so that they
+    play as keyed and baked. Not while a render job runs: its frame changes come from the render's thread,
+    which must not write data the viewport reads."""
     if bpy.app.is_job_running('RENDER'):
         return
     from . import baking
-    baking.hide_previews(scene.objects)
+    baking.release_previews(scene.objects)
 
 
-# Preview keys hidden while a file is written (save_pre), shown again once it is (save_post, or a timer
+# Previews released while a file is written (save_pre), shown again once it is (save_post, or a timer
 # after a save that failed, which calls no save_post).
-_hidden_while_saving = []
+_released_while_saving = []
 
 
 @persistent
-def _hide_previews_in_saved_files(*_args):
-    """A saved file plays its bakes as baked, also in a Blender without the add-on, and holds no pinned preview."""
+def _release_previews_in_saved_files(*_args):
+    """A saved file plays its keys and bakes as keyed and baked, also in a Blender without the add-on: it holds
+    no pinned preview."""
     from . import baking
-    _show_previews_after_saving()
-    _hidden_while_saving[:] = baking.hide_previews(bpy.data.objects, unpin=True)
-    if _hidden_while_saving and not bpy.app.timers.is_registered(_show_previews_after_saving):
-        bpy.app.timers.register(_show_previews_after_saving, first_interval=0.0)
+    _repin_previews_after_saving()
+    _released_while_saving[:] = baking.release_previews(bpy.data.objects, saving=True)
+    if _released_while_saving and not bpy.app.timers.is_registered(_repin_previews_after_saving):
+        bpy.app.timers.register(_repin_previews_after_saving, first_interval=0.0)
 
 
 @persistent
-def _show_previews_after_saving(*_args):
-    """Shows again what _hide_previews_in_saved_files hid (once); as a timer, runs once."""
+def _repin_previews_after_saving(*_args):
+    """Pins again what _release_previews_in_saved_files released (once); as a timer, runs once."""
     from . import baking
-    hidden = list(_hidden_while_saving)
-    _hidden_while_saving.clear()
-    baking.show_previews(hidden)
+    hidden = list(_released_while_saving)
+    _released_while_saving.clear()
+    baking.repin_previews(hidden)
     return None
 
 
 # (handler list, function) pairs, appended at registration and removed in reverse.
 _HANDLERS = (("load_post", _forget_manifolds), ("depsgraph_update_post", _notice_changes),
              ("undo_post", _notice_undo), ("redo_post", _notice_undo),
-             ("frame_change_pre", _show_bakes_on_the_timeline), ("save_pre", _hide_previews_in_saved_files),
-             ("save_post", _show_previews_after_saving))
+             ("frame_change_pre", _release_previews_on_the_timeline), ("save_pre", _release_previews_in_saved_files),
+             ("save_post", _repin_previews_after_saving))
 
 
 def register():

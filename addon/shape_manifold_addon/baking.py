@@ -112,42 +112,70 @@ def _editable(obj):
     return obj.library is None and obj.data.library is None
 
 
-def hide_previews(objects, unpin=False):
-    """Hides the preview key of each mesh object where it shows over the object's bake (the two would add up:
-    the timeline and a Blender without the add-on would play the bake off by the preview): its value goes
-    to 0. With unpin, also unpins a pinned preview (the path editor shows it alone, whatever its value,
-    through Shape Key Lock), bake or not. Returns [(object name, preview value, pinned)] for show_previews().
-    Writes outside the add-on's own writes: the keyframes are then read again (cheaply; the manifold stays)."""
-    hidden = []
+def _shown_alone(obj, block):
+    """Whether Shape Key Lock shows `block` alone on the object."""
+    blocks = obj.data.shape_keys.key_blocks
+    index = obj.active_shape_key_index
+    return obj.show_only_shape_key and 0 <= index < len(blocks) and blocks[index] == block
+
+
+def pin_preview(obj):
+    """Shows the preview key alone (Shape Key Lock on it): a preview adds to none of the other keys, the
+    artist's or a bake's, whatever their values. The lock and active key it replaces are kept on the object
+    and given back by release_previews(). Nothing changes where the preview shows alone already (pinned
+    before, or by the path editor, which gives back its own)."""
+    block = preview_block(obj)
+    if block is None or _shown_alone(obj, block):
+        return
+    settings = obj.shape_manifold
+    settings.pinned_over_lock, settings.pinned_over_key = obj.show_only_shape_key, _remember_active(obj) or ""
+    settings.preview_pinned = True
+    obj.active_shape_key_index = obj.data.shape_keys.key_blocks.find(block.name)
+    obj.show_only_shape_key = True
+
+
+def release_previews(objects, saving=False):
+    """Gives the objects whose preview pin_preview() pinned their Shape Key Lock and active key back, so that
+    they show their own keys and bake again (the timeline moved, a file is written); a preview key left at a
+    value other than 0 over a bake (files of earlier versions, where previews were shown by their value)
+    goes to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
+    [(object name, preview value or None, pin or None)] for repin_previews(). Writes outside the add-on's
+    own writes: the keyframes are then read again (cheaply; the manifold stays)."""
+    released = []
     for obj in objects:
-        if obj.type != 'MESH' or not obj.shape_manifold.preview_key or not _editable(obj):
+        if obj.type != 'MESH' or not _editable(obj):
             continue
+        settings = obj.shape_manifold
         block = preview_block(obj)
         if block is None:
             continue
-        blocks = obj.data.shape_keys.key_blocks
-        active = obj.active_shape_key_index
-        pinned = unpin and obj.show_only_shape_key and 0 <= active < len(blocks) and blocks[active] == block
-        showing = block.value != 0.0 and has_bake(obj)
-        if not (pinned or showing):
-            continue
-        hidden.append((obj.name, block.value, pinned))
-        if showing:
+        pin = None
+        if (settings.preview_pinned or saving) and _shown_alone(obj, block):
+            pin = (settings.pinned_over_lock, settings.pinned_over_key) if settings.preview_pinned else (False, None)
+            obj.show_only_shape_key = pin[0]
+            _restore_active(obj, pin[1] or None)
+        if settings.preview_pinned and not saving:
+            settings.preview_pinned = False
+        value = block.value if block.value != 0.0 and has_bake(obj) else None
+        if value is not None:
             block.value = 0.0
-        if pinned:
-            obj.show_only_shape_key = False
-    return hidden
+        if pin is not None or value is not None:
+            released.append((obj.name, value, pin))
+    return released
 
 
-def show_previews(hidden):
-    """Gives the preview keys that hide_previews() hid their values and pins back."""
-    for name, value, pinned in hidden:
+def repin_previews(released):
+    """Shows the previews that release_previews() released as they were."""
+    for name, value, pin in released:
         obj = bpy.data.objects.get(name)
         block = preview_block(obj) if obj is not None and obj.type == 'MESH' else None
         if block is None:
             continue
-        block.value = value
-        if pinned:
+        if value is not None:
+            block.value = value
+        if pin is not None:
+            blocks = obj.data.shape_keys.key_blocks
+            obj.active_shape_key_index = blocks.find(block.name)
             obj.show_only_shape_key = True
 
 
@@ -164,9 +192,10 @@ def _remove_bake_action(obj):
 
 
 def remove_preview_key(obj):
-    """Removes the add-on's preview key; returns whether there was one."""
+    """Removes the add-on's preview key (giving back what its pin replaced); returns whether there was one."""
     from .session import session
     session.drop_position_previews()   # a slider preview still solving must not bring it back
+    release_previews([obj])
     block = preview_block(obj)
     obj.shape_manifold.preview_key = ""
     if block is None:

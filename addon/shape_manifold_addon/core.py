@@ -478,14 +478,16 @@ def planned_range(obj, scene=None):
 # -- preview ----------------------------------------------------------------------------------------
 
 def write_preview(obj, positions):
-    """Shows (#V, 3) positions through the preview shape key (value 1)."""
+    """Shows (#V, 3) positions through the preview shape key, alone (baking.pin_preview) until the timeline
+    moves; its value stays 0, so that it adds to nothing when it is not shown alone."""
     from . import baking
     with session.own_writes(obj):
         active = obj.active_shape_key_index
         block = baking.ensure_preview_block(obj)
         obj.active_shape_key_index = active
         blender_mesh.set_key_positions(block, positions)
-        block.value = 1.0
+        block.value = 0.0
+        baking.pin_preview(obj)
         obj.data.update()
 
 

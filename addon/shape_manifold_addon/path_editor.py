@@ -150,7 +150,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             pass
 
     def _finish(self, context, obj, cancelled):
-        from . import core
+        from . import baking, core
         if self._finished:   # modal() cleans up after an error in here too
             return
         self._finished = True
@@ -173,13 +173,17 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
                     item.point, item.override, item.has_point = self._saved["overrides"][item.name]
         else:
             core.set_path(obj, self._state.path_points(), self._state.spline.closed)
-        # Enter keeps showing the new path's shape (at the Path Position); Esc restores the preview key.
-        if cancelled or not self._show_path_position(obj):
+        # Enter keeps showing the new path's shape (at the Path Position), pinned as the slider pins it
+        # until the timeline moves; Esc restores the preview key.
+        shown = not cancelled and self._show_path_position(obj)
+        if not shown:
             self._restore_preview(obj)
         obj.show_only_shape_key = self._saved["show_only"]
         blocks = obj.data.shape_keys.key_blocks
         if self._saved["active"] in blocks:
             obj.active_shape_key_index = blocks.find(self._saved["active"])
+        if shown:
+            baking.pin_preview(obj)
         obj.data.update()
         try:
             core.build(obj)

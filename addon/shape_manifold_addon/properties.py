@@ -138,6 +138,13 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                                   "or Clear Bake removes")
     preview_key: StringProperty(name="Preview Key", description="The shape key the add-on shows previews in "
                                 "(empty: none)", default="")
+    preview_pinned: BoolProperty(name="Preview Pinned", description="The add-on shows its preview key alone "
+                                 "(Shape Key Lock on it) until the timeline moves, and gives back the lock and "
+                                 "active key below then", default=False)
+    pinned_over_lock: BoolProperty(name="Lock Before Preview", description="Shape Key Lock as it was before the "
+                                   "preview was pinned", default=False)
+    pinned_over_key: StringProperty(name="Active Key Before Preview", description="The active shape key before the "
+                                    "preview was pinned (empty: none)", default="")
     bake_action: StringProperty(name="Bake Action", description="The action a bake created on shape keys that had "
                                 "none, removed with the bake once it animates nothing else (empty: none)", default="")
     baked_start: IntProperty(name="Baked Start", description="First frame of the last bake", default=0)

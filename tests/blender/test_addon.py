@@ -143,15 +143,18 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):
-    """A preview over a bake: hidden on the timeline and in the saved file (shown on in the open one), removed
-    by Clear Bake; a mesh shared by two objects gets no preview."""
+    """A preview shows alone, over a bake or the artist's keys, until the timeline moves; a saved file holds it
+    unpinned (it stays pinned in the open one) and shows the artist's keys or the bake; Clear Bake removes
+    it; a mesh shared by two objects gets no preview."""
     blender("preview_over_bake.py", "--out", tmp_path / "preview.json", "--dir", tmp_path / "files")
     result = json.loads((tmp_path / "preview.json").read_text())
     assert result["preview_moves"] > 0.01, "the preview must differ from the frames for this test to see it"
-    assert result["failed_save"] and result["value_after_saving"] == 1.0 and result["pinned_after_saving"]
-    assert not result["saved_pinned"]
-    assert result["playback_error"] < 1e-5 and result["value_after_playing"] == 0.0
-    assert result["saved_value"] == 0.0 and result["saved_playback_error"] < 1e-5
+    assert result["preview_value"] == 0.0 and result["preview_shown_alone"] < 1e-6
+    assert result["failed_save"] and result["pinned_after_saving"]
+    assert result["playback_error"] < 1e-5 and result["released"]
+    assert result["saved_value"] == 0.0 and not result["saved_pinned"] and result["saved_active"] == "Bend Left"
+    assert result["saved_shows_frame_3"] < 1e-5 and result["saved_playback_error"] < 1e-5
+    assert result["over_keys_shown_alone"] < 1e-6 and result["unbaked_file_shows_own_keys"] < 1e-6
     assert not result["preview_after_clear"] and result["rest_error"] < 1e-6
     assert not result["action_after_clear"] and not result["action_left"] and result["users_action_kept"]
     assert "shares its mesh" in result["shared_mesh"] and "a preview" in result["shared_mesh"]

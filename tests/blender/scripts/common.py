@@ -93,9 +93,13 @@ def user_keys(obj):
 
 
 def evaluated(obj, frame):
-    """(#V, 3) evaluated positions of obj at a frame."""
-    scene = bpy.context.scene
-    scene.frame_set(frame)
+    """(#V, 3) evaluated positions of obj at a frame (the timeline set there)."""
+    bpy.context.scene.frame_set(frame)
+    return evaluated_now(obj)
+
+
+def evaluated_now(obj):
+    """(#V, 3) evaluated positions of obj as it shows now, the timeline left where it is."""
     depsgraph = bpy.context.evaluated_depsgraph_get()
     evaluated_object = obj.evaluated_get(depsgraph)
     mesh = evaluated_object.to_mesh()

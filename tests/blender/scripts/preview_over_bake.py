@@ -24,27 +24,29 @@ api.build(obj)
 api.path_through_keyframes(obj)
 api.bake(obj, start_frame=1, frame_count=6, reconstruction='FAST')
 frames = common.baked_frames(obj)
+# A preview shows alone over the bake (at frame 3 the bake's key 3 is at 1): Shape Key Lock on it, its
+# value 0, so it adds to nothing; the artist's lock and active key come back when the timeline moves.
+bpy.context.scene.frame_set(3)
+blocks = obj.data.shape_keys.key_blocks
+obj.active_shape_key_index = blocks.find("Bend Left")
 api.preview(obj, 0.3)
 preview = baking.preview_block(obj)
-assert preview is not None and preview.value == 1.0
-result = {"preview_moves": float(np.abs(common.key_coordinates(obj, preview.name) - frames[2]).max())}
+assert preview is not None
+result = {"preview_moves": float(np.abs(common.key_coordinates(obj, preview.name) - frames[2]).max()),
+          "preview_value": preview.value,
+          "preview_shown_alone": float(np.abs(common.evaluated_now(obj) - common.key_coordinates(obj, preview.name)).max())}
 
-# A save that fails (no save_post follows) leaves nothing hidden once the next save is done.
+# A save that fails (no save_post follows) leaves nothing released once the next save is done.
 try:
     bpy.ops.wm.save_as_mainfile(filepath=str(folder / "no such folder" / "failed.blend"))
 except RuntimeError:
     result["failed_save"] = True
-# Saving writes the preview hidden and unpinned (as the path editor pins it), and leaves it showing and
-# pinned in the open file.
-obj.active_shape_key_index = obj.data.shape_keys.key_blocks.find(preview.name)
-obj.show_only_shape_key = True
+# Saving writes the file without the pin, and leaves the preview pinned in the open file.
 bpy.ops.wm.save_as_mainfile(filepath=str(folder / "saved.blend"))
-result["value_after_saving"] = baking.preview_block(obj).value
-result["pinned_after_saving"] = obj.show_only_shape_key
-obj.show_only_shape_key = False
-# The timeline plays the bake as baked.
+result["pinned_after_saving"] = obj.show_only_shape_key and blocks[obj.active_shape_key_index] == preview
+# The timeline plays the bake as baked, and the artist's active key and lock are back.
 result["playback_error"] = max(float(np.abs(common.evaluated(obj, frame) - frames[frame - 1]).max()) for frame in (3, 5))
-result["value_after_playing"] = baking.preview_block(obj).value
+result["released"] = not obj.show_only_shape_key and blocks[obj.active_shape_key_index].name == "Bend Left"
 
 # Clear Bake takes the preview with it: the object is back at its rest shape.
 api.preview(obj, 0.6)
@@ -74,10 +76,24 @@ except api.ShapeManifoldError as error:
     result["shared_mesh"] = str(error)
 result["keys_after_shared"] = [block.name for block in obj.data.shape_keys.key_blocks]
 
-# The saved file, opened: its preview key is there, hidden.
+# The saved file, opened: its preview key is there, neither pinned nor adding to the bake.
 bpy.ops.wm.open_mainfile(filepath=str(folder / "saved.blend"))
 saved = bpy.data.objects["Column"]
 result["saved_value"] = saved.data.shape_keys.key_blocks[saved.shape_manifold.preview_key].value
 result["saved_pinned"] = saved.show_only_shape_key
+result["saved_active"] = saved.data.shape_keys.key_blocks[saved.active_shape_key_index].name
+result["saved_shows_frame_3"] = float(np.abs(common.evaluated_now(saved) - frames[2]).max())
 result["saved_playback_error"] = float(np.abs(common.evaluated(saved, 4) - frames[3]).max())
+
+# Without a bake, over keys of the artist's that are on: the preview shows alone, and a file saved then
+# shows and plays the artist's keys as they are (the preview adds nothing).
+api.clear_bake(saved)
+artists = saved.data.shape_keys.key_blocks["Bend Left"]
+artists.value = 0.7
+own = common.evaluated_now(saved)
+api.preview(saved, 0.5)
+result["over_keys_shown_alone"] = float(np.abs(common.evaluated_now(saved) - common.key_coordinates(saved, saved.shape_manifold.preview_key)).max())
+bpy.ops.wm.save_as_mainfile(filepath=str(folder / "unbaked.blend"))
+bpy.ops.wm.open_mainfile(filepath=str(folder / "unbaked.blend"))
+result["unbaked_file_shows_own_keys"] = float(np.abs(common.evaluated_now(bpy.data.objects["Column"]) - own).max())
 common.write_result(args.out, **result)

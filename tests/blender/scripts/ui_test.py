@@ -189,13 +189,17 @@ def steps():
     assert path_editor.active_state() is None, "Enter did not finish the path editor"
     stored = np.array([tuple(p.co) for p in obj.shape_manifold.path_points])
     assert stored.shape == (4, 2) and np.abs(stored - expected).max() < 1e-5, (stored, expected)
-    # The mesh keeps showing the new path (at its Path Position), not the Basis, with the keys' display as it was.
-    preview = obj.data.shape_keys.key_blocks.get(blender_mesh.PREVIEW_KEY)
-    assert preview is not None and preview.value == 1.0, "Enter left the mesh at its Basis"
+    # The mesh keeps showing the new path (at its Path Position) alone, not the Basis, until the timeline
+    # moves; then the keys' display is as it was.
+    blocks = obj.data.shape_keys.key_blocks
+    preview = blocks.get(blender_mesh.PREVIEW_KEY)
+    assert preview is not None and obj.show_only_shape_key and blocks[obj.active_shape_key_index] == preview, \
+        "Enter left the mesh at its Basis"
     built = core.current_entry(obj)
     at_position, _ = built.manifold.preview_weights(core.position_weights(obj, built)[0])
     assert np.abs(blender_mesh.key_positions(preview) - at_position).max() < 1e-5, "the mesh is not at the Path Position"
-    assert not obj.show_only_shape_key
+    bpy.context.scene.frame_set(bpy.context.scene.frame_current + 1)
+    assert not obj.show_only_shape_key and preview.value == 0.0, "the timeline moved and the preview still shows"
     result["path"] = stored.tolist()
     result["steps"].append("finished")
     yield from slow_slider_keeps_blender_responsive(obj)
