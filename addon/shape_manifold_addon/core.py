@@ -691,13 +691,32 @@ def solve_bake(plan, first, last):
     return np.asarray(frames)
 
 
+def _plan_holds(obj, plan):
+    """Whether the object's keyframes, path and frame settings still give the plan's frames: what an undo
+    or an edit while a background bake solves may have changed."""
+    names = chosen_keyframes(obj)
+    try:
+        keyframes = read_keyframes(obj, names)
+    except UserError:
+        return False
+    entry = plan.entry
+    if entry.data_key != keyframes.digest or entry.settings_key != _settings_key(obj, names):
+        return False
+    try:
+        weights, _, start = frame_weights(obj, entry)
+    except (UserError, ValueError, RuntimeError):
+        return False
+    return start == plan.start and np.array_equal(weights, plan.weights)
+
+
 def write_bake(obj, plan, frames, progress=None, scene=None):
     """Writes a plan's solved frames (shape keys or PC2), replacing the previous bake only. Returns
     (frame count, start frame, what was written). Raises UserError, changing nothing, if the write fails
     or the mesh changed since the plan."""
     from . import baking
-    if obj.name != plan.object_name or len(obj.data.vertices) != plan.vertex_count:
-        raise UserError(f"'{plan.object_name}' changed during the bake: nothing was written; bake again")
+    if obj.name != plan.object_name or len(obj.data.vertices) != plan.vertex_count or not _plan_holds(obj, plan):
+        raise UserError(f"'{plan.object_name}' changed while the bake was solving (its keyframes, path or frame "
+                        "settings; an undo, an edit): nothing was written; bake again")
     settings = settings_of(obj)
     count, start = len(frames), plan.start
     if settings.output == 'PC2':

@@ -7,6 +7,7 @@ import bpy
 from bpy.props import BoolProperty, CollectionProperty, FloatProperty, StringProperty
 
 from .properties import ShapeManifoldPathPoint
+from .session import session
 
 
 # Script-facing operator arguments stay out of the Adjust Last Operation panel and are not remembered.
@@ -242,11 +243,18 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
         if context.window is None:
             return self.execute(context)
         try:
-            plan = core.plan_bake(_target(self, context))
+            obj = _target(self, context)
+            if obj is not None and obj.name in session.bakes_in_progress:
+                # A warning, not an error: an error's popup would take the Esc meant for the running bake.
+                self.report({'WARNING'}, f"A bake of '{obj.name}' is already running: wait for it, or press Esc "
+                                         "to cancel it")
+                return {'CANCELLED'}
+            plan = core.plan_bake(obj)
         except core.UserError as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
         self._job = bake_job.BakeJob(plan, core.solve_bake)
+        session.bakes_in_progress.add(plan.object_name)
         window_manager = context.window_manager
         window_manager.progress_begin(0, self._job.total)
         self._timer = window_manager.event_timer_add(0.1, window=context.window)
@@ -293,6 +301,7 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
         return {'FINISHED'}
 
     def _end(self, context):
+        session.bakes_in_progress.discard(self._job.plan.object_name)
         window_manager = context.window_manager
         window_manager.event_timer_remove(self._timer)
         window_manager.progress_end()

@@ -23,6 +23,7 @@ class Session:
         self.picture_generation = 0  # makes each new panel picture's name unique
         self.quiet = False           # the add-on sets the path position itself: no preview from its update
         self.bake_jobs = weakref.WeakSet()   # bake_job.BakeJob whose thread may still run
+        self.bakes_in_progress = set()       # names of the objects a panel bake is solving or writing
         self.editor_state = None     # path_state.EditorState of the running path editor
         self.position_previews = None   # preview_job.PreviewJob of the Path Position slider (with a window)
         self.preview_jobs = weakref.WeakSet()   # every preview_job.PreviewJob alive (slider's, path editor's)

@@ -198,3 +198,14 @@ def test_the_main_job_bakes_the_example_and_keeps_its_cross_section(blender, tmp
             if line.split() and line.split()[0].isdigit()]
     ours, blended = np.array([[float(row[1]), float(row[2])] for row in rows]).T
     assert len(rows) >= 4 and np.all(np.abs(ours - 1.0) < 0.01) and blended.min() < 0.9
+
+
+def test_a_bake_is_written_only_onto_what_it_was_solved_for(blender, tmp_path):
+    """An undo or an edit of the keyframes, the path or the frame settings while a bake solves in the
+    background: the bake is refused with a message and the object is left as it is."""
+    blender("stale_bake.py", "--out", tmp_path / "stale.json")
+    result = json.loads((tmp_path / "stale.json").read_text())
+    cases = result["cases"]
+    assert cases["unchanged"] is None and result["baked_count"] == 6
+    for case in ("frame count", "keyframe moved", "path shortened"):
+        assert cases[case] is not None and "changed while the bake was solving" in cases[case], case

@@ -342,6 +342,11 @@ def steps():
                 break
     assert bake_job.running_jobs(), "the bake finished too soon"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
+    # Bake pressed again while one runs is refused: one bake an object at a time.
+    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
+    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+    yield 0.3
+    assert len(bake_job.running_jobs()) == 1, f"{len(bake_job.running_jobs())} bakes of one object run at once"
     gaps = np.diff(ticks)
     result["tick_gaps"] = gaps.tolist()
     # A bake that blocked the interface would run no timer until it ends (minutes); here Blender's loop keeps
