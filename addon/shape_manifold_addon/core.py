@@ -106,34 +106,37 @@ def keyframes_in_sync(obj):
     return [item.name for item in settings_of(obj).keyframes] == candidate_keys(obj)
 
 
+def _renamed(settings, names):
+    """{new name: old name} of the shape keys `names` (key order) renamed since the keyframe list was
+    filled: a new name where the list had a name that is gone, at the same place in the key order."""
+    listed = [item.name for item in settings.keyframes]
+    known, present = set(listed), set(names)
+    return {name: listed[index] for index, name in enumerate(names)
+            if name not in known and index < len(listed) and listed[index] not in present}
+
+
 def _choices(settings, names):
     """{name: (use, point, has_point, override)} for the shape keys `names` (key order) from the keyframe
-    list: a key keeps its entry; a key renamed since (a new name where the list had a name that is gone,
-    at the same place in the key order) keeps its old name's; a new key starts chosen only while the list
-    has never been filled (every key a keyframe), else not, so that adding or renaming a key never
-    changes the keyframes by itself."""
+    list: a key keeps its entry; a renamed key (_renamed()) keeps its old name's; a new key starts chosen
+    only while the list has never been filled (every key a keyframe), else not, so that adding or
+    renaming a key never changes the keyframes by itself."""
     entries = {item.name: (item.use, tuple(item.point), item.has_point, item.override) for item in settings.keyframes}
-    listed = [item.name for item in settings.keyframes]
-    present = set(names)
-    choices = {}
-    for index, name in enumerate(names):
-        if name in entries:
-            choices[name] = entries[name]
-        elif index < len(listed) and listed[index] not in present:
-            choices[name] = entries[listed[index]]
-        else:
-            choices[name] = (not listed, (0.0, 0.0), False, False)
-    return choices
+    renamed = _renamed(settings, names)
+    unlisted = (not settings.keyframes, (0.0, 0.0), False, False)
+    return {name: entries.get(name) or entries.get(renamed.get(name), unlisted) for name in names}
 
 
 def sync_keyframes(obj):
     """Makes the keyframe list match the shape keys, keeping each kept (or renamed) key's choice, point and
-    override (_choices()). Returns whether anything changed."""
+    override (_choices()); a path through keyframes follows their renames. Returns whether anything changed."""
     settings = settings_of(obj)
     names = candidate_keys(obj)
     if [item.name for item in settings.keyframes] == names:
         return False
     choices = _choices(settings, names)
+    new_names = {old: new for new, old in _renamed(settings, names).items()}
+    for item in settings.path_keys:
+        item.name = new_names.get(item.name, item.name)
     settings.keyframes.clear()
     for name in names:
         item = settings.keyframes.add()

@@ -127,7 +127,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
     alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
     which other keys add to its frames, and which keys fall between its frames. Renaming or adding keys
-    leaves the keyframes as they were."""
+    leaves the keyframes as they were, and a path through them follows the renames."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
@@ -140,6 +140,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["few_frames"] == ["2 of the path's 4 keyframe visits fall between frames: bake at least 4 frames "
                                     "to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
+    assert result["path_after_renames"] == ["Basis", "Pushed", "S Curve", "Bend Forward"] and result["baked_after_renames"] == 7
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):
