@@ -122,7 +122,7 @@ def bake(obj, **settings):
         entry = core.build(obj)   # the bake's manifold, before its options are restored
         outside = entry.samples_outside
         missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frame_weights(obj, entry)[0],
-                                          obj.shape_manifold.spacing)
+                                          obj.shape_manifold.spacing, entry.names)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
     finally:
         _apply(obj, kept)

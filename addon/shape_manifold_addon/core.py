@@ -667,22 +667,26 @@ def plan_bake(obj):
     entry = build(obj)
     weights, points, start = frame_weights(obj, entry)
     plan = BakePlan(obj, entry, weights, points, start)
-    plan.missed_keys = missed_keys_warning(keyframe_sequence(obj, entry), weights, settings_of(obj).spacing)
+    plan.missed_keys = missed_keys_warning(keyframe_sequence(obj, entry), weights, settings_of(obj).spacing,
+                                           entry.names)
     return plan
 
 
-def missed_keys_warning(sequence, weights, spacing):
-    """A sentence for the artist when frames (weights (m, n)) through keyframes in order show some of the
-    path's keys on no frame, else None (and None for a free path)."""
+def missed_keys_warning(sequence, weights, spacing, names):
+    """A sentence for the artist, naming the keys, when frames (weights (m, n) over the keyframes `names`)
+    through keyframes in order show some of the path's keys on no frame, else None (and None for a free
+    path)."""
     if sequence is None:
         return None
     visits = sequence.segment_count + (0 if sequence.closed else 1)
-    shown = int(np.count_nonzero(np.isclose(np.asarray(weights).max(axis=1), 1.0, rtol=0.0, atol=1e-12)))
-    if shown >= visits:
+    on_frame = np.isclose(np.asarray(weights), 1.0, rtol=0.0, atol=1e-12).any(axis=0)
+    missed = list(dict.fromkeys(names[k] for k in sequence.order if not on_frame[k]))
+    if not missed:
         return None
     remedy = (f"bake at least {visits} frames" if spacing == 'PARAMETER' and len(weights) < visits
               else "use Uniform spacing")
-    return f"{visits - shown} of the path's {visits} keyframe visits fall between frames: {remedy} to show every key"
+    return (f"{', '.join(repr(name) for name in missed)} fall{'s' if len(missed) == 1 else ''} between frames "
+            f"(the path visits {visits} keys): {remedy} to show every key")
 
 
 def solve_bake(plan, first, last):

@@ -137,8 +137,8 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
     assert """'Brow "Up"' (animated)""" in result["loud"][0] and "'Strip Key' (animated)" in result["loud"][0]
-    assert result["few_frames"] == ["2 of the path's 4 keyframe visits fall between frames: bake at least 4 frames "
-                                    "to show every key"], result["few_frames"]
+    assert result["few_frames"] == ["'Push', 'S Curve' fall between frames (the path visits 4 keys): bake at least "
+                                    "4 frames to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
     assert result["path_after_renames"] == ["Basis", "Pushed", "S Curve", "Bend Forward"] and result["baked_after_renames"] == 7
 

@@ -94,7 +94,7 @@ loud = bake_warnings()
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")
     api.bake(obj, frame_mode='COUNT', frame_count=3, spacing='PARAMETER', reconstruction='FAST')
-few_frames = [str(warning.message) for warning in caught if "keyframe visits" in str(warning.message)]
+few_frames = [str(warning.message) for warning in caught if "between frames" in str(warning.message)]
 
 # Renaming or adding keys never changes which keys are keyframes by itself.
 blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
