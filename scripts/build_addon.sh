@@ -39,7 +39,7 @@ mkdir -p "$stage/shape_manifold_addon/lib/shape_manifold"
 rm -rf "$stage/shape_manifold_addon/lib/shape_manifold"
 mkdir -p "$stage/shape_manifold_addon/lib/shape_manifold"
 # The library only, never the evidence harness: the package's modules the add-on and a script may use.
-library=(__init__.py __main__.py cli.py domain_picture.py domain_scene.py mesh_files.py quality.py sampling.py _native.pyi py.typed)
+library=(__init__.py __main__.py cli.py domain_picture.py domain_scene.py keyframe_names.py mesh_files.py quality.py sampling.py _native.pyi py.typed)
 for file in "${library[@]/#/$root/python/shape_manifold/}" "${modules[@]}"; do
   cp "$file" "$stage/shape_manifold_addon/lib/shape_manifold/"
 done

@@ -225,11 +225,11 @@ def _given_points(settings, names):
     return np.array([tuple(items[name].point) if placed else (np.nan, np.nan) for name, placed in zip(names, given)])
 
 
-def _construct(sm, topology, keyframes, options, points):
+def _construct(sm, topology, keyframes, options, points, names):
     try:
         return sm.ShapeManifold(topology, keyframes, options, points)
     except (ValueError, RuntimeError) as error:
-        raise UserError(f"Could not build the shape manifold: {error}") from None
+        raise UserError(f"Could not build the shape manifold: {sm.named_keyframes(str(error), names)}") from None
 
 
 def validate(obj):
@@ -258,7 +258,7 @@ def build(obj, force=False):
             return entry
         # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
     options = _options(sm, settings, names)
-    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(settings, names))
+    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(settings, names), names)
     # Only now, with everything checked, change the settings.
     sync_keyframes(obj)
     items = {item.name: item for item in settings.keyframes}
@@ -413,10 +413,12 @@ def keyframe_sequence(obj, entry):
 
 def _sequence_of(entry, names, closed):
     """The KeyframeSequence visiting the entry's keyframes `names` in order; UserError if it cannot."""
+    sm = _native()
     try:
-        return _native().KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
+        return sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
     except ValueError as error:
-        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {error}") from None
+        message = sm.named_keyframes(str(error), entry.names)
+        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {message}") from None
 
 
 def position_weights(obj, entry, position=None):

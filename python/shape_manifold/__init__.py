@@ -108,6 +108,7 @@ try:
 except ImportError as error:
     raise ImportError(_build_hint(error)) from error
 
+from .keyframe_names import named_keyframes  # noqa: E402
 from .mesh_files import keyframe_files, read_keyframes  # noqa: E402
 from .quality import reconstruction_mode  # noqa: E402
 from . import domain_scene, sampling  # noqa: E402,F401  (for the add-on too: what a domain picture shows, a path's frames)
@@ -141,6 +142,7 @@ __all__ = [
     "keyframe_files",
     "max_distance_after_alignment",
     "mesh_features",
+    "named_keyframes",
     "pose_features",
     "read_keyframes",
     "read_mesh",

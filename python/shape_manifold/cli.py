@@ -11,6 +11,7 @@ the path and its samples.
 """
 
 import argparse
+import contextlib
 import importlib
 import pathlib
 import re
@@ -130,6 +131,15 @@ def frame_weights(sm, manifold, names, args):
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
     return weights, sampling.drawing(manifold, path), samples, path_points
+
+
+@contextlib.contextmanager
+def keyframes_named(sm, names):
+    """The core's errors about keyframes of the manifold or the sequence, with their file names."""
+    try:
+        yield
+    except (ValueError, RuntimeError) as error:
+        raise type(error)(sm.named_keyframes(str(error), names)) from None
 
 
 def frame_count_of(args):
@@ -269,8 +279,9 @@ def main(argv=None):
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
-        manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
-        weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
+        with keyframes_named(sm, names):
+            manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
+            weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
         earlier = check_output(args, paths, len(weights))
         written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
                                 earlier, args)

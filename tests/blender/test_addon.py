@@ -50,7 +50,7 @@ def test_bad_input_reports_and_changes_nothing(blender, tmp_path):
     blender("bad_input.py", "--out", tmp_path / "bad.json")
     messages = json.loads((tmp_path / "bad.json").read_text())["messages"]
     assert set(messages) == {"not a mesh", "no shape keys", "fewer than 3 keyframes", "only two shape keys",
-                             "edit mode", "identical keys", "no faces", "zero-length edge", "no path",
+                             "edit mode", "identical keys", "keyframes on one point", "no faces", "zero-length edge", "no path",
                              "pc2 unsaved"}
     assert all("Traceback" not in text for text in messages.values())
 

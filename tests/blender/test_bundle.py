@@ -55,7 +55,7 @@ def test_the_zip_ships_the_library_without_the_evidence_harness(addon_zip):
     names = zipfile.ZipFile(addon_zip).namelist()
     package = sorted(pathlib.PurePosixPath(n).name for n in names if "/lib/shape_manifold/" in n and n.endswith(".py"))
     assert package == ["__init__.py", "__main__.py", "cli.py", "domain_picture.py", "domain_scene.py",
-                       "mesh_files.py", "quality.py", "sampling.py"]
+                       "keyframe_names.py", "mesh_files.py", "quality.py", "sampling.py"]
     assert not [n for n in names if "evidence" in n or "measures" in n or "blender_baselines" in n]
 
 

@@ -140,6 +140,24 @@ TEST(ShapeManifold, RefusesAKeyframePointWithOneNaN) {
   expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, points); }, {"keyframe_points"});
 }
 
+TEST(ShapeManifold, RefusesKeyframePointsOnTopOfEachOther) {
+  // A point dragged onto another, exactly or as a single-precision copy of it, given or beside computed
+  // ones: no control mesh, a message naming both keyframes. Slightly apart is a control mesh still.
+  const TwistSet set = twist_set({0, 60, 120, 180, 240});
+  const ShapeManifold computed(set.bar.mesh.topology(), set.keyframes);
+  for (const double offset : {0.0, 3e-8}) {
+    Points2 all = spread_points(5);
+    all.row(3) = all.row(1) + Eigen::RowVector2d(offset, 0.0);
+    expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, all); }, {"keyframes 1 and 3"});
+    Points2 one = Points2::Constant(5, 2, std::nan(""));
+    one.row(4) = computed.keyframe_points().row(0) + Eigen::RowVector2d(0.0, offset);
+    expect_invalid([&] { ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, one); }, {"keyframes 0 and 4"});
+  }
+  Points2 apart = spread_points(5);
+  apart.row(3) = apart.row(1) + Eigen::RowVector2d(1e-3, 0.0);
+  EXPECT_NO_THROW(ShapeManifold(set.bar.mesh.topology(), set.keyframes, {}, apart));
+}
+
 TEST(ShapeManifold, RefusesWeightsThatDoNotSumToOne) {
   // Every entry point that takes blend weights: a sum other than 1 would scale lengths and positions.
   const TwistSet set = twist_set({0, 120, 240});

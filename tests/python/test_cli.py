@@ -203,3 +203,11 @@ def test_a_picture_that_cannot_be_written_is_an_error(keyframe_files, tmp_path):
     assert result.returncode == 2
     assert "could not write the domain picture /dev/full" in result.stderr and "No space left" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_keyframes_of_one_shape_are_named_by_their_files(keyframe_files, tmp_path):
+    positions, corners, sizes = sm.read_mesh(str(keyframe_files[1]))
+    sm.write_obj(str(tmp_path / "quarter_moved.obj"), positions + [3.0, 0.0, 0.0], corners, sizes)
+    result = run_cli(*keyframe_files, tmp_path / "quarter_moved.obj", "--through", "straight", "half",
+                     "--frames", "3", "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 2 and "keyframes 'quarter' and 'quarter_moved'" in result.stderr, result.stderr

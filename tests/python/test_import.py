@@ -81,9 +81,10 @@ def test_build_for_another_python_names_the_python_it_was_built_for(tmp_path):
 
 
 def test_package_reexports_the_whole_native_api_and_its_python_helpers():
-    from shape_manifold import mesh_files, quality
+    from shape_manifold import keyframe_names, mesh_files, quality
     python_names = {quality: {"reconstruction_mode"},
-                    mesh_files: {"keyframe_files", "read_keyframes"}}
+                    mesh_files: {"keyframe_files", "read_keyframes"},
+                    keyframe_names: {"named_keyframes"}}
     assert public_names(native) == set(shape_manifold.__all__) - set().union(*python_names.values())
     for name in public_names(native):
         assert getattr(shape_manifold, name) is getattr(native, name)

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <vector>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,28 @@ std::vector<char> given_rows(const Points2& points, int n) {
   }
   require_computable(checked, "keyframe_points");
   return given;
+}
+
+/// Closest distance of two keyframe points, relative to the larger side of their bounding box, that a
+/// control mesh takes: below it (one point dragged onto another, given in single precision) its triangles
+/// are slivers that no domain point can be located in reliably.
+constexpr double kSmallestRelativeSpacing = 1e-6;
+
+/// Throws std::invalid_argument naming the first pair of keyframe points (n x 2) closer than
+/// kSmallestRelativeSpacing.
+void require_apart(const Points2& points) {
+  const double spread = (points.colwise().maxCoeff() - points.colwise().minCoeff()).maxCoeff();
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    for (Eigen::Index j = i + 1; j < points.rows(); ++j) {
+      const double distance = (points.row(i) - points.row(j)).norm();
+      if (distance <= kSmallestRelativeSpacing * spread) {
+        std::ostringstream message;
+        message << "keyframes " << i << " and " << j << " get domain points " << distance / spread
+                << " of the layout's size apart, too close for a control mesh: move one of them";
+        throw std::invalid_argument(message.str());
+      }
+    }
+  }
 }
 
 /// n x n Gram matrix of the rows of `features` about their mean.
@@ -217,6 +240,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   for (int j = 0; j < n; ++j) {
     if (given[j]) keyframe_points_.row(j) = keyframe_points.row(j);
   }
+  require_apart(keyframe_points_);
   surface_ = std::make_unique<LoopSurface>(n, delaunay_triangulation(keyframe_points_), options.surface);
   domain_ = std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
 }

@@ -81,6 +81,16 @@ copy = common.make_examples.make_object("Copies", positions, polygons,
                                          {"Bend Left": poses["Bend Left"], "Bend Left Again": poses["Bend Left"],
                                           "S Curve": poses["S Curve"]})
 expect_error("identical keys", copy, "identical")
+# Two keyframes dragged onto one domain point: the core finds it, and the message names the shape keys.
+from shape_manifold_addon import core  # noqa: E402
+api.build(obj)
+points = api.keyframe_points(obj)
+try:
+    core.move_keyframe_point(obj, "Bend Left", points["S Curve"])
+except core.UserError as error:
+    assert "'Bend Left' and 'S Curve'" in str(error) or "'S Curve' and 'Bend Left'" in str(error), str(error)
+    messages["keyframes on one point"] = str(error)
+assert not obj.shape_manifold.keyframes["Bend Left"].override, "a refused point was kept"
 
 # Degenerate meshes: no faces; an edge of zero length.
 loose = bpy.data.meshes.new("Loose")
