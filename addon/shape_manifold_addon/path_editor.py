@@ -53,6 +53,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             core.check_single_user(obj, "the editor's preview")
             entry = core.build(obj)
             spline = core.spline(obj)
+            sequence = core.keyframe_sequence(obj, entry)
         except core.UserError as error:
             self.report({'ERROR'}, str(error))
             return {'CANCELLED'}
@@ -79,7 +80,8 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._state = path_state.EditorState(
             spline, entry.keyframe_points, entry.names, entry.outline, entry.tessellation_points,
             entry.tessellation_triangles, entry.control_triangles,
-            path_state.overlay_rect(self._region.width, self._region.height))
+            path_state.overlay_rect(self._region.width, self._region.height),
+            None if sequence is None else core.path_drawing(obj, entry))
         self._state.area_pointer = self._area.as_pointer()
         self._region_size = (self._region.width, self._region.height)
         session.editor_state = self._state

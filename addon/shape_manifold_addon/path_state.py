@@ -27,8 +27,12 @@ class EditorState:
     """Path and keyframe points being edited over a built manifold's domain."""
 
     def __init__(self, spline, keyframe_points, names, outline, tessellation_points, tessellation_triangles,
-                 control_triangles, rect):
+                 control_triangles, rect, sequence_curve=None):
         self.spline = spline
+        # (k, 2) drawing of the path through keyframes in order that the editor opened on (None: a free path).
+        # It is the path, drawn and never leaving the domain (its frames blend keys, never located), until an
+        # edit makes the path a free spline through its points.
+        self.sequence_curve = None if sequence_curve is None else np.asarray(sequence_curve, dtype=np.float64)
         self.names = list(names)
         self.drag = None          # ('path', index) or ('keyframe', index) while the button is down
         self.hover = None         # domain point under the cursor (inside the overlay)
@@ -202,11 +206,23 @@ class EditorState:
         points, closed = snapshot
         self.spline = type(self.spline)(np.asarray(points, dtype=np.float64).reshape(-1, 2), closed=closed)
 
+    def through_keyframes(self):
+        """Whether the path is still the one through keyframes in order that the editor opened on."""
+        return self.sequence_curve is not None and len(self.history) == 1
+
+    def curve(self):
+        """(k, 2) drawing of the path, or None before it has a segment."""
+        if self.through_keyframes():
+            return self.sequence_curve
+        if self.spline.segment_count == 0:
+            return None
+        return np.asarray(self.spline.sample(max(64, 24 * self.spline.segment_count)))
+
     def leaves_domain(self):
         """Whether the drawn path leaves the domain's outline (its frames there show the outline's shapes)."""
-        if self.spline.segment_count == 0 or len(self.outline) < 3:
+        curve = self.curve()
+        if self.through_keyframes() or curve is None or len(self.outline) < 3:
             return False
-        curve = np.asarray(self.spline.sample(24 * self.spline.segment_count))
         return not bool(np.all(inside_polygon(curve, self.outline)))
 
     def header_text(self):
@@ -238,11 +254,8 @@ class EditorState:
 
     def dynamic_lists(self):
         """The path, its points, the keyframe points (they can be dragged) and the hover marker."""
-        curve = None
-        if self.spline.segment_count > 0:
-            curve = np.asarray(self.spline.sample(max(64, 24 * self.spline.segment_count)))
         tris = []
-        for layer in self._layers(curve, self.path_points(), self.hover):
+        for layer in self._layers(self.curve(), self.path_points(), self.hover):
             if layer.name not in STATIC_LAYERS and layer.kind != "labels":
                 tris += self._triangles(layer)
         return tris

@@ -167,6 +167,18 @@ triangles, labels = state.draw_lists()
 assert all(v.ndim == 2 and v.shape[1] == 2 and len(v) % 3 == 0 for _, v in triangles)
 assert [text for _, _, text in labels] == entry.names
 assert "Backspace" in state.header_text()
+# Opened on a path through keyframes in order, the editor draws that path, which never leaves the domain
+# (its frames blend keys), not the spline through the keys' points, which here would; an edit makes it one.
+outside = np.array([[0.0, 0.0], [5.0, 5.0], [0.0, 1.0]]) + entry.outline.max(axis=0)
+through = path_state.EditorState(sm.InterpolatingSpline(outside, closed=False), entry.keyframe_points, entry.names,
+                                 entry.outline, entry.tessellation_points, entry.tessellation_triangles,
+                                 entry.control_triangles, path_state.overlay_rect(1200, 800),
+                                 sequence_curve=entry.keyframe_points[[0, 1, 2]])
+assert through.through_keyframes() and not through.leaves_domain() and "LEAVES" not in through.header_text()
+assert np.array_equal(through.curve(), entry.keyframe_points[[0, 1, 2]])
+add_here = through.view.to_pixels(targets[0].reshape(1, 2))[0]
+assert through.press(add_here) == 'add' and through.release(add_here) is None
+assert not through.through_keyframes() and through.leaves_domain() and "LEAVES" in through.header_text()
 core.reset_layout(obj)
 assert not any(k.override for k in obj.shape_manifold.keyframes)
 # Every layout method with both interpolations builds, and the panel picture follows.
