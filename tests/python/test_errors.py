@@ -187,6 +187,16 @@ def test_negative_target_lengths_are_refused_naming_the_edge(topology, mesh, fea
         sm.reconstruct_mesh(topology, negative, mesh.positions)
 
 
+@pytest.mark.parametrize("call", [lambda t, f, x: sm.reconstruct_mesh(t, f, x), lambda t, f, x: sm.shell_energy(t, x, f)])
+def test_target_lengths_too_large_to_compute_with_are_refused_naming_the_edge(topology, mesh, features, call):
+    E = topology.edge_count
+    huge = features.copy()
+    huge[E:] = 1e200
+    huge[E + 4] = 1e201
+    with raises_value_error(f"feature vector entry {E + 4} (the target length of edge 4) is 1e+201, too large"):
+        call(topology, huge, mesh.positions)
+
+
 def test_coordinates_too_large_to_compute_with_are_named(topology, mesh):
     huge = mesh.positions.copy()
     huge[3, 0] = 1e80

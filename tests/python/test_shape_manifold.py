@@ -27,6 +27,15 @@ def test_keyframe_points_reproduce_their_keyframes():
     assert len(reports) == 4
 
 
+def test_no_frames_asked_for_gives_no_frames_by_weights_as_by_points():
+    topology, keyframes = twisted_keyframes([0, 90, 200, 300])
+    manifold = sm.ShapeManifold(topology, keyframes)
+    by_points, points_reports = manifold.sample(np.zeros((0, 2)))
+    by_weights, weights_reports = manifold.sample_weights(np.zeros((0, 4)))
+    assert by_points.shape == by_weights.shape == (0, topology.vertex_count, 3)
+    assert points_reports == weights_reports == []
+
+
 def test_weights_blend_features_and_references():
     topology, keyframes = twisted_keyframes([0, 120, 240])
     manifold = sm.ShapeManifold(topology, keyframes)

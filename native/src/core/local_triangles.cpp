@@ -1,5 +1,7 @@
 #include "core/local_triangles.h"
 
+#include "shape_manifold/mesh_features.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -20,6 +22,13 @@ void check_target_features(const Eigen::Ref<const Eigen::VectorXd>& features, in
     std::ostringstream message;
     message << "feature vector entry " << edge_count + edge << " (the target length of edge " << edge << ") is "
             << shortest << "; lengths must be >= 0";
+    throw std::invalid_argument(message.str());
+  }
+  const double longest = edge_count == 0 ? 0.0 : features.tail(edge_count).maxCoeff(&edge);
+  if (longest > kLargestCoordinate) {
+    std::ostringstream message;
+    message << "feature vector entry " << edge_count + edge << " (the target length of edge " << edge << ") is "
+            << longest << ", too large to compute with (above " << kLargestCoordinate << ")";
     throw std::invalid_argument(message.str());
   }
 }

@@ -289,6 +289,7 @@ SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, in
 }
 
 SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads) const {
+  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};  // no frames, as sample() of no points
   if (weights.cols() != keyframe_count()) {
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + ") in each row, got " +
                                 std::to_string(weights.cols()));
