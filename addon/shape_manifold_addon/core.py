@@ -681,8 +681,7 @@ def missed_keys_warning(sequence, weights, spacing, names):
     if sequence is None:
         return None
     visits = sequence.segment_count + (0 if sequence.closed else 1)
-    on_frame = np.isclose(np.asarray(weights), 1.0, rtol=0.0, atol=1e-12).any(axis=0)
-    missed = list(dict.fromkeys(names[k] for k in sequence.order if not on_frame[k]))
+    missed = [names[key] for key in _native().sampling.keys_between_frames(sequence, weights)]
     if not missed:
         return None
     remedy = (f"bake at least {visits} frames" if spacing == 'PARAMETER' and len(weights) < visits

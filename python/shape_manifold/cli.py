@@ -25,6 +25,7 @@ from .mesh_files import keyframe_files, read_keyframes
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
 MAX_FRAMES = 1_000_000
+DEFAULT_STEPS = 5
 # A domain point whose x is negative ("-0.5,0.3"), which argparse would take for an option.
 NEGATIVE_POINT = re.compile(r"-[0-9.].*,.*")
 
@@ -65,7 +66,8 @@ def parse_arguments(argv):
     parser.add_argument("--neighbours", type=positive_int, default=0, help="layout neighbours k (default ceil(n/2))")
     parser.add_argument("--interpolation", choices=["exact", "progressive"], default="exact",
                         help="exact interpolation of the keyframes (default) or the paper's progressive iteration")
-    parser.add_argument("--steps", type=positive_int, default=5, help="progressive iteration steps (default 5)")
+    parser.add_argument("--steps", type=positive_int, default=DEFAULT_STEPS,
+                        help=f"progressive iteration steps (default {DEFAULT_STEPS})")
     parser.add_argument("--mode", choices=["auto", "fast", "accurate"], default="auto",
                         help="reconstruction: fast, accurate (each frame refined on the shell energy; patches can "
                              "snap between frames, and it takes seconds to minutes a frame on large meshes), or "
@@ -127,6 +129,11 @@ def frame_weights(sm, manifold, names, args):
         path_points = path.points
     weights, samples, outside = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
                                                    getattr(sm.PathSpacing, SPACINGS[args.spacing]))
+    if args.through:
+        missed = [names[key] for key in sampling.keys_between_frames(path, weights)]
+        if missed:
+            print(f"shape_manifold: warning: {', '.join(missed)} fall{'s' if len(missed) == 1 else ''} between frames: "
+                  "use --spacing parameter with at least one frame a key, or --frames-per-segment", file=sys.stderr)
     if outside:
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
@@ -268,8 +275,18 @@ def solve_and_write(sm, manifold, weights, corners, sizes, args, files):
                                                                      polygon_sizes=sizes))
 
 
+def warn_of_ignored_options(args):
+    """Options that the others given make of no effect: said, not silently dropped."""
+    if args.frames_per_segment and args.spacing != "parameter":
+        print(f"shape_manifold: warning: --spacing {args.spacing} has no effect with --frames-per-segment "
+              "(every segment gets that many frames, in equal steps)", file=sys.stderr)
+    if args.steps != DEFAULT_STEPS and args.interpolation != "progressive":
+        print("shape_manifold: warning: --steps has no effect without --interpolation progressive", file=sys.stderr)
+
+
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
+    warn_of_ignored_options(args)
     try:
         sm = importlib.import_module(__package__)   # the package this command line belongs to
         paths = keyframe_files(args.keyframes)

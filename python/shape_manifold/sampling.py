@@ -63,6 +63,13 @@ def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=Path
     return point_weights(manifold, points), points, samples_outside(manifold, points)
 
 
+def keys_between_frames(sequence, weights):
+    """Keyframe indices of a KeyframeSequence's order (each once, in order) that no frame of (m, n) weights
+    shows: no row has weight 1 on them (a frame count or spacing that puts them between frames)."""
+    on_frame = np.isclose(np.asarray(weights), 1.0, rtol=0.0, atol=1e-12).any(axis=0)
+    return list(dict.fromkeys(key for key in sequence.order if not on_frame[key]))
+
+
 def drawing(manifold, path):
     """(k, 2) drawing in the domain of a KeyframeSequence or an InterpolatingSpline."""
     return sequence_curve(manifold, path) if isinstance(path, KeyframeSequence) else path_curve(path)

@@ -211,3 +211,15 @@ def test_keyframes_of_one_shape_are_named_by_their_files(keyframe_files, tmp_pat
     result = run_cli(*keyframe_files, tmp_path / "quarter_moved.obj", "--through", "straight", "half",
                      "--frames", "3", "-o", tmp_path / "out", cwd=tmp_path)
     assert result.returncode == 2 and "keyframes 'quarter' and 'quarter_moved'" in result.stderr, result.stderr
+
+
+def test_keys_between_frames_and_options_of_no_effect_are_warned_of(keyframe_files, tmp_path):
+    common = [*keyframe_files, "--mode", "fast", "--through", "straight", "quarter", "half", "most"]
+    between = run_cli(*common, "--frames", "3", "-o", tmp_path / "between", cwd=tmp_path)
+    assert between.returncode == 0 and "warning: quarter, half fall between frames" in between.stderr, between.stderr
+    every = run_cli(*common, "--frames", "4", "-o", tmp_path / "every", cwd=tmp_path)
+    assert every.returncode == 0 and "between frames" not in every.stderr
+    ignored = run_cli(*common, "--frames-per-segment", "2", "--spacing", "arc-length", "--steps", "3",
+                      "-o", tmp_path / "ignored", cwd=tmp_path)
+    assert ignored.returncode == 0
+    assert "--spacing arc-length has no effect" in ignored.stderr and "--steps has no effect" in ignored.stderr
