@@ -102,9 +102,6 @@ def keys_adding_to_bake(obj):
             "set them, their drivers or their animation to 0) to play the bake as baked")
 
 
-def has_bake(obj):
-    """Whether the object holds the add-on's bake (its keys, or its Mesh Cache modifier)."""
-    return bool(bake_key_names(obj)) or obj.modifiers.get(blender_mesh.CACHE_MODIFIER) is not None
 
 
 def _editable(obj):
@@ -137,8 +134,7 @@ def pin_preview(obj):
 def release_previews(objects, saving=False):
     """Gives the objects whose preview pin_preview() pinned their Shape Key Lock and active key back, so that
     they show their own keys and bake again (the timeline moved, a file is written); a preview key left at a
-    value other than 0 over a bake (files of earlier versions, where previews were shown by their value)
-    goes to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
+    value other than 0 (files of earlier versions, where previews were shown by their value) goes to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
     [(object name, preview value or None, pin or None)] for repin_previews(). Writes outside the add-on's
     own writes: the keyframes are then read again (cheaply; the manifold stays)."""
     released = []
@@ -156,7 +152,7 @@ def release_previews(objects, saving=False):
             _restore_active(obj, pin[1] or None)
         if settings.preview_pinned and not saving:
             settings.preview_pinned = False
-        value = block.value if block.value != 0.0 and has_bake(obj) else None
+        value = block.value if block.value != 0.0 else None
         if value is not None:
             block.value = 0.0
         if pin is not None or value is not None:

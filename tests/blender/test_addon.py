@@ -155,7 +155,7 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
     assert result["playback_error"] < 1e-5 and result["released"]
     assert result["saved_value"] == 0.0 and not result["saved_pinned"] and result["saved_active"] == "Bend Left"
     assert result["saved_shows_frame_3"] < 1e-5 and result["saved_playback_error"] < 1e-5
-    assert result["over_keys_shown_alone"] < 1e-6 and result["unbaked_file_shows_own_keys"] < 1e-6
+    assert result["over_keys_shown_alone"] < 1e-6 and result["unbaked_file_shows_own_keys"] < 1e-6 and result["legacy_value_played"] < 1e-6
     assert not result["preview_after_clear"] and result["rest_error"] < 1e-6
     assert not result["action_after_clear"] and not result["action_left"] and result["users_action_kept"]
     assert "shares its mesh" in result["shared_mesh"] and "a preview" in result["shared_mesh"]

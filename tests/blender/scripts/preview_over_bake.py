@@ -95,5 +95,9 @@ api.preview(saved, 0.5)
 result["over_keys_shown_alone"] = float(np.abs(common.evaluated_now(saved) - common.key_coordinates(saved, saved.shape_manifold.preview_key)).max())
 bpy.ops.wm.save_as_mainfile(filepath=str(folder / "unbaked.blend"))
 bpy.ops.wm.open_mainfile(filepath=str(folder / "unbaked.blend"))
-result["unbaked_file_shows_own_keys"] = float(np.abs(common.evaluated_now(bpy.data.objects["Column"]) - own).max())
+reopened = bpy.data.objects["Column"]
+result["unbaked_file_shows_own_keys"] = float(np.abs(common.evaluated_now(reopened) - own).max())
+# A preview key at value 1, as files of earlier versions held it, goes to 0 once the timeline moves.
+reopened.data.shape_keys.key_blocks[reopened.shape_manifold.preview_key].value = 1.0
+result["legacy_value_played"] = float(np.abs(common.evaluated(reopened, 2) - own).max())
 common.write_result(args.out, **result)
