@@ -36,6 +36,21 @@ def _forget_manifolds(*_args):
 
 
 @persistent
+def _release_previews_when_editing(_scene, depsgraph):
+    """An object that leaves Object Mode (Edit Mode, Sculpt Mode) gives its preview pin back, so that the
+    edits go to the artist's active key, not to the preview key, which the add-on rewrites."""
+    from . import baking
+    editing = []
+    for update in depsgraph.updates:
+        obj = getattr(update.id, "original", None)
+        if (isinstance(obj, bpy.types.Object) and obj.type == 'MESH' and obj.mode != 'OBJECT'
+                and obj.shape_manifold.preview_pinned):
+            editing.append(obj)
+    if editing:
+        baking.release_previews(editing)
+
+
+@persistent
 def _notice_changes(_scene, depsgraph):
     """Blender updated data: the keyframes of the objects it touched are read again when next needed."""
     from .session import session
@@ -87,6 +102,7 @@ def _repin_previews_after_saving(*_args):
 
 # (handler list, function) pairs, appended at registration and removed in reverse.
 _HANDLERS = (("load_post", _forget_manifolds), ("depsgraph_update_post", _notice_changes),
+             ("depsgraph_update_post", _release_previews_when_editing),
              ("undo_post", _notice_undo), ("redo_post", _notice_undo),
              ("frame_change_pre", _release_previews_on_the_timeline), ("save_pre", _release_previews_in_saved_files),
              ("save_post", _repin_previews_after_saving))

@@ -125,8 +125,9 @@ def pin_preview(obj):
     if block is None or _shown_alone(obj, block):
         return
     settings = obj.shape_manifold
-    settings.pinned_over_lock, settings.pinned_over_key = obj.show_only_shape_key, _remember_active(obj) or ""
-    settings.preview_pinned = True
+    if not settings.preview_pinned:   # pinned already: the lock is the add-on's, what it replaced is kept
+        settings.pinned_over_lock, settings.pinned_over_key = obj.show_only_shape_key, _remember_active(obj) or ""
+        settings.preview_pinned = True
     obj.active_shape_key_index = obj.data.shape_keys.key_blocks.find(block.name)
     obj.show_only_shape_key = True
 
@@ -146,11 +147,14 @@ def release_previews(objects, saving=False):
         if block is None:
             continue
         pin = None
-        if (settings.preview_pinned or saving) and _shown_alone(obj, block):
-            pin = (settings.pinned_over_lock, settings.pinned_over_key) if settings.preview_pinned else (False, None)
+        if settings.preview_pinned and not _shown_alone(obj, block) and obj.show_only_shape_key:
+            obj.show_only_shape_key = settings.pinned_over_lock   # the artist chose another key: the lock goes back
+        elif (settings.preview_pinned or saving) and _shown_alone(obj, block):
+            pin = ((settings.pinned_over_lock, settings.pinned_over_key, settings.preview_pinned)
+                   if settings.preview_pinned else (False, None, False))
             obj.show_only_shape_key = pin[0]
             _restore_active(obj, pin[1] or None)
-        if settings.preview_pinned and not saving:
+        if settings.preview_pinned:
             settings.preview_pinned = False
         value = block.value if block.value != 0.0 else None
         if value is not None:
@@ -173,6 +177,7 @@ def repin_previews(released):
             blocks = obj.data.shape_keys.key_blocks
             obj.active_shape_key_index = blocks.find(block.name)
             obj.show_only_shape_key = True
+            obj.shape_manifold.preview_pinned = pin[2]
 
 
 def _remove_bake_action(obj):

@@ -300,6 +300,11 @@ class OBJECT_OT_shape_manifold_bake(bpy.types.Operator):
         self.report({'INFO'}, f"Baked {count} frames from frame {start}: {written}")
         return {'FINISHED'}
 
+    def cancel(self, context):
+        """Blender ends the bake itself (a file is opened or reverted, the window closes): nothing is written."""
+        self._job.cancel()
+        self._end(context)
+
     def _end(self, context):
         session.bakes_in_progress.discard(self._job.plan.object_name)
         window_manager = context.window_manager

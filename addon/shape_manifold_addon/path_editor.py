@@ -12,6 +12,7 @@ the keyframe points and the preview as they were.
 """
 
 import bpy
+import numpy as np
 from bpy.props import StringProperty
 
 from .session import session
@@ -142,6 +143,8 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         self._state.message = ""
         self._state.set_domain(entry.keyframe_points, entry.outline, entry.tessellation_points,
                                entry.tessellation_triangles, entry.control_triangles)
+        if self._state.sequence_curve is not None:   # the path through keyframes follows the moved one
+            self._state.sequence_curve = np.asarray(core.path_drawing(obj, entry), dtype=np.float64)
 
     def cancel(self, context):
         """Blender ends the editor itself (a file loaded, the area closed): cleans up as Esc does, as far as

@@ -35,6 +35,7 @@ class Session:
         """Forgets every object's keyframes, manifold and picture (a new file, or unregistering)."""
         self.keyframes.clear()
         self.entries.clear()
+        self.bakes_in_progress.clear()   # a bake of the file that was open writes nothing into this one
         self.drop_position_previews()   # its objects may be another file's now
         if self.previews is not None:
             self.previews.clear()

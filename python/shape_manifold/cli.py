@@ -132,8 +132,11 @@ def frame_weights(sm, manifold, names, args):
     if args.through:
         missed = [names[key] for key in sampling.keys_between_frames(path, weights)]
         if missed:
+            visits = path.segment_count + (0 if path.closed else 1)
+            remedy = (f"--frames {visits} or more" if args.spacing == "parameter" and len(weights) < visits
+                      else "--spacing parameter, or --frames-per-segment")
             print(f"shape_manifold: warning: {', '.join(missed)} fall{'s' if len(missed) == 1 else ''} between frames: "
-                  "use --spacing parameter with at least one frame a key, or --frames-per-segment", file=sys.stderr)
+                  f"use {remedy} to show every key", file=sys.stderr)
     if outside:
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
@@ -175,9 +178,14 @@ def frame_files(out, count, format):
     return [out / "frames.npz"] if format == "npz" else [out / f"frame_{index:04d}.obj" for index in range(count)]
 
 
+FRAME_FILE = re.compile(r"frame_\d{4,}\.obj")
+
+
 def earlier_frames(out):
     """Frame files of earlier runs in the folder `out`."""
-    return sorted(out.glob("frame_[0-9][0-9][0-9][0-9].obj")) + sorted(out.glob("frames.npz")) if out.is_dir() else []
+    if not out.is_dir():
+        return []
+    return sorted(p for p in out.glob("frame_*.obj") if FRAME_FILE.fullmatch(p.name)) + sorted(out.glob("frames.npz"))
 
 
 def picture_path(args):
@@ -224,6 +232,7 @@ class StagedFiles:
         where it exists and is not a regular file (a device such as /dev/null, a pipe)."""
         if path.exists() and not path.is_file():
             return path
+        path = path.resolve() if path.is_symlink() else path   # a link keeps pointing where it did
         temporary = path.with_name(f".{path.stem}.partial{path.suffix}")
         self._staged.append((temporary, path))
         return temporary
@@ -247,8 +256,10 @@ class StagedFiles:
         return finals
 
     def discard(self):
+        """Removes the staged files; one that cannot be removed is left (the error being handled matters more)."""
         for temporary, _ in self._staged:
-            temporary.unlink(missing_ok=True)
+            with contextlib.suppress(OSError):
+                temporary.unlink(missing_ok=True)
         self._staged = []
 
 
@@ -333,6 +344,6 @@ def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
             args.out.rmdir()
         raise
     written = frame_files(args.out, len(weights), args.format)
-    for path in set(earlier) - set(written):
+    for path in set(earlier) - set(written) - {picture_path(args)}:
         path.unlink(missing_ok=True)
     return written

@@ -3,24 +3,30 @@ and the add-on know their names (files, shape keys). named_keyframes() says the 
 
 import re
 
-# Phrases of the core's messages that name keyframes by row, and how each reads with names.
+# Phrases of the core's messages that name keyframes by row (the rows as groups), and how each reads with
+# names; the longer phrases first, as the alternation takes the first that matches.
 _PHRASES = (
-    (re.compile(r"\bkeyframes (\d+) and (\d+)\b"), "keyframes {0} and {1}"),
-    (re.compile(r"\bkeyframes row (\d+)\b"), "keyframe {0}"),
-    (re.compile(r"\bkeyframe_points row (\d+)\b"), "the domain point of keyframe {0}"),
-    (re.compile(r"\bpoints (\d+) and (\d+)\b"), "the domain points of keyframes {0} and {1}"),
-    (re.compile(r"\bkeyframe (\d+)\b"), "keyframe {0}"),
-    (re.compile(r"\bpose (\d+)\b"), "keyframe {0}"),
+    (r"keyframes (\d+) and (\d+)", "keyframes {0} and {1}"),
+    (r"keyframes row (\d+)", "keyframe {0}"),
+    (r"keyframe_points row (\d+)", "the domain point of keyframe {0}"),
+    (r"points (\d+) and (\d+)", "the domain points of keyframes {0} and {1}"),
+    (r"keyframe (\d+)", "keyframe {0}"),
+    (r"pose (\d+)", "keyframe {0}"),
 )
+_PATTERN = re.compile(r"\b(?:" + "|".join(f"(?P<p{i}>{text})" for i, (text, _) in enumerate(_PHRASES)) + r")\b")
 
 
 def named_keyframes(message, names):
     """`message` of the core about keyframes (building a ShapeManifold of them, a KeyframeSequence over
-    them) with each keyframe row replaced by its name from `names` (rows out of range stay numbers)."""
+    them) with each keyframe row replaced by its name from `names` (rows out of range stay numbers). One
+    pass: a name that itself reads like a phrase ('pose 2') is never read again."""
     def name(row):
         index = int(row)
         return repr(names[index]) if 0 <= index < len(names) else row
 
-    for pattern, phrase in _PHRASES:
-        message = pattern.sub(lambda match: phrase.format(*map(name, match.groups())), message)
-    return message
+    def replace(match):
+        index = next(i for i in range(len(_PHRASES)) if match.group(f"p{i}") is not None)
+        rows = re.findall(r"\d+", match.group(f"p{index}"))
+        return _PHRASES[index][1].format(*map(name, rows))
+
+    return _PATTERN.sub(replace, message)

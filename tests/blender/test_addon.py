@@ -127,7 +127,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
     alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
     which other keys add to its frames, and which keys fall between its frames. Renaming or adding keys
-    leaves the keyframes as they were, and a path through them follows the renames."""
+    leaves the keyframes as they were; a path through a renamed key asks to be made again."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
@@ -140,7 +140,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["few_frames"] == ["'Push', 'S Curve' fall between frames (the path visits 4 keys): bake at least "
                                     "4 frames to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
-    assert result["path_after_renames"] == ["Basis", "Pushed", "S Curve", "Bend Forward"] and result["baked_after_renames"] == 7
+    assert "'Push', no longer a keyframe (renamed, removed or unticked" in result["renamed_path"]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):
@@ -156,6 +156,8 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
     assert result["saved_value"] == 0.0 and not result["saved_pinned"] and result["saved_active"] == "Bend Left"
     assert result["saved_shows_frame_3"] < 1e-5 and result["saved_playback_error"] < 1e-5
     assert result["over_keys_shown_alone"] < 1e-6 and result["unbaked_file_shows_own_keys"] < 1e-6 and result["legacy_value_played"] < 1e-6
+    assert result["editing_active_key"] == "Bend Left" and result["preview_kept"] == 0.0
+    assert result["edit_went_to_bend_left"] < 1e-6
     assert not result["preview_after_clear"] and result["rest_error"] < 1e-6
     assert not result["action_after_clear"] and not result["action_left"] and result["users_action_kept"]
     assert "shares its mesh" in result["shared_mesh"] and "a preview" in result["shared_mesh"]

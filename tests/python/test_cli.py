@@ -216,10 +216,30 @@ def test_keyframes_of_one_shape_are_named_by_their_files(keyframe_files, tmp_pat
 def test_keys_between_frames_and_options_of_no_effect_are_warned_of(keyframe_files, tmp_path):
     common = [*keyframe_files, "--mode", "fast", "--through", "straight", "quarter", "half", "most"]
     between = run_cli(*common, "--frames", "3", "-o", tmp_path / "between", cwd=tmp_path)
-    assert between.returncode == 0 and "warning: quarter, half fall between frames" in between.stderr, between.stderr
+    assert between.returncode == 0 and "warning: quarter, half fall between frames: use --frames 4" in between.stderr, between.stderr
     every = run_cli(*common, "--frames", "4", "-o", tmp_path / "every", cwd=tmp_path)
     assert every.returncode == 0 and "between frames" not in every.stderr
     ignored = run_cli(*common, "--frames-per-segment", "2", "--spacing", "arc-length", "--steps", "3",
                       "-o", tmp_path / "ignored", cwd=tmp_path)
     assert ignored.returncode == 0
     assert "--spacing arc-length has no effect" in ignored.stderr and "--steps has no effect" in ignored.stderr
+
+
+def test_a_picture_through_a_link_is_written_where_the_link_points(keyframe_files, tmp_path):
+    target = tmp_path / "pictures" / "real.png"
+    target.parent.mkdir()
+    target.write_bytes(b"")
+    link = tmp_path / "link.png"
+    link.symlink_to(target)
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast",
+                     "-o", tmp_path / "out", "--png", link, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert link.is_symlink() and target.read_bytes().startswith(b"\x89PNG")
+
+
+def test_force_keeps_a_picture_written_over_an_earlier_frame(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    common = [*keyframe_files, "--through", "straight", "half", "--mode", "fast", "-o", out]
+    assert run_cli(*common, "--frames", "6", cwd=tmp_path).returncode == 0
+    assert run_cli(*common, "--frames", "3", "--force", "--png", out / "frame_0004.obj", cwd=tmp_path).returncode == 0
+    assert (out / "frame_0004.obj").read_bytes().startswith(b"\x89PNG") and not (out / "frame_0005.obj").exists()

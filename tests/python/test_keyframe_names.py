@@ -49,3 +49,11 @@ def test_rows_without_a_name_and_other_numbers_stay():
     assert sm.named_keyframes("keyframe 7 of 3 edges", NAMES) == "keyframe 7 of 3 edges"
     assert sm.named_keyframes("keyframe_points row 1 holds one NaN", NAMES) == \
         "the domain point of keyframe 'walk' holds one NaN"
+
+
+def test_names_that_read_like_rows_are_put_in_once():
+    names = ["pose 2", "keyframe 1", "c", "keyframes 0 and 1"]
+    assert sm.named_keyframes("keyframes 0 and 1 have the same feature vector", names) == \
+        "keyframes 'pose 2' and 'keyframe 1' have the same feature vector"
+    assert sm.named_keyframes("do not repeat keyframe 3; pose 2 holds a NaN", names) == \
+        "do not repeat keyframe 'keyframes 0 and 1'; keyframe 'c' holds a NaN"

@@ -110,7 +110,7 @@ void require_apart(const Points2& points) {
       const double distance = (points.row(i) - points.row(j)).norm();
       if (distance <= kSmallestRelativeSpacing * spread) {
         std::ostringstream message;
-        message << "keyframes " << i << " and " << j << " get domain points " << distance / spread
+        message << "keyframes " << i << " and " << j << " get domain points " << (spread > 0.0 ? distance / spread : 0.0)
                 << " of the layout's size apart, too close for a control mesh: move one of them";
         throw std::invalid_argument(message.str());
       }

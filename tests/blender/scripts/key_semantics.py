@@ -101,10 +101,11 @@ blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
 blocks["Push"].name = "Pushed"                     # a keyframe
 obj.shape_key_add(name="New Sculpt", from_mix=False)
 after_renames = list(api.build(obj))
-# The path through keyframes follows a renamed key, and still bakes.
-path_after_renames = [item.name for item in obj.shape_manifold.path_keys]
-api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')
-baked_after_renames = obj.shape_manifold.baked_count
+# A path through a renamed key does not guess which key it meant: the bake says so and changes nothing.
+try:
+    api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')
+    renamed_path = None
+except api.ShapeManifoldError as error:
+    renamed_path = str(error)
 common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud,
-                    after_renames=after_renames, few_frames=few_frames, path_after_renames=path_after_renames,
-                    baked_after_renames=baked_after_renames)
+                    after_renames=after_renames, few_frames=few_frames, renamed_path=renamed_path)

@@ -100,4 +100,24 @@ result["unbaked_file_shows_own_keys"] = float(np.abs(common.evaluated_now(reopen
 # A preview key at value 1, as files of earlier versions held it, goes to 0 once the timeline moves.
 reopened.data.shape_keys.key_blocks[reopened.shape_manifold.preview_key].value = 1.0
 result["legacy_value_played"] = float(np.abs(common.evaluated(reopened, 2) - own).max())
+
+# Edit Mode after a preview edits the artist's active key, not the preview key.
+import bmesh  # noqa: E402
+blocks = reopened.data.shape_keys.key_blocks
+reopened.active_shape_key_index = blocks.find("Bend Left")
+api.preview(reopened, 0.4)
+preview_name = reopened.shape_manifold.preview_key
+preview_before = common.key_coordinates(reopened, preview_name)
+bend_before = common.key_coordinates(reopened, "Bend Left")
+bpy.context.view_layer.objects.active = reopened
+bpy.ops.object.mode_set(mode='EDIT')
+bpy.context.view_layer.update()
+result["editing_active_key"] = blocks[reopened.active_shape_key_index].name
+mesh = bmesh.from_edit_mesh(reopened.data)
+for vertex in mesh.verts:
+    vertex.co.z += 0.5
+bmesh.update_edit_mesh(reopened.data)
+bpy.ops.object.mode_set(mode='OBJECT')
+result["preview_kept"] = float(np.abs(common.key_coordinates(reopened, preview_name) - preview_before).max())
+result["edit_went_to_bend_left"] = float(np.abs(common.key_coordinates(reopened, "Bend Left") - bend_before - [0, 0, 0.5]).max())
 common.write_result(args.out, **result)
