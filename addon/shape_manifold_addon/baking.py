@@ -102,8 +102,6 @@ def keys_adding_to_bake(obj):
             "set them, their drivers or their animation to 0) to play the bake as baked")
 
 
-
-
 def _editable(obj):
     """Whether the object and its mesh are this file's own (not linked from a library, where a write is not saved)."""
     return obj.library is None and obj.data.library is None
@@ -134,8 +132,9 @@ def pin_preview(obj):
 
 def release_previews(objects, saving=False):
     """Gives the objects whose preview pin_preview() pinned their Shape Key Lock and active key back, so that
-    they show their own keys and bake again (the timeline moved, a file is written); a preview key left at a
-    value other than 0 (files of earlier versions, where previews were shown by their value) goes to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
+    they show their own keys and bake again (the timeline moved, a file is written, Edit Mode); a preview key
+    left at a value other than 0 (files of earlier versions, where previews were shown by their value) goes
+    to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
     [(object name, preview value or None, pin or None)] for repin_previews(). Writes outside the add-on's
     own writes: the keyframes are then read again (cheaply; the manifold stays)."""
     released = []

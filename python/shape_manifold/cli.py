@@ -248,12 +248,10 @@ class StagedFiles:
                           "nothing was written") from None
 
     def commit(self):
-        """Moves every staged file into place; returns their final paths."""
+        """Moves every staged file into place."""
         for temporary, final in self._staged:
             temporary.replace(final)
-        finals = [final for _, final in self._staged]
         self._staged = []
-        return finals
 
     def discard(self):
         """Removes the staged files; one that cannot be removed is left (the error being handled matters more)."""
@@ -282,8 +280,8 @@ def solve_and_write(sm, manifold, weights, corners, sizes, args, files):
     print(file=sys.stderr)
     if args.format == "npz":
         frames = np.concatenate(solved)
-        files.write("the frames", frame_paths[0], lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners,
-                                                                     polygon_sizes=sizes))
+        files.write("the frames", frame_paths[0],
+                    lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners, polygon_sizes=sizes))
 
 
 def warn_of_ignored_options(args):
