@@ -502,7 +502,7 @@ def solve_preview(entry, point):
 
 def preview_at(obj, point, entry=None):
     """The fast shape at a domain point written to the preview key; returns the report."""
-    check_single_user(obj, "a preview")
+    check_writable(obj, "a preview")
     positions, report = solve_preview(entry or build(obj), point)
     write_preview(obj, positions)
     return report
@@ -518,7 +518,7 @@ def _position_preview_input(obj, position):
     """(entry, weights) of the shape at a path position (default: the setting); builds the manifold."""
     if current_entry(obj) is None:
         validate(obj)
-    check_single_user(obj, "a preview")
+    check_writable(obj, "a preview")
     if len(settings_of(obj).path_points) == 0:
         raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
@@ -620,9 +620,15 @@ def sample_frames(entry, weights, progress=None, chunk=None):
     return np.concatenate(frames) if frames else np.zeros((0, entry.vertex_count, 3))
 
 
-def check_single_user(obj, what):
-    """Raises UserError if other objects share obj's mesh: `what` (a bake, a preview) writes shape keys, which
-    belong to the mesh, so it would change them all."""
+def check_writable(obj, what):
+    """Raises UserError unless obj's shape keys are this file's to write: `what` (a bake, a preview) writes
+    shape keys, which belong to the mesh, so a mesh linked from a library would not keep them (they are not
+    saved) and a mesh shared by other objects would change them all."""
+    for owner, kind in ((obj, "object"), (obj.data, "mesh")):
+        if owner.library is not None:
+            raise UserError(f"'{obj.name}': its {kind} is linked from the library '{owner.library.filepath}', which "
+                            f"keeps no shape keys written here, so {what} would be lost. Make it local first "
+                            "(Object > Relations > Make Local > Selected Objects and Data)")
     sharing = [other.name for other in bpy.data.objects if other.data == obj.data and other != obj]
     if sharing:
         raise UserError(f"'{obj.name}' shares its mesh '{obj.data.name}' with {', '.join(repr(n) for n in sharing)}: "
@@ -634,7 +640,7 @@ def check_bake(obj):
     """Every check of a bake that needs no solving (raises UserError)."""
     check_object(obj)
     settings = settings_of(obj)
-    check_single_user(obj, "a bake")
+    check_writable(obj, "a bake")
     if settings.output == 'SHAPE_KEYS' and not obj.data.shape_keys.use_relative:
         raise UserError("The shape keys are absolute (Relative is off): bake to PC2, or turn Relative on")
     if settings.output == 'PC2':

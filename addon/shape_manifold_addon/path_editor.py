@@ -51,7 +51,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
         obj = bpy.data.objects.get(self.object_name) if self.object_name else context.active_object
         try:
             core.check_object(obj)
-            core.check_single_user(obj, "the editor's preview")
+            core.check_writable(obj, "the editor's preview")
             entry = core.build(obj)
             spline = core.spline(obj)
             sequence = core.keyframe_sequence(obj, entry)

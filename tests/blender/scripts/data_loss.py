@@ -1,6 +1,6 @@
 """Nothing of the artist's is lost: a failed PC2 write keeps the earlier bake, keys the user named like
-the add-on's own survive every bake, a mesh shared by two objects is refused, and API calls check every
-argument before changing anything and keep one-off bake options one-off.
+the add-on's own survive every bake, a mesh shared by two objects and an object linked from a library are
+refused, and API calls check every argument before changing anything and keep one-off bake options one-off.
 
     blender -b --factory-startup --python-exit-code 1 --python data_loss.py -- --out R.json --dir DIR
 """
@@ -93,5 +93,16 @@ bpy.context.scene.collection.objects.link(twin)
 expect_refusal("shared mesh", lambda: api.bake(twin, frame_count=4, reconstruction='FAST'), "shares its mesh",
                target=obj)
 assert len(api.baked_key_names(obj)) == 4
+
+# An object linked from a library: shape keys written on it are not saved, so a bake or a preview is refused.
+bpy.ops.wm.save_as_mainfile(filepath=str(folder / "library.blend"), copy=True)
+with bpy.data.libraries.load(str(folder / "library.blend"), link=True) as (_source, linked_data):
+    linked_data.objects = ["Column"]
+linked = linked_data.objects[0]
+bpy.context.scene.collection.objects.link(linked)
+assert linked.library is not None and linked.data.library is not None
+expect_refusal("linked object", lambda: api.bake(linked, frame_count=4, reconstruction='FAST'), "linked from the library",
+               target=linked)
+expect_refusal("linked object preview", lambda: api.preview(linked, 0.3), "linked from the library", target=linked)
 common.write_result(args.out, cases=cases)
 print("DATA_LOSS_OK")
