@@ -13,12 +13,21 @@ the path and its samples.
 import argparse
 import contextlib
 import importlib
+import os
 import pathlib
 import re
+import signal
 import sys
+import tempfile
+import threading
 import time
 
 import numpy as np
+
+try:
+    import fcntl   # POSIX: lets a run lock its output folder
+except ImportError:
+    fcntl = None
 
 from .mesh_files import keyframe_files, read_keyframes
 
@@ -162,11 +171,13 @@ def frame_count_of(args):
     return args.frames_per_segment * segments + (0 if args.closed else 1)
 
 
-def check_route(args, names):
-    """Checks what the path asks for before anything is read or built: the --through names, and at most
-    MAX_FRAMES frames in all. Raises ValueError naming the problem."""
+def check_route(sm, args, names):
+    """Checks what the path asks for before anything is read or built: the --through names and their order
+    (no key twice in a row, nor at both ends of a closed path), and at most MAX_FRAMES frames in all. Raises
+    ValueError naming the problem."""
     if args.through:
-        keyframe_order(names, args.through)
+        with keyframes_named(sm, names):
+            sm.KeyframeSequence(len(names), keyframe_order(names, args.through), args.closed)
     total = frame_count_of(args)
     if total > MAX_FRAMES:
         raise ValueError(f"--frames-per-segment {args.frames_per_segment} makes {total:,} frames along the path; "
@@ -233,7 +244,7 @@ class StagedFiles:
         if path.exists() and not path.is_file():
             return path
         path = path.resolve() if path.is_symlink() else path   # a link keeps pointing where it did
-        temporary = path.with_name(f".{path.stem}.partial{path.suffix}")
+        temporary = path.with_name(f".{path.stem}.{os.getpid()}.partial{path.suffix}")   # this run's own
         self._staged.append((temporary, path))
         return temporary
 
@@ -243,7 +254,7 @@ class StagedFiles:
         try:
             write(str(target))
         except (OSError, RuntimeError) as error:
-            reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
+            reason = os.strerror(error.errno) if isinstance(error, OSError) and error.errno else str(error)
             raise OSError(f"could not write {what} {path} ({reason.replace(f'{target}: ', '')}); "
                           "nothing was written") from None
 
@@ -296,11 +307,17 @@ def warn_of_ignored_options(args):
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     warn_of_ignored_options(args)
+    with terminations_raised():
+        return run(args)
+
+
+def run(args):
+    """The run of parsed arguments: returns the exit status (0 done, 2 an error, 130 Ctrl+C, 143 SIGTERM)."""
     try:
         sm = importlib.import_module(__package__)   # the package this command line belongs to
         paths = keyframe_files(args.keyframes)
         names = [p.stem for p in paths]
-        check_route(args, names)
+        check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
@@ -309,26 +326,98 @@ def main(argv=None):
             manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
             weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
         earlier = check_output(args, paths, len(weights))
-        written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
-                                earlier, args)
+        with writing_to(args):
+            written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
+                                    earlier, args)
     except (ValueError, RuntimeError, OSError) as error:
         print(f"shape_manifold: error: {error}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"\nshape_manifold: interrupted: nothing was written to {args.out}", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated) as stop:
+        what = "interrupted" if isinstance(stop, KeyboardInterrupt) else "terminated"
+        print(f"\nshape_manifold: {what}: nothing was written to {args.out}", file=sys.stderr)
+        return 130 if isinstance(stop, KeyboardInterrupt) else 143
     print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture_path(args)}",
           file=sys.stderr)
     return 0
 
 
+
+class Terminated(BaseException):
+    """SIGTERM (a render farm's timeout, kill): handled as Ctrl+C is, so that nothing is left half-written."""
+
+
+def _terminate(_signal, _frame):
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def terminations_raised():
+    """SIGTERM raises Terminated while the block runs (in the main thread, where Python handles signals)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+@contextlib.contextmanager
+def writing_to(args):
+    """Holds OUT for the run: creates it if it is missing (and removes it again if the run leaves it empty),
+    checks that the run can write there and where the picture goes, and locks the folder (where the system
+    can), so that a second run writing to the same folder at the same time is refused instead of mixing its
+    frames with this one's. Raises OSError or ValueError naming the folder."""
+    out = args.out
+    created = not out.exists()
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise OSError(f"cannot create the folder {out} ({error.strerror})") from None
+    try:
+        with _locked(out):
+            for folder in {out, picture_path(args).parent}:
+                _check_writable(folder)
+            yield
+    finally:
+        if created:
+            with contextlib.suppress(OSError):
+                out.rmdir()   # only if the run left it empty
+
+
+@contextlib.contextmanager
+def _locked(folder):
+    """An exclusive lock on `folder` while the block runs (none where the system has no fcntl)."""
+    if fcntl is None:
+        yield
+        return
+    descriptor = os.open(folder, os.O_RDONLY)
+    try:
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ValueError(f"another run is writing to {folder}: wait for it to finish, or choose another "
+                             "folder") from None
+        yield
+    finally:
+        os.close(descriptor)   # releases the lock
+
+
+def _check_writable(folder):
+    """Raises OSError naming `folder` unless a file can be created in it."""
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise OSError(f"cannot write in {folder} ({error.strerror}); nothing was solved") from None
+
+
 def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
     """Solves and writes the frames and the domain picture, all staged and moved into place only when every
     one is written; then removes the earlier run's frames that the new ones did not replace. Returns the
-    frame files. On any failure OUT is left as it was (a folder this run created is removed again)."""
+    frame files. On any failure OUT is left as it was."""
     from .domain_picture import draw_domain
-    created = not args.out.exists()
-    args.out.mkdir(parents=True, exist_ok=True)
     files = StagedFiles()
     try:
         solve_and_write(sm, manifold, weights, *polygons, args, files)
@@ -338,8 +427,6 @@ def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
         files.commit()
     except BaseException:
         files.discard()
-        if created and not any(args.out.iterdir()):
-            args.out.rmdir()
         raise
     written = frame_files(args.out, len(weights), args.format)
     for path in set(earlier) - set(written) - {picture_path(args)}:

@@ -2,7 +2,9 @@
 
 import os
 import pathlib
+import signal
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -202,6 +204,7 @@ def test_a_picture_that_cannot_be_written_is_an_error(keyframe_files, tmp_path):
                      "-o", tmp_path / "out", "--png", "/dev/full", cwd=tmp_path)
     assert result.returncode == 2
     assert "could not write the domain picture /dev/full" in result.stderr and "No space left" in result.stderr
+    assert result.stderr.count("could not write") == 1, result.stderr
     assert not (tmp_path / "out").exists()
 
 
@@ -243,3 +246,69 @@ def test_force_keeps_a_picture_written_over_an_earlier_frame(keyframe_files, tmp
     assert run_cli(*common, "--frames", "6", cwd=tmp_path).returncode == 0
     assert run_cli(*common, "--frames", "3", "--force", "--png", out / "frame_0004.obj", cwd=tmp_path).returncode == 0
     assert (out / "frame_0004.obj").read_bytes().startswith(b"\x89PNG") and not (out / "frame_0005.obj").exists()
+
+
+def start_cli(*arguments, cwd):
+    return subprocess.Popen(["/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)], cwd=cwd,
+                            env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin", **SANITIZER_ENVIRONMENT},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_frames_being_written(process, out):
+    """Waits until a run's first staged frame file is in `out` (the run is solving and writing)."""
+    deadline = time.monotonic() + 60
+    while not (out.is_dir() and any(".partial." in path.name for path in out.iterdir())):
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+
+
+LONG_RUN = ["--through", "straight", "half", "most", "--frames", "20000", "--mode", "fast"]
+
+
+@pytest.mark.parametrize("stop, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_run_stopped_by_ctrl_c_or_sigterm_leaves_nothing(keyframe_files, tmp_path, stop, status):
+    out = tmp_path / "out"
+    process = start_cli(*keyframe_files, *LONG_RUN, "-o", out, cwd=tmp_path)
+    wait_for_frames_being_written(process, out)
+    process.send_signal(stop)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == status and "nothing was written" in stderr
+    assert not out.exists()   # the folder it had created, with every staged file, is gone
+
+
+def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    first = start_cli(*keyframe_files, *LONG_RUN, "-o", out, cwd=tmp_path)
+    wait_for_frames_being_written(first, out)
+    second = run_cli(*keyframe_files, "--through", "most", "straight", "--frames", "5", "--mode", "fast", "-o", out,
+                     cwd=tmp_path)
+    assert second.returncode == 2 and f"another run is writing to {out}" in second.stderr
+    assert "frames 1/5" not in second.stderr
+    first.communicate(timeout=120)
+    assert first.returncode == 0
+    frames = sorted(out.glob("frame_*.obj"))
+    assert len(frames) == 20000 and not [path for path in out.iterdir() if path.name.startswith(".")]
+
+
+def test_a_folder_where_no_file_can_be_made_is_refused_before_solving(keyframe_files, tmp_path, monkeypatch, capsys):
+    from shape_manifold import cli
+
+    def refused(*_arguments, **_keywords):
+        raise PermissionError(13, "Permission denied")
+
+    def unexpected(*_arguments, **_keywords):
+        raise AssertionError("solved frames for a folder it cannot write")
+
+    monkeypatch.setattr(cli.tempfile, "TemporaryFile", refused)
+    monkeypatch.setattr(cli, "solve_and_write", unexpected)
+    status = cli.main([*map(str, keyframe_files), "--through", "straight", "half", "--frames", "3", "--mode", "fast",
+                       "-o", str(tmp_path / "out")])
+    assert status == 2 and "cannot write in" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("order, closed", [(["straight", "straight", "half"], []), (["straight", "half", "straight"], ["--closed"])])
+def test_a_key_twice_in_a_row_is_refused_before_building(keyframe_files, tmp_path, order, closed):
+    result = run_cli(*keyframe_files, "--through", *order, *closed, "--frames", "4", "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 2 and "'straight'" in result.stderr and "building" not in result.stderr
