@@ -726,6 +726,9 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
     (frame count, start frame, what was written). Raises UserError, changing nothing, if the write fails
     or the mesh changed since the plan."""
     from . import baking
+    if obj.mode == 'EDIT' or obj.data.is_editmode:   # shape keys written now would be lost on leaving it
+        raise UserError(f"'{plan.object_name}' is in Edit Mode: nothing was written; switch to Object Mode and "
+                        "bake again")
     if obj.name != plan.object_name or len(obj.data.vertices) != plan.vertex_count or not _plan_holds(obj, plan):
         raise UserError(f"'{plan.object_name}' changed while the bake was solving (its keyframes, path or frame "
                         "settings; an undo, an edit): nothing was written; bake again")

@@ -206,10 +206,12 @@ def test_the_main_job_bakes_the_example_and_keeps_its_cross_section(blender, tmp
 
 def test_a_bake_is_written_only_onto_what_it_was_solved_for(blender, tmp_path):
     """An undo or an edit of the keyframes, the path or the frame settings while a bake solves in the
-    background: the bake is refused with a message and the object is left as it is."""
+    background, or the object in Edit Mode when it is done: the bake is refused with a message and the
+    object is left as it is."""
     blender("stale_bake.py", "--out", tmp_path / "stale.json")
     result = json.loads((tmp_path / "stale.json").read_text())
     cases = result["cases"]
     assert cases["unchanged"] is None and result["baked_count"] == 6
     for case in ("frame count", "keyframe moved", "path shortened"):
         assert cases[case] is not None and "changed while the bake was solving" in cases[case], case
+    assert cases["edit mode"] is not None and "Edit Mode" in cases["edit mode"]

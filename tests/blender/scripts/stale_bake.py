@@ -1,5 +1,6 @@
 """A bake solved in the background is written only onto what it was solved for: an undo or an edit of the
-keyframes, the path or the frame settings while it solves leaves the object as it is, with a message.
+keyframes, the path or the frame settings while it solves, or the object in Edit Mode when it is done,
+leaves the object as it is, with a message.
 
     blender -b --factory-startup --python-exit-code 1 --python stale_bake.py -- --out R.json
 """
@@ -45,6 +46,12 @@ def set_frame_count(count):
     return lambda: setattr(obj.shape_manifold, "frame_count", 6)
 
 
+def enter_edit_mode():
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode='EDIT')
+    return lambda: bpy.ops.object.mode_set(mode='OBJECT')
+
+
 def move_a_key():
     block = obj.data.shape_keys.key_blocks["Bend Left"]
     block.data[0].co.z += 0.25
@@ -60,6 +67,7 @@ def drop_the_last_key_of_the_path():
 
 cases["unchanged"] = written_after(lambda: None)
 cases["frame count"] = written_after(lambda: set_frame_count(9))
+cases["edit mode"] = written_after(enter_edit_mode)
 cases["keyframe moved"] = written_after(move_a_key)
 cases["path shortened"] = written_after(drop_the_last_key_of_the_path)
 common.write_result(args.out, cases=cases, baked_count=obj.shape_manifold.baked_count)
