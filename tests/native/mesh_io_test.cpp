@@ -126,6 +126,26 @@ TEST(MeshIo, ReadsAsciiOffWithCommentsAndCountsOnEitherLine) {
   expect_same_mesh(read_mesh(folder.write("next_line.off", "OFF\n# counts\n7 3 0\n" + body)), mesh);
 }
 
+// Each line of `lines` with `extra` appended (the colours, normals or texture coordinates of OFF variants).
+std::string with_extra(const std::string& lines, const std::string& extra) {
+  std::istringstream in(lines);
+  std::string out, line;
+  while (std::getline(in, line)) out += line + extra + "\n";
+  return out;
+}
+
+TEST(MeshIo, ReadsOffVariantsWithColoursNormalsAndTextureCoordinatesAsOff) {
+  const TempFolder folder;
+  const TestMesh mesh = mixed_polygons();
+  const std::string vertices = vertex_lines(mesh.positions, ""), faces = face_lines(mesh, true, 0);
+  for (const auto& [keyword, extra] : std::vector<std::pair<std::string, std::string>>{
+           {"COFF", " 0.5 0.25 1 1"}, {"NOFF", " 0 0 1"}, {"CNOFF", " 0 0 1 255 0 0 255"}, {"STOFF", " 0.5 0.5"},
+           {"STCNOFF", " 0.5 0.5 0.1 0.2 0.3 1 0 0 1"}}) {
+    const std::string text = keyword + "\n7 3 0\n" + with_extra(vertices, extra) + with_extra(faces, " 200 10 10");
+    expect_same_mesh(read_mesh(folder.write(keyword + ".off", text)), mesh);
+  }
+}
+
 std::string ply_header(const std::string& format, const TestMesh& mesh) {
   return "ply\nformat " + format + " 1.0\ncomment written by the test\nelement vertex " +
          std::to_string(mesh.vertex_count()) +
@@ -268,6 +288,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"off_two_corner_face", "two.off", kOffTriangle + "2 0 1\n",
                               "face 0: a face needs at least 3 corners, got 2"},
                       BadFile{"off_missing_vertex", "vertex.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n"},
+                      BadFile{"off_of_4d_points", "points4.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n",
+                              "'4OFF' files are not supported"},
+                      BadFile{"off_binary", "binary.off", "OFF BINARY\n", "binary OFF is not supported"},
                       BadFile{"off_missing_face", "face.off", kOffTriangle},
                       BadFile{"ply_index_out_of_range", "range.ply", kPlyTriangleHeader + "3 0 1 5\n",
                               "face 0: face uses vertex 5, outside [0, 3)"},

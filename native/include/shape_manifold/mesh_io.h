@@ -20,12 +20,15 @@ struct PolygonMesh {
 
 /// Reads a mesh, choosing the format by the file's extension (.obj, .off, .ply; any case).
 /// OBJ corners are 1-based, negative ones relative to the last vertex read; OFF and PLY ones 0-based.
-/// A PLY vertex element must have x, y and z properties (others are skipped); a PLY face takes its
+/// OFF variants whose vertex lines carry more than the coordinates (COFF, NOFF, STOFF and their mixes,
+/// as MeshLab writes them) are read as OFF, the extra numbers skipped. A PLY vertex element must have x,
+/// y and z properties (others are skipped); a PLY face takes its
 /// corners from the `vertex_indices` (or `vertex_index`) list only.
 /// @throws std::invalid_argument naming the file and the line (OBJ, OFF) or element (PLY, as "vertex 4"
 ///         or "face 2") for an unknown extension, a missing file, a malformed or truncated entry, a NaN or
 ///         infinite coordinate, a face of fewer than 3 corners, an OBJ corner 0 or a corner index
-///         outside the vertices, a PLY without x, y or z or without a vertex index list, or no vertices.
+///         outside the vertices, a PLY without x, y or z or without a vertex index list, an OFF of other than
+///         3D points (4OFF, nOFF) or a binary OFF, or no vertices.
 PolygonMesh read_mesh(const std::string& path);
 
 /// Writes positions (#V x 3) and polygons as a Wavefront OBJ file.

@@ -148,10 +148,31 @@ void read_off_face(const std::string& path, std::istream& in, long f, long verte
   mesh.polygon_sizes.push_back(static_cast<int>(size));
 }
 
+// Reads the OFF header keyword off `header`: OFF, or a variant whose vertex lines carry more after the
+// three coordinates (ST texture coordinates, C a colour, N a normal, in that order: COFF, NOFF, STCNOFF,
+// ...), which the reader skips. Points of other than 3 dimensions (4OFF, nOFF) and binary OFF are refused.
+void read_off_keyword(const std::string& path, std::istringstream& header) {
+  std::string keyword;
+  header >> keyword;
+  const auto at = keyword.size() >= 3 ? keyword.size() - 3 : std::string::npos;
+  if (at == std::string::npos || keyword.compare(at, 3, "OFF") != 0) fail(path, "not an OFF file (no OFF header)");
+  const std::string prefix = keyword.substr(0, at);
+  static const std::array<const char*, 8> kVariants = {"", "C", "N", "CN", "ST", "STC", "STN", "STCN"};
+  if (std::find(kVariants.begin(), kVariants.end(), prefix) == kVariants.end()) {
+    fail(path, "'" + keyword + "' files are not supported: only OFF of 3D points (OFF, COFF, NOFF, STOFF and their mixes)");
+  }
+  const auto start = header.tellg();
+  std::string next;
+  if (header >> next && next == "BINARY") fail(path, "binary OFF is not supported: save it as ASCII OFF, OBJ or PLY");
+  header.clear();
+  header.seekg(start);
+}
+
 PolygonMesh read_off(const std::string& path, std::istream& in) {
   std::string line;
-  if (!content_line(in, line) || line.rfind("OFF", 0) != 0) fail(path, "not an OFF file (no OFF header)");
-  std::istringstream header(line.substr(3));
+  if (!content_line(in, line)) fail(path, "not an OFF file (no OFF header)");
+  std::istringstream header(line);
+  read_off_keyword(path, header);
   long vertices = -1, faces = -1;
   if (!(header >> vertices)) {
     if (!content_line(in, line)) fail(path, "missing vertex and face counts");
