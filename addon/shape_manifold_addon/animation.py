@@ -62,7 +62,9 @@ def remove_fcurves(id_data, predicate):
 
 def key_pulses(key, names, frames):
     """Keys each named shape key 0 / 1 / 0 at frame - 1, frame, frame + 1 with LINEAR interpolation, so
-    that key i shows alone (value 1) at frames[i]. The keys must not be animated yet."""
+    that key i shows alone (value 1) at frames[i]; the first key has no 0 before its frame and the last
+    none after it, so that before and after the frames the first and the last hold (an F-curve keeps its
+    end values), as an animation holds its first and last pose. The keys must not be animated yet."""
     blocks = key.key_blocks
     ensure_slot(key)
     for name, frame in zip(names, frames):
@@ -72,14 +74,15 @@ def key_pulses(key, names, frames):
     fcurves = fcurves_of(key)
     if fcurves is None:
         raise RuntimeError("keyframe_insert did not create an action on the shape keys")
-    interpolation = np.full(3, LINEAR, dtype=np.int32)
-    for name, frame in zip(names, frames):
+    last = len(names) - 1
+    for index, (name, frame) in enumerate(zip(names, frames)):
         fcurve = fcurves.find(value_path(name))
         if fcurve is None:
             raise RuntimeError(f"no F-curve for shape key {name!r} after keyframe_insert")
-        points = fcurve.keyframe_points
-        points.add(3 - len(points))
         frame = float(frame)
-        points.foreach_set("co", np.array([frame - 1.0, 0.0, frame, 1.0, frame + 1.0, 0.0], dtype=np.float32))
-        points.foreach_set("interpolation", interpolation)
+        pulse = ([(frame - 1.0, 0.0)] if index > 0 else []) + [(frame, 1.0)] + ([(frame + 1.0, 0.0)] if index < last else [])
+        points = fcurve.keyframe_points
+        points.add(len(pulse) - len(points))
+        points.foreach_set("co", np.array(pulse, dtype=np.float32).ravel())
+        points.foreach_set("interpolation", np.full(len(pulse), LINEAR, dtype=np.int32))
         fcurve.update()

@@ -107,11 +107,12 @@ def pulses_of(animation, key, names):
 
 def test_keys_an_action_assigned_without_a_slot(animation):
     action = LayeredAction()
-    key = Key(LayeredAnimData(action), ["A", "B"])
-    animation.key_pulses(key, ["A", "B"], [10, 11])
+    key = Key(LayeredAnimData(action), ["A", "B", "C"])
+    animation.key_pulses(key, ["A", "B", "C"], [10, 11, 12])
     assert key.animation_data.action_slot is action.slots[0]
-    pulses = pulses_of(animation, key, ["A", "B"])
+    pulses = pulses_of(animation, key, ["A", "B", "C"])
     assert np.array_equal(pulses["B"], [[10, 0], [11, 1], [12, 0]])
+    assert np.array_equal(pulses["A"], [[10, 1], [11, 0]]) and np.array_equal(pulses["C"], [[11, 0], [12, 1]])   # ends hold
 
 
 def test_reuses_the_suitable_slot_and_leaves_an_assigned_one(animation):

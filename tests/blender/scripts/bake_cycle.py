@@ -54,12 +54,16 @@ fcurves = animation.fcurves_of(obj.data.shape_keys)
 for index, name in enumerate(names):
     fcurve = fcurves.find(animation.value_path(name))
     frame = 5 + index
-    assert [tuple(p.co) for p in fcurve.keyframe_points] == [(frame - 1, 0.0), (frame, 1.0), (frame + 1, 0.0)]
+    pulse = [(frame - 1, 0.0), (frame, 1.0), (frame + 1, 0.0)][index == 0:3 - (index == len(names) - 1)]
+    assert [tuple(p.co) for p in fcurve.keyframe_points] == pulse, (name, [tuple(p.co) for p in fcurve.keyframe_points])
     assert all(p.interpolation == 'LINEAR' for p in fcurve.keyframe_points)
 frames = common.baked_frames(obj)
 for frame in (5, 12, 28):
     shown = common.evaluated(obj, frame)
     assert np.abs(shown - frames[frame - 5]).max() < 1e-5, (frame, np.abs(shown - frames[frame - 5]).max())
+# Before and after the baked frames the first and the last hold, as an animation holds its ends.
+for frame, held in ((1, frames[0]), (4, frames[0]), (29, frames[-1]), (250, frames[-1])):
+    assert np.abs(common.evaluated(obj, frame) - held).max() < 1e-5, frame
 # The first frame is the Basis (the path starts at its keyframe), so the sequence starts on the user's pose.
 assert np.abs(frames[0] - common.key_coordinates(obj, "Basis")).max() < 1e-4
 user_after = common.user_keys(obj)
