@@ -463,8 +463,20 @@ def frame_range(obj, scene=None):
     settings = settings_of(obj)
     if settings.frame_range == 'SCENE':
         scene = scene or bpy.context.scene
-        return scene.frame_start, max(scene.frame_end - scene.frame_start + 1, 2)
+        return scene.frame_start, scene.frame_end - scene.frame_start + 1
     return settings.start_frame, settings.frame_count
+
+
+def fit_scene_range(scene, start, count):
+    """Sets the scene's frame range to frames start .. start + count - 1 and says what it got: Blender keeps a
+    scene's range at frame 0 or later, so frames of a bake before 0 lie outside it."""
+    end = start + count - 1
+    scene.frame_start, scene.frame_end = max(start, 0), max(end, 0)
+    said = f"scene range {scene.frame_start} .. {scene.frame_end}"
+    if start < 0:
+        said += (f" (a scene's range starts at frame 0 at the earliest: frames {start} .. {min(end, -1)} of the bake "
+                 "lie before it; start the bake at 0 or later to fit it)")
+    return said
 
 
 def planned_range(obj, scene=None):
@@ -640,6 +652,10 @@ def check_bake(obj):
     """Every check of a bake that needs no solving (raises UserError)."""
     check_object(obj)
     settings = settings_of(obj)
+    if settings.frame_range == 'SCENE' and frame_range(obj)[1] < 2:
+        scene = bpy.context.scene
+        raise UserError(f"The scene's frame range {scene.frame_start} .. {scene.frame_end} holds fewer than the 2 "
+                        "frames a bake needs: widen it, or give the bake its own range (Custom)")
     check_writable(obj, "a bake")
     if settings.output == 'SHAPE_KEYS' and not obj.data.shape_keys.use_relative:
         raise UserError("The shape keys are absolute (Relative is off): bake to PC2, or turn Relative on")
@@ -756,8 +772,7 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
             written += f"; {warning}"
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
-        scene = scene or bpy.context.scene
-        scene.frame_start, scene.frame_end = start, start + count - 1
+        written += f"; {fit_scene_range(scene or bpy.context.scene, start, count)}"
     plan.entry.frame_points = plan.points
     update_picture(obj)
     return count, start, written

@@ -340,9 +340,8 @@ class OBJECT_OT_shape_manifold_set_scene_range(bpy.types.Operator):
 
         def action(obj):
             core.check_object(obj)
-            start, count = core.planned_range(obj, context.scene)
-            context.scene.frame_start, context.scene.frame_end = start, start + count - 1
-            return f"Scene range {start} .. {start + count - 1}"
+            said = core.fit_scene_range(context.scene, *core.planned_range(obj, context.scene))
+            return said[0].upper() + said[1:]
         return _run(self, context, action)
 
 

@@ -118,6 +118,20 @@ obj.shape_manifold.output = 'PC2'
 expect_error("pc2 unsaved", obj, "has not been saved", operators=("shape_manifold_bake",), check_api=False)
 obj.shape_manifold.output = 'SHAPE_KEYS'
 
+# The scene's range as the bake's, one frame long.
+scene.frame_start = scene.frame_end = 10
+obj.shape_manifold.frame_range = 'SCENE'
+expect_error("one-frame scene range", obj, "fewer than the 2 frames", operators=("shape_manifold_bake",),
+             check_api=False)
+obj.shape_manifold.frame_range = 'CUSTOM'
+scene.frame_start, scene.frame_end = 1, 250
+
+# A bake starting before frame 0 fits the scene's range as far as Blender lets it, and says so.
+from shape_manifold_addon import core  # noqa: E402
+said = core.fit_scene_range(scene, -24, 25)
+assert (scene.frame_start, scene.frame_end) == (0, 0) and "frames -24 .. -1 of the bake lie before it" in said, said
+scene.frame_start, scene.frame_end = 1, 250
+
 # After all that, the example still bakes.
 assert bpy.ops.object.shape_manifold_bake() == {'FINISHED'}
 common.write_result(args.out, messages=messages)
