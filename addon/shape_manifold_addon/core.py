@@ -468,14 +468,18 @@ def frame_range(obj, scene=None):
 
 
 def fit_scene_range(scene, start, count):
-    """Sets the scene's frame range to frames start .. start + count - 1 and says what it got: Blender keeps a
-    scene's range at frame 0 or later, so frames of a bake before 0 lie outside it."""
+    """Sets the scene's frame range to frames start .. start + count - 1 and says what it got, a phrase
+    starting with a capital: Blender keeps a scene's range at frame 0 or later, so frames of a bake before 0
+    lie outside it, and a bake wholly before frame 0 leaves the range as it is."""
     end = start + count - 1
-    scene.frame_start, scene.frame_end = max(start, 0), max(end, 0)
-    said = f"scene range {scene.frame_start} .. {scene.frame_end}"
+    if end < 0:
+        return (f"Scene range left at {scene.frame_start} .. {scene.frame_end}: the bake's frames {start} .. {end} "
+                "lie before frame 0, where a scene's range cannot start; start the bake at 0 or later to fit it")
+    scene.frame_start, scene.frame_end = max(start, 0), end
+    said = f"Scene range {scene.frame_start} .. {scene.frame_end}"
     if start < 0:
-        said += (f" (a scene's range starts at frame 0 at the earliest: frames {start} .. {min(end, -1)} of the bake "
-                 "lie before it; start the bake at 0 or later to fit it)")
+        said += (f" (a scene's range starts at frame 0 at the earliest: frames {start} .. -1 of the bake lie "
+                 "before it; start the bake at 0 or later to fit it)")
     return said
 
 
@@ -632,15 +636,22 @@ def sample_frames(entry, weights, progress=None, chunk=None):
     return np.concatenate(frames) if frames else np.zeros((0, entry.vertex_count, 3))
 
 
+def check_local(obj, what):
+    """Raises UserError if obj or its mesh is linked from a library: `what` (a bake, Clear Bake) changes
+    shape keys, which a linked mesh does not keep (the change is not saved)."""
+    linked = (f"'{obj.name}' is linked from the library '{obj.library.filepath}'" if obj.library is not None else
+              f"The mesh '{obj.data.name}' of '{obj.name}' is linked from the library '{obj.data.library.filepath}'"
+              if obj.data.library is not None else None)
+    if linked:
+        raise UserError(f"{linked}, which keeps no shape keys changed here, so {what} would be lost. Make it local "
+                        "first (Object > Relations > Make Local > Selected Objects and Data)")
+
+
 def check_writable(obj, what):
     """Raises UserError unless obj's shape keys are this file's to write: `what` (a bake, a preview) writes
-    shape keys, which belong to the mesh, so a mesh linked from a library would not keep them (they are not
-    saved) and a mesh shared by other objects would change them all."""
-    for owner, kind in ((obj, "object"), (obj.data, "mesh")):
-        if owner.library is not None:
-            raise UserError(f"'{obj.name}': its {kind} is linked from the library '{owner.library.filepath}', which "
-                            f"keeps no shape keys written here, so {what} would be lost. Make it local first "
-                            "(Object > Relations > Make Local > Selected Objects and Data)")
+    shape keys, which belong to the mesh, so a linked mesh would not keep them (check_local) and a mesh
+    shared by other objects would change them all."""
+    check_local(obj, what)
     sharing = [other.name for other in bpy.data.objects if other.data == obj.data and other != obj]
     if sharing:
         raise UserError(f"'{obj.name}' shares its mesh '{obj.data.name}' with {', '.join(repr(n) for n in sharing)}: "
@@ -772,7 +783,8 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
             written += f"; {warning}"
     settings.baked_start, settings.baked_count = start, count
     if settings.set_scene_range:
-        written += f"; {fit_scene_range(scene or bpy.context.scene, start, count)}"
+        said = fit_scene_range(scene or bpy.context.scene, start, count)
+        written += f"; {said[0].lower()}{said[1:]}"
     plan.entry.frame_points = plan.points
     update_picture(obj)
     return count, start, written
@@ -791,6 +803,7 @@ def bake(obj, progress=None, scene=None):
 def clear_bake(obj):
     from . import baking
     check_object(obj)
+    check_local(obj, "Clear Bake")
     with session.own_writes(obj):
         removed = baking.remove_bake(obj)
         baking.remove_preview_key(obj)

@@ -340,8 +340,7 @@ class OBJECT_OT_shape_manifold_set_scene_range(bpy.types.Operator):
 
         def action(obj):
             core.check_object(obj)
-            said = core.fit_scene_range(context.scene, *core.planned_range(obj, context.scene))
-            return said[0].upper() + said[1:]
+            return core.fit_scene_range(context.scene, *core.planned_range(obj, context.scene))
         return _run(self, context, action)
 
 

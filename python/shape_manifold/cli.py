@@ -238,12 +238,20 @@ class StagedFiles:
     def __init__(self):
         self._staged = []   # (temporary, final)
 
-    def staged(self, path):
-        """The name to write `path` under: a hidden temporary beside it (same suffix), or `path` itself
-        where it exists and is not a regular file (a device such as /dev/null, a pipe)."""
+    @staticmethod
+    def folder_of(path):
+        """The folder where `path`'s temporary goes, or None where `path` is written directly: it exists and
+        is not a regular file (a device such as /dev/null, a pipe)."""
         if path.exists() and not path.is_file():
+            return None
+        return (path.resolve() if path.is_symlink() else path).parent   # a link keeps pointing where it did
+
+    def staged(self, path):
+        """The name to write `path` under: a hidden temporary beside it (same suffix; beside the file a link
+        points to), or `path` itself where it is written directly (folder_of)."""
+        if self.folder_of(path) is None:
             return path
-        path = path.resolve() if path.is_symlink() else path   # a link keeps pointing where it did
+        path = path.resolve() if path.is_symlink() else path
         temporary = path.with_name(f".{path.stem}.{os.getpid()}.partial{path.suffix}")   # this run's own
         self._staged.append((temporary, path))
         return temporary
@@ -325,8 +333,9 @@ def run(args):
         with keyframes_named(sm, names):
             manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
             weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
-        earlier = check_output(args, paths, len(weights))
+        check_output(args, paths, len(weights))
         with writing_to(args):
+            earlier = check_output(args, paths, len(weights))   # again, now that no other run can write there
             written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
                                     earlier, args)
     except (ValueError, RuntimeError, OSError) as error:
@@ -339,7 +348,6 @@ def run(args):
     print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture_path(args)}",
           file=sys.stderr)
     return 0
-
 
 
 class Terminated(BaseException):
@@ -360,48 +368,57 @@ def terminations_raised():
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if previous is not None:   # None: a handler installed outside Python, which Python cannot put back
+            signal.signal(signal.SIGTERM, previous)
 
 
 @contextlib.contextmanager
 def writing_to(args):
     """Holds OUT for the run: creates it if it is missing (and removes it again if the run leaves it empty),
-    checks that the run can write there and where the picture goes, and locks the folder (where the system
-    can), so that a second run writing to the same folder at the same time is refused instead of mixing its
-    frames with this one's. Raises OSError or ValueError naming the folder."""
+    locks it (where the system can), so that a second run writing to the same folder at the same time is
+    refused instead of mixing its frames with this one's, and checks that the run can create its files there
+    and where the picture goes. Raises OSError or ValueError naming the folder."""
     out = args.out
     created = not out.exists()
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise OSError(f"cannot create the folder {out} ({error.strerror})") from None
+    held = False
     try:
         with _locked(out):
-            for folder in {out, picture_path(args).parent}:
+            held = True
+            for folder in {out, StagedFiles.folder_of(picture_path(args))} - {None}:
                 _check_writable(folder)
             yield
     finally:
-        if created:
+        if created and held:   # a refused run leaves the folder to the run that holds it
             with contextlib.suppress(OSError):
                 out.rmdir()   # only if the run left it empty
 
 
 @contextlib.contextmanager
 def _locked(folder):
-    """An exclusive lock on `folder` while the block runs (none where the system has no fcntl)."""
-    if fcntl is None:
-        yield
-        return
-    descriptor = os.open(folder, os.O_RDONLY)
+    """An exclusive lock on `folder` while the block runs; ValueError if another run holds it. None where
+    the system cannot lock it (no fcntl, as on Windows; a folder it may write in but not read; a file
+    system without locks)."""
     try:
-        try:
-            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            raise ValueError(f"another run is writing to {folder}: wait for it to finish, or choose another "
-                             "folder") from None
+        descriptor = os.open(folder, os.O_RDONLY) if fcntl is not None else None
+    except OSError:
+        descriptor = None
+    try:
+        if descriptor is not None:
+            try:
+                fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise ValueError(f"another run is writing to {folder}: wait for it to finish, or choose another "
+                                 "folder") from None
+            except OSError:
+                pass   # no locks here: the run goes on unlocked
         yield
     finally:
-        os.close(descriptor)   # releases the lock
+        if descriptor is not None:
+            os.close(descriptor)   # releases the lock
 
 
 def _check_writable(folder):

@@ -169,7 +169,7 @@ def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
     assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "nan path position",
                           "pc2 write fails", "pc2 path is a folder", "shared mesh", "linked object",
-                          "linked object preview"}
+                          "linked object preview", "linked object clear"}
 
 
 def test_loads_and_bakes_as_a_4_2_extension_package(blender, user_scripts, tmp_path):

@@ -2,8 +2,10 @@
 
 import os
 import pathlib
+import shutil
 import signal
 import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -312,3 +314,40 @@ def test_a_folder_where_no_file_can_be_made_is_refused_before_solving(keyframe_f
 def test_a_key_twice_in_a_row_is_refused_before_building(keyframe_files, tmp_path, order, closed):
     result = run_cli(*keyframe_files, "--through", *order, *closed, "--frames", "4", "-o", tmp_path / "out", cwd=tmp_path)
     assert result.returncode == 2 and "'straight'" in result.stderr and "building" not in result.stderr
+
+
+def run_cli_as_nobody(*arguments, cwd):
+    return subprocess.run(["runuser", "-u", "nobody", "--", "env", f"PYTHONPATH={PYTHON_PACKAGE_DIR}", "PATH=/usr/bin:/bin",
+                           *[f"{name}={value}" for name, value in SANITIZER_ENVIRONMENT.items()],
+                           "/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)],
+                          cwd=cwd, capture_output=True, text=True, timeout=120)
+
+
+@pytest.fixture
+def shared_folder(keyframe_files):
+    """A folder other users can read, with the keyframes, a read-only folder and one anyone may write in."""
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="shape_manifold_cli_"))
+    try:
+        folder.chmod(0o755)
+        for path in keyframe_files:
+            shutil.copy(path, folder / path.name)
+        (folder / "read_only").mkdir(mode=0o555)
+        (folder / "public").mkdir()
+        (folder / "public").chmod(0o1777)
+        yield folder
+    finally:
+        shutil.rmtree(folder)
+
+
+@pytest.mark.skipif(os.geteuid() != 0 or shutil.which("runuser") is None, reason="needs root to run as another user")
+def test_where_a_user_may_not_write_is_refused_and_a_device_is_still_written(keyframe_files, shared_folder):
+    if run_cli_as_nobody("--help", cwd=shared_folder).returncode != 0:
+        pytest.skip("the package is not readable by other users here")
+    keys = [shared_folder / path.name for path in keyframe_files]
+    route = ["--through", "straight", "half", "--frames", "3", "--mode", "fast"]
+    refused = run_cli_as_nobody(*keys, *route, "-o", shared_folder / "read_only", cwd=shared_folder)
+    assert refused.returncode == 2 and "cannot write in" in refused.stderr and "frames 1/3" not in refused.stderr
+    written = run_cli_as_nobody(*keys, *route, "-o", shared_folder / "public" / "out", "--png", "/dev/null",
+                                cwd=shared_folder)
+    assert written.returncode == 0, written.stderr
+    assert len(list((shared_folder / "public" / "out").glob("frame_*.obj"))) == 3

@@ -159,7 +159,8 @@ void read_off_keyword(const std::string& path, std::istringstream& header) {
   const std::string prefix = keyword.substr(0, at);
   static const std::array<const char*, 8> kVariants = {"", "C", "N", "CN", "ST", "STC", "STN", "STCN"};
   if (std::find(kVariants.begin(), kVariants.end(), prefix) == kVariants.end()) {
-    fail(path, "'" + keyword + "' files are not supported: only OFF of 3D points (OFF, COFF, NOFF, STOFF and their mixes)");
+    fail(path, "'" + keyword + "' files are not supported: only OFF, COFF, NOFF, CNOFF, STOFF, STCOFF, STNOFF and "
+               "STCNOFF (3D points, the letters in that order)");
   }
   const auto start = header.tellg();
   std::string next;

@@ -131,6 +131,8 @@ from shape_manifold_addon import core  # noqa: E402
 said = core.fit_scene_range(scene, -24, 25)
 assert (scene.frame_start, scene.frame_end) == (0, 0) and "frames -24 .. -1 of the bake lie before it" in said, said
 scene.frame_start, scene.frame_end = 1, 250
+said = core.fit_scene_range(scene, -30, 5)   # wholly before frame 0: the artist's range stays
+assert (scene.frame_start, scene.frame_end) == (1, 250) and "left at 1 .. 250" in said, said
 
 # After all that, the example still bakes.
 assert bpy.ops.object.shape_manifold_bake() == {'FINISHED'}

@@ -104,5 +104,7 @@ assert linked.library is not None and linked.data.library is not None
 expect_refusal("linked object", lambda: api.bake(linked, frame_count=4, reconstruction='FAST'), "linked from the library",
                target=linked)
 expect_refusal("linked object preview", lambda: api.preview(linked, 0.3), "linked from the library", target=linked)
+assert len(api.baked_key_names(linked)) == 4
+expect_refusal("linked object clear", lambda: api.clear_bake(linked), "linked from the library", target=linked)
 common.write_result(args.out, cases=cases)
 print("DATA_LOSS_OK")
