@@ -246,6 +246,19 @@ class StagedFiles:
             return None
         return (path.resolve() if path.is_symlink() else path).parent   # a link keeps pointing where it did
 
+    LEFTOVER = re.compile(r"\..+\.(?P<pid>\d+)\.partial(\.[^.]*)?")   # .NAME.PID.partial.SUFFIX
+
+    @classmethod
+    def remove_leftovers(cls, folder):
+        """Removes the temporaries that runs killed outright (SIGKILL, a power cut) left in `folder`: those
+        of processes no longer running. Only for a caller that holds the folder's lock, so that no running
+        run's files are among them."""
+        for path in folder.iterdir():
+            match = cls.LEFTOVER.fullmatch(path.name)
+            if match and int(match["pid"]) != os.getpid() and not _running(int(match["pid"])):
+                with contextlib.suppress(OSError):
+                    path.unlink()
+
     def staged(self, path):
         """The name to write `path` under: a hidden temporary beside it (same suffix; beside the file a link
         points to), or `path` itself where it is written directly (folder_of)."""
@@ -386,10 +399,12 @@ def writing_to(args):
         raise OSError(f"cannot create the folder {out} ({error.strerror})") from None
     held = False
     try:
-        with _locked(out):
+        with _locked(out) as locked:
             held = True
             for folder in {out, StagedFiles.folder_of(picture_path(args))} - {None}:
                 _check_writable(folder)
+            if locked:
+                StagedFiles.remove_leftovers(out)
             yield
     finally:
         if created and held:   # a refused run leaves the folder to the run that holds it
@@ -399,23 +414,25 @@ def writing_to(args):
 
 @contextlib.contextmanager
 def _locked(folder):
-    """An exclusive lock on `folder` while the block runs; ValueError if another run holds it. None where
-    the system cannot lock it (no fcntl, as on Windows; a folder it may write in but not read; a file
-    system without locks)."""
+    """An exclusive lock on `folder` while the block runs, which gets whether it holds one; ValueError if
+    another run holds it. No lock where the system cannot take one (no fcntl, as on Windows; a folder it may
+    write in but not read; a file system without locks)."""
     try:
         descriptor = os.open(folder, os.O_RDONLY) if fcntl is not None else None
     except OSError:
         descriptor = None
+    locked = False
     try:
         if descriptor is not None:
             try:
                 fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                locked = True
             except BlockingIOError:
                 raise ValueError(f"another run is writing to {folder}: wait for it to finish, or choose another "
                                  "folder") from None
             except OSError:
                 pass   # no locks here: the run goes on unlocked
-        yield
+        yield locked
     finally:
         if descriptor is not None:
             os.close(descriptor)   # releases the lock
@@ -428,6 +445,18 @@ def _check_writable(folder):
             pass
     except OSError as error:
         raise OSError(f"cannot write in {folder} ({error.strerror}); nothing was solved") from None
+
+
+def _running(pid):
+    """Whether a process `pid` runs, as far as this process can tell (POSIX: signal 0 checks and sends
+    nothing; another user's process counts as running)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (OSError, OverflowError):
+        return True
+    return True
 
 
 def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):

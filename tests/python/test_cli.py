@@ -351,3 +351,17 @@ def test_where_a_user_may_not_write_is_refused_and_a_device_is_still_written(key
                                 cwd=shared_folder)
     assert written.returncode == 0, written.stderr
     assert len(list((shared_folder / "public" / "out").glob("frame_*.obj"))) == 3
+
+
+def test_temporaries_of_a_killed_run_are_removed_by_the_next(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    killed = subprocess.Popen(["sleep", "0"])
+    killed.wait()   # a process id that no longer runs
+    out.mkdir()
+    leftover, running = out / f".frame_0003.{killed.pid}.partial.obj", out / f".frame_0003.{os.getpid()}.partial.obj"
+    leftover.write_text("half a frame")
+    running.write_text("a frame being written")
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast", "-o", out,
+                     cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert not leftover.exists() and running.read_text() == "a frame being written"
