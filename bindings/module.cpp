@@ -6,6 +6,15 @@
 /// for exactly these (tests/python/test_errors.py checks both), so no translator is registered here.
 
 #include "bindings.h"
+#include "value_copies.h"
+
+#include "shape_manifold/bspline_path.h"
+#include "shape_manifold/keyframe_sequence.h"
+#include "shape_manifold/loop_surface.h"
+#include "shape_manifold/mesh_reconstruction.h"
+#include "shape_manifold/rigid_alignment.h"
+#include "shape_manifold/shape_layout.h"
+#include "shape_manifold/shape_manifold.h"
 
 PYBIND11_MODULE(_native, module) {
   using namespace shape_manifold::bindings;
@@ -24,4 +33,12 @@ PYBIND11_MODULE(_native, module) {
   bind_bspline_path(module);
   bind_keyframe_sequence(module);
   bind_shape_manifold(module);
+  // The value types, which scripts copy (copy.copy, copy.deepcopy) to vary one setting.
+  def_value_copies<shape_manifold::ReconstructionOptions>(module, "ReconstructionOptions");
+  def_value_copies<shape_manifold::LayoutOptions>(module, "LayoutOptions");
+  def_value_copies<shape_manifold::LoopSurfaceOptions>(module, "LoopSurfaceOptions");
+  def_value_copies<shape_manifold::ShapeManifoldOptions>(module, "ShapeManifoldOptions");
+  def_value_copies<shape_manifold::InterpolatingSpline>(module, "InterpolatingSpline");
+  def_value_copies<shape_manifold::KeyframeSequence>(module, "KeyframeSequence");
+  def_value_copies<shape_manifold::RigidMotion>(module, "RigidMotion");
 }
