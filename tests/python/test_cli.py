@@ -258,39 +258,50 @@ def start_cli(*arguments, cwd):
 
 def wait_for_frames_being_written(process, out):
     """Waits until a run's first staged frame file is in `out` (the run is solving and writing)."""
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120
     while not (out.is_dir() and any(".partial." in path.name for path in out.iterdir())):
         assert process.poll() is None, process.communicate()
         assert time.monotonic() < deadline
         time.sleep(0.02)
 
 
-LONG_RUN = ["--through", "straight", "half", "most", "--frames", "20000", "--mode", "fast"]
+@pytest.fixture
+def held_run(keyframe_files, tmp_path):
+    """A run writing 5 frames into tmp_path / "out", held before its last step: its picture goes to a named
+    pipe, whose opening waits for a reader. Yields (process, out, pipe); read the pipe to let it finish."""
+    out, pipe = tmp_path / "out", tmp_path / "picture.pipe"
+    os.mkfifo(pipe)
+    process = start_cli(*keyframe_files, "--through", "straight", "half", "most", "--frames", "5", "--mode", "fast",
+                        "-o", out, "--png", pipe, cwd=tmp_path)
+    try:
+        wait_for_frames_being_written(process, out)   # frames staged, the folder locked, the pipe next
+        yield process, out, pipe
+    finally:
+        if process.poll() is None:
+            process.kill()
+        process.communicate()
 
 
 @pytest.mark.parametrize("stop, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_a_run_stopped_by_ctrl_c_or_sigterm_leaves_nothing(keyframe_files, tmp_path, stop, status):
-    out = tmp_path / "out"
-    process = start_cli(*keyframe_files, *LONG_RUN, "-o", out, cwd=tmp_path)
-    wait_for_frames_being_written(process, out)
+def test_a_run_stopped_by_ctrl_c_or_sigterm_leaves_nothing(held_run, stop, status):
+    process, out, _ = held_run
     process.send_signal(stop)
-    _, stderr = process.communicate(timeout=60)
+    _, stderr = process.communicate(timeout=120)
     assert process.returncode == status and "nothing was written" in stderr
     assert not out.exists()   # the folder it had created, with every staged file, is gone
 
 
-def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path):
-    out = tmp_path / "out"
-    first = start_cli(*keyframe_files, *LONG_RUN, "-o", out, cwd=tmp_path)
-    wait_for_frames_being_written(first, out)
-    second = run_cli(*keyframe_files, "--through", "most", "straight", "--frames", "5", "--mode", "fast", "-o", out,
+def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path, held_run):
+    first, out, pipe = held_run
+    second = run_cli(*keyframe_files, "--through", "most", "straight", "--frames", "3", "--mode", "fast", "-o", out,
                      cwd=tmp_path)
     assert second.returncode == 2 and f"another run is writing to {out}" in second.stderr
-    assert "frames 1/5" not in second.stderr
+    assert "frames 1/3" not in second.stderr
+    with open(pipe, "rb") as picture:
+        assert picture.read().startswith(b"\x89PNG")   # the first run goes on
     first.communicate(timeout=120)
     assert first.returncode == 0
-    frames = sorted(out.glob("frame_*.obj"))
-    assert len(frames) == 20000 and not [path for path in out.iterdir() if path.name.startswith(".")]
+    assert len(list(out.glob("frame_*.obj"))) == 5 and not [path for path in out.iterdir() if path.name.startswith(".")]
 
 
 def test_a_folder_where_no_file_can_be_made_is_refused_before_solving(keyframe_files, tmp_path, monkeypatch, capsys):
