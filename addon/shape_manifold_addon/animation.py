@@ -80,7 +80,8 @@ def key_pulses(key, names, frames):
         if fcurve is None:
             raise RuntimeError(f"no F-curve for shape key {name!r} after keyframe_insert")
         frame = float(frame)
-        pulse = ([(frame - 1.0, 0.0)] if index > 0 else []) + [(frame, 1.0)] + ([(frame + 1.0, 0.0)] if index < last else [])
+        before, after = [(frame - 1.0, 0.0)] if index > 0 else [], [(frame + 1.0, 0.0)] if index < last else []
+        pulse = before + [(frame, 1.0)] + after
         points = fcurve.keyframe_points
         points.add(len(pulse) - len(points))
         points.foreach_set("co", np.array(pulse, dtype=np.float32).ravel())

@@ -1,7 +1,8 @@
 """Writes baked frames into Blender: one shape key per frame keyed to show alone at its frame (the first and
-the last holding beyond the bake's ends), or a PC2 file played by a Mesh Cache modifier. Touches only the add-on's own keys, their F-curves and its own modifier; the user's
-shape keys and their values never change. The add-on's keys are the ones it recorded when it added them
-(Object.shape_manifold.bake_keys and .preview_key), never recognised by their names."""
+the last holding beyond the bake's ends), or a PC2 file played by a Mesh Cache modifier. Touches only the
+add-on's own keys, their F-curves and its own modifier; the user's shape keys and their values never
+change. The add-on's keys are the ones it recorded when it added them (Object.shape_manifold.bake_keys and
+.preview_key), never recognised by their names."""
 
 import os
 
