@@ -26,7 +26,7 @@ py::tuple positions_and_report(ReconstructionResult result) {
 }
 
 ReconstructionOptions make_options(ReconstructionMode mode, double bending_weight, double area_weight,
-                                   double anchor_weight, int max_shell_iterations,
+                                   double anchor_weight, double misfit_scale, int max_shell_iterations,
                                    double shell_tolerance, double min_relative_height,
                                    const std::optional<ArrayLike>& placement_weights, int threads) {
   ReconstructionOptions options;
@@ -34,6 +34,7 @@ ReconstructionOptions make_options(ReconstructionMode mode, double bending_weigh
   options.bending_weight = bending_weight;
   options.area_weight = area_weight;
   options.anchor_weight = anchor_weight;
+  options.misfit_scale = misfit_scale;
   options.max_shell_iterations = max_shell_iterations;
   options.shell_tolerance = shell_tolerance;
   options.min_relative_height = min_relative_height;
@@ -45,6 +46,7 @@ ReconstructionOptions make_options(ReconstructionMode mode, double bending_weigh
 std::string options_repr(const ReconstructionOptions& o) {
   return "ReconstructionOptions(mode=" + std::string(py::str(py::cast(o.mode))) + ", " + field("bending_weight", o.bending_weight) + ", " +
          field("area_weight", o.area_weight) + ", " + field("anchor_weight", o.anchor_weight) + ", " +
+         field("misfit_scale", o.misfit_scale) + ", " +
          field("max_shell_iterations", o.max_shell_iterations) + ", " +
          field("shell_tolerance", o.shell_tolerance) + ", " + field("min_relative_height", o.min_relative_height) +
          ", placement_weights=<" + std::to_string(o.placement_weights.size()) + " values>, " +
@@ -113,7 +115,8 @@ void bind_options(py::module_& module) {
   py::class_<ReconstructionOptions>(module, "ReconstructionOptions", "Settings of a reconstruction.")
       .def(py::init(&make_options), py::kw_only(), py::arg("mode") = defaults.mode,
            py::arg("bending_weight") = defaults.bending_weight, py::arg("area_weight") = defaults.area_weight,
-           py::arg("anchor_weight") = defaults.anchor_weight, py::arg("max_shell_iterations") = defaults.max_shell_iterations,
+           py::arg("anchor_weight") = defaults.anchor_weight, py::arg("misfit_scale") = defaults.misfit_scale,
+           py::arg("max_shell_iterations") = defaults.max_shell_iterations,
            py::arg("shell_tolerance") = defaults.shell_tolerance,
            py::arg("min_relative_height") = defaults.min_relative_height, py::arg("placement_weights") = py::none(),
            py::arg("threads") = defaults.threads,
@@ -128,6 +131,10 @@ void bind_options(py::module_& module) {
                      "weight rho of accurate mode's pull towards the frame's fast result (per vertex, in units of "
                      "its mean edge length), which keeps a sequence of frames from jumping between far-apart "
                      "minima of the shell energy; 0: the shell energy alone")
+      .def_readwrite("misfit_scale", &ReconstructionOptions::misfit_scale,
+                     "misfit (a fraction of a triangle's size) at which the position solve takes a triangle that "
+                     "cannot be fitted among its neighbours halfway towards the reference's, where the reference "
+                     "is trusted; 0 keeps every triangle's own shape")
       .def_readwrite("max_shell_iterations", &ReconstructionOptions::max_shell_iterations,
                      "most Levenberg-Marquardt iterations in accurate mode")
       .def_readwrite("shell_tolerance", &ReconstructionOptions::shell_tolerance,
@@ -175,7 +182,7 @@ void bind_reconstructor(py::module_& module) {
            py::arg("options") = ReconstructionOptions(),
            "Raises ValueError naming the field if options.placement_weights has the wrong size or a negative "
            "entry, options.min_relative_height is outside (0, 0.5), max_shell_iterations is negative, "
-           "shell_tolerance, bending_weight, area_weight or anchor_weight is negative or not finite, or threads is not 0, 1 or 2.")
+           "shell_tolerance, bending_weight, area_weight, anchor_weight or misfit_scale is negative or not finite, or threads is not 0, 1 or 2.")
       .def("reconstruct", &reconstruct_frame, py::arg("features"), py::arg("reference"), py::arg("warm_start") = true,
            "Reconstructs one frame from a (2#E,) feature vector (e.g. a blend sum_j c_j F_j), placed per piece on "
            "the (#V, 3) reference (normally the vertex blend sum_j c_j X_j), which loose vertices copy. warm_start: "

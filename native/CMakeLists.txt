@@ -36,6 +36,7 @@ shape_manifold_library(shape_manifold_core
     src/solvers/strip_product.cpp
     src/solvers/block_cholesky.cpp
     src/solvers/frame_solver.cpp
+    src/solvers/position_solver.cpp
   PRIVATE Threads::Threads METIS::metis)
 
 # Shape space (paper sections 3 to 4.3.1): layout of keyframes, control mesh, Loop surface, domain,

@@ -195,6 +195,10 @@ class ReconstructionOptions:
     """Weight rho of accurate mode's pull towards the frame's fast result (per vertex, in units of its
     mean edge length), which keeps a sequence of frames from jumping between far-apart minima of the
     shell energy; 0: the shell energy alone."""
+    misfit_scale: float
+    """Misfit (a fraction of a triangle's size) at which the position solve takes a triangle that cannot
+    be fitted among its neighbours halfway towards the reference's, where the reference is trusted; 0
+    keeps every triangle's own shape."""
     max_shell_iterations: int
     """Most Levenberg-Marquardt iterations in accurate mode."""
     shell_tolerance: float
@@ -213,6 +217,7 @@ class ReconstructionOptions:
         bending_weight: float = ...,
         area_weight: float = ...,
         anchor_weight: float = ...,
+        misfit_scale: float = ...,
         max_shell_iterations: int = ...,
         shell_tolerance: float = ...,
         min_relative_height: float = ...,
@@ -264,8 +269,8 @@ class Reconstructor:
     def __init__(self, topology: MeshTopology, options: ReconstructionOptions = ...) -> None:
         """Raises ValueError naming the field if options.placement_weights has the wrong size or a
         negative entry, options.min_relative_height lies outside (0, 0.5), max_shell_iterations is
-        negative, shell_tolerance, bending_weight, area_weight or anchor_weight is negative or not finite, or threads is not
-        0, 1 or 2."""
+        negative, shell_tolerance, bending_weight, area_weight, anchor_weight or misfit_scale is negative or not
+        finite, or threads is not 0, 1 or 2."""
     def reconstruct(
         self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
     ) -> tuple[_Float64Array, ReconstructionReport]:

@@ -21,8 +21,9 @@ add_executable(shape_manifold_tests
   strip_product_test.cpp
   block_cholesky_test.cpp
   solver_systems_test.cpp
+  position_solver_test.cpp
 )
-# The sparse Cholesky's tests reach its internal headers.
+# The solvers' tests reach their internal headers.
 target_include_directories(shape_manifold_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/native/src)
 target_link_libraries(shape_manifold_tests PRIVATE shape_manifold_core GTest::gtest_main)
 target_compile_definitions(shape_manifold_tests PRIVATE SHAPE_MANIFOLD_DATASETS="${SHAPE_MANIFOLD_DATASETS}")

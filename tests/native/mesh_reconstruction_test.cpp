@@ -547,13 +547,15 @@ TEST(Reconstruction, RejectsBadInput) {
 TEST(Reconstruction, RejectsOptionsOutOfRangeNamingTheField) {
   const MeshTopology topology = family("closed").mesh.topology();
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  ReconstructionOptions iterations, tolerance, bending;
+  ReconstructionOptions iterations, tolerance, bending, misfit;
   iterations.max_shell_iterations = -1;
   tolerance.shell_tolerance = nan;
   bending.bending_weight = inf;
+  misfit.misfit_scale = -0.5;
   expect_invalid([&] { Reconstructor(topology, iterations); }, {"ReconstructionOptions.max_shell_iterations", "-1"});
   expect_invalid([&] { Reconstructor(topology, tolerance); }, {"ReconstructionOptions.shell_tolerance", "nan"});
   expect_invalid([&] { Reconstructor(topology, bending); }, {"ReconstructionOptions.bending_weight", "inf"});
+  expect_invalid([&] { Reconstructor(topology, misfit); }, {"ReconstructionOptions.misfit_scale", "-0.5"});
   expect_invalid([&] { Reconstructor(topology).with_options(bending); }, {"ReconstructionOptions.bending_weight"});
 }
 

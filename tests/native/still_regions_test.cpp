@@ -150,9 +150,14 @@ TEST_P(StillRegionsTest, NoSeamWhereHeldAndFreeVerticesMeet) {
   // The offset that puts the held vertices on the blend is spread over the free ones: the edges between
   // the two keep their lengths about as well as without holding. (Moving the held vertices alone, or
   // spreading the offset the wrong way, makes them up to 1.7 and 2.4 times worse on these families.)
+  // Measured on the plain position fit (misfit_scale 0), whose misfit the holding has to take up: where
+  // the fit leans on the reference, the frames without holding come closer to their lengths, and the
+  // comparison would weigh the reconstruction rather than the holding.
   const LocalKeys keys = local_keys(GetParam().mesh);
   const RowMatrix weights = keys_in_order(6);
-  const ShapeManifold held(keys.topology, keys.keyframes, holding(true)), free(keys.topology, keys.keyframes, holding(false));
+  ShapeManifoldOptions with_holding = holding(true), without_holding = holding(false);
+  with_holding.reconstruction.misfit_scale = without_holding.reconstruction.misfit_scale = 0.0;
+  const ShapeManifold held(keys.topology, keys.keyframes, with_holding), free(keys.topology, keys.keyframes, without_holding);
   const double with = worst_border_length_error(keys, held, weights, held.sample_weights(weights).positions);
   const double without = worst_border_length_error(keys, free, weights, free.sample_weights(weights).positions);
   EXPECT_LE(with, 1.4 * without + 1e-9);

@@ -175,6 +175,8 @@ def test_options_out_of_range_are_refused_naming_the_field(topology):
         sm.Reconstructor(topology, sm.ReconstructionOptions(shell_tolerance=np.nan))
     with raises_value_error("ReconstructionOptions.bending_weight must be finite and >= 0, got inf"):
         sm.Reconstructor(topology, sm.ReconstructionOptions(bending_weight=np.inf))
+    with raises_value_error("ReconstructionOptions.misfit_scale must be finite and >= 0, got -1"):
+        sm.Reconstructor(topology, sm.ReconstructionOptions(misfit_scale=-1.0))
     with raises_value_error("ReconstructionOptions.area_weight must be finite and >= 0, got -1"):
         sm.Reconstructor(topology, sm.ReconstructionOptions(area_weight=-1.0))
 

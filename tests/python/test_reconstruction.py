@@ -201,6 +201,7 @@ def test_options_keywords_fields_and_repr():
     assert "mode=ReconstructionMode.Accurate" in repr(options) and "bending_weight=2.0" in repr(options)
     assert "area_weight=0.0" in repr(options) and defaults.area_weight > 0.0
     assert defaults.threads == 0 and sm.ReconstructionOptions(threads=1).threads == 1
+    assert defaults.misfit_scale > 0.0 and "misfit_scale=0.0" in repr(sm.ReconstructionOptions(misfit_scale=0.0))
     with pytest.raises(TypeError):
         sm.ReconstructionOptions(sm.ReconstructionMode.Fast)  # keywords only
 

@@ -7,8 +7,10 @@
 /// Fast mode (interactive): triangle shapes from the lengths (repaired where a blend breaks a
 /// triangle inequality), one rotation per triangle from a sparse least-squares frame solve whose
 /// neighbours differ by the dihedral angles (Wang, Liu and Tong 2012), and positions from a Poisson
-/// solve whose matrix depends only on connectivity and is factored once. Rotations never blend, so
-/// parts that turn by 180 degrees or more between keyframes do not collapse.
+/// solve whose matrix depends only on connectivity and is factored once, repeated with the triangles
+/// that did not fit among their neighbours leaning towards the reference, as far as it is trusted, so
+/// that they do not strain the rest. Rotations never blend, so parts that turn by 180 degrees or more
+/// between keyframes do not collapse.
 /// Accurate mode: the fast result, then Levenberg-Marquardt on the discrete-shell energy (see
 /// shell_energy.h) until it converges.
 /// Both place the result by a weighted rigid fit of each connected piece onto a reference the caller
@@ -56,6 +58,13 @@ struct ReconstructionOptions {
   /// Thinnest triangle allowed, as height over longest side; blended lengths that break a triangle
   /// inequality (or come thinner than this) are repaired to it.
   double min_relative_height = 1e-4;
+  /// Misfit at which the position solve takes a triangle halfway towards the reference's: a triangle
+  /// whose sides, after a plain least-squares fit of all triangles, are off its own turned shape by this
+  /// fraction of its size (blended features that no mesh realises) leans on the reference's triangle
+  /// instead, as far as the reference is trusted, so that it does not strain the rest of the piece.
+  /// Smaller leans sooner; 0 keeps every triangle's own shape (the plain fit). Both modes (accurate mode
+  /// starts from it).
+  double misfit_scale = 0.03;
   /// #V non-negative weights of the rigid fit onto the reference; empty: every vertex weighs 1.
   Eigen::VectorXd placement_weights;
   /// Threads of one frame's sparse factorisations: 1, 2, or 0 for 2 where the machine has two
@@ -94,8 +103,8 @@ class Reconstructor {
  public:
   /// @throws std::invalid_argument naming the ReconstructionOptions field if placement_weights has the
   ///         wrong size or a negative entry, min_relative_height is outside (0, 0.5),
-  ///         max_shell_iterations is negative, shell_tolerance, bending_weight, area_weight or anchor_weight
-  ///         is negative or not finite, or threads is not 0, 1 or 2.
+  ///         max_shell_iterations is negative, shell_tolerance, bending_weight, area_weight, anchor_weight or
+  ///         misfit_scale is negative or not finite, or threads is not 0, 1 or 2.
   explicit Reconstructor(const MeshTopology& topology, ReconstructionOptions options = {});
   Reconstructor(const Reconstructor& other);
   Reconstructor& operator=(const Reconstructor& other);

@@ -1,13 +1,12 @@
 #include "shape_manifold/mesh_reconstruction.h"
 
 #include "solvers/frame_solver.h"
+#include "solvers/position_solver.h"
 #include "core/local_triangles.h"
 #include "core/reference_frames.h"
 #include "shape_manifold/rigid_alignment.h"
 #include "shape_manifold/shell_energy.h"
 #include "solvers/shell_solver.h"
-
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -22,47 +21,11 @@ namespace detail {
 
 // What depends on connectivity only, shared by every copy of a Reconstructor.
 struct ReconstructionSystem {
-  explicit ReconstructionSystem(const MeshTopology& mesh) : topology(mesh), frames(topology) {
-    const int V = topology.vertex_count();
-    // Poisson solve: x_b - x_a = R_t (p_b - p_a) over every triangle side, in least squares; the first
-    // vertex of each piece is pinned, which removes the translation of that piece.
-    reduced.assign(V, -1);
-    std::vector<char> pinned(topology.report().piece_count, 0);
-    int unknowns = 0;
-    for (int v = 0; v < V; ++v) {
-      const int piece = topology.vertex_piece()[v];
-      if (piece < 0) continue;
-      if (!pinned[piece]) {
-        pinned[piece] = 1;
-        continue;
-      }
-      reduced[v] = unknowns++;
-    }
-    std::vector<Eigen::Triplet<double>> entries;
-    const auto& triangles = topology.triangles();
-    for (int t = 0; t < topology.triangle_count(); ++t) {
-      for (int k = 0; k < 3; ++k) {
-        const int a = reduced[triangles(t, k)], b = reduced[triangles(t, (k + 1) % 3)];
-        if (a >= 0) entries.emplace_back(a, a, 1.0);
-        if (b >= 0) entries.emplace_back(b, b, 1.0);
-        if (a >= 0 && b >= 0) {
-          entries.emplace_back(a, b, -1.0);
-          entries.emplace_back(b, a, -1.0);
-        }
-      }
-    }
-    Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
-    laplacian.setFromTriplets(entries.begin(), entries.end());
-    if (unknowns > 0) {
-      poisson.compute(laplacian);
-      if (poisson.info() != Eigen::Success) throw std::runtime_error("reconstruction: Poisson factorisation failed");
-    }
-  }
+  explicit ReconstructionSystem(const MeshTopology& mesh) : topology(mesh), frames(topology), positions(topology) {}
 
   MeshTopology topology;
   FrameSolver frames;
-  std::vector<int> reduced;  // Poisson unknown of each vertex, -1 for pinned and loose vertices
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> poisson;
+  PositionSolver positions;
 };
 
 // Per-copy state: the previous solution (warm start) and the accurate mode's solver, and the lock that
@@ -77,31 +40,6 @@ struct ReconstructionWorkspace {
 };
 
 namespace {
-
-Points poisson_positions(const ReconstructionSystem& system, const LocalTriangles& local, const Frames& frames) {
-  const MeshTopology& topology = system.topology;
-  const auto& triangles = topology.triangles();
-  const int V = topology.vertex_count();
-  Eigen::Matrix<double, Eigen::Dynamic, 3> rhs = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(system.poisson.rows(), 3);
-  for (int t = 0; t < topology.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int j = (k + 1) % 3;
-      const Eigen::Vector3d side(local.corners(t, 2 * j) - local.corners(t, 2 * k),
-                                 local.corners(t, 2 * j + 1) - local.corners(t, 2 * k + 1), 0.0);
-      const Eigen::RowVector3d d = (frames[t] * side).transpose();
-      const int a = system.reduced[triangles(t, k)], b = system.reduced[triangles(t, j)];
-      if (b >= 0) rhs.row(b) += d;
-      if (a >= 0) rhs.row(a) -= d;
-    }
-  }
-  Points positions = Points::Zero(V, 3);
-  if (rhs.rows() == 0) return positions;
-  const Eigen::Matrix<double, Eigen::Dynamic, 3> solved = system.poisson.solve(rhs);
-  for (int v = 0; v < V; ++v) {
-    if (system.reduced[v] >= 0) positions.row(v) = solved.row(system.reduced[v]);
-  }
-  return positions;
-}
 
 // Turns each dual component (triangles joined through interior edges) to best match the reference's
 // triangle orientations. Pieces made of several such components (joined only at non-manifold edges or
@@ -172,6 +110,7 @@ void Reconstructor::check_options() const {
   detail::require_finite_non_negative(options_.bending_weight, "ReconstructionOptions.bending_weight");
   detail::require_finite_non_negative(options_.area_weight, "ReconstructionOptions.area_weight");
   detail::require_finite_non_negative(options_.anchor_weight, "ReconstructionOptions.anchor_weight");
+  detail::require_finite_non_negative(options_.misfit_scale, "ReconstructionOptions.misfit_scale");
   if (options_.threads < 0 || options_.threads > 2) {
     throw std::invalid_argument("ReconstructionOptions.threads must be 0, 1 or 2, got " +
                                 std::to_string(options_.threads));
@@ -226,7 +165,7 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
       detail::reference_frames(topology, local, reference, features.tail(E), options_.placement_weights);
   system.frames.solve(local, features.head(E), placed.maps, placed.trust, frames, workspace_->frame_workspace, threads);
   detail::orient_components(system, local, reference, frames);
-  result.positions = detail::poisson_positions(system, local, frames);
+  result.positions = system.positions.solve(local, frames, reference, placed.trust, options_.misfit_scale);
 
   const ShellEnergy energy(topology, features, options_.bending_weight, options_.area_weight,
                            options_.min_relative_height);
