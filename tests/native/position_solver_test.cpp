@@ -68,17 +68,13 @@ int busiest_vertex(const MeshTopology& topology) {
   return static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
 }
 
-// Largest |side of `positions` - side of `pose`| over the pose's mean side length, over the triangle sides
-// with no end on a patch triangle (sides compare shapes whatever the pieces' translations).
-double far_side_error(const MeshTopology& topology, const Points& positions, const Points& pose, const std::vector<char>& patch) {
-  std::vector<char> touched(topology.vertex_count(), 0);
-  for (int t = 0; t < topology.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) touched[topology.triangles()(t, k)] |= patch[t];
-  }
+// Largest |side of `positions` - side of `pose`| over the pose's mean side length, over the edges with no
+// end in `near` (sides compare shapes whatever the pieces' translations).
+double far_side_error(const MeshTopology& topology, const Points& positions, const Points& pose, const std::vector<char>& near) {
   double worst = 0.0;
   for (int e = 0; e < topology.edge_count(); ++e) {
     const int a = topology.edges()(e, 0), b = topology.edges()(e, 1);
-    if (touched[a] || touched[b]) continue;
+    if (near[a] || near[b]) continue;
     worst = std::max(worst, ((positions.row(b) - positions.row(a)) - (pose.row(b) - pose.row(a))).norm());
   }
   return worst / mean_edge_length(topology, pose);
@@ -92,7 +88,35 @@ TEST_P(PositionSolverTest, ExactFramesRebuildThePoseWhateverTheReference) {
   std::mt19937 random(5);
   const Points reference = jittered(0.5 * pose, 0.2, random);
   const Points positions = solver.solve(input.local, input.frames, reference, Eigen::VectorXd::Ones(topology.triangle_count()), kScale);
-  EXPECT_LT(far_side_error(topology, positions, pose, std::vector<char>(topology.triangle_count(), 0)), 1e-12);
+  EXPECT_LT(far_side_error(topology, positions, pose, std::vector<char>(topology.vertex_count(), 0)), 1e-12);
+}
+
+// Vertices within `rings` edges of a patch triangle.
+std::vector<char> around(const MeshTopology& topology, const std::vector<char>& patch, int rings) {
+  std::vector<char> near(topology.vertex_count(), 0);
+  for (int t = 0; t < topology.triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) near[topology.triangles()(t, k)] |= patch[t];
+  }
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<char> grown = near;
+    for (int e = 0; e < topology.edge_count(); ++e) {
+      const int a = topology.edges()(e, 0), b = topology.edges()(e, 1);
+      if (near[a] || near[b]) grown[a] = grown[b] = 1;
+    }
+    near = grown;
+  }
+  return near;
+}
+
+// The pose on `near` vertices, a copy jittered by a fiftieth of an edge elsewhere: a reference as good as a
+// trusted vertex blend, exact only where the frames are wrong.
+Points right_only_on(const MeshTopology& topology, const Points& pose, const std::vector<char>& near) {
+  std::mt19937 random(3);
+  Points reference = jittered(pose, 0.02 * mean_edge_length(topology, pose), random);
+  for (int v = 0; v < topology.vertex_count(); ++v) {
+    if (near[v]) reference.row(v) = pose.row(v);
+  }
+  return reference;
 }
 
 TEST_P(PositionSolverTest, TrianglesThatCannotFitLeanOnATrustedReferenceAndSpareTheRest) {
@@ -106,12 +130,13 @@ TEST_P(PositionSolverTest, TrianglesThatCannotFitLeanOnATrustedReferenceAndSpare
     if (patch[t]) input.frames[t] = Eigen::AngleAxisd(1.0, axis).toRotationMatrix() * input.frames[t];
   }
   const detail::PositionSolver solver(topology);
-  const Eigen::VectorXd none = Eigen::VectorXd::Zero(topology.triangle_count());
+  const Points reference = right_only_on(topology, pose, around(topology, patch, 1));
+  const std::vector<char> near = around(topology, patch, 0);
   const Eigen::VectorXd full = Eigen::VectorXd::Ones(topology.triangle_count());
-  const double plain = far_side_error(topology, solver.solve(input.local, input.frames, pose, full, 0.0), pose, patch);
-  const double leaning = far_side_error(topology, solver.solve(input.local, input.frames, pose, full, kScale), pose, patch);
+  const double plain = far_side_error(topology, solver.solve(input.local, input.frames, reference, full, 0.0), pose, near);
+  const double leaning = far_side_error(topology, solver.solve(input.local, input.frames, reference, full, kScale), pose, near);
   EXPECT_GT(plain, 0.01) << "the turned patch strains the rest of a plain least-squares fit";
-  EXPECT_LT(leaning, 0.1 * plain);
+  EXPECT_LT(leaning, 0.5 * plain);
 }
 
 TEST_P(PositionSolverTest, AnUntrustedReferenceGivesThePlainFit) {

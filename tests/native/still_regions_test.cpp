@@ -153,6 +153,7 @@ TEST_P(StillRegionsTest, NoSeamWhereHeldAndFreeVerticesMeet) {
   // Measured on the plain position fit (misfit_scale 0), whose misfit the holding has to take up: where
   // the fit leans on the reference, the frames without holding come closer to their lengths, and the
   // comparison would weigh the reconstruction rather than the holding.
+  // With the lean (the default), holding stays within the same bound of the plain fit.
   const LocalKeys keys = local_keys(GetParam().mesh);
   const RowMatrix weights = keys_in_order(6);
   ShapeManifoldOptions with_holding = holding(true), without_holding = holding(false);
@@ -161,6 +162,9 @@ TEST_P(StillRegionsTest, NoSeamWhereHeldAndFreeVerticesMeet) {
   const double with = worst_border_length_error(keys, held, weights, held.sample_weights(weights).positions);
   const double without = worst_border_length_error(keys, free, weights, free.sample_weights(weights).positions);
   EXPECT_LE(with, 1.4 * without + 1e-9);
+  const ShapeManifold held_by_default(keys.topology, keys.keyframes, holding(true));
+  EXPECT_LE(worst_border_length_error(keys, held_by_default, weights, held_by_default.sample_weights(weights).positions),
+            1.4 * without + 1e-9);
 }
 
 TEST_P(StillRegionsTest, KeyframesAreStillReproduced) {

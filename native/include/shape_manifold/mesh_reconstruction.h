@@ -59,11 +59,11 @@ struct ReconstructionOptions {
   /// inequality (or come thinner than this) are repaired to it.
   double min_relative_height = 1e-4;
   /// Misfit at which the position solve takes a triangle halfway towards the reference's: a triangle
-  /// whose sides, after a plain least-squares fit of all triangles, are off its own turned shape by this
-  /// fraction of its size (blended features that no mesh realises) leans on the reference's triangle
-  /// instead, as far as the reference is trusted, so that it does not strain the rest of the piece.
-  /// Smaller leans sooner; 0 keeps every triangle's own shape (the plain fit). Both modes (accurate mode
-  /// starts from it).
+  /// whose sides, in the least-squares fit of all triangles, are off its own turned shape by this
+  /// fraction of its size (blended features that no mesh realises) has its target moved towards the
+  /// reference's triangle, as far as the reference is trusted, so that it does not strain the rest of
+  /// the piece. A smaller value leans at smaller misfits; 0 turns the lean off (the plain fit). Fast
+  /// mode's result, and so accurate mode's start.
   double misfit_scale = 0.03;
   /// #V non-negative weights of the rigid fit onto the reference; empty: every vertex weighs 1.
   Eigen::VectorXd placement_weights;

@@ -1,10 +1,9 @@
 #include "solvers/position_solver.h"
 
+#include <cassert>
 #include <stdexcept>
 
 namespace shape_manifold::detail {
-
-using SideRows = Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>;
 
 PositionSolver::PositionSolver(const MeshTopology& topology)
     : triangles_(topology.triangles()), vertex_count_(topology.vertex_count()) {
@@ -40,7 +39,7 @@ PositionSolver::PositionSolver(const MeshTopology& topology)
   }
 }
 
-SideRows PositionSolver::turned_sides(const LocalTriangles& local, const std::vector<Eigen::Matrix3d>& frames) const {
+PositionSolver::SideRows PositionSolver::turned_sides(const LocalTriangles& local, const std::vector<Eigen::Matrix3d>& frames) const {
   SideRows sides(static_cast<int>(triangles_.rows()), 9);
   for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -53,7 +52,7 @@ SideRows PositionSolver::turned_sides(const LocalTriangles& local, const std::ve
   return sides;
 }
 
-SideRows PositionSolver::sides_of(const Eigen::Ref<const Points>& positions) const {
+PositionSolver::SideRows PositionSolver::sides_of(const Eigen::Ref<const Points>& positions) const {
   SideRows sides(static_cast<int>(triangles_.rows()), 9);
   for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -87,15 +86,16 @@ Points PositionSolver::fit(const SideRows& targets) const {
 Points PositionSolver::solve(const LocalTriangles& local, const std::vector<Eigen::Matrix3d>& frames,
                              const Eigen::Ref<const Points>& reference, const Eigen::VectorXd& trust, double misfit_scale) const {
   const SideRows own = turned_sides(local, frames);
-  const SideRows leaning = sides_of(reference) - own;
   Points positions = fit(own);
-  if (!(misfit_scale > 0.0)) return positions;
+  // Without trust anywhere every lean below is zero.
+  if (!(misfit_scale > 0.0) || trust.size() == 0 || !(trust.maxCoeff() > 0.0)) return positions;
+  const SideRows leaning = sides_of(reference) - own;
   for (int round = 0; round < kMisfitRounds; ++round) {
     const SideRows fitted = sides_of(positions);
     SideRows targets = own;
     for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
       const double size = own.row(t).norm();
-      if (!(size > 0.0) || trust[t] <= 0.0) continue;
+      assert(size > 0.0);  // local triangles have floored sides and repaired heights
       const double misfit = (fitted.row(t) - own.row(t)).norm() / size / misfit_scale;
       const double fit_weight = 1.0 / (1.0 + misfit * misfit);
       targets.row(t) += (1.0 - fit_weight) * trust[t] * leaning.row(t);

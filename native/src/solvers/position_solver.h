@@ -12,9 +12,10 @@
 //   target_t = S_t + (1 - w_t) trust_t (X_t - S_t),   w_t = 1 / (1 + (m_t / misfit_scale)^2),
 //
 // S_t the triangle's sides turned by its frame, X_t the reference's sides, m_t = |sides of t in the last
-// solve - S_t| / |S_t| (Frobenius norms over its three sides). Every step is continuous in the features,
-// so a sweep moves evenly; a triangle that fits (a keyframe's, m_t = 0) keeps its own shape exactly, and
-// where the reference is not trusted (a vertex blend that shrinks a turning limb) nothing changes.
+// solve - S_t| / |S_t| (Frobenius norms over its three sides, |S_t| the triangle's size). Every step is
+// continuous in the features, so a sweep moves evenly; a keyframe's triangles (m_t at rounding level)
+// keep their own shapes to rounding, and where the reference is not trusted (a vertex blend that shrinks
+// a turning limb) the targets hardly move.
 
 #include "core/local_triangles.h"
 #include "shape_manifold/mesh_topology.h"
@@ -43,13 +44,14 @@ class PositionSolver {
                const Eigen::Ref<const Points>& reference, const Eigen::VectorXd& trust, double misfit_scale) const;
 
  private:
+  using SideRows = Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>;
+
   // #T x 9: the three sides (corner k to k + 1, k = 0, 1, 2) of each triangle turned by its frame.
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> turned_sides(const LocalTriangles& local,
-                                                                         const std::vector<Eigen::Matrix3d>& frames) const;
+  SideRows turned_sides(const LocalTriangles& local, const std::vector<Eigen::Matrix3d>& frames) const;
   // The same layout for the sides of `positions`.
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> sides_of(const Eigen::Ref<const Points>& positions) const;
+  SideRows sides_of(const Eigen::Ref<const Points>& positions) const;
   // Positions whose sides best match `targets` (#T x 9) in least squares.
-  Points fit(const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& targets) const;
+  Points fit(const SideRows& targets) const;
 
   Triangles triangles_;      // #T x 3, the topology's
   int vertex_count_;
