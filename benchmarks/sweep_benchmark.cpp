@@ -16,8 +16,8 @@
 // vertex-space blend (1 - t) X_i + t X_{i+1}, then turned by the mean of its fits onto X_i and X_{i+1}
 // (place_on_keyframes).
 // --sequence sweeps the keys in order instead, as Through Keyframes bakes them: a ShapeManifold over the
-// set, sampled at KeyframeSequence weights (C2, each step blending the pair and its neighbours in the
-// order, negative weights included), N - 1 steps per pair; lendev is then against the linear blend of the
+// set, sampled along a KeyframeSequence (sample_sequence(): C2, each step blending the pair and its
+// neighbours in the order, negative weights included), N - 1 steps per pair; lendev is then against the linear blend of the
 // pair's lengths, as before, although the C2 weights themselves leave it. "vb ratio" is then the ratio of
 // the vertex blend of the same weights (Blender's absolute keys with these weights), the evenness the
 // weights themselves allow: ours above it is unevenness of our own.
@@ -162,16 +162,21 @@ std::vector<Points> pair_frames(const MeshTopology& topology, Reconstructor& rec
   return result;
 }
 
-// KeyframeSequence weights of step `segment`, frames x n, at `frames` even parameters through it.
-RowMatrix segment_weights(const KeyframeSequence& sequence, int segment, int frames) {
+// `frames` even parameters through step `segment` of a sequence.
+std::vector<double> segment_parameters(int segment, int frames) {
   std::vector<double> parameters;
   for (int f = 0; f < frames; ++f) parameters.push_back(segment + static_cast<double>(f) / (frames - 1));
-  return sequence.weights(parameters);
+  return parameters;
 }
 
-// The frames of step `segment` of the keys in file order, sampled as a bake does (sample_weights).
+// KeyframeSequence weights of step `segment`, frames x n, at `frames` even parameters through it.
+RowMatrix segment_weights(const KeyframeSequence& sequence, int segment, int frames) {
+  return sequence.weights(segment_parameters(segment, frames));
+}
+
+// The frames of step `segment` of the keys in file order, sampled as a bake does (sample_sequence).
 std::vector<Points> sequence_frames(const ShapeManifold& manifold, const KeyframeSequence& sequence, int segment, int frames) {
-  const SequenceResult sampled = manifold.sample_weights(segment_weights(sequence, segment, frames));
+  const SequenceResult sampled = manifold.sample_sequence(sequence, segment_parameters(segment, frames));
   std::vector<Points> result;
   for (int f = 0; f < frames; ++f) result.push_back(Eigen::Map<const Points>(sampled.positions.row(f).data(), manifold.topology().vertex_count(), 3));
   return result;

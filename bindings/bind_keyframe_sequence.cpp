@@ -14,11 +14,6 @@
 namespace shape_manifold::bindings {
 namespace {
 
-std::vector<double> parameters_from(const ArrayLike& input) {
-  const auto view = vector_view(input, "parameters", {"m", -1});
-  return {view.map.data(), view.map.data() + view.map.size()};
-}
-
 KeyframeSequence sequence_from(int keyframe_count, const py::object& order, bool closed) {
   const py::array indices = py::array::ensure(order);
   if (!indices || indices.ndim() != 1) throw py::value_error("order must be a 1-D sequence of keyframe indices");
@@ -66,6 +61,20 @@ void bind_keyframe_sequence(py::module_& module) {
             return owning_array(std::move(weights), {rows, cols});
           },
           py::arg("parameters"), "(m, n) weights at (m,) parameters. Raises ValueError as weights_at().")
+      .def(
+          "blend_along",
+          [](const KeyframeSequence& s, const ArrayLike& parameters, const ArrayLike& values, double still_ratio) {
+            const auto rows = stack_view(values, "values", {{"n", s.keyframe_count()}, {"D", -1}});
+            RowMatrix blended = s.blend(parameters_from(parameters), rows.map, still_ratio);
+            const py::ssize_t m = blended.rows(), D = blended.cols();
+            return owning_array(std::move(blended), {m, D});
+          },
+          py::arg("parameters"), py::arg("values"), py::arg("still_ratio") = KeyframeSequence::kStillRatio,
+          "(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each column on its own: as weights_along() "
+          "@ values, except that where a column changes over one segment next to a key by less than still_ratio times "
+          "its change over the other, its velocity and acceleration there shrink in proportion (0 for no change), so "
+          "that what two consecutive keys agree on stays still between them. Raises ValueError on wrong shapes, a NaN "
+          "or a negative still_ratio.")
       .def(
           "parameters_per_segment",
           [](const KeyframeSequence& s, int frames_per_segment) {

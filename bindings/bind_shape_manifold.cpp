@@ -7,6 +7,7 @@
 #include "shape_manifold/shape_manifold.h"
 
 #include <string>
+#include <vector>
 
 namespace shape_manifold::bindings {
 namespace {
@@ -75,6 +76,30 @@ py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
   {
     py::gil_scoped_release release;
     result = manifold.preview_weights(c);
+  }
+  const py::ssize_t rows = result.positions.rows();
+  return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
+}
+
+py::tuple sample_sequence(const ShapeManifold& manifold, const KeyframeSequence& sequence, const ArrayLike& parameters,
+                          int threads) {
+  if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
+  const std::vector<double> at = parameters_from(parameters);
+  SequenceResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.sample_sequence(sequence, at, threads);
+  }
+  const auto frames = static_cast<py::ssize_t>(at.size());
+  py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
+  return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
+}
+
+py::tuple preview_sequence(ShapeManifold& manifold, const KeyframeSequence& sequence, double parameter) {
+  ReconstructionResult result;
+  {
+    py::gil_scoped_release release;
+    result = manifold.preview_sequence(sequence, parameter);
   }
   const py::ssize_t rows = result.positions.rows();
   return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
@@ -172,6 +197,14 @@ void bind_manifold(py::module_& module) {
            "shapes sum_j c_j F_j placed on sum_j c_j X_j. Releases the GIL.")
       .def("preview_weights", &preview_weights, py::arg("weights"),
            "Fast, warm-started shape of (n,) weights: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
+      .def("sample_sequence", &sample_sequence, py::arg("sequence"), py::arg("parameters"), py::arg("threads") = 0,
+           "Frames of a KeyframeSequence at (m,) parameters, as sample(): its blend_along() of the keyframes' lengths "
+           "and angles and of their positions, so that what two consecutive keys agree on stays still between them. "
+           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.")
+      .def("preview_sequence", &preview_sequence, py::arg("sequence"), py::arg("parameter"),
+           "Fast, warm-started shape of a KeyframeSequence at s, as sample_sequence() blends it: (positions (#V, 3), "
+           "ReconstructionReport). Releases the GIL.")
+
       .def_property_readonly(
           "shape_metric", [](const ShapeManifold& m) { return owning_array(Eigen::MatrixXd(m.shape_metric()),
                                                                          {m.keyframe_count(), m.keyframe_count()}); },

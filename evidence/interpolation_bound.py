@@ -5,10 +5,10 @@ method: a bound on what any key interpolation can reach, next to ours.
 
 For each gallop case (cases.gallop_cases), five schemes of weights over the keys in their cyclic order,
 each applied twice: to the keys' positions (vertex space, as Blender blends shape keys) and to their
-lengths and angles, reconstructed by a ShapeManifold in fast mode (sample_weights, as ours_sequence):
+lengths and angles, reconstructed by a ShapeManifold in fast mode (sample_weights):
 
   catmull_rom       uniform Catmull-Rom, 4 keys per step, C1 (Blender's KEY_CATMULL_ROM)
-  sequence          ours: KeyframeSequence's quintic Hermite, 4 keys per step, C2
+  sequence          KeyframeSequence's weights (ours, but for what two keys agree on), 4 keys per step, C2
   quintic_5point    the same quintic with 5-point derivative stencils, 6 keys per step, C2
   lagrange_6point   the quintic polynomial through 6 keys, 6 keys per step, C0
   periodic_spline   the interpolating periodic cubic spline, every key in every step, C2

@@ -6,7 +6,7 @@ and the same weights as ours applied to the keys' positions stand from the true 
 The evidence run takes the gallop's keys every 3rd, 4th and 6th frame from frame 0 only. Here every
 spacing k that divides the cycle, from every phase p (keys at frames p, p + k, ...), closed, fast mode:
 
-  ours         KeyframeSequence weights over lengths and angles, reconstructed (ours_sequence)
+  ours         the KeyframeSequence's blend of lengths and angles, reconstructed (ours_sequence)
   linear       the keys' positions blended linearly between consecutive keys (Blender's linear shape keys)
   vertex_c2    the KeyframeSequence weights applied to the keys' positions: ours without its space, which
                tells the interpolating curve's share of an error from the reconstruction's
@@ -45,8 +45,9 @@ def distances(case):
     keys = case.keyframes[case.path]
     manifold = sm.ShapeManifold(topology_of(case), keys)
     sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))), True)
-    weights = sequence.weights_along(sequence.parameters_per_segment(case.frames_per_segment))
-    return {"ours": truth_rms(manifold.sample_weights(weights)[0], case),
+    parameters = sequence.parameters_per_segment(case.frames_per_segment)
+    weights = sequence.weights_along(parameters)
+    return {"ours": truth_rms(manifold.sample_sequence(sequence, parameters)[0], case),
             "linear": truth_rms(interpolate_between_keys(keys, case.key_frames, case.frame_count), case),
             "vertex_c2": truth_rms(np.einsum("fk,kvx->fvx", weights, keys), case)}
 

@@ -1,16 +1,20 @@
 """Shape keys that move only part of a mesh, as a face rig's keys move the brows or the mouth: how far the
 part that no key touches sways between the keys, with ShapeManifoldOptions.hold_still_vertices and
-without.
+without, and how far the part that a segment's two keys agree on (the mouth while the brows rise) leaves
+where they have it, along the keys' sequence (ShapeManifold.sample_sequence()) and with the sequence's
+weights alone (sample_weights()).
 
     PYTHONPATH=.:python /usr/bin/python3 -m evidence.local_keys [--datasets PATH] [--brows A] [--mouth B]
 
 From face-poses (file-name order): pose 0 is the rest; a brows key takes pose A's displacement above a
 band across the face (full above 0.7 of its height, none below 0.55, smooth between), a mouth key pose
 B's below another (full below 0.35, none above 0.5), and a third key both. The keys in order rest,
-brows, both, mouth, 8 frames a step (KeyframeSequence weights, fast mode). Printed per setting: the
-largest distance of an untouched vertex (a vertex that no key moves, nor any of its neighbours) from
-its rest position, the largest distance of any vertex from the vertex blend of the same weights, both
-over the bounding-box diagonal, and the time per frame.
+brows, both, mouth, 8 frames a step (fast mode). Printed per setting: the largest distance of an
+untouched vertex (a vertex that no key moves, nor any of its neighbours) from its rest position, the
+largest distance of any vertex from the vertex blend of the sequence's weights, both over the
+bounding-box diagonal, and the time per frame; then, for the sequence and for its weights alone, the
+largest distance of a vertex that a segment's two keys agree on from their position over the frames of
+that segment, over the diagonal, and how many vertices leave it by more than a thousandth of it.
 """
 
 import argparse
@@ -50,21 +54,38 @@ def local_keys(topology, rest, upper_pose, lower_pose, axis=1):
     return keys, untouched
 
 
+def keys_in_order(keys, frames_per_step=FRAMES_PER_STEP):
+    """(KeyframeSequence through the keys in order, its parameters at frames_per_step frames a step)."""
+    sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))), False)
+    return sequence, sequence.parameters_per_segment(frames_per_step)
+
+
 def sway(topology, keys, untouched, hold, frames_per_step=FRAMES_PER_STEP):
     """{"untouched_sway", "from_vertex_blend", "seconds_per_frame"} of the keys in order with
     hold_still_vertices = hold."""
     options = sm.ShapeManifoldOptions(hold_still_vertices=hold)
     manifold = sm.ShapeManifold(topology, keys, options)
-    sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))), False)
-    weights = sequence.weights_along(sequence.parameters_per_segment(frames_per_step))
+    sequence, parameters = keys_in_order(keys, frames_per_step)
     started = time.perf_counter()
-    frames, _ = manifold.sample_weights(weights)
-    seconds = (time.perf_counter() - started) / len(weights)
+    frames, _ = manifold.sample_sequence(sequence, parameters)
+    seconds = (time.perf_counter() - started) / len(parameters)
     diagonal = sm.bounding_box_diagonal(keys[0])
-    blend = np.tensordot(weights, keys, axes=1)
+    blend = np.tensordot(sequence.weights_along(parameters), keys, axes=1)
     return {"untouched_sway": float(np.linalg.norm(frames[:, untouched] - keys[0][untouched], axis=2).max() / diagonal),
             "from_vertex_blend": float(np.linalg.norm(frames - blend, axis=2).max() / diagonal),
             "seconds_per_frame": seconds}
+
+
+def agreed_drift(keys, parameters, frames):
+    """(largest distance over the diagonal, vertices beyond a thousandth of it) of the vertices that a
+    segment's two keys agree on from their position, over the frames of keys in order."""
+    diagonal = sm.bounding_box_diagonal(keys[0])
+    drift = np.zeros(keys.shape[1])
+    for frame, parameter in zip(frames, parameters):
+        segment = min(int(parameter), len(keys) - 2)
+        agreed = np.all(keys[segment] == keys[segment + 1], axis=1)
+        drift[agreed] = np.maximum(drift[agreed], np.linalg.norm(frame[agreed] - keys[segment][agreed], axis=1))
+    return float(drift.max() / diagonal), int((drift > 1e-3 * diagonal).sum())
 
 
 def main(argv=None):
@@ -84,6 +105,13 @@ def main(argv=None):
         print(f"hold_still_vertices={hold!s:5}  untouched sway {figures['untouched_sway']:.2e}  "
               f"largest distance from the vertex blend {figures['from_vertex_blend']:.4f}  "
               f"{1000 * figures['seconds_per_frame']:.0f} ms/frame")
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence, parameters = keys_in_order(keys)
+    for route, frames in (("sequence", manifold.sample_sequence(sequence, parameters)[0]),
+                          ("weights alone", manifold.sample_weights(sequence.weights_along(parameters))[0])):
+        drift, count = agreed_drift(keys, parameters, frames)
+        print(f"{route:13}  what two consecutive keys agree on: moves up to {drift:.4f} of the diagonal, "
+              f"{count} vertices more than 0.001")
 
 
 if __name__ == "__main__":

@@ -56,16 +56,16 @@ def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, 
 
 
 def keyframe_sequence_frames(case, topology, accurate=False, threads=0):
-    """Ours for keys in order: a ShapeManifold over every keyframe sampled at the KeyframeSequence weights
-    of the path (closed for a closed case), frames_per_segment samples per segment."""
+    """Ours for keys in order: a ShapeManifold over every keyframe sampled along the KeyframeSequence of the
+    path (closed for a closed case, ShapeManifold.sample_sequence()), frames_per_segment samples per segment."""
     started = time.perf_counter()
     manifold = sm.ShapeManifold(topology, case.keyframes,
                                 sm.ShapeManifoldOptions(reconstruction=reconstruction_options(accurate)))
     sequence = sm.KeyframeSequence(len(case.keyframes), case.path.tolist(), case.closed)
-    weights = sequence.weights_along(sequence.parameters_per_segment(case.frames_per_segment))
+    parameters = sequence.parameters_per_segment(case.frames_per_segment)
     built = time.perf_counter()
-    frames, _ = manifold.sample_weights(weights, threads)
-    return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(weights),
+    frames, _ = manifold.sample_sequence(sequence, parameters, threads)
+    return {"frames": frames, "seconds_per_frame": (time.perf_counter() - built) / len(parameters),
             "build_seconds": built - started}
 
 

@@ -5,7 +5,7 @@ into or float off it between keys, with ShapeManifoldOptions.carry_small_pieces 
 
 From face-poses (`_rest.obj`, then the first K - 1 poses in file-name order): N square cards (side 0.01, the
 face's diagonal is 2.77) whose first corner sits 0.003 above a face vertex (chosen at random, seed 1), each
-carried by its vertex, unturned, in every key. The keys in order, 8 frames a step (KeyframeSequence weights,
+carried by its vertex, unturned, in every key. The keys in order, 8 frames a step (ShapeManifold.sample_sequence(),
 fast mode). Printed per setting: the change over the frames of a card's distance to its vertex (the vertex
 blend keeps it exactly), its median, 99th percentile and largest over the cards with the vertex of the
 largest, the largest keyframe error, and the time per frame.
@@ -44,10 +44,10 @@ def gap_change(keys, corners, sizes, carriers, carry, frames_per_step=FRAMES_PER
     topology = sm.MeshTopology.from_polygons(carded.shape[1], carded_corners, carded_sizes)
     manifold = sm.ShapeManifold(topology, carded, sm.ShapeManifoldOptions(carry_small_pieces=carry))
     sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))), False)
-    weights = sequence.weights_along(sequence.parameters_per_segment(frames_per_step))
+    parameters = sequence.parameters_per_segment(frames_per_step)
     started = time.perf_counter()
-    frames, _ = manifold.sample_weights(weights)
-    seconds = (time.perf_counter() - started) / len(weights)
+    frames, _ = manifold.sample_sequence(sequence, parameters)
+    seconds = (time.perf_counter() - started) / len(parameters)
     roots = frames[:, vertex_count::4]
     gaps = np.linalg.norm(roots - frames[:, carriers], axis=2)
     rest = np.linalg.norm(carded[0, vertex_count::4] - carded[0, carriers], axis=1)

@@ -56,7 +56,7 @@ lines.append(f"baked {count} frames from frame {start} in {bake_seconds:.2f} s (
 # -- frames to show: the baked ones, and the per-vertex blend of the same weights ------------------------
 entry = core.build(obj)
 obj.shape_manifold.frame_count, obj.shape_manifold.spacing = FRAMES, 'ARC_LENGTH'   # the bake's one-off settings
-weights, _, _ = core.frame_weights(obj, entry)
+weights = core.frames_to_bake(obj, entry)[0].weights
 shown = np.linspace(0, count - 1, SHOWN).round().astype(int)
 baked = [blender_mesh.key_positions(obj.data.shape_keys.key_blocks[api.baked_key_names(obj)[i]]) for i in shown]
 linear = [np.asarray(entry.manifold.reference_for(weights[i])) for i in shown]

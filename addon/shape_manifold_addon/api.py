@@ -105,7 +105,9 @@ def sample(obj, points):
     """(m, #V, 3) frames at (m, 2) domain points with the bake's solver; writes nothing."""
     core.check_object(obj)
     entry = core.build(obj)
-    return core.sample_frames(entry, core.native.module().sampling.point_weights(entry.manifold, points))
+    sampling = core.native.module().sampling
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    return core.sample_frames(entry, sampling.PathFrames(sampling.point_weights(entry.manifold, points), points))
 
 
 def bake(obj, **settings):
@@ -121,7 +123,7 @@ def bake(obj, **settings):
         count, start, _ = core.bake(obj)
         entry = core.build(obj)   # the bake's manifold, before its options are restored
         outside = entry.samples_outside
-        missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frame_weights(obj, entry)[0],
+        missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frames_to_bake(obj, entry)[0].weights,
                                           obj.shape_manifold.spacing, entry.names)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
     finally:

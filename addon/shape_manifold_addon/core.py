@@ -419,12 +419,17 @@ def _sequence_of(entry, names, closed):
         raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {message}") from None
 
 
-def position_weights(obj, entry, position=None):
-    """(n,) weights at a path position in [0, 1] (default: the setting) and its domain point; None without a path."""
+def _clamped_position(obj, position):
+    """A path position in [0, 1] (default: the setting); UserError if it is not a number."""
     position = settings_of(obj).path_position if position is None else position
     if not np.isfinite(position):
         raise UserError(f"The path position must be a number in [0, 1], got {position}")
-    position = float(np.clip(position, 0.0, 1.0))
+    return float(np.clip(position, 0.0, 1.0))
+
+
+def position_weights(obj, entry, position=None):
+    """(n,) weights at a path position in [0, 1] (default: the setting) and its domain point; None without a path."""
+    position = _clamped_position(obj, position)
     sequence = keyframe_sequence(obj, entry)
     if sequence is not None:
         weights = sequence.weights_at(position * sequence.segment_count)
@@ -441,15 +446,15 @@ def _spacing(sm, settings):
             'SHAPE_CHANGE': sm.PathSpacing.ShapeChange}[settings.spacing]
 
 
-def frame_weights(obj, entry):
-    """((m, n) weights of the frames to bake, (m, 2) their domain points, start frame)."""
+def frames_to_bake(obj, entry):
+    """(sampling.PathFrames of the frames to bake, start frame)."""
     settings = settings_of(obj)
     sm = _native()
     start, count = frame_range(obj)
     per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
-    weights, points, entry.samples_outside = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count,
-                                                                   per_segment, _spacing(sm, settings))
-    return weights, points, start
+    frames = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count, per_segment, _spacing(sm, settings))
+    entry.samples_outside = frames.outside
+    return frames, start
 
 
 def current_path(obj, entry):
@@ -524,27 +529,40 @@ def preview_at(obj, point, entry=None):
     return report
 
 
-def solve_weights_preview(entry, weights):
-    """(positions (#V, 3), report) of the fast shape of (n,) weights over an entry's keyframes; touches no
-    Blender data (any thread)."""
-    return entry.manifold.preview_weights(weights)
+def position_target(obj, entry, position=None):
+    """What the shape at a path position (default: the setting) is solved from: (KeyframeSequence, s)
+    through keyframes, else (None, (n,) weights); None without a path."""
+    sequence = keyframe_sequence(obj, entry)
+    if sequence is None:
+        at = position_weights(obj, entry, position)
+        return None if at is None else (None, at[0])
+    return sequence, _clamped_position(obj, position) * sequence.segment_count
+
+
+def solve_position_preview(entry, target):
+    """(positions (#V, 3), report) of the fast shape at a position_target() of an entry's manifold; touches
+    no Blender data (any thread)."""
+    sequence, at = target
+    if sequence is not None:
+        return entry.manifold.preview_sequence(sequence, at)
+    return entry.manifold.preview_weights(at)
 
 
 def _position_preview_input(obj, position):
-    """(entry, weights) of the shape at a path position (default: the setting); builds the manifold."""
+    """(entry, position_target()) of the shape at a path position (default: the setting); builds the manifold."""
     if current_entry(obj) is None:
         validate(obj)
     check_writable(obj, "a preview")
     if len(settings_of(obj).path_points) == 0:
         raise UserError("There is no path yet: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
-    return entry, position_weights(obj, entry, position)[0]
+    return entry, position_target(obj, entry, position)
 
 
 def preview_position(obj, position=None):
     """The fast shape at a path position written to the preview key before returning; returns the report."""
     session.drop_position_previews()   # a slider preview still solving must not overwrite this one
-    positions, report = solve_weights_preview(*_position_preview_input(obj, position))
+    positions, report = solve_position_preview(*_position_preview_input(obj, position))
     write_preview(obj, positions)
     return report
 
@@ -554,12 +572,12 @@ def request_position_preview(obj):
     _write_position_preview writes the newest solved shape from a timer, so dragging the slider over a
     large mesh keeps Blender responsive."""
     from . import preview_job
-    entry, weights = _position_preview_input(obj, None)
+    entry, at = _position_preview_input(obj, None)
     if session.position_previews is None:
         session.position_previews = preview_job.PreviewJob()
         session.preview_jobs.add(session.position_previews)
     target = (obj.name, obj.as_pointer(), entry)   # written only to this object while this entry is its own
-    session.position_previews.request(lambda: solve_weights_preview(entry, weights)[0], tag=target)
+    session.position_previews.request(lambda: solve_position_preview(entry, at)[0], tag=target)
     if not bpy.app.timers.is_registered(_write_position_preview):
         bpy.app.timers.register(_write_position_preview, first_interval=POSITION_PREVIEW_POLL_SECONDS)
 
@@ -619,15 +637,15 @@ def path_position_changed(obj):
 
 # -- bake -------------------------------------------------------------------------------------------
 
-def sample_frames(entry, weights, progress=None, chunk=None):
-    """(m, #V, 3) frames of (m, n) weights over an entry's keyframes with the bake's solver, in chunks for
-    progress."""
-    count = len(weights)
+def sample_frames(entry, path_frames, progress=None, chunk=None):
+    """(m, #V, 3) frames of a sampling.PathFrames of an entry's manifold with the bake's solver, in chunks
+    for progress."""
+    count = len(path_frames)
     chunk = chunk or max(8, (count + 9) // 10)
     frames = []
     for begin in range(0, count, chunk):
         try:
-            part, _ = entry.manifold.sample_weights(weights[begin:begin + chunk])
+            part, _ = path_frames.solve(entry.manifold, begin, begin + chunk)
         except (ValueError, RuntimeError) as error:
             raise UserError(f"Reconstruction failed: {error}") from None
         frames.append(np.asarray(part))
@@ -679,14 +697,15 @@ def check_bake(obj):
 
 
 class BakePlan:
-    """What a bake will solve, checked: the object's name and vertex count, the manifold, the frames'
-    weights (m, n), their domain points (m, 2) and the start frame. Holds no Blender data, so that the
-    frames can be solved away from Blender's thread."""
+    """What a bake will solve, checked: the object's name and vertex count, the manifold, the frames
+    (sampling.PathFrames: their weights (m, n) and domain points (m, 2)) and the start frame. Holds no
+    Blender data, so that the frames can be solved away from Blender's thread."""
 
-    def __init__(self, obj, entry, weights, points, start):
+    def __init__(self, obj, entry, frames, start):
         self.object_name = obj.name
         self.vertex_count = len(obj.data.vertices)
-        self.entry, self.weights, self.points, self.start = entry, weights, points, start
+        self.entry, self.frames, self.start = entry, frames, start
+        self.weights, self.points = frames.weights, frames.points
         self.missed_keys = None   # missed_keys_warning() of the frames
 
 
@@ -698,9 +717,9 @@ def plan_bake(obj):
     if len(settings_of(obj).path_points) < 2:
         raise UserError("The path needs at least 2 points: use Edit Path, or Path Through Keyframes")
     entry = build(obj)
-    weights, points, start = frame_weights(obj, entry)
-    plan = BakePlan(obj, entry, weights, points, start)
-    plan.missed_keys = missed_keys_warning(keyframe_sequence(obj, entry), weights, settings_of(obj).spacing,
+    frames, start = frames_to_bake(obj, entry)
+    plan = BakePlan(obj, entry, frames, start)
+    plan.missed_keys = missed_keys_warning(keyframe_sequence(obj, entry), frames.weights, settings_of(obj).spacing,
                                            entry.names)
     return plan
 
@@ -724,7 +743,7 @@ def missed_keys_warning(sequence, weights, spacing, names):
 def solve_bake(plan, first, last):
     """(last - first, #V, 3) frames first .. last - 1 of a plan; touches no Blender data (any thread)."""
     try:
-        frames, _ = plan.entry.manifold.sample_weights(plan.weights[first:last])
+        frames, _ = plan.frames.solve(plan.entry.manifold, first, last)
     except (ValueError, RuntimeError) as error:
         raise UserError(f"Reconstruction failed: {error}") from None
     return np.asarray(frames)
@@ -742,10 +761,10 @@ def _plan_holds(obj, plan):
     if entry.data_key != keyframes.digest or entry.settings_key != _settings_key(obj, names):
         return False
     try:
-        weights, _, start = frame_weights(obj, entry)
+        frames, start = frames_to_bake(obj, entry)
     except (UserError, ValueError, RuntimeError):
         return False
-    return start == plan.start and np.array_equal(weights, plan.weights)
+    return start == plan.start and np.array_equal(frames.weights, plan.weights)
 
 
 def write_bake(obj, plan, frames, progress=None, scene=None):
@@ -795,7 +814,7 @@ def bake(obj, progress=None, scene=None):
     background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
     plan = plan_bake(obj)
     total = 2 * len(plan.weights)
-    frames = sample_frames(plan.entry, plan.weights, None if progress is None else lambda done: progress(done, total))
+    frames = sample_frames(plan.entry, plan.frames, None if progress is None else lambda done: progress(done, total))
     return write_bake(obj, plan, frames, None if progress is None else
                       lambda done: progress(len(frames) + done, total), scene)
 

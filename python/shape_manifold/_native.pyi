@@ -498,6 +498,12 @@ class KeyframeSequence:
         """(n,) weights (sum 1) at s. Raises ValueError outside [0, segment_count]."""
     def weights_along(self, parameters: npt.ArrayLike) -> _Float64Array:
         """(m, n) weights at (m,) parameters."""
+    def blend_along(self, parameters: npt.ArrayLike, values: npt.ArrayLike, still_ratio: float = 0.02) -> _Float64Array:
+        """(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each column on its own: weights_along()
+        @ values, except that where a column changes over one segment next to a key by less than still_ratio times
+        its change over the other, its velocity and acceleration there shrink in proportion (0 for no change), so
+        that what two consecutive keys agree on stays still between them (still_ratio 0: weights_along() @ values).
+        Raises ValueError on wrong shapes, a NaN or a negative still_ratio."""
     def parameters_per_segment(self, frames_per_segment: int) -> _Float64Array:
         """(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is entry i * m."""
     def sample_parameters(self, count: int) -> _Float64Array:
@@ -788,6 +794,16 @@ class ShapeManifold:
         Raises ValueError naming the row whose weights do not sum to 1 (to 1e-6 of the sum of their magnitudes)."""
     def preview_weights(self, weights: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
         """Fast, warm-started shape of (n,) weights (summing to 1, else ValueError). Releases the GIL."""
+    def sample_sequence(
+        self, sequence: KeyframeSequence, parameters: npt.ArrayLike, threads: int = 0
+    ) -> tuple[_Float64Array, list[ReconstructionReport]]:
+        """Frames of a KeyframeSequence at (m,) parameters, as sample(): its blend_along() of the keyframes' lengths
+        and angles and of their positions, so that what two consecutive keys agree on stays still between them (a
+        face rig's mouth while its brows key plays), placed by weights_along(). Raises ValueError for a sequence over
+        another number of keyframes or a parameter outside it. Releases the GIL."""
+    def preview_sequence(self, sequence: KeyframeSequence, parameter: float) -> tuple[_Float64Array, ReconstructionReport]:
+        """Fast, warm-started shape of a KeyframeSequence at s, as sample_sequence() blends it: (positions (#V, 3),
+        ReconstructionReport). Releases the GIL."""
     @property
     def shape_metric(self) -> _Float64Array:
         """(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a step d."""

@@ -127,8 +127,8 @@ def keyframe_order(names, through):
     return [names.index(name) for name in through]
 
 
-def frame_weights(sm, manifold, names, args):
-    """((m, n) weights of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
+def path_frames(sm, manifold, names, args):
+    """(sampling.PathFrames of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
     from . import sampling
     if args.through:
         path = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed)
@@ -136,20 +136,21 @@ def frame_weights(sm, manifold, names, args):
     else:
         path = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
         path_points = path.points
-    weights, samples, outside = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
-                                                   getattr(sm.PathSpacing, SPACINGS[args.spacing]))
+    frames = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
+                                getattr(sm.PathSpacing, SPACINGS[args.spacing]))
+    samples, outside = frames.points, frames.outside
     if args.through:
-        missed = [names[key] for key in sampling.keys_between_frames(path, weights)]
+        missed = [names[key] for key in sampling.keys_between_frames(path, frames.weights)]
         if missed:
             visits = path.segment_count + (0 if path.closed else 1)
-            remedy = (f"--frames {visits} or more" if args.spacing == "parameter" and len(weights) < visits
+            remedy = (f"--frames {visits} or more" if args.spacing == "parameter" and len(frames) < visits
                       else "--spacing parameter, or --frames-per-segment")
             print(f"shape_manifold: warning: {', '.join(missed)} fall{'s' if len(missed) == 1 else ''} between frames: "
                   f"use {remedy} to show every key", file=sys.stderr)
     if outside:
         print(f"shape_manifold: warning: {outside} of {len(samples)} path samples lie outside the domain; they show "
               "the shape at the nearest point of its outline", file=sys.stderr)
-    return weights, sampling.drawing(manifold, path), samples, path_points
+    return frames, sampling.drawing(manifold, path), samples, path_points
 
 
 @contextlib.contextmanager
@@ -293,22 +294,22 @@ class StagedFiles:
         self._staged = []
 
 
-def solve_and_write(sm, manifold, weights, corners, sizes, args, files):
+def solve_and_write(sm, manifold, frames, corners, sizes, args, files):
     """Solves the frames in chunks, printing progress, and writes them as staged `files` (StagedFiles):
     each OBJ as soon as its chunk is solved, an .npz once all are."""
     chunk = 16
-    frame_paths = frame_files(args.out, len(weights), args.format)
+    frame_paths = frame_files(args.out, len(frames), args.format)
     solved = []
     start = time.monotonic()
-    for begin in range(0, len(weights), chunk):
-        positions, _ = manifold.sample_weights(weights[begin:begin + chunk], args.threads)
+    for begin in range(0, len(frames), chunk):
+        positions, _ = frames.solve(manifold, begin, begin + chunk, args.threads)
         if args.format == "npz":
             solved.append(positions)
         else:
             for index, frame in enumerate(positions, begin):
                 files.write("frame", frame_paths[index], lambda path: sm.write_obj(path, frame, corners, sizes))
         done = begin + len(positions)
-        print(f"\rframes {done}/{len(weights)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
+        print(f"\rframes {done}/{len(frames)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     if args.format == "npz":
         frames = np.concatenate(solved)
@@ -345,11 +346,11 @@ def run(args):
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
         with keyframes_named(sm, names):
             manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
-            weights, curve, samples, path_points = frame_weights(sm, manifold, names, args)
-        check_output(args, paths, len(weights))
+            frames, curve, samples, path_points = path_frames(sm, manifold, names, args)
+        check_output(args, paths, len(frames))
         with writing_to(args):
-            earlier = check_output(args, paths, len(weights))   # again, now that no other run can write there
-            written = write_outputs(sm, manifold, weights, (corners, sizes), (names, curve, path_points, samples),
+            earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there
+            written = write_outputs(sm, manifold, frames, (corners, sizes), (names, curve, path_points, samples),
                                     earlier, args)
     except (ValueError, RuntimeError, OSError) as error:
         print(f"shape_manifold: error: {error}", file=sys.stderr)
@@ -459,14 +460,14 @@ def _running(pid):
     return True
 
 
-def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
+def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args):
     """Solves and writes the frames and the domain picture, all staged and moved into place only when every
     one is written; then removes the earlier run's frames that the new ones did not replace. Returns the
     frame files. On any failure OUT is left as it was."""
     from .domain_picture import draw_domain
     files = StagedFiles()
     try:
-        solve_and_write(sm, manifold, weights, *polygons, args, files)
+        solve_and_write(sm, manifold, frames, *polygons, args, files)
         names, curve, path_points, samples = drawing
         files.write("the domain picture", picture_path(args),
                     lambda path: draw_domain(manifold, names, curve, args.closed, path_points, samples, path))
@@ -474,7 +475,7 @@ def write_outputs(sm, manifold, weights, polygons, drawing, earlier, args):
     except BaseException:
         files.discard()
         raise
-    written = frame_files(args.out, len(weights), args.format)
+    written = frame_files(args.out, len(frames), args.format)
     for path in set(earlier) - set(written) - {picture_path(args)}:
         path.unlink(missing_ok=True)
     return written

@@ -3,7 +3,8 @@ keys, order and settings give the same frames everywhere.
 
 Two kinds of path:
   a keyframe sequence  keys visited in order (KeyframeSequence): frames blend only the two keys around
-                       them and their neighbours in the sequence; drawn in the domain as sum_j c_j p_j
+                       them and their neighbours in the sequence, and what two consecutive keys agree on
+                       stays still between them; drawn in the domain as sum_j c_j p_j
   a domain path        an InterpolatingSpline through 2D points: frames blend whatever the Loop surface
                        gives where the curve passes (paper section 4.3.1)
 """
@@ -16,14 +17,40 @@ DRAWN_STEPS_PER_SEGMENT = 24
 """Points per segment of a path's drawing in the domain."""
 
 
-def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
-    """(m, n) weights of a KeyframeSequence's frames: frames_per_segment equal steps a segment (each key is
+class PathFrames:
+    """The frames of a path: (m, n) weights over the keyframes (what places each frame, and what the
+    domain picture and the key checks read), (m, 2) domain points, how many of them lie outside the
+    domain, and for a KeyframeSequence the (m,) parameters its frames are blended at
+    (ShapeManifold.sample_sequence(), which keeps still what two consecutive keys agree on)."""
+
+    def __init__(self, weights, points, outside=0, sequence=None, parameters=None):
+        self.weights = np.asarray(weights, dtype=np.float64)
+        self.points = np.asarray(points, dtype=np.float64)
+        self.outside = outside
+        self.sequence = sequence
+        self.parameters = None if parameters is None else np.asarray(parameters, dtype=np.float64)
+
+    def __len__(self):
+        return len(self.weights)
+
+    def solve(self, manifold, begin=0, end=None, threads=0):
+        """(positions (k, #V, 3), reports) of frames begin .. end - 1 with the manifold's reconstruction."""
+        if self.sequence is not None:
+            return manifold.sample_sequence(self.sequence, self.parameters[begin:end], threads)
+        return manifold.sample_weights(self.weights[begin:end], threads)
+
+
+def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+    """(m,) parameters of a KeyframeSequence's frames: frames_per_segment equal steps a segment (each key is
     then exactly a frame), or `frames` frames spaced by `spacing`. Raises ValueError as the core does."""
     if frames_per_segment:
-        parameters = sequence.parameters_per_segment(frames_per_segment)
-    else:
-        parameters = manifold.sequence_parameters(sequence, frames, spacing)
-    return sequence.weights_along(parameters)
+        return np.asarray(sequence.parameters_per_segment(frames_per_segment))
+    return np.asarray(manifold.sequence_parameters(sequence, frames, spacing))
+
+
+def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+    """(m, n) weights of a KeyframeSequence's frames, counted as sequence_parameters() counts them."""
+    return sequence.weights_along(sequence_parameters(manifold, sequence, frames, frames_per_segment, spacing))
 
 
 def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
@@ -53,14 +80,15 @@ def point_weights(manifold, points):
 
 
 def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
-    """((m, n) weights, (m, 2) domain points, how many of them lie outside the domain) of the frames of a
-    KeyframeSequence (its points are sum_j c_j p_j, never located) or of a domain InterpolatingSpline."""
+    """PathFrames of a KeyframeSequence (its points are sum_j c_j p_j, never located) or of a domain
+    InterpolatingSpline."""
     count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing}
     if isinstance(path, KeyframeSequence):
-        weights = sequence_weights(manifold, path, **count)
-        return weights, weights @ np.asarray(manifold.keyframe_points), 0
+        parameters = sequence_parameters(manifold, path, **count)
+        weights = path.weights_along(parameters)
+        return PathFrames(weights, weights @ np.asarray(manifold.keyframe_points), 0, path, parameters)
     points = path_samples(manifold, path, **count)
-    return point_weights(manifold, points), points, samples_outside(manifold, points)
+    return PathFrames(point_weights(manifold, points), points, samples_outside(manifold, points))
 
 
 def keys_between_frames(sequence, weights):

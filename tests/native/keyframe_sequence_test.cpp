@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -105,6 +106,69 @@ TEST_P(KeyframeSequenceFamily, CurvesThroughTheKeysAreC2AtEveryKey) {
       EXPECT_NEAR(right_curvature, left_curvature, 1e-3) << "second derivative at key " << key;
     }
   }
+}
+
+// Random n x D values: every column changes between consecutive keys by amounts of one order, some
+// much less than others where the still ratio is large.
+RowMatrix random_values(const KeyframeSequence& sequence, int columns, unsigned seed) {
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> value;
+  RowMatrix values(sequence.keyframe_count(), columns);
+  for (Eigen::Index i = 0; i < values.size(); ++i) values.data()[i] = value(generator);
+  return values;
+}
+
+TEST_P(KeyframeSequenceFamily, BlendWithAStillRatioOf0IsTheWeightsBlend) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    const RowMatrix values = random_values(sequence, 5, 3);
+    for (double s = 0.0; s <= sequence.segment_count(); s += 0.0625) {
+      const Eigen::VectorXd expected = values.transpose() * sequence.weights(s);
+      EXPECT_LT((sequence.blend(s, values, 0.0) - expected).cwiseAbs().maxCoeff(), 1e-13) << s;
+    }
+  }
+}
+
+// With a still ratio of 1/2, many columns have their velocity at a key scaled down: still interpolating and C2.
+TEST_P(KeyframeSequenceFamily, BlendHitsEveryKeyAndIsC2AtEveryKey) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    const RowMatrix values = random_values(sequence, 4, 5);
+    for (int i = 0; i < sequence.segment_count(); ++i) {
+      EXPECT_LT((sequence.blend(i, values, 0.5) - values.row(sequence.order()[i]).transpose()).cwiseAbs().maxCoeff(), 1e-14);
+    }
+    for (int c = 0; c < 4; ++c) {
+      const auto f = [&](double s) { return sequence.blend(s, values, 0.5)[c]; };
+      const int first = sequence.closed() ? 0 : 1;
+      for (int key = first; key < sequence.segment_count(); ++key) {
+        const double h = 2.5e-4, s = key, left = key == 0 ? sequence.segment_count() : s;
+        EXPECT_NEAR((-3.0 * f(s) + 4.0 * f(s + h) - f(s + 2 * h)) / (2 * h),
+                    (3.0 * f(left) - 4.0 * f(left - h) + f(left - 2 * h)) / (2 * h), 1e-4) << "first derivative at key " << key;
+        EXPECT_NEAR((2.0 * f(s) - 5.0 * f(s + h) + 4.0 * f(s + 2 * h) - f(s + 3 * h)) / (h * h),
+                    (2.0 * f(left) - 5.0 * f(left - h) + 4.0 * f(left - 2 * h) - f(left - 3 * h)) / (h * h), 1e-3)
+            << "second derivative at key " << key;
+      }
+    }
+  }
+}
+
+// A column that a segment's two keys agree on keeps their value over the whole segment, where with the
+// weights alone it leans towards the neighbouring keys (an overshoot, which a sequence returning to the
+// same key on both sides of the segment does not have).
+TEST_P(KeyframeSequenceFamily, ColumnsThatTwoConsecutiveKeysAgreeOnStayStillBetweenThem) {
+  double overshoot = 0.0;
+  for (const KeyframeSequence& sequence : sequences()) {
+    if (sequence.order().size() < 3) continue;  // two keys only: a still column is still everywhere anyway
+    for (int segment = 0; segment < sequence.segment_count(); ++segment) {
+      RowMatrix values = random_values(sequence, 3, 11 + segment);
+      const int from = sequence.order()[segment];
+      const int to = sequence.order()[(segment + 1) % sequence.order().size()];
+      values(to, 1) = values(from, 1);
+      for (double t = 0.0625; t < 1.0; t += 0.0625) {
+        EXPECT_NEAR(sequence.blend(segment + t, values)[1], values(from, 1), 1e-14) << "segment " << segment;
+        overshoot = std::max(overshoot, std::abs(sequence.weights(segment + t).dot(values.col(1)) - values(from, 1)));
+      }
+    }
+  }
+  if (GetParam().keys > 2) EXPECT_GT(overshoot, 1e-3) << "the weights alone lean";
 }
 
 INSTANTIATE_TEST_SUITE_P(Orders, KeyframeSequenceFamily,
@@ -227,6 +291,14 @@ TEST(KeyframeSequence, RefusesBadInput) {
   EXPECT_THROW(sequence.parameters_per_segment(0), std::invalid_argument);
   EXPECT_THROW(sequence.sample_parameters(0), std::invalid_argument);
   EXPECT_THROW(sequence.sample_parameters(4, Eigen::MatrixXd::Identity(2, 2)), std::invalid_argument);
+  const RowMatrix values = RowMatrix::Ones(3, 2);
+  EXPECT_THROW(sequence.blend(0.5, RowMatrix::Ones(2, 2)), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, -0.1), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, std::nan("")), std::invalid_argument);
+  RowMatrix holed = values;
+  holed(1, 1) = std::nan("");
+  EXPECT_THROW(sequence.blend(0.5, holed), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(2.5, values), std::invalid_argument);
 }
 
 }  // namespace

@@ -8,11 +8,13 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace shape_manifold::test {
 namespace {
@@ -428,6 +430,71 @@ TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {
 }
 
 // Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.
+// Keys in order rest, first part, both, second part (local_keys()): on each segment, the largest
+// distance over the frames of a vertex on an edge that the segment's two keys agree on from where they
+// have it, over the diagonal.
+double worst_agreed_distance(const LocalKeys& keys, const KeyframeSequence& sequence, const std::vector<double>& parameters,
+                             const RowMatrix& frames) {
+  std::vector<char> on_edge(keys.topology.vertex_count(), 0);
+  for (int e = 0; e < keys.topology.edge_count(); ++e) on_edge[keys.topology.edges()(e, 0)] = on_edge[keys.topology.edges()(e, 1)] = 1;
+  double worst = 0.0;
+  for (std::size_t f = 0; f < parameters.size(); ++f) {
+    const int segment = std::min(static_cast<int>(parameters[f]), sequence.segment_count() - 1);
+    const Points from = unstack_pose(keys.keyframes, sequence.order()[segment]);
+    const Points to = unstack_pose(keys.keyframes, sequence.order()[segment + 1]);
+    const Points frame = unstack_pose(frames, static_cast<Eigen::Index>(f));
+    for (int v = 0; v < keys.topology.vertex_count(); ++v) {
+      if (on_edge[v] && from.row(v) == to.row(v)) worst = std::max(worst, (frame.row(v) - from.row(v)).norm());
+    }
+  }
+  return worst / bounding_box_diagonal(unstack_pose(keys.keyframes, 0));
+}
+
+class SequenceFamilyTest : public ::testing::TestWithParam<MeshFamily> {};
+
+// What a segment's two keys agree on (the part the other key moves) stays where they have it: the
+// weights alone lean it towards the next key's.
+TEST_P(SequenceFamilyTest, WhatTwoConsecutiveKeysAgreeOnStaysStillBetweenThem) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  const ShapeManifold manifold(keys.topology, keys.keyframes);
+  const KeyframeSequence sequence(4, {0, 1, 3, 2});
+  const std::vector<double> parameters = sequence.parameters_per_segment(8);
+  const double by_sequence = worst_agreed_distance(keys, sequence, parameters, manifold.sample_sequence(sequence, parameters).positions);
+  const double by_weights = worst_agreed_distance(keys, sequence, parameters, manifold.sample_weights(sequence.weights(parameters)).positions);
+  EXPECT_GT(by_weights, 1e-3);
+  EXPECT_LE(by_sequence, 0.25 * by_weights);
+}
+
+// Two routes to a sequence's frame: the warm-started preview and the sampled frames; and the keys.
+TEST_P(SequenceFamilyTest, PreviewOfASequenceMatchesItsFramesAndHitsTheKeys) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  ShapeManifold manifold(keys.topology, keys.keyframes);
+  const KeyframeSequence sequence(4, {0, 1, 3, 2});
+  const std::vector<double> parameters = sequence.parameters_per_segment(4);
+  const SequenceResult frames = manifold.sample_sequence(sequence, parameters, 1);
+  const double diagonal = bounding_box_diagonal(unstack_pose(keys.keyframes, 0));
+  for (std::size_t f = 0; f < parameters.size(); ++f) {
+    const Points frame = unstack_pose(frames.positions, static_cast<Eigen::Index>(f));
+    EXPECT_LE(max_vertex_distance(manifold.preview_sequence(sequence, parameters[f]).positions, frame), 1e-9 * diagonal) << f;
+    if (f % 4 == 0) {
+      const Points key = unstack_pose(keys.keyframes, sequence.order()[f / 4]);
+      EXPECT_LE(max_distance_after_alignment(frame, key), 1e-9 * diagonal) << "key " << f / 4;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, SequenceFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
+
+TEST(ShapeManifold, RefusesASequenceOverOtherKeyframes) {
+  const TwistSet set = twist_set({0, 100, 200});
+  ShapeManifold manifold(set.bar.mesh.topology(), set.keyframes);
+  const KeyframeSequence other(4, {0, 1, 2, 3});
+  expect_invalid([&] { manifold.sample_sequence(other, {0.5}); }, {"runs over 4 keyframes", "has 3"});
+  expect_invalid([&] { manifold.preview_sequence(other, 0.5); }, {"runs over 4 keyframes"});
+  const KeyframeSequence sequence(3, {0, 1, 2});
+  expect_invalid([&] { manifold.sample_sequence(sequence, {2.5}); }, {"outside [0, 2]"});
+}
+
 class SharedSetManifoldTest : public ::testing::TestWithParam<std::string> {};
 
 /// The manifold of a shared pose set (every pose a keyframe), with fast reconstruction.

@@ -14,60 +14,6 @@
 namespace shape_manifold::test {
 namespace {
 
-// Keyframes that move two separate parts of a mesh, as face shape keys move brows or mouth only: the
-// rest pose, each part bent on its own, and both together. One part lies near the first corner of piece
-// 0's bounding box, the other near the opposite corner; what lies between stays, and so do other pieces.
-struct LocalKeys {
-  MeshTopology topology;
-  RowMatrix keyframes;
-  std::vector<char> untouched;  // on a face, and every keyframe has it and its neighbours at the rest pose
-};
-
-Points bent_near(const Points& rest, const Eigen::RowVector3d& centre, double radius, double amount) {
-  Points moved = rest;
-  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
-    const double r = (rest.row(v) - centre).norm() / radius;
-    if (r >= 1.0) continue;
-    const double falloff = 1.0 - 0.5 * r * r;  // at least 1/2 inside: every moved vertex moves clearly
-    moved(v, 0) += amount * falloff * rest(v, 1);
-    moved(v, 2) += amount * falloff * (0.5 + rest(v, 0) - centre.x());
-  }
-  return moved;
-}
-
-// The vertex of piece 0 nearest to `corner`.
-Eigen::RowVector3d nearest_in_piece(const MeshTopology& topology, const Points& rest, const Eigen::RowVector3d& corner) {
-  int best = -1;
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    if (topology.vertex_piece()[v] == 0 && (best < 0 || (rest.row(v) - corner).norm() < (rest.row(best) - corner).norm())) best = v;
-  }
-  return rest.row(best);
-}
-
-LocalKeys local_keys(const TestMesh& mesh) {
-  const Points& rest = mesh.positions;
-  const MeshTopology topology = mesh.topology();
-  Eigen::RowVector3d low = Eigen::RowVector3d::Constant(1e300), high = -low;
-  for (int v = 0; v < topology.vertex_count(); ++v) {
-    if (topology.vertex_piece()[v] == 0) low = low.cwiseMin(rest.row(v)), high = high.cwiseMax(rest.row(v));
-  }
-  const double radius = 0.25 * (high - low).norm(), amount = 0.3 * mean_edge_length(topology, rest);
-  const Points first = bent_near(rest, nearest_in_piece(topology, rest, low), radius, amount);
-  const Points second = bent_near(rest, nearest_in_piece(topology, rest, high), radius, -amount);
-  LocalKeys keys{topology, stack_poses({rest, first, second, first + second - rest}), {}};
-  const int V = keys.topology.vertex_count();
-  std::vector<char> still(V);
-  for (int v = 0; v < V; ++v) {
-    still[v] = keys.topology.vertex_piece()[v] >= 0 && first.row(v) == rest.row(v) && second.row(v) == rest.row(v);
-  }
-  keys.untouched = still;
-  for (int e = 0; e < keys.topology.edge_count(); ++e) {
-    const int a = keys.topology.edges()(e, 0), b = keys.topology.edges()(e, 1);
-    if (!still[a] || !still[b]) keys.untouched[a] = keys.untouched[b] = 0;
-  }
-  return keys;
-}
-
 int count(const std::vector<char>& flags) { return static_cast<int>(std::count(flags.begin(), flags.end(), 1)); }
 
 // Weights of the keys in order 0, 1, 2, 3 at `steps` parameters per segment (negative weights included).

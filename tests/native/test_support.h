@@ -83,6 +83,17 @@ Points curled(const Strip& strip, double angle);
 /// segment by segment about the local width direction.
 double curl_angle(const Strip& strip, const Points& positions);
 
+// Keyframes that move two separate parts of a mesh, as face shape keys move brows or mouth only: the
+// rest pose, each part bent on its own, and both together. One part lies near the first corner of piece
+// 0's bounding box, the other near the opposite corner; what lies between stays, and so do other pieces.
+struct LocalKeys {
+  MeshTopology topology;
+  RowMatrix keyframes;
+  std::vector<char> untouched;  // on a face, and every keyframe has it and its neighbours at the rest pose
+};
+/// Those keys for `mesh`: rest, the first part bent, the second part bent, both (n = 4, in that order).
+LocalKeys local_keys(const TestMesh& mesh);
+
 /// A named procedural mesh in a generic (wobbled) pose, one per topological situation the core handles.
 struct MeshFamily {
   std::string name;

@@ -103,8 +103,8 @@ def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path
     topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
     manifold = sm.ShapeManifold(topology, keyframes)
     sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
-    weights = sampling.sequence_weights(manifold, sequence, frames=10, spacing=getattr(sm.PathSpacing, cli.SPACINGS[spacing]))
-    expected, _ = manifold.sample_weights(weights)
+    parameters = sampling.sequence_parameters(manifold, sequence, frames=10, spacing=getattr(sm.PathSpacing, cli.SPACINGS[spacing]))
+    expected, _ = manifold.sample_sequence(sequence, parameters)
     with np.load(out / "frames.npz") as data:
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
 

@@ -1,6 +1,7 @@
-"""Keyframes in order (KeyframeSequence through ShapeManifold.sample_weights): each in-between is made
+"""Keyframes in order (KeyframeSequence through ShapeManifold.sample_sequence): each in-between is made
 from the two keys around it and their neighbours in the order, whatever the domain layout; placement
-follows the same keys; the frames never leave the keys' shapes for the domain's outline."""
+follows the same keys; the frames never leave the keys' shapes for the domain's outline; what two
+consecutive keys agree on stays still between them."""
 
 import numpy as np
 import pytest
@@ -25,9 +26,9 @@ def bar():
 def sequence_frames(topology, keys, order, closed, keyframe_points=None, steps=6):
     manifold = sm.ShapeManifold(topology, keys, sm.ShapeManifoldOptions(), keyframe_points)
     sequence = sm.KeyframeSequence(len(keys), order, closed)
-    weights = sampling.sequence_weights(manifold, sequence, frames_per_segment=steps)
-    frames, _ = manifold.sample_weights(weights)
-    return manifold, weights, frames
+    path_frames = sampling.frames_of(manifold, sequence, frames_per_segment=steps)
+    frames, _ = path_frames.solve(manifold)
+    return manifold, path_frames.weights, frames
 
 
 @pytest.mark.parametrize("closed", [False, True])
@@ -143,3 +144,99 @@ def test_weights_must_fit_the_manifold(bar):
         manifold.sample_weights(np.full((1, 6), np.nan))
     with pytest.raises(ValueError, match="keyframes"):
         manifold.sequence_parameters(sm.KeyframeSequence(4, [0, 1]), 5)
+
+
+def local_keys(topology, rest):
+    """(4, #V, 3) keys of a grid: rest, its left part bent, both parts, its right part bent (as a face rig's
+    brows and mouth keys), so that each segment of the keys in order has a part its two keys agree on."""
+    x = rest[:, 0]
+    share = (x - x.min()) / np.ptp(x)
+    bump = np.zeros_like(rest)
+    bump[:, 2] = 0.1 * np.ptp(rest[:, 0]) * np.sin(np.pi * (rest[:, 1] - rest[:, 1].min()) / np.ptp(rest[:, 1]))
+    left = rest + bump * np.clip((0.4 - share) / 0.2, 0.0, 1.0)[:, None]
+    right = rest - bump * np.clip((share - 0.6) / 0.2, 0.0, 1.0)[:, None]
+    return np.stack([rest, left, left + right - rest, right])
+
+
+def agreed_drift(topology, keys, parameters, frames):
+    """Largest distance over the frames of a vertex that its segment's two keys agree on, with all its
+    neighbours (a part they agree on, not a point of a moving part that happens to stay), from them; a
+    vertex on no edge has no shape to keep and follows the sequence's weights."""
+    edges = topology.edges
+    worst = 0.0
+    for frame, parameter in zip(frames, parameters):
+        segment = min(int(parameter), len(keys) - 2)
+        same = np.all(keys[segment] == keys[segment + 1], axis=1)
+        agreed = np.zeros(len(same), dtype=bool)
+        agreed[edges.ravel()] = True
+        agreed[edges[~(same[edges[:, 0]] & same[edges[:, 1]])].ravel()] = False
+        if agreed.any():
+            worst = max(worst, float(np.linalg.norm(frame[agreed] - keys[segment][agreed], axis=1).max()))
+    return worst
+
+
+@pytest.fixture(scope="module")
+def rig():
+    """(topology, keys) of local_keys() on an open grid."""
+    mesh = pm.cloth(12, 16)
+    return mesh.topology(), local_keys(mesh.topology(), mesh.positions)
+
+
+def test_what_two_consecutive_keys_agree_on_stays_still_between_them(rig):
+    """(tests/native/shape_manifold_test.cpp checks it over every mesh family.)"""
+    topology, keys = rig
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence = sm.KeyframeSequence(4, [0, 1, 2, 3])
+    parameters = sequence.parameters_per_segment(8)
+    along, _ = manifold.sample_sequence(sequence, parameters)
+    weights_alone, _ = manifold.sample_weights(sequence.weights_along(parameters))
+    leaning = agreed_drift(topology, keys, parameters, weights_alone)
+    assert leaning > 1e-3 * sm.bounding_box_diagonal(keys[0])
+    assert agreed_drift(topology, keys, parameters, along) <= 0.25 * leaning
+    for key in range(4):
+        np.testing.assert_allclose(along[8 * key], keys[key], rtol=0, atol=1e-9 * sm.bounding_box_diagonal(keys[0]))
+
+
+def test_a_sequence_preview_is_its_frame_and_the_path_frames_solve_it(rig):
+    topology, keys = rig
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence = sm.KeyframeSequence(4, [0, 2, 1, 3], closed=True)
+    path_frames = sampling.frames_of(manifold, sequence, frames=10)
+    np.testing.assert_array_equal(path_frames.weights, sequence.weights_along(path_frames.parameters))
+    frames, _ = path_frames.solve(manifold)
+    tail, _ = path_frames.solve(manifold, 6, 10)
+    np.testing.assert_allclose(tail, frames[6:], rtol=0, atol=1e-9)
+    for index in (3, 7):
+        preview, _ = manifold.preview_sequence(sequence, path_frames.parameters[index])
+        np.testing.assert_allclose(preview, frames[index], rtol=0, atol=1e-9)
+
+
+def test_blend_along_with_a_still_ratio_of_0_is_the_weights_blend():
+    sequence = sm.KeyframeSequence(4, [0, 1, 3, 2])
+    parameters = np.linspace(0.0, 3.0, 25)
+    values = np.random.default_rng(2).normal(size=(4, 7))
+    np.testing.assert_allclose(sequence.blend_along(parameters, values, 0.0),
+                               sequence.weights_along(parameters) @ values, rtol=0, atol=1e-13)
+    agreeing = np.vstack([values[:1], values[:1], values[2:]])   # keys 0 and 1 agree on every column
+    np.testing.assert_allclose(sequence.blend_along(parameters[:9], agreeing), np.repeat(values[:1], 9, axis=0),
+                               rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("values, ratio, message", [
+    (np.ones((3, 2)), 0.02, "values"),
+    (np.ones((4, 2)), -1.0, "still_ratio must be finite and >= 0"),
+    (np.ones((4, 2)), np.nan, "still_ratio"),
+    (np.full((4, 2), np.nan), 0.02, "NaN"),
+])
+def test_blend_along_refuses_bad_input_by_name(values, ratio, message):
+    with pytest.raises(ValueError, match=message):
+        sm.KeyframeSequence(4, [0, 1, 2, 3]).blend_along([0.5], values, ratio)
+
+
+def test_a_sequence_over_other_keyframes_is_refused(rig):
+    topology, keys = rig
+    manifold = sm.ShapeManifold(topology, keys)
+    with pytest.raises(ValueError, match="runs over 5 keyframes"):
+        manifold.sample_sequence(sm.KeyframeSequence(5, [0, 1]), [0.5])
+    with pytest.raises(ValueError, match="outside"):
+        manifold.preview_sequence(sm.KeyframeSequence(4, [0, 1]), 1.5)

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <utility>
 #include <vector>
 
 namespace shape_manifold {
@@ -46,6 +48,24 @@ class KeyframeSequence {
   /// m x n weights, row f at parameters[f]. @throws std::invalid_argument as weights().
   RowMatrix weights(const std::vector<double>& parameters) const;
 
+  /// Default still_ratio of blend().
+  static constexpr double kStillRatio = 0.02;
+
+  /// The keyframes' `values` (n x D, row j keyframe j's) blended along the sequence at s, each column on
+  /// its own: weights(s) applied to the column, except where at one of the segment's keys the column
+  /// changes over one of the key's two segments by less than `still_ratio` times its change over the
+  /// other (a part that two consecutive keys agree on, as a face rig's keys leave the mouth to one key
+  /// and the brows to another): there its velocity and acceleration at that key shrink in proportion,
+  /// to 0 for no change. So a column that two consecutive keys agree on stays at that value between
+  /// them, instead of leaning towards the next key's; the blend stays C2 and interpolating, and depends
+  /// on the same keys as weights(s). A still_ratio of 0 gives weights(s) applied to every column.
+  /// @throws std::invalid_argument if s is outside [0, segment_count()], values is not n x D or has a
+  ///         non-finite entry, or still_ratio is negative or not finite.
+  Eigen::VectorXd blend(double parameter, const Eigen::Ref<const RowMatrix>& values, double still_ratio = kStillRatio) const;
+  /// m x D: row f the blend at parameters[f]. @throws std::invalid_argument as blend().
+  RowMatrix blend(const std::vector<double>& parameters, const Eigen::Ref<const RowMatrix>& values,
+                  double still_ratio = kStillRatio) const;
+
   /// `frames_per_segment` equal steps per segment (plus the last key of an open sequence): key order[i]
   /// is exactly sample i * frames_per_segment. @throws std::invalid_argument if frames_per_segment < 1.
   std::vector<double> parameters_per_segment(int frames_per_segment) const;
@@ -68,6 +88,14 @@ class KeyframeSequence {
                                         int resolution = 64) const;
 
  private:
+  // Segment of parameter s and s's position within it (throws as weights()).
+  std::pair<int, double> locate(double parameter) const;
+  // Key terms (keyframe, coefficient) of sequence position p, one or, past an open end, the two of
+  // its linear extrapolation; the second has coefficient 0 when unused.
+  std::array<std::pair<int, double>, 2> position_terms(int position) const;
+  // Row of `values` at sequence position p (extrapolated past an open end).
+  Eigen::RowVectorXd position_row(int position, const Eigen::Ref<const RowMatrix>& values) const;
+
   int keyframe_count_;
   std::vector<int> order_;
   bool closed_;

@@ -15,6 +15,8 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace shape_manifold {
 namespace detail {
@@ -120,6 +122,13 @@ class ShapeManifold {
   /// @throws std::invalid_argument on a wrong size, a non-finite weight or weights that do not sum to 1.
   ReconstructionResult preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights);
 
+  /// The shape at parameter s of a keys-in-order `sequence` (whose keyframe_count() must be n), as
+  /// preview(): the sequence's blend() of the keyframes' lengths and angles, and of their positions for
+  /// the placement, so that what two consecutive keys agree on stays still between them; placed by its
+  /// weights(s); triangles kept inside their inequalities as features_for() keeps them.
+  /// @throws std::invalid_argument on a sequence over another number of keyframes or s outside it.
+  ReconstructionResult preview_sequence(const KeyframeSequence& sequence, double parameter);
+
   /// Frames at m domain points (m x 2), reconstructed with the options' mode on `threads` threads
   /// (0: all hardware threads), each thread warm-starting along its run of frames.
   /// @returns positions m x 3#V (row f: frame f's #V x 3 flattened) and a report per frame.
@@ -130,6 +139,10 @@ class ShapeManifold {
   /// @throws std::invalid_argument on a wrong number of columns, a non-finite weight or a row that
   /// does not sum to 1 (to 1e-6 of the sum of its magnitudes).
   SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;
+  /// Frames of a keys-in-order `sequence` at its `parameters`, each as preview_sequence() blends it, as
+  /// sample() reconstructs them. @throws std::invalid_argument as preview_sequence().
+  SequenceResult sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
+                                 int threads = 0) const;
 
   /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features() with the
   /// pieces' placement, centred on their mean): sqrt(d^T G d) is the shape change of a step d of the weights, in the units of the
@@ -148,6 +161,12 @@ class ShapeManifold {
   // place_on_keyframes() of a frame of these weights, then its still vertices held on vertex_blend.
   void place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
              const Eigen::Ref<const Points>& vertex_blend) const;
+
+  // A sequence's 2#E blended features and 3#V blended positions at s.
+  std::pair<Eigen::VectorXd, Eigen::VectorXd> sequence_blend(const KeyframeSequence& sequence, double parameter) const;
+  // Frames of these m features and references (rows), reconstructed and placed by their weights' rows.
+  SequenceResult solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
+                              int threads) const;
 
   RowMatrix keyframes_;
   RowMatrix features_;

@@ -371,7 +371,10 @@ FeatureBlend::FeatureBlend(const MeshTopology& topology, const RowMatrix& featur
 }
 
 Eigen::VectorXd FeatureBlend::blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
-  Eigen::VectorXd linear = features_.transpose() * weights;
+  return blend_towards(weights, features_.transpose() * weights);
+}
+
+Eigen::VectorXd FeatureBlend::blend_towards(const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::VectorXd linear) const {
   if (weights.minCoeff() >= 0.0) return linear;
   const Eigen::VectorXd positive = weights.cwiseMax(0.0);
   const Eigen::VectorXd convex = features_.transpose() * (positive / positive.sum());

@@ -31,6 +31,11 @@ class FeatureBlend {
 
   // 2#E features of n weights (the caller checks their size and finiteness).
   Eigen::VectorXd blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+  // `linear` (2#E features that these weights stand for, such as a KeyframeSequence's blend of the
+  // features, which leans on the same keys) with the lengths of each triangle kept inside its
+  // inequalities as blend() keeps sum_j c_j F_j: pulled towards the convex blend of the keys of positive
+  // weight; returned as it is when no weight is negative.
+  Eigen::VectorXd blend_towards(const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::VectorXd linear) const;
   // m x 2#E features, row f of m x n weights row f.
   RowMatrix blend_rows(const Eigen::Ref<const RowMatrix>& weights) const;
 

@@ -296,8 +296,43 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
   }
   require_finite(weights, "weights");
   for (Eigen::Index f = 0; f < weights.rows(); ++f) check_weights(weights.row(f).transpose(), keyframe_count(), "weights of row " + std::to_string(f));
-  const RowMatrix features = blend_->blend_rows(weights);
-  const RowMatrix references = weights * keyframes_;
+  return solve_frames(weights, blend_->blend_rows(weights), weights * keyframes_, threads);
+}
+
+ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& sequence, double parameter) {
+  auto [features, reference] = sequence_blend(sequence, parameter);
+  const Eigen::Map<const Points> placed_on(reference.data(), reference.size() / 3, 3);
+  ReconstructionResult result = preview_reconstructor_.reconstruct(features, placed_on, true);
+  place(result.positions, sequence.weights(parameter), placed_on);
+  return result;
+}
+
+SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
+                                              int threads) const {
+  const Eigen::Index m = static_cast<Eigen::Index>(parameters.size());
+  RowMatrix weights(m, keyframe_count()), features(m, features_.cols()), references(m, keyframes_.cols());
+  for (Eigen::Index f = 0; f < m; ++f) {
+    auto [blended, reference] = sequence_blend(sequence, parameters[f]);
+    weights.row(f) = sequence.weights(parameters[f]).transpose();
+    features.row(f) = blended.transpose();
+    references.row(f) = reference.transpose();
+  }
+  return solve_frames(weights, features, references, threads);
+}
+
+std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const KeyframeSequence& sequence,
+                                                                           double parameter) const {
+  if (sequence.keyframe_count() != keyframe_count()) {
+    throw std::invalid_argument("the sequence runs over " + std::to_string(sequence.keyframe_count()) +
+                                " keyframes, the manifold has " + std::to_string(keyframe_count()));
+  }
+  const Eigen::VectorXd weights = sequence.weights(parameter);
+  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_)};
+}
+
+SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
+                                           int threads) const {
+  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
   const int V = reconstructor_.topology().vertex_count();
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {

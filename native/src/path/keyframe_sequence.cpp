@@ -11,18 +11,33 @@
 namespace shape_manifold {
 namespace {
 
-/// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i: the quintic Hermite basis
-/// H0 .. H5 (value, first and second derivative at both ends) with p'_i = (p_{i+1} - p_{i-1}) / 2 and
-/// p''_i = p_{i+1} - 2 p_i + p_{i-1}, collected per key.
-Eigen::Vector4d local_weights(double t) {
+/// The quintic Hermite basis H0 .. H5 at t in [0, 1]: value, first and second derivative at 0 and at 1,
+/// in that pairing (H0 value at 0, H1 value at 1, H2 and H3 first derivatives, H4 and H5 second).
+Eigen::Array<double, 6, 1> hermite_basis(double t) {
   const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
-  const double h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5;  // value at 0
-  const double h1 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5;        // value at 1
-  const double h2 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5;      // first derivative at 0
-  const double h3 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;         // first derivative at 1
-  const double h4 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5);   // second derivative at 0
-  const double h5 = 0.5 * (t3 - 2.0 * t4 + t5);              // second derivative at 1
-  return {-0.5 * h2 + h4, h0 - 0.5 * h3 - 2.0 * h4 + h5, h1 + 0.5 * h2 + h4 - 2.0 * h5, 0.5 * h3 + h5};
+  Eigen::Array<double, 6, 1> h;
+  h << 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5, 10.0 * t3 - 15.0 * t4 + 6.0 * t5, t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
+      -4.0 * t3 + 7.0 * t4 - 3.0 * t5, 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5), 0.5 * (t3 - 2.0 * t4 + t5);
+  return h;
+}
+
+/// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i: the quintic Hermite basis with
+/// p'_i = (p_{i+1} - p_{i-1}) / 2 and p''_i = p_{i+1} - 2 p_i + p_{i-1}, collected per key.
+Eigen::Vector4d local_weights(double t) {
+  const Eigen::Array<double, 6, 1> h = hermite_basis(t);
+  return {-0.5 * h[2] + h[4], h[0] - 0.5 * h[3] - 2.0 * h[4] + h[5], h[1] + 0.5 * h[2] + h[4] - 2.0 * h[5], 0.5 * h[3] + h[5]};
+}
+
+/// Throws unless values is n x D and finite and still_ratio finite and >= 0.
+void require_values(const Eigen::Ref<const RowMatrix>& values, double still_ratio, int n) {
+  if (values.rows() != n) {
+    throw std::invalid_argument("values must have one row per keyframe (" + std::to_string(n) + "), got " +
+                                std::to_string(values.rows()));
+  }
+  if (!values.allFinite()) throw std::invalid_argument("values hold a NaN or infinite entry");
+  if (!(std::isfinite(still_ratio) && still_ratio >= 0.0)) {
+    throw std::invalid_argument("still_ratio must be finite and >= 0, got " + std::to_string(still_ratio));
+  }
 }
 
 void require_count(int value, const char* name) {
@@ -58,32 +73,67 @@ int KeyframeSequence::segment_count() const {
   return closed_ ? keys : keys - 1;
 }
 
-Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
+std::pair<int, double> KeyframeSequence::locate(double parameter) const {
   const int segments = segment_count();
   if (!std::isfinite(parameter) || parameter < 0.0 || parameter > segments) {
     throw std::invalid_argument("sequence parameter " + std::to_string(parameter) + " is outside [0, " +
                                 std::to_string(segments) + "]");
   }
   const int segment = std::min(static_cast<int>(std::floor(parameter)), segments - 1);
-  const Eigen::Vector4d local = local_weights(parameter - segment);
+  return {segment, parameter - segment};
+}
+
+std::array<std::pair<int, double>, 2> KeyframeSequence::position_terms(int position) const {
   const int keys = static_cast<int>(order_.size());
+  if (closed_) return {{{order_[((position % keys) + keys) % keys], 1.0}, {order_[0], 0.0}}};
+  if (position < 0) return {{{order_[0], 2.0}, {order_[1], -1.0}}};  // p_{-1} = 2 p_0 - p_1: a natural end
+  if (position >= keys) return {{{order_[keys - 1], 2.0}, {order_[keys - 2], -1.0}}};  // p_keys = 2 p_{keys-1} - p_{keys-2}
+  return {{{order_[position], 1.0}, {order_[0], 0.0}}};
+}
+
+Eigen::RowVectorXd KeyframeSequence::position_row(int position, const Eigen::Ref<const RowMatrix>& values) const {
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(values.cols());
+  for (const auto& [key, coefficient] : position_terms(position)) {
+    if (coefficient != 0.0) row += coefficient * values.row(key);
+  }
+  return row;
+}
+
+Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
+  const auto [segment, t] = locate(parameter);
+  const Eigen::Vector4d local = local_weights(t);
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(keyframe_count_);
   for (int offset = -1; offset <= 2; ++offset) {
-    const double w = local[offset + 1];
-    const int position = segment + offset;
-    if (closed_) {
-      weights[order_[((position % keys) + keys) % keys]] += w;
-    } else if (position < 0) {  // p_{-1} = 2 p_0 - p_1: a natural end
-      weights[order_[0]] += 2.0 * w;
-      weights[order_[1]] -= w;
-    } else if (position >= keys) {  // p_keys = 2 p_{keys-1} - p_{keys-2}
-      weights[order_[keys - 1]] += 2.0 * w;
-      weights[order_[keys - 2]] -= w;
-    } else {
-      weights[order_[position]] += w;
-    }
+    for (const auto& [key, coefficient] : position_terms(segment + offset)) weights[key] += coefficient * local[offset + 1];
   }
   return weights;
+}
+
+Eigen::VectorXd KeyframeSequence::blend(double parameter, const Eigen::Ref<const RowMatrix>& values,
+                                        double still_ratio) const {
+  const auto [segment, t] = locate(parameter);
+  require_values(values, still_ratio, keyframe_count_);
+  std::array<Eigen::RowVectorXd, 4> p;  // positions segment - 1 .. segment + 2
+  for (int offset = -1; offset <= 2; ++offset) p[offset + 1] = position_row(segment + offset, values);
+  const Eigen::Array<double, 6, 1> h = hermite_basis(t);
+  Eigen::RowVectorXd blended = h[0] * p[1] + h[1] * p[2];
+  for (int end = 0; end < 2; ++end) {
+    // Key p[1 + end]: central first and second differences (as in local_weights()), each column's
+    // scaled by its smaller change over the key's two segments against still_ratio times the larger.
+    const Eigen::ArrayXd before = (p[1 + end] - p[end]).transpose().array();
+    const Eigen::ArrayXd after = (p[2 + end] - p[1 + end]).transpose().array();
+    const Eigen::ArrayXd smaller = before.abs().min(after.abs()), bound = still_ratio * before.abs().max(after.abs());
+    const Eigen::ArrayXd share = (smaller < bound).select(smaller / bound, 1.0);
+    blended.array() += (share * (h[2 + end] * 0.5 * (before + after) + h[4 + end] * (after - before))).transpose();
+  }
+  return blended.transpose();
+}
+
+RowMatrix KeyframeSequence::blend(const std::vector<double>& parameters, const Eigen::Ref<const RowMatrix>& values,
+                                  double still_ratio) const {
+  RowMatrix rows(static_cast<Eigen::Index>(parameters.size()), values.cols());
+  for (std::size_t f = 0; f < parameters.size(); ++f) rows.row(static_cast<Eigen::Index>(f)) = blend(parameters[f], values, still_ratio).transpose();
+  return rows;
 }
 
 RowMatrix KeyframeSequence::weights(const std::vector<double>& parameters) const {

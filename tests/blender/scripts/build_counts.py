@@ -61,7 +61,7 @@ options = core._options(sm, obj.shape_manifold, entry.names)
 assert options.reconstruction.mode == sm.ReconstructionMode.Accurate
 fresh = sm.ShapeManifold(entry.manifold.topology, blender_mesh.keyframe_stack(obj, entry.names), options,
                          entry.keyframe_points)
-expected, _ = fresh.sample_weights(plan.weights)
+expected, _ = plan.frames.solve(fresh)
 difference = float(np.abs(np.asarray(expected) - accurate).max())
 common.write_result(args.out, steps=steps, accurate_vs_fresh=difference,
                     accurate_vs_fast=float(np.abs(accurate - fast).max()))

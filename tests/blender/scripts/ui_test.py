@@ -424,7 +424,7 @@ def slow_hover_keeps_blender_responsive(window, region, state, obj, key_points):
 
 def slow_slider_keeps_blender_responsive(obj):
     """Dragging the Path Position slider while each preview is slow: the mesh then shows the last position."""
-    with slowed("solve_weights_preview"), timer_ticks() as ticks:
+    with slowed("solve_position_preview"), timer_ticks() as ticks:
         for position in (0.2, 0.25, 0.3, 0.35):
             obj.shape_manifold.path_position = position
             yield 0.1
@@ -439,7 +439,7 @@ def slider_preview_gives_way(obj):
     change waits for it, and it does not bring back the preview key that the bake removed."""
     from shape_manifold_addon import api, baking
     settings = obj.shape_manifold
-    with slowed("solve_weights_preview"):
+    with slowed("solve_position_preview"):
         settings.path_position = 0.6
         settings.reconstruction = 'FAST'   # the same manifold with another solver, while the preview solves
         core.build(obj)
