@@ -498,7 +498,7 @@ class KeyframeSequence:
         """(n,) weights (sum 1) at s. Raises ValueError outside [0, segment_count]."""
     def weights_along(self, parameters: npt.ArrayLike) -> _Float64Array:
         """(m, n) weights at (m,) parameters."""
-    def blend_along(self, parameters: npt.ArrayLike, values: npt.ArrayLike, still_ratio: float = 0.02) -> _Float64Array:
+    def blend_along(self, parameters: npt.ArrayLike, values: npt.ArrayLike, still_ratio: float = 0.005) -> _Float64Array:
         """(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each column on its own: weights_along()
         @ values, except that where a column changes over one segment next to a key by less than still_ratio times
         its change over the other, its velocity and acceleration there shrink in proportion (0 for no change), so

@@ -49,7 +49,7 @@ class KeyframeSequence {
   RowMatrix weights(const std::vector<double>& parameters) const;
 
   /// Default still_ratio of blend().
-  static constexpr double kStillRatio = 0.02;
+  static constexpr double kStillRatio = 0.005;
 
   /// The keyframes' `values` (n x D, row j keyframe j's) blended along the sequence at s, each column on
   /// its own: weights(s) applied to the column, except where at one of the segment's keys the column
