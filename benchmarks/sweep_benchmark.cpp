@@ -18,9 +18,9 @@
 // --sequence sweeps the keys in order instead, as Through Keyframes bakes them: a ShapeManifold over the
 // set, sampled along a KeyframeSequence (sample_sequence(): C2, each step blending the pair and its
 // neighbours in the order, negative weights included), N - 1 steps per pair; lendev is then against the linear blend of the
-// pair's lengths, as before, although the C2 weights themselves leave it. "vb ratio" is then the ratio of
-// the vertex blend of the same weights (Blender's absolute keys with these weights), the evenness the
-// weights themselves allow: ours above it is unevenness of our own.
+// pair's lengths, as before, although the C2 curve itself leaves it. "vb ratio" is then the ratio of
+// the keys blended in vertex space along the same sequence (the reference the frames are placed on), the
+// evenness the curve itself allows: ours above it is unevenness of our own.
 // Printed per pair:
 //   ratio   the largest per-frame step over the median step, where the step of frame k is the largest
 //           vertex displacement between frames k and k + 1 (max over vertices of |x_{k+1} - x_k|);
@@ -169,11 +169,6 @@ std::vector<double> segment_parameters(int segment, int frames) {
   return parameters;
 }
 
-// KeyframeSequence weights of step `segment`, frames x n, at `frames` even parameters through it.
-RowMatrix segment_weights(const KeyframeSequence& sequence, int segment, int frames) {
-  return sequence.weights(segment_parameters(segment, frames));
-}
-
 // The frames of step `segment` of the keys in file order, sampled as a bake does (sample_sequence).
 std::vector<Points> sequence_frames(const ShapeManifold& manifold, const KeyframeSequence& sequence, int segment, int frames) {
   const SequenceResult sampled = manifold.sample_sequence(sequence, segment_parameters(segment, frames));
@@ -182,9 +177,9 @@ std::vector<Points> sequence_frames(const ShapeManifold& manifold, const Keyfram
   return result;
 }
 
-// The vertex blends of the poses with the weights of step `segment`.
+// The poses blended in vertex space along step `segment` as sample_sequence() blends its reference.
 std::vector<Points> vertex_blend_frames(const RowMatrix& poses, const KeyframeSequence& sequence, int segment, int frames) {
-  const RowMatrix blended = segment_weights(sequence, segment, frames) * poses;
+  const RowMatrix blended = sequence.blend(segment_parameters(segment, frames), poses, 3);
   const int V = static_cast<int>(poses.cols() / 3);
   std::vector<Points> result;
   for (int f = 0; f < frames; ++f) result.push_back(Eigen::Map<const Points>(blended.row(f).data(), V, 3));

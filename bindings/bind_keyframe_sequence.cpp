@@ -63,18 +63,21 @@ void bind_keyframe_sequence(py::module_& module) {
           py::arg("parameters"), "(m, n) weights at (m,) parameters. Raises ValueError as weights_at().")
       .def(
           "blend_along",
-          [](const KeyframeSequence& s, const ArrayLike& parameters, const ArrayLike& values, double still_ratio) {
+          [](const KeyframeSequence& s, const ArrayLike& parameters, const ArrayLike& values, int group, double still_ratio) {
             const auto rows = stack_view(values, "values", {{"n", s.keyframe_count()}, {"D", -1}});
-            RowMatrix blended = s.blend(parameters_from(parameters), rows.map, still_ratio);
+            RowMatrix blended = s.blend(parameters_from(parameters), rows.map, group, still_ratio);
             const py::ssize_t m = blended.rows(), D = blended.cols();
             return owning_array(std::move(blended), {m, D});
           },
-          py::arg("parameters"), py::arg("values"), py::arg("still_ratio") = KeyframeSequence::kStillRatio,
-          "(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each column on its own: as weights_along() "
-          "@ values, except that where a column changes over one segment next to a key by less than still_ratio times "
-          "its change over the other, its velocity and acceleration there shrink in proportion (0 for no change), so "
-          "that what two consecutive keys agree on stays still between them. Raises ValueError on wrong shapes, a NaN "
-          "or a negative still_ratio.")
+          py::arg("parameters"), py::arg("values"), py::arg("group") = 1,
+          py::arg("still_ratio") = KeyframeSequence::kStillRatio,
+          "(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each group of `group` consecutive columns "
+          "(3: a vertex's coordinates, its change measured as a distance) on its own: as weights_along() @ values, "
+          "except that where a group changes over one segment next to a key by less than still_ratio times its change "
+          "over the other, its velocity and acceleration there shrink in proportion (0 for no change), so that what "
+          "two consecutive keys agree on stays still between them. Raises ValueError on wrong shapes, a NaN or an "
+          "infinite value, a group that does not divide D, a negative still_ratio or a parameter outside "
+          "[0, segment_count].")
       .def(
           "parameters_per_segment",
           [](const KeyframeSequence& s, int frames_per_segment) {

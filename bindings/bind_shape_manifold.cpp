@@ -193,8 +193,8 @@ void bind_manifold(py::module_& module) {
            "Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all). "
            "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.")
       .def("sample_weights", &sample_weights, py::arg("weights"), py::arg("threads") = 0,
-           "Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample(): "
-           "shapes sum_j c_j F_j placed on sum_j c_j X_j. Releases the GIL.")
+           "Frames of (m, n) weights over the keyframes, as sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j "
+           "(a KeyframeSequence's frames: sample_sequence()). Releases the GIL.")
       .def("preview_weights", &preview_weights, py::arg("weights"),
            "Fast, warm-started shape of (n,) weights: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
       .def("sample_sequence", &sample_sequence, py::arg("sequence"), py::arg("parameters"), py::arg("threads") = 0,

@@ -181,13 +181,13 @@ py::array owning_array(Container values, std::vector<py::ssize_t> shape) {
   return py::array_t<Element>(std::move(shape), owned->data(), free_with_array);
 }
 
-/// (n,) float64 numpy array taking over a vector of n values (curve parameters and the like).
 /// (m,) parameters of a path as a std::vector (ValueError unless 1-D and numeric).
 inline std::vector<double> parameters_from(const py::array& input) {
   const auto view = vector_view(input, "parameters", {"m", -1});
   return {view.map.data(), view.map.data() + view.map.size()};
 }
 
+/// (n,) float64 numpy array taking over a vector of n values (curve parameters and the like).
 inline py::array vector_array(std::vector<double> values) {
   const auto size = static_cast<py::ssize_t>(values.size());
   return owning_array(std::move(values), {size});

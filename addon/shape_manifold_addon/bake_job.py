@@ -19,7 +19,7 @@ class BakeJob:
 
     def __init__(self, plan, solve):
         self.plan = plan
-        self.total = len(plan.weights)
+        self.total = len(plan.frames)
         self.done = 0
         self.error = None
         self.frames = None

@@ -705,7 +705,6 @@ class BakePlan:
         self.object_name = obj.name
         self.vertex_count = len(obj.data.vertices)
         self.entry, self.frames, self.start = entry, frames, start
-        self.weights, self.points = frames.weights, frames.points
         self.missed_keys = None   # missed_keys_warning() of the frames
 
 
@@ -764,7 +763,7 @@ def _plan_holds(obj, plan):
         frames, start = frames_to_bake(obj, entry)
     except (UserError, ValueError, RuntimeError):
         return False
-    return start == plan.start and np.array_equal(frames.weights, plan.weights)
+    return start == plan.start and np.array_equal(frames.weights, plan.frames.weights)
 
 
 def write_bake(obj, plan, frames, progress=None, scene=None):
@@ -804,7 +803,7 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
     if settings.set_scene_range:
         said = fit_scene_range(scene or bpy.context.scene, start, count)
         written += f"; {said[0].lower()}{said[1:]}"
-    plan.entry.frame_points = plan.points
+    plan.entry.frame_points = plan.frames.points
     update_picture(obj)
     return count, start, written
 
@@ -813,7 +812,7 @@ def bake(obj, progress=None, scene=None):
     """Plans, solves and writes a bake in one call (scripts; the panel's Bake runs the solving in the
     background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
     plan = plan_bake(obj)
-    total = 2 * len(plan.weights)
+    total = 2 * len(plan.frames)
     frames = sample_frames(plan.entry, plan.frames, None if progress is None else lambda done: progress(done, total))
     return write_bake(obj, plan, frames, None if progress is None else
                       lambda done: progress(len(frames) + done, total), scene)

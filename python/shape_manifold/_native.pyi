@@ -498,12 +498,16 @@ class KeyframeSequence:
         """(n,) weights (sum 1) at s. Raises ValueError outside [0, segment_count]."""
     def weights_along(self, parameters: npt.ArrayLike) -> _Float64Array:
         """(m, n) weights at (m,) parameters."""
-    def blend_along(self, parameters: npt.ArrayLike, values: npt.ArrayLike, still_ratio: float = 0.005) -> _Float64Array:
-        """(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each column on its own: weights_along()
-        @ values, except that where a column changes over one segment next to a key by less than still_ratio times
-        its change over the other, its velocity and acceleration there shrink in proportion (0 for no change), so
-        that what two consecutive keys agree on stays still between them (still_ratio 0: weights_along() @ values).
-        Raises ValueError on wrong shapes, a NaN or a negative still_ratio."""
+    def blend_along(
+        self, parameters: npt.ArrayLike, values: npt.ArrayLike, group: int = 1, still_ratio: float = 0.005
+    ) -> _Float64Array:
+        """(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each group of `group` consecutive columns
+        (3: a vertex's coordinates, its change measured as a distance) on its own: weights_along() @ values, except
+        that where a group changes over one segment next to a key by less than still_ratio times its change over the
+        other, its velocity and acceleration there shrink in proportion (0 for no change), so that what two
+        consecutive keys agree on stays still between them (still_ratio 0: weights_along() @ values). Raises
+        ValueError on wrong shapes, a NaN or an infinite value, a group that does not divide D, a negative
+        still_ratio or a parameter outside [0, segment_count]."""
     def parameters_per_segment(self, frames_per_segment: int) -> _Float64Array:
         """(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is entry i * m."""
     def sample_parameters(self, count: int) -> _Float64Array:
@@ -790,7 +794,7 @@ class ShapeManifold:
     def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
         """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all)."""
     def sample_weights(self, weights: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
-        """Frames of (m, n) weights over the keyframes (for example KeyframeSequence.weights_along()), as sample().
+        """Frames of (m, n) weights over the keyframes, as sample() (a KeyframeSequence's: sample_sequence()).
         Raises ValueError naming the row whose weights do not sum to 1 (to 1e-6 of the sum of their magnitudes)."""
     def preview_weights(self, weights: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
         """Fast, warm-started shape of (n,) weights (summing to 1, else ValueError). Releases the GIL."""

@@ -1,5 +1,6 @@
 #include "shape_manifold/keyframe_sequence.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -108,8 +109,7 @@ TEST_P(KeyframeSequenceFamily, CurvesThroughTheKeysAreC2AtEveryKey) {
   }
 }
 
-// Random n x D values: every column changes between consecutive keys by amounts of one order, some
-// much less than others where the still ratio is large.
+// Random n x D values (standard normal): with a still ratio of 1/2, some keys' changes fall below it.
 RowMatrix random_values(const KeyframeSequence& sequence, int columns, unsigned seed) {
   std::mt19937 generator(seed);
   std::normal_distribution<double> value;
@@ -123,7 +123,7 @@ TEST_P(KeyframeSequenceFamily, BlendWithAStillRatioOf0IsTheWeightsBlend) {
     const RowMatrix values = random_values(sequence, 5, 3);
     for (double s = 0.0; s <= sequence.segment_count(); s += 0.0625) {
       const Eigen::VectorXd expected = values.transpose() * sequence.weights(s);
-      EXPECT_LT((sequence.blend(s, values, 0.0) - expected).cwiseAbs().maxCoeff(), 1e-13) << s;
+      EXPECT_LT((sequence.blend(s, values, 1, 0.0) - expected).cwiseAbs().maxCoeff(), 1e-13) << s;
     }
   }
 }
@@ -132,11 +132,12 @@ TEST_P(KeyframeSequenceFamily, BlendWithAStillRatioOf0IsTheWeightsBlend) {
 TEST_P(KeyframeSequenceFamily, BlendHitsEveryKeyAndIsC2AtEveryKey) {
   for (const KeyframeSequence& sequence : sequences()) {
     const RowMatrix values = random_values(sequence, 4, 5);
-    for (int i = 0; i < sequence.segment_count(); ++i) {
-      EXPECT_LT((sequence.blend(i, values, 0.5) - values.row(sequence.order()[i]).transpose()).cwiseAbs().maxCoeff(), 1e-14);
+    const int keys = static_cast<int>(sequence.order().size());
+    for (int i = 0; i < keys; ++i) {
+      EXPECT_LT((sequence.blend(i, values, 1, 0.5) - values.row(sequence.order()[i]).transpose()).cwiseAbs().maxCoeff(), 1e-14);
     }
     for (int c = 0; c < 4; ++c) {
-      const auto f = [&](double s) { return sequence.blend(s, values, 0.5)[c]; };
+      const auto f = [&](double s) { return sequence.blend(s, values, 1, 0.5)[c]; };
       const int first = sequence.closed() ? 0 : 1;
       for (int key = first; key < sequence.segment_count(); ++key) {
         const double h = 2.5e-4, s = key, left = key == 0 ? sequence.segment_count() : s;
@@ -169,6 +170,54 @@ TEST_P(KeyframeSequenceFamily, ColumnsThatTwoConsecutiveKeysAgreeOnStayStillBetw
     }
   }
   if (GetParam().keys > 2) EXPECT_GT(overshoot, 1e-3) << "the weights alone lean";
+}
+
+// A segment's blend depends on its keys and their neighbours in the order only, as its weights do.
+TEST_P(KeyframeSequenceFamily, BlendDependsOnTheSegmentsKeysAndTheirNeighboursOnly) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    const RowMatrix values = random_values(sequence, 4, 7);
+    for (int segment = 0; segment < sequence.segment_count(); ++segment) {
+      const std::set<int> allowed = neighbourhood(sequence, segment);
+      RowMatrix changed = values;
+      for (int key = 0; key < sequence.keyframe_count(); ++key) {
+        if (!allowed.count(key)) changed.row(key).array() += 10.0;
+      }
+      for (double t = 0.0; t <= 1.0; t += 0.125) {
+        EXPECT_EQ(sequence.blend(segment + t, changed, 1, 0.5), sequence.blend(segment + t, values, 1, 0.5)) << segment;
+      }
+    }
+  }
+}
+
+// Points blended in groups of 3 turn with their keys; blended coordinate by coordinate they do not,
+// where a point moves along one axis before a key and along another after it.
+TEST(KeyframeSequence, GroupsOfCoordinatesTurnWithTheKeys) {
+  const KeyframeSequence sequence(3, {0, 1, 2});
+  RowMatrix points(3, 6);
+  points.row(0) << 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  points.row(1) << 1.0, 0.0, 0.0, 1.0, 1.0, 1.0;  // the first point moves along x, then along y
+  points.row(2) << 1.0, 1.0, 0.0, 1.0, 1.0, 1.5;  // the second stays, then moves along z
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
+  const auto turned = [&](const RowMatrix& rows) {
+    RowMatrix out(rows.rows(), rows.cols());
+    for (Eigen::Index r = 0; r < rows.rows(); ++r) {
+      for (int p = 0; p < 2; ++p) out.block<1, 3>(r, 3 * p) = (turn * rows.block<1, 3>(r, 3 * p).transpose()).transpose();
+    }
+    return out;
+  };
+  double by_coordinate = 0.0;
+  for (double s = 0.0625; s < 2.0; s += 0.0625) {
+    RowMatrix blended(1, 6), blended_turned(1, 6), coordinatewise(1, 6), coordinatewise_turned(1, 6);
+    blended.row(0) = sequence.blend(s, points, 3).transpose();
+    blended_turned.row(0) = sequence.blend(s, turned(points), 3).transpose();
+    EXPECT_LT((turned(blended) - blended_turned).cwiseAbs().maxCoeff(), 1e-14) << s;
+    coordinatewise.row(0) = sequence.blend(s, points, 1).transpose();
+    coordinatewise_turned.row(0) = sequence.blend(s, turned(points), 1).transpose();
+    by_coordinate = std::max(by_coordinate, (turned(coordinatewise) - coordinatewise_turned).cwiseAbs().maxCoeff());
+    // The second point stays where its first two keys agree.
+    if (s < 1.0) EXPECT_LT((blended.block<1, 3>(0, 3) - points.block<1, 3>(0, 3)).cwiseAbs().maxCoeff(), 1e-15) << s;
+  }
+  EXPECT_GT(by_coordinate, 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(Orders, KeyframeSequenceFamily,
@@ -293,8 +342,10 @@ TEST(KeyframeSequence, RefusesBadInput) {
   EXPECT_THROW(sequence.sample_parameters(4, Eigen::MatrixXd::Identity(2, 2)), std::invalid_argument);
   const RowMatrix values = RowMatrix::Ones(3, 2);
   EXPECT_THROW(sequence.blend(0.5, RowMatrix::Ones(2, 2)), std::invalid_argument);
-  EXPECT_THROW(sequence.blend(0.5, values, -0.1), std::invalid_argument);
-  EXPECT_THROW(sequence.blend(0.5, values, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, 1, -0.1), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, 1, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, 0), std::invalid_argument);
+  EXPECT_THROW(sequence.blend(0.5, values, 3), std::invalid_argument);
   RowMatrix holed = values;
   holed(1, 1) = std::nan("");
   EXPECT_THROW(sequence.blend(0.5, holed), std::invalid_argument);

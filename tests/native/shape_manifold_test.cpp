@@ -429,7 +429,6 @@ TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {
   }
 }
 
-// Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.
 // Keys in order rest, first part, both, second part (local_keys()): on each segment, the largest
 // distance over the frames of a vertex on an edge that the segment's two keys agree on from where they
 // have it, over the diagonal.
@@ -483,6 +482,25 @@ TEST_P(SequenceFamilyTest, PreviewOfASequenceMatchesItsFramesAndHitsTheKeys) {
   }
 }
 
+// Two routes to a turned sequence's frames: the frames of turned keys, and the frames turned.
+TEST_P(SequenceFamilyTest, FramesTurnWithTheKeys) {
+  const LocalKeys keys = local_keys(GetParam().mesh);
+  std::mt19937 random(5);
+  const Eigen::Matrix3d turn = random_rotation(random);
+  std::vector<Points> turned_poses;
+  for (Eigen::Index j = 0; j < keys.keyframes.rows(); ++j) turned_poses.push_back(unstack_pose(keys.keyframes, j) * turn.transpose());
+  const RowMatrix turned = stack_poses(turned_poses);
+  const KeyframeSequence sequence(4, {0, 1, 3, 2});
+  const std::vector<double> parameters = sequence.parameters_per_segment(4);
+  const SequenceResult frames = ShapeManifold(keys.topology, keys.keyframes).sample_sequence(sequence, parameters, 1);
+  const SequenceResult turned_frames = ShapeManifold(keys.topology, turned).sample_sequence(sequence, parameters, 1);
+  const double diagonal = bounding_box_diagonal(unstack_pose(keys.keyframes, 0));
+  for (std::size_t f = 0; f < parameters.size(); ++f) {
+    const Points expected = unstack_pose(frames.positions, static_cast<Eigen::Index>(f)) * turn.transpose();
+    EXPECT_LE(max_vertex_distance(unstack_pose(turned_frames.positions, static_cast<Eigen::Index>(f)), expected), 1e-9 * diagonal) << f;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Families, SequenceFamilyTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
 
 TEST(ShapeManifold, RefusesASequenceOverOtherKeyframes) {
@@ -495,6 +513,7 @@ TEST(ShapeManifold, RefusesASequenceOverOtherKeyframes) {
   expect_invalid([&] { manifold.sample_sequence(sequence, {2.5}); }, {"outside [0, 2]"});
 }
 
+// Paper-scale sets end to end: every keyframe (rest shapes included) comes back from its own point.
 class SharedSetManifoldTest : public ::testing::TestWithParam<std::string> {};
 
 /// The manifold of a shared pose set (every pose a keyframe), with fast reconstruction.

@@ -215,7 +215,7 @@ def test_blend_along_with_a_still_ratio_of_0_is_the_weights_blend():
     sequence = sm.KeyframeSequence(4, [0, 1, 3, 2])
     parameters = np.linspace(0.0, 3.0, 25)
     values = np.random.default_rng(2).normal(size=(4, 7))
-    np.testing.assert_allclose(sequence.blend_along(parameters, values, 0.0),
+    np.testing.assert_allclose(sequence.blend_along(parameters, values, still_ratio=0.0),
                                sequence.weights_along(parameters) @ values, rtol=0, atol=1e-13)
     agreeing = np.vstack([values[:1], values[:1], values[2:]])   # keys 0 and 1 agree on every column
     np.testing.assert_allclose(sequence.blend_along(parameters[:9], agreeing), np.repeat(values[:1], 9, axis=0),
@@ -230,7 +230,7 @@ def test_blend_along_with_a_still_ratio_of_0_is_the_weights_blend():
 ])
 def test_blend_along_refuses_bad_input_by_name(values, ratio, message):
     with pytest.raises(ValueError, match=message):
-        sm.KeyframeSequence(4, [0, 1, 2, 3]).blend_along([0.5], values, ratio)
+        sm.KeyframeSequence(4, [0, 1, 2, 3]).blend_along([0.5], values, still_ratio=ratio)
 
 
 def test_a_sequence_over_other_keyframes_is_refused(rig):

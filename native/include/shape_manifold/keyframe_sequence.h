@@ -7,7 +7,8 @@
 /// order[i + 1]) a quintic Hermite curve whose first derivatives at the keys are the central
 /// differences of Catmull-Rom and whose second derivatives are the central second differences, so
 /// only order[i - 1] .. order[i + 2] carry weight and value, velocity and acceleration agree at every
-/// key from both sides.
+/// key from both sides. blend() applies the same curve to each value on its own, with the velocity
+/// and acceleration of what two consecutive keys agree on taken down, so that it stays still.
 
 #include "shape_manifold/mesh_features.h"  // RowMatrix
 
@@ -51,19 +52,22 @@ class KeyframeSequence {
   /// Default still_ratio of blend().
   static constexpr double kStillRatio = 0.005;
 
-  /// The keyframes' `values` (n x D, row j keyframe j's) blended along the sequence at s, each column on
-  /// its own: weights(s) applied to the column, except where at one of the segment's keys the column
-  /// changes over one of the key's two segments by less than `still_ratio` times its change over the
-  /// other (a part that two consecutive keys agree on, as a face rig's keys leave the mouth to one key
-  /// and the brows to another): there its velocity and acceleration at that key shrink in proportion,
-  /// to 0 for no change. So a column that two consecutive keys agree on stays at that value between
-  /// them, instead of leaning towards the next key's; the blend stays C2 and interpolating, and depends
-  /// on the same keys as weights(s). A still_ratio of 0 gives weights(s) applied to every column.
+  /// The keyframes' `values` (n x D, row j keyframe j's) blended along the sequence at s, each group of
+  /// `group` consecutive columns on its own (1: a length or an angle; 3: a vertex's coordinates, whose
+  /// change is measured as a distance, so that the blend turns with the keys): weights(s) applied to the
+  /// group, except where at one of the segment's keys the group changes over one of the key's two
+  /// segments by less than `still_ratio` times its change over the other (a part that two consecutive
+  /// keys agree on, as a face rig's keys leave the mouth to one key and the brows to another): there its
+  /// velocity and acceleration at that key shrink in proportion, to 0 for no change. So what two
+  /// consecutive keys agree on stays at that value between them, instead of leaning towards the next
+  /// key's; the blend stays C2 and interpolating, and depends on the same keys as weights(s). A
+  /// still_ratio of 0 gives weights(s) applied to every column.
   /// @throws std::invalid_argument if s is outside [0, segment_count()], values is not n x D or has a
-  ///         non-finite entry, or still_ratio is negative or not finite.
-  Eigen::VectorXd blend(double parameter, const Eigen::Ref<const RowMatrix>& values, double still_ratio = kStillRatio) const;
+  ///         non-finite entry, group is not a positive divisor of D, or still_ratio is negative or not finite.
+  Eigen::VectorXd blend(double parameter, const Eigen::Ref<const RowMatrix>& values, int group = 1,
+                        double still_ratio = kStillRatio) const;
   /// m x D: row f the blend at parameters[f]. @throws std::invalid_argument as blend().
-  RowMatrix blend(const std::vector<double>& parameters, const Eigen::Ref<const RowMatrix>& values,
+  RowMatrix blend(const std::vector<double>& parameters, const Eigen::Ref<const RowMatrix>& values, int group = 1,
                   double still_ratio = kStillRatio) const;
 
   /// `frames_per_segment` equal steps per segment (plus the last key of an open sequence): key order[i]

@@ -118,7 +118,7 @@ class ShapeManifold {
   /// The shape at a domain point, in fast mode, warm-started from the previous preview: for live
   /// display under a moving cursor. Calls from several threads at once run one after another.
   ReconstructionResult preview(const Eigen::Vector2d& point);
-  /// The shape of n weights over the keyframes (for example a KeyframeSequence's), as preview().
+  /// The shape of n weights over the keyframes, as preview() (a KeyframeSequence's frames: preview_sequence()).
   /// @throws std::invalid_argument on a wrong size, a non-finite weight or weights that do not sum to 1.
   ReconstructionResult preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights);
 
@@ -134,8 +134,8 @@ class ShapeManifold {
   /// @returns positions m x 3#V (row f: frame f's #V x 3 flattened) and a report per frame.
   SequenceResult sample(const Eigen::Ref<const Points2>& points, int threads = 0) const;
   /// Frames of m x n weights over the keyframes (row f: frame f's weights, each summing to 1), as
-  /// sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j, so a KeyframeSequence's frames blend and
-  /// are placed on the sequence's neighbouring keys only.
+  /// sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j (a KeyframeSequence's frames:
+  /// sample_sequence(), which keeps still what two consecutive keys agree on).
   /// @throws std::invalid_argument on a wrong number of columns, a non-finite weight or a row that
   /// does not sum to 1 (to 1e-6 of the sum of its magnitudes).
   SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;

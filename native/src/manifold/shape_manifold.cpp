@@ -39,6 +39,14 @@ const MeshTopology& checked(const MeshTopology& topology, const Eigen::Ref<const
 
 /// Throws std::invalid_argument unless `weights` (named `what` in the message) holds one finite weight
 /// per keyframe summing to 1: other sums would scale the blended lengths and positions.
+/// Throws std::invalid_argument unless `sequence` runs over `keyframes` keyframes.
+void require_sequence_over(const KeyframeSequence& sequence, int keyframes) {
+  if (sequence.keyframe_count() != keyframes) {
+    throw std::invalid_argument("the sequence runs over " + std::to_string(sequence.keyframe_count()) +
+                                " keyframes, the manifold has " + std::to_string(keyframes));
+  }
+}
+
 void check_weights(const Eigen::Ref<const Eigen::VectorXd>& weights, int keyframes, const std::string& what) {
   if (!weights.allFinite()) throw std::invalid_argument(what + " hold a NaN or infinite value");
   if (weights.size() != keyframes) {
@@ -309,6 +317,7 @@ ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& seq
 
 SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
                                               int threads) const {
+  require_sequence_over(sequence, keyframe_count());
   const Eigen::Index m = static_cast<Eigen::Index>(parameters.size());
   RowMatrix weights(m, keyframe_count()), features(m, features_.cols()), references(m, keyframes_.cols());
   for (Eigen::Index f = 0; f < m; ++f) {
@@ -322,12 +331,9 @@ SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, 
 
 std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const KeyframeSequence& sequence,
                                                                            double parameter) const {
-  if (sequence.keyframe_count() != keyframe_count()) {
-    throw std::invalid_argument("the sequence runs over " + std::to_string(sequence.keyframe_count()) +
-                                " keyframes, the manifold has " + std::to_string(keyframe_count()));
-  }
+  require_sequence_over(sequence, keyframe_count());
   const Eigen::VectorXd weights = sequence.weights(parameter);
-  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_)};
+  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_, 3)};
 }
 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,

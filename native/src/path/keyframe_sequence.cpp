@@ -28,16 +28,37 @@ Eigen::Vector4d local_weights(double t) {
   return {-0.5 * h[2] + h[4], h[0] - 0.5 * h[3] - 2.0 * h[4] + h[5], h[1] + 0.5 * h[2] + h[4] - 2.0 * h[5], 0.5 * h[3] + h[5]};
 }
 
-/// Throws unless values is n x D and finite and still_ratio finite and >= 0.
-void require_values(const Eigen::Ref<const RowMatrix>& values, double still_ratio, int n) {
+/// Throws unless values is n x D and finite, group a positive divisor of D and still_ratio finite and >= 0.
+void require_values(const Eigen::Ref<const RowMatrix>& values, int group, double still_ratio, int n) {
   if (values.rows() != n) {
     throw std::invalid_argument("values must have one row per keyframe (" + std::to_string(n) + "), got " +
                                 std::to_string(values.rows()));
+  }
+  if (group < 1 || values.cols() % group != 0) {
+    throw std::invalid_argument("group must be a positive divisor of the " + std::to_string(values.cols()) +
+                                " columns of values, got " + std::to_string(group));
   }
   if (!values.allFinite()) throw std::invalid_argument("values hold a NaN or infinite entry");
   if (!(std::isfinite(still_ratio) && still_ratio >= 0.0)) {
     throw std::invalid_argument("still_ratio must be finite and >= 0, got " + std::to_string(still_ratio));
   }
+}
+
+/// Per column, the share of a key's velocity and acceleration that its group of `group` columns keeps:
+/// the group's smaller change (Euclidean length) over the key's two segments, `before` and `after`,
+/// over still_ratio times the larger, at most 1.
+Eigen::ArrayXd group_shares(const Eigen::ArrayXd& before, const Eigen::ArrayXd& after, int group, double still_ratio) {
+  const Eigen::Index groups = before.size() / group;
+  const auto grouped_length = [&](const Eigen::ArrayXd& change) {
+    return Eigen::Map<const Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(change.data(), groups, group)
+        .matrix().rowwise().norm().array().eval();
+  };
+  const Eigen::ArrayXd in = grouped_length(before), out = grouped_length(after);
+  const Eigen::ArrayXd smaller = in.min(out), bound = still_ratio * in.max(out);
+  const Eigen::ArrayXd share = (smaller < bound).select(smaller / bound, 1.0);
+  Eigen::ArrayXd shares(before.size());
+  for (Eigen::Index g = 0; g < groups; ++g) shares.segment(g * group, group).setConstant(share[g]);
+  return shares;
 }
 
 void require_count(int value, const char* name) {
@@ -109,30 +130,31 @@ Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
   return weights;
 }
 
-Eigen::VectorXd KeyframeSequence::blend(double parameter, const Eigen::Ref<const RowMatrix>& values,
+Eigen::VectorXd KeyframeSequence::blend(double parameter, const Eigen::Ref<const RowMatrix>& values, int group,
                                         double still_ratio) const {
   const auto [segment, t] = locate(parameter);
-  require_values(values, still_ratio, keyframe_count_);
+  require_values(values, group, still_ratio, keyframe_count_);
   std::array<Eigen::RowVectorXd, 4> p;  // positions segment - 1 .. segment + 2
   for (int offset = -1; offset <= 2; ++offset) p[offset + 1] = position_row(segment + offset, values);
   const Eigen::Array<double, 6, 1> h = hermite_basis(t);
   Eigen::RowVectorXd blended = h[0] * p[1] + h[1] * p[2];
   for (int end = 0; end < 2; ++end) {
-    // Key p[1 + end]: central first and second differences (as in local_weights()), each column's
+    // Key p[1 + end]: central first and second differences (as in local_weights()), each group's
     // scaled by its smaller change over the key's two segments against still_ratio times the larger.
     const Eigen::ArrayXd before = (p[1 + end] - p[end]).transpose().array();
     const Eigen::ArrayXd after = (p[2 + end] - p[1 + end]).transpose().array();
-    const Eigen::ArrayXd smaller = before.abs().min(after.abs()), bound = still_ratio * before.abs().max(after.abs());
-    const Eigen::ArrayXd share = (smaller < bound).select(smaller / bound, 1.0);
+    const Eigen::ArrayXd share = group_shares(before, after, group, still_ratio);
     blended.array() += (share * (h[2 + end] * 0.5 * (before + after) + h[4 + end] * (after - before))).transpose();
   }
   return blended.transpose();
 }
 
 RowMatrix KeyframeSequence::blend(const std::vector<double>& parameters, const Eigen::Ref<const RowMatrix>& values,
-                                  double still_ratio) const {
+                                  int group, double still_ratio) const {
   RowMatrix rows(static_cast<Eigen::Index>(parameters.size()), values.cols());
-  for (std::size_t f = 0; f < parameters.size(); ++f) rows.row(static_cast<Eigen::Index>(f)) = blend(parameters[f], values, still_ratio).transpose();
+  for (std::size_t f = 0; f < parameters.size(); ++f) {
+    rows.row(static_cast<Eigen::Index>(f)) = blend(parameters[f], values, group, still_ratio).transpose();
+  }
   return rows;
 }
 

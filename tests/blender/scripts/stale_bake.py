@@ -27,7 +27,7 @@ def written_after(change):
     """Plans and solves a bake, applies change() (what the artist does while it solves), writes it: the
     error message, or None if it was written."""
     plan = core.plan_bake(obj)
-    frames = core.solve_bake(plan, 0, len(plan.weights))
+    frames = core.solve_bake(plan, 0, len(plan.frames))
     undo = change()
     before = common.snapshot(obj)
     try:
