@@ -406,7 +406,10 @@ def until_previewed(obj, expected, ticks, what):
     assert error() < 1e-5, f"the mesh does not show the {what}"
     gaps = np.diff(ticks)
     result[f"tick_gaps, {what}"] = gaps.round(3).tolist()
-    assert len(ticks) >= 10 and gaps.max() < 0.8 * SLOW_SOLVE_SECONDS, f"timer gaps {gaps.round(2).tolist()} while previewing the {what}"
+    # The timer must have run over at least one slowed solve, however slowly software GL redraws, and never
+    # stopped for one.
+    covered = len(ticks) >= 3 and ticks[-1] - ticks[0] >= SLOW_SOLVE_SECONDS
+    assert covered and gaps.max() < 0.8 * SLOW_SOLVE_SECONDS, f"timer gaps {gaps.round(2).tolist()} while previewing the {what}"
 
 
 def slow_hover_keeps_blender_responsive(window, region, state, obj, key_points):
