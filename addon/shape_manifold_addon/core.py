@@ -362,6 +362,13 @@ def _store_path(settings, points, closed):
         settings.path_closed = bool(closed)
 
 
+def _why_not_a_keyframe(obj, name):
+    """A shape key name the path cannot visit, with what the artist can do about it."""
+    if name in obj.data.shape_keys.key_blocks:
+        return f"{name!r} (tick it in the keyframe list to go through it)"
+    return f"{name!r} (no shape key of {obj.name!r} has this name)"
+
+
 def path_through_keyframes(obj, names=None, closed=False):
     """Sets the path through the named keyframes in order (default: all, in key order): its frames blend
     only consecutive keys and their neighbours in that order. A Keyframe Order layout follows the path."""
@@ -369,7 +376,7 @@ def path_through_keyframes(obj, names=None, closed=False):
     names = list(entry.names if names is None else names)
     unknown = [name for name in names if name not in entry.names]
     if unknown:
-        raise UserError(f"Not keyframes: {', '.join(repr(n) for n in unknown)}")
+        raise UserError(f"Not keyframes: {', '.join(_why_not_a_keyframe(obj, name) for name in unknown)}")
     _sequence_of(entry, names, closed)   # refuses an order no sequence can take, before anything changes
     settings = settings_of(obj)
     before = ([item.name for item in settings.path_keys], settings.path_closed)

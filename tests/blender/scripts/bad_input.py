@@ -113,6 +113,19 @@ expect_error("zero-length edge", flat, "zero length")
 bpy.context.view_layer.objects.active = obj
 expect_error("no path", obj, "Path Through Keyframes", operators=("shape_manifold_bake", "shape_manifold_preview"),
              check_api=False)
+# A path through a shape key that is not ticked, or that does not exist, says which and what to do.
+chosen = core.chosen_keyframes(obj)
+api.set_keyframes(obj, chosen[:-1])
+for case, visit, needle in (("path through an unticked key", chosen[-1], "tick it in the keyframe list"),
+                            ("path through no shape key", "No Such Key", "no shape key of")):
+    try:
+        api.path_through_keyframes(obj, chosen[:2] + [visit])
+    except api.ShapeManifoldError as error:
+        assert needle in str(error) and repr(visit) in str(error), str(error)
+        messages.setdefault(case, str(error))
+    else:
+        raise AssertionError(f"a path through {visit!r} was accepted")
+api.set_keyframes(obj, chosen)
 api.path_through_keyframes(obj)
 obj.shape_manifold.output = 'PC2'
 expect_error("pc2 unsaved", obj, "has not been saved", operators=("shape_manifold_bake",), check_api=False)
