@@ -128,12 +128,16 @@ def _choices(settings, names):
 
 def sync_keyframes(obj):
     """Makes the keyframe list match the shape keys, keeping each kept (or renamed) key's choice, point and
-    override (_choices()). Returns whether anything changed."""
+    override (_choices()); a path through keyframes follows the same renames. Returns whether anything
+    changed."""
     settings = settings_of(obj)
     names = candidate_keys(obj)
     if [item.name for item in settings.keyframes] == names:
         return False
     choices = _choices(settings, names)
+    new_names = {old: new for new, old in _renamed(settings, names).items()}
+    for visit in settings.path_keys:
+        visit.name = new_names.get(visit.name, visit.name)
     settings.keyframes.clear()
     for name in names:
         item = settings.keyframes.add()
@@ -410,9 +414,9 @@ def keyframe_sequence(obj, entry):
         return None
     gone = [name for name in names if name not in entry.names]
     if gone:
-        raise UserError(f"The path visits {', '.join(repr(n) for n in gone)}, no longer a keyframe (renamed, "
-                        "removed or unticked; a shape key has no identity beyond its name, so the path does not "
-                        "guess): use Through Keyframes again, or Edit Path")
+        raise UserError(f"The path visits {', '.join(repr(n) for n in gone)}, no longer a keyframe (removed, "
+                        "unticked, or renamed along with changes the keyframe list could not follow): use Through "
+                        "Keyframes again, or Edit Path")
     return _sequence_of(entry, names, settings.path_closed)
 
 

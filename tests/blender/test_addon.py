@@ -128,7 +128,8 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     """A key relative to another key and one limited by a vertex group are baked as Blender shows them
     alone at value 1, not as their stored coordinates; a muted key as if it were not muted. A bake says
     which other keys add to its frames, and which keys fall between its frames. Renaming or adding keys
-    leaves the keyframes as they were; a path through a renamed key asks to be made again."""
+    leaves the keyframes as they were, and a path through keyframes follows the renames; a path through a key
+    that is no longer a keyframe asks to be made again."""
     blender("key_semantics.py", "--out", tmp_path / "keys.json")
     result = json.loads((tmp_path / "keys.json").read_text())
     assert result["frames"] == 13
@@ -141,7 +142,10 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["few_frames"] == ["'Push', 'S Curve' fall between frames (the path visits 4 keys): bake at least "
                                     "4 frames to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
-    assert "'Push', no longer a keyframe (renamed, removed or unticked" in result["renamed_path"]
+    assert result["renamed_visits"] == ["Basis", "Pushed", "S Curve", "Bend Forward"], result["renamed_visits"]
+    assert result["renamed_bake"] == 7
+    assert "'Pushed', no longer a keyframe (removed, unticked" in result["unticked_path"], result["unticked_path"]
+    assert result["visits_after"] == result["renamed_visits"]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):

@@ -101,11 +101,17 @@ blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
 blocks["Push"].name = "Pushed"                     # a keyframe
 obj.shape_key_add(name="New Sculpt", from_mix=False)
 after_renames = list(api.build(obj))
-# A path through a renamed key does not guess which key it meant: the bake says so and changes nothing.
+# A path through a renamed key follows it as the keyframe list does, and bakes through it.
+renamed_visits = [item.name for item in obj.shape_manifold.path_keys]
+renamed_bake = api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')[0]
+# A path through a key that is no longer a keyframe says so and changes nothing.
+api.set_keyframes(obj, ["Basis", "Bend Forward", "S Curve"])
 try:
     api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')
-    renamed_path = None
+    unticked_path = None
 except api.ShapeManifoldError as error:
-    renamed_path = str(error)
+    unticked_path = str(error)
 common.write_result(args.out, errors=errors, stored_gaps=stored_gaps, frames=len(frames), quiet=quiet, loud=loud,
-                    after_renames=after_renames, few_frames=few_frames, renamed_path=renamed_path)
+                    after_renames=after_renames, few_frames=few_frames, renamed_visits=renamed_visits,
+                    renamed_bake=renamed_bake, unticked_path=unticked_path,
+                    visits_after=[item.name for item in obj.shape_manifold.path_keys])
