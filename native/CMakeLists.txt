@@ -25,6 +25,7 @@ shape_manifold_library(shape_manifold_core
     src/core/mesh_features.cpp
     src/core/ring_holonomy.cpp
     src/core/mesh_io.cpp
+    src/core/blended_placement.cpp
     src/core/rigid_alignment.cpp
     src/core/shell_energy.cpp
     src/core/local_triangles.cpp

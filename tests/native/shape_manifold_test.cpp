@@ -431,19 +431,26 @@ TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {
 
 // Keys in order rest, first part, both, second part (local_keys()): on each segment, the largest
 // distance over the frames of a vertex on an edge that the segment's two keys agree on from where they
-// have it, over the diagonal.
+// have it, over the diagonal; with `whole_pieces`, only of pieces the two keys agree on as a whole.
 double worst_agreed_distance(const LocalKeys& keys, const KeyframeSequence& sequence, const std::vector<double>& parameters,
-                             const RowMatrix& frames) {
-  std::vector<char> on_edge(keys.topology.vertex_count(), 0);
-  for (int e = 0; e < keys.topology.edge_count(); ++e) on_edge[keys.topology.edges()(e, 0)] = on_edge[keys.topology.edges()(e, 1)] = 1;
+                             const RowMatrix& frames, bool whole_pieces = false) {
+  const MeshTopology& topology = keys.topology;
+  std::vector<char> on_edge(topology.vertex_count(), 0);
+  for (int e = 0; e < topology.edge_count(); ++e) on_edge[topology.edges()(e, 0)] = on_edge[topology.edges()(e, 1)] = 1;
   double worst = 0.0;
   for (std::size_t f = 0; f < parameters.size(); ++f) {
     const int segment = std::min(static_cast<int>(parameters[f]), sequence.segment_count() - 1);
     const Points from = unstack_pose(keys.keyframes, sequence.order()[segment]);
     const Points to = unstack_pose(keys.keyframes, sequence.order()[segment + 1]);
     const Points frame = unstack_pose(frames, static_cast<Eigen::Index>(f));
-    for (int v = 0; v < keys.topology.vertex_count(); ++v) {
-      if (on_edge[v] && from.row(v) == to.row(v)) worst = std::max(worst, (frame.row(v) - from.row(v)).norm());
+    std::vector<char> piece_agreed(static_cast<std::size_t>(topology.report().piece_count), 1);
+    for (int v = 0; v < topology.vertex_count(); ++v) {
+      if (topology.vertex_piece()[v] >= 0 && from.row(v) != to.row(v)) piece_agreed[topology.vertex_piece()[v]] = 0;
+    }
+    for (int v = 0; v < topology.vertex_count(); ++v) {
+      const bool counted = whole_pieces ? topology.vertex_piece()[v] >= 0 && piece_agreed[topology.vertex_piece()[v]]
+                                        : on_edge[v] && from.row(v) == to.row(v);
+      if (counted) worst = std::max(worst, (frame.row(v) - from.row(v)).norm());
     }
   }
   return worst / bounding_box_diagonal(unstack_pose(keys.keyframes, 0));
@@ -462,6 +469,29 @@ TEST_P(SequenceFamilyTest, WhatTwoConsecutiveKeysAgreeOnStaysStillBetweenThem) {
   const double by_weights = worst_agreed_distance(keys, sequence, parameters, manifold.sample_weights(sequence.weights(parameters)).positions);
   EXPECT_GT(by_weights, 1e-3);
   EXPECT_LE(by_sequence, 0.25 * by_weights);
+}
+
+// A piece that a segment's two keys leave where they have it stays there between them, though another
+// key moves it: the weights alone place it partly where the next key has it.
+TEST(ShapeManifold, APieceThatTwoConsecutiveKeysAgreeOnStaysStillBetweenThem) {
+  int checked = 0;
+  for (const MeshFamily& family : mesh_families()) {
+    const LocalKeys keys = piece_keys(family.mesh);
+    if (keys.topology.report().piece_count < 2) continue;
+    ++checked;
+    ShapeManifold manifold(keys.topology, keys.keyframes);
+    const KeyframeSequence sequence(4, {0, 1, 3, 2});
+    const std::vector<double> parameters = sequence.parameters_per_segment(8);
+    const RowMatrix frames = manifold.sample_sequence(sequence, parameters).positions;
+    const RowMatrix by_weights = manifold.sample_weights(sequence.weights(parameters)).positions;
+    EXPECT_GT(worst_agreed_distance(keys, sequence, parameters, by_weights, true), 1e-3) << family.name;
+    EXPECT_LE(worst_agreed_distance(keys, sequence, parameters, frames, true), 1e-12) << family.name;
+    for (std::size_t f = 0; f < parameters.size(); ++f) {
+      const Points preview = manifold.preview_sequence(sequence, parameters[f]).positions;
+      EXPECT_LE(max_vertex_distance(preview, unstack_pose(frames, static_cast<Eigen::Index>(f))), 1e-9) << family.name << " " << f;
+    }
+  }
+  EXPECT_GE(checked, 1);
 }
 
 // Two routes to a sequence's frame: the warm-started preview and the sampled frames; and the keys.

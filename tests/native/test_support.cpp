@@ -436,4 +436,22 @@ LocalKeys local_keys(const TestMesh& mesh) {
   return keys;
 }
 
+LocalKeys piece_keys(const TestMesh& mesh) {
+  LocalKeys keys = local_keys(mesh);
+  const Points rest = unstack_pose(keys.keyframes, 0), first = unstack_pose(keys.keyframes, 1);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  Points second = rest;
+  const std::vector<std::vector<int>> pieces = piece_vertices(keys.topology);
+  for (std::size_t p = 1; p < pieces.size(); ++p) {
+    Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+    for (int v : pieces[p]) centroid += rest.row(v);
+    centroid /= static_cast<double>(pieces[p].size());
+    const Eigen::RowVector3d shift(0.4, -0.2, 0.3);
+    for (int v : pieces[p]) second.row(v) = (rest.row(v) - centroid) * turn.transpose() + centroid + shift;
+  }
+  keys.keyframes = stack_poses({rest, first, second, first + second - rest});
+  keys.untouched.clear();
+  return keys;
+}
+
 }  // namespace shape_manifold::test

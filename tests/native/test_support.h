@@ -93,6 +93,9 @@ struct LocalKeys {
 };
 /// Those keys for `mesh`: rest, the first part bent, the second part bent, both (n = 4, in that order).
 LocalKeys local_keys(const TestMesh& mesh);
+/// Keys of a mesh of several pieces: rest, piece 0 bent as in local_keys(), every other piece turned and
+/// moved rigidly, both (n = 4, in that order).
+LocalKeys piece_keys(const TestMesh& mesh);
 
 /// A named procedural mesh in a generic (wobbled) pose, one per topological situation the core handles.
 struct MeshFamily {

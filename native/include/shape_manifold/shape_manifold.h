@@ -158,15 +158,20 @@ class ShapeManifold {
   std::vector<double> path_parameters(const InterpolatingSpline& path, int count, PathSpacing spacing) const;
 
  private:
-  // place_on_keyframes() of a frame of these weights, then its still vertices held on vertex_blend.
+  // place_on_keyframes() of a frame of these weights, then its still vertices held on vertex_blend. A
+  // sequence's frame at `parameter` is placed by the sequence's blend of the pieces' fits onto the keys
+  // instead (KeyframeSequence::blend), so that a piece two consecutive keys agree on stays still.
   void place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
-             const Eigen::Ref<const Points>& vertex_blend) const;
+             const Eigen::Ref<const Points>& vertex_blend, const KeyframeSequence* sequence = nullptr,
+             double parameter = 0.0) const;
 
   // A sequence's 2#E blended features and 3#V blended positions at s.
   std::pair<Eigen::VectorXd, Eigen::VectorXd> sequence_blend(const KeyframeSequence& sequence, double parameter) const;
-  // Frames of these m features and references (rows), reconstructed and placed by their weights' rows.
+  // Frames of these m features and references (rows), reconstructed and placed by their weights' rows,
+  // or, given a sequence, as its frames at `parameters`.
   SequenceResult solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
-                              int threads) const;
+                              int threads, const KeyframeSequence* sequence = nullptr,
+                              const std::vector<double>& parameters = {}) const;
 
   RowMatrix keyframes_;
   RowMatrix features_;

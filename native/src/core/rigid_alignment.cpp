@@ -1,10 +1,10 @@
 #include "shape_manifold/rigid_alignment.h"
 
+#include "core/blended_placement.h"
+#include "solvers/frame_solver.h"  // nearest_rotation
 #include "shape_manifold/mesh_features.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include <cmath>
 #include <stdexcept>
@@ -13,23 +13,6 @@
 namespace shape_manifold {
 
 namespace {
-
-Eigen::Vector3d rotation_log(const Eigen::Matrix3d& rotation) {
-  const Eigen::AngleAxisd turn(rotation);
-  return turn.angle() * turn.axis();
-}
-
-Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& turn) {
-  const double angle = turn.norm();
-  if (angle == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix();
-}
-
-Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& matrix) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(matrix, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Vector3d signs(1.0, 1.0, (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0);
-  return svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
-}
 
 // Placement weights are empty (all 1) or V finite, non-negative values.
 void check_placement_weights(const Eigen::Ref<const Eigen::VectorXd>& weights, int V) {
@@ -83,7 +66,7 @@ RigidMotion fit_rigid_motion(const Eigen::Ref<const Points>& source, const Eigen
     covariance += weight(v) * (target.row(v).transpose() - target_mean) *
                   (source.row(v).transpose() - source_mean).transpose();
   }
-  motion.rotation = nearest_rotation(covariance);
+  motion.rotation = detail::nearest_rotation(covariance);
   motion.translation = target_mean - motion.rotation * source_mean;
   return motion;
 }
@@ -108,63 +91,17 @@ void align_pieces(const MeshTopology& topology, Eigen::Ref<Points> positions,
   }
 }
 
-
 Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, const Eigen::Ref<const Eigen::VectorXd>& weights) {
   if (rotations.empty() || static_cast<Eigen::Index>(rotations.size()) != weights.size()) {
     throw std::invalid_argument("mean_rotation: need as many weights as rotations (at least one), got " +
                                 std::to_string(weights.size()) + " weights and " + std::to_string(rotations.size()) +
                                 " rotations");
   }
-  const double total = weights.sum();
-  if (!weights.allFinite() || !(total > 0.0)) {
+  if (!weights.allFinite() || !(weights.sum() > 0.0)) {
     throw std::invalid_argument("mean_rotation: weights must be finite and sum to a positive value");
   }
-  Eigen::Matrix3d chordal = Eigen::Matrix3d::Zero();
-  for (std::size_t j = 0; j < rotations.size(); ++j) chordal += weights[j] * rotations[j];
-  Eigen::Matrix3d mean = nearest_rotation(chordal);
-  constexpr int kMostSteps = 20;
-  for (int step = 0; step < kMostSteps; ++step) {
-    Eigen::Vector3d turn = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < rotations.size(); ++j) turn += weights[j] / total * rotation_log(mean.transpose() * rotations[j]);
-    mean = mean * rotation_exp(turn);
-    if (turn.norm() < 1e-14) break;
-  }
-  return mean;
+  return detail::blended_rotation(rotations, detail::weighted_blend(weights));
 }
-
-namespace {
-
-// place_on_keyframes() for the rows of one piece.
-void place_piece(const std::vector<int>& rows, Eigen::Ref<Points> positions, const Eigen::Ref<const RowMatrix>& keyframes,
-                 const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
-                 const Eigen::Ref<const Eigen::VectorXd>& placement_weights) {
-  const Eigen::Index V = positions.rows();
-  double total = 0.0;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int v : rows) {
-    const double weight = placement_weights.size() == 0 ? 1.0 : placement_weights[v];
-    total += weight;
-    centroid += weight * positions.row(v).transpose();
-  }
-  if (!(total > 0.0)) return;
-  centroid /= total;
-  std::vector<Eigen::Matrix3d> rotations;
-  std::vector<double> used;
-  Eigen::Vector3d destination = Eigen::Vector3d::Zero();
-  for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
-    if (blend_weights[j] == 0.0) continue;
-    const RigidMotion fit =
-        fit_rigid_motion(positions, Eigen::Map<const Points>(keyframes.row(j).data(), V, 3), placement_weights, rows);
-    rotations.push_back(fit.rotation);
-    used.push_back(blend_weights[j]);
-    destination += blend_weights[j] * (fit.rotation * centroid + fit.translation);
-  }
-  destination /= blend_weights.sum();
-  const Eigen::Matrix3d rotation = mean_rotation(rotations, Eigen::Map<const Eigen::VectorXd>(used.data(), used.size()));
-  for (int v : rows) positions.row(v) = (rotation * (positions.row(v).transpose() - centroid) + destination).transpose();
-}
-
-}  // namespace
 
 void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positions,
                         const Eigen::Ref<const RowMatrix>& keyframes, const Eigen::Ref<const Eigen::VectorXd>& blend_weights,
@@ -181,15 +118,12 @@ void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positio
   }
   require_computable(positions, "place_on_keyframes: positions");
   require_computable(keyframes, "place_on_keyframes: keyframes");
-  auto keyframe = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
-  std::vector<int> loose;
-  const std::vector<std::vector<int>> pieces = piece_vertices(topology, &loose);
-  for (int v : loose) {
-    Eigen::RowVector3d blend = Eigen::RowVector3d::Zero();
-    for (Eigen::Index j = 0; j < keyframes.rows(); ++j) blend += blend_weights[j] * keyframe(j).row(v);
-    positions.row(v) = blend / blend_weights.sum();
+  std::vector<int> keys;
+  for (Eigen::Index j = 0; j < blend_weights.size(); ++j) {
+    if (blend_weights[j] != 0.0) keys.push_back(static_cast<int>(j));
   }
-  for (const auto& rows : pieces) place_piece(rows, positions, keyframes, blend_weights, placement_weights);
+  detail::place_on_blended_keyframes(topology, positions, keyframes, keys, detail::weighted_blend(blend_weights),
+                                     placement_weights);
 }
 
 double max_distance_after_alignment(const Eigen::Ref<const Points>& a, const Eigen::Ref<const Points>& b) {

@@ -1,5 +1,6 @@
 #include "shape_manifold/shape_manifold.h"
 
+#include "core/blended_placement.h"
 #include "manifold/feature_blend.h"
 #include "manifold/piece_anchors.h"
 #include "manifold/still_regions.h"
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <vector>
 #include <stdexcept>
@@ -311,7 +313,7 @@ ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& seq
   auto [features, reference] = sequence_blend(sequence, parameter);
   const Eigen::Map<const Points> placed_on(reference.data(), reference.size() / 3, 3);
   ReconstructionResult result = preview_reconstructor_.reconstruct(features, placed_on, true);
-  place(result.positions, sequence.weights(parameter), placed_on);
+  place(result.positions, sequence.weights(parameter), placed_on, &sequence, parameter);
   return result;
 }
 
@@ -326,7 +328,7 @@ SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, 
     features.row(f) = blended.transpose();
     references.row(f) = reference.transpose();
   }
-  return solve_frames(weights, features, references, threads);
+  return solve_frames(weights, features, references, threads, &sequence, parameters);
 }
 
 std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const KeyframeSequence& sequence,
@@ -337,20 +339,33 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const 
 }
 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
-                                           int threads) const {
+                                           int threads, const KeyframeSequence* sequence,
+                                           const std::vector<double>& parameters) const {
   if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
   const int V = reconstructor_.topology().vertex_count();
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {
     Eigen::Map<Points> frame(result.positions.row(f).data(), V, 3);
-    place(frame, weights.row(f).transpose(), Eigen::Map<const Points>(references.row(f).data(), V, 3));
+    place(frame, weights.row(f).transpose(), Eigen::Map<const Points>(references.row(f).data(), V, 3), sequence,
+          sequence ? parameters[static_cast<std::size_t>(f)] : 0.0);
   }
   return result;
 }
 
 void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
-                          const Eigen::Ref<const Points>& vertex_blend) const {
-  place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
+                          const Eigen::Ref<const Points>& vertex_blend, const KeyframeSequence* sequence,
+                          double parameter) const {
+  if (sequence) {
+    std::vector<int> every_key(static_cast<std::size_t>(keyframe_count()));
+    std::iota(every_key.begin(), every_key.end(), 0);
+    const detail::KeyBlend blend = [sequence, parameter](const RowMatrix& values, int group) {
+      return sequence->blend(parameter, values, group);
+    };
+    detail::place_on_blended_keyframes(reconstructor_.topology(), positions, keyframes_, every_key, blend,
+                                       options_.reconstruction.placement_weights);
+  } else {
+    place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
+  }
   const Points blend = vertex_blend / weights.sum();
   if (still_) still_->hold(positions, blend, options_.reconstruction.placement_weights);
   // After holding: a piece follows its anchors, held or not (held anchors sit on the blend, so a piece
