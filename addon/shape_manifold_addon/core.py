@@ -655,11 +655,7 @@ def sample_frames(entry, path_frames, progress=None, chunk=None):
     chunk = chunk or max(8, (count + 9) // 10)
     frames = []
     for begin in range(0, count, chunk):
-        try:
-            part, _ = path_frames.solve(entry.manifold, begin, begin + chunk)
-        except (ValueError, RuntimeError) as error:
-            raise UserError(f"Reconstruction failed: {error}") from None
-        frames.append(np.asarray(part))
+        frames.append(_solved(entry, path_frames, begin, begin + chunk))
         if progress is not None:
             progress(min(begin + chunk, count))
     return np.concatenate(frames) if frames else np.zeros((0, entry.vertex_count, 3))
@@ -752,8 +748,14 @@ def missed_keys_warning(sequence, weights, spacing, names):
 
 def solve_bake(plan, first, last):
     """(last - first, #V, 3) frames first .. last - 1 of a plan; touches no Blender data (any thread)."""
+    return _solved(plan.entry, plan.frames, first, last)
+
+
+def _solved(entry, path_frames, begin, end):
+    """(end - begin, #V, 3) frames begin .. end - 1 of a sampling.PathFrames on the entry's manifold; a
+    reconstruction that fails is a UserError."""
     try:
-        frames, _ = plan.frames.solve(plan.entry.manifold, first, last)
+        frames, _ = path_frames.solve(entry.manifold, begin, end)
     except (ValueError, RuntimeError) as error:
         raise UserError(f"Reconstruction failed: {error}") from None
     return np.asarray(frames)
