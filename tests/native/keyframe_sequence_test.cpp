@@ -252,6 +252,22 @@ TEST(KeyframeSequence, PerSegmentParametersPutEveryKeyOnAFrame) {
   }
 }
 
+// A segment's keys are the key whose weight is 1 at its start and the one whose weight is 1 at its end.
+TEST(KeyframeSequence, SegmentKeysAreTheKeysAtTheSegmentsEnds) {
+  for (bool closed : {false, true}) {
+    const KeyframeSequence sequence(5, {3, 1, 4, 1, 0}, closed);
+    for (int i = 0; i < sequence.segment_count(); ++i) {
+      for (double t : {0.0, 0.25, 0.999}) {
+        const auto [from, to] = sequence.segment_keys(i + t);
+        EXPECT_EQ(sequence.weights(i)[from], 1.0) << i;
+        EXPECT_EQ(sequence.weights(i + 1)[to], 1.0) << i;
+      }
+    }
+    EXPECT_EQ(sequence.segment_keys(sequence.segment_count()), sequence.segment_keys(sequence.segment_count() - 0.5));
+    EXPECT_THROW(sequence.segment_keys(sequence.segment_count() + 0.1), std::invalid_argument);
+  }
+}
+
 // Whatever the count, every key is a sample (the one nearest its share of the steps) and s increases; with
 // 4 samples a segment or more, steps stay between those of the shortest and the longest segment, and the
 // speed changes less abruptly than with each segment's samples in equal steps (the other way of putting

@@ -429,28 +429,43 @@ TEST(ShapeManifold, NamesKeyframeCoordinatesTooLargeToComputeWith) {
   }
 }
 
+// Which vertices worst_agreed_distance() measures on a segment: those on an edge that its two keys have
+// alike; those with all their neighbours alike too (the inside of a part the keys agree on); those of
+// pieces the keys have alike as a whole.
+enum class Agreed { Vertices, Regions, Pieces };
+
 // Keys in order rest, first part, both, second part (local_keys()): on each segment, the largest
-// distance over the frames of a vertex on an edge that the segment's two keys agree on from where they
-// have it, over the diagonal; with `whole_pieces`, only of pieces the two keys agree on as a whole.
+// distance over the frames of an agreed vertex from where the segment's two keys have it, over the
+// diagonal.
 double worst_agreed_distance(const LocalKeys& keys, const KeyframeSequence& sequence, const std::vector<double>& parameters,
-                             const RowMatrix& frames, bool whole_pieces = false) {
+                             const RowMatrix& frames, Agreed measured = Agreed::Vertices) {
   const MeshTopology& topology = keys.topology;
-  std::vector<char> on_edge(topology.vertex_count(), 0);
-  for (int e = 0; e < topology.edge_count(); ++e) on_edge[topology.edges()(e, 0)] = on_edge[topology.edges()(e, 1)] = 1;
+  const int V = topology.vertex_count();
+  const auto& edges = topology.edges();
   double worst = 0.0;
   for (std::size_t f = 0; f < parameters.size(); ++f) {
     const int segment = std::min(static_cast<int>(parameters[f]), sequence.segment_count() - 1);
     const Points from = unstack_pose(keys.keyframes, sequence.order()[segment]);
     const Points to = unstack_pose(keys.keyframes, sequence.order()[segment + 1]);
     const Points frame = unstack_pose(frames, static_cast<Eigen::Index>(f));
-    std::vector<char> piece_agreed(static_cast<std::size_t>(topology.report().piece_count), 1);
-    for (int v = 0; v < topology.vertex_count(); ++v) {
-      if (topology.vertex_piece()[v] >= 0 && from.row(v) != to.row(v)) piece_agreed[topology.vertex_piece()[v]] = 0;
+    std::vector<char> alike(V), counted(V, 0);
+    for (int v = 0; v < V; ++v) alike[v] = from.row(v) == to.row(v);
+    if (measured == Agreed::Pieces) {
+      std::vector<char> piece_alike(static_cast<std::size_t>(topology.report().piece_count), 1);
+      for (int v = 0; v < V; ++v) {
+        if (topology.vertex_piece()[v] >= 0 && !alike[v]) piece_alike[topology.vertex_piece()[v]] = 0;
+      }
+      for (int v = 0; v < V; ++v) counted[v] = topology.vertex_piece()[v] >= 0 && piece_alike[topology.vertex_piece()[v]];
+    } else {
+      for (int e = 0; e < topology.edge_count(); ++e) {
+        for (int side = 0; side < 2; ++side) counted[edges(e, side)] = alike[edges(e, side)];
+      }
+      for (int e = 0; measured == Agreed::Regions && e < topology.edge_count(); ++e) {
+        if (!alike[edges(e, 0)] || !alike[edges(e, 1)]) counted[edges(e, 0)] = counted[edges(e, 1)] = 0;
+      }
     }
-    for (int v = 0; v < topology.vertex_count(); ++v) {
-      const bool counted = whole_pieces ? topology.vertex_piece()[v] >= 0 && piece_agreed[topology.vertex_piece()[v]]
-                                        : on_edge[v] && from.row(v) == to.row(v);
-      if (counted) worst = std::max(worst, (frame.row(v) - from.row(v)).norm());
+    for (int v = 0; v < V; ++v) {
+      if (counted[v]) worst = std::max(worst, (frame.row(v) - from.row(v)).norm());
     }
   }
   return worst / bounding_box_diagonal(unstack_pose(keys.keyframes, 0));
@@ -465,10 +480,14 @@ TEST_P(SequenceFamilyTest, WhatTwoConsecutiveKeysAgreeOnStaysStillBetweenThem) {
   const ShapeManifold manifold(keys.topology, keys.keyframes);
   const KeyframeSequence sequence(4, {0, 1, 3, 2});
   const std::vector<double> parameters = sequence.parameters_per_segment(8);
-  const double by_sequence = worst_agreed_distance(keys, sequence, parameters, manifold.sample_sequence(sequence, parameters).positions);
-  const double by_weights = worst_agreed_distance(keys, sequence, parameters, manifold.sample_weights(sequence.weights(parameters)).positions);
-  EXPECT_GT(by_weights, 1e-3);
-  EXPECT_LE(by_sequence, 0.25 * by_weights);
+  const RowMatrix along = manifold.sample_sequence(sequence, parameters).positions;
+  const RowMatrix by_weights = manifold.sample_weights(sequence.weights(parameters)).positions;
+  const double leaning = worst_agreed_distance(keys, sequence, parameters, by_weights);
+  EXPECT_GT(leaning, 1e-3);
+  EXPECT_LE(worst_agreed_distance(keys, sequence, parameters, along), 0.35 * leaning);
+  // The inside of what they agree on is held there; next to the moving part it takes up a little of its misfit.
+  EXPECT_GT(worst_agreed_distance(keys, sequence, parameters, by_weights, Agreed::Regions), 1e-3);
+  EXPECT_LE(worst_agreed_distance(keys, sequence, parameters, along, Agreed::Regions), 1e-12);
 }
 
 // A piece that a segment's two keys leave where they have it stays there between them, though another
@@ -484,8 +503,8 @@ TEST(ShapeManifold, APieceThatTwoConsecutiveKeysAgreeOnStaysStillBetweenThem) {
     const std::vector<double> parameters = sequence.parameters_per_segment(8);
     const RowMatrix frames = manifold.sample_sequence(sequence, parameters).positions;
     const RowMatrix by_weights = manifold.sample_weights(sequence.weights(parameters)).positions;
-    EXPECT_GT(worst_agreed_distance(keys, sequence, parameters, by_weights, true), 1e-3) << family.name;
-    EXPECT_LE(worst_agreed_distance(keys, sequence, parameters, frames, true), 1e-12) << family.name;
+    EXPECT_GT(worst_agreed_distance(keys, sequence, parameters, by_weights, Agreed::Pieces), 1e-3) << family.name;
+    EXPECT_LE(worst_agreed_distance(keys, sequence, parameters, frames, Agreed::Pieces), 1e-12) << family.name;
     for (std::size_t f = 0; f < parameters.size(); ++f) {
       const Points preview = manifold.preview_sequence(sequence, parameters[f]).positions;
       EXPECT_LE(max_vertex_distance(preview, unstack_pose(frames, static_cast<Eigen::Index>(f))), 1e-9) << family.name << " " << f;

@@ -42,6 +42,9 @@ class KeyframeSequence {
   bool closed() const { return closed_; }
   /// Number of segments: order().size() - 1 when open, order().size() when closed.
   int segment_count() const;
+  /// The keyframes (from, to) at the ends of the segment holding parameter s (the last segment at its
+  /// end). @throws std::invalid_argument if s is not a finite number in [0, segment_count()].
+  std::pair<int, int> segment_keys(double parameter) const;
 
   /// n weights (sum 1) at parameter s: non-zero only on order[i - 1] .. order[i + 2] for s in segment i.
   /// @throws std::invalid_argument if s is not a finite number in [0, segment_count()].

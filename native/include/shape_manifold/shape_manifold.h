@@ -14,7 +14,9 @@
 
 #include <Eigen/Core>
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -43,8 +45,9 @@ struct ShapeManifoldOptions {
   int domain_tessellation = 16;
   /// Hold the vertices that no keyframe moves (within 1e-3 of their mean edge length of keyframe 0's
   /// position in every keyframe: what no shape key touches) exactly where the keyframes have them in
-  /// every frame, the rest of their piece following smoothly; false leaves them to the reconstruction,
-  /// which sways them a little where the moving parts' blends are not realisable.
+  /// every frame, the rest of their piece following smoothly; on a KeyframeSequence's frames, what the
+  /// segment's two keys agree on in the same sense. False leaves them to the reconstruction, which
+  /// sways them a little where the moving parts' blends are not realisable.
   bool hold_still_vertices = true;
   /// Carry each piece that sits next to a larger one (eyelash cards on a face, eyes in their sockets)
   /// with the larger piece's surface there: the rigid motion of its nearest vertices of larger pieces
@@ -124,8 +127,10 @@ class ShapeManifold {
 
   /// The shape at parameter s of a keys-in-order `sequence` (whose keyframe_count() must be n), as
   /// preview(): the sequence's blend() of the keyframes' lengths and angles, and of their positions for
-  /// the placement, so that what two consecutive keys agree on stays still between them; placed by its
-  /// weights(s); triangles kept inside their inequalities as features_for() keeps them.
+  /// the placement, so that what two consecutive keys agree on stays still between them; each piece
+  /// placed by the sequence's blend of its fits onto the keys, and what the segment's two keys agree on
+  /// held where they have it (hold_still_vertices); triangles kept inside their inequalities as
+  /// features_for() keeps them.
   /// @throws std::invalid_argument on a sequence over another number of keyframes or s outside it.
   ReconstructionResult preview_sequence(const KeyframeSequence& sequence, double parameter);
 
@@ -160,10 +165,15 @@ class ShapeManifold {
  private:
   // place_on_keyframes() of a frame of these weights, then its still vertices held on vertex_blend. A
   // sequence's frame at `parameter` is placed by the sequence's blend of the pieces' fits onto the keys
-  // instead (KeyframeSequence::blend), so that a piece two consecutive keys agree on stays still.
+  // instead (KeyframeSequence::blend), and what its segment's two keys agree on is held, so that a part
+  // or a piece two consecutive keys agree on stays still.
   void place(Eigen::Ref<Points> positions, const Eigen::Ref<const Eigen::VectorXd>& weights,
              const Eigen::Ref<const Points>& vertex_blend, const KeyframeSequence* sequence = nullptr,
              double parameter = 0.0) const;
+
+  // What the two keys of a sequence's segment at s agree on (StillRegions of those two keyframes),
+  // built once per pair of keys; null with hold_still_vertices off.
+  std::shared_ptr<const detail::StillRegions> segment_still(const KeyframeSequence& sequence, double parameter) const;
 
   // A sequence's 2#E blended features and 3#V blended positions at s.
   std::pair<Eigen::VectorXd, Eigen::VectorXd> sequence_blend(const KeyframeSequence& sequence, double parameter) const;
@@ -178,6 +188,8 @@ class ShapeManifold {
   std::unique_ptr<const detail::FeatureBlend> blend_;  // sum_j c_j F_j with lengths every triangle can take
   std::unique_ptr<const detail::StillRegions> still_;  // what no keyframe moves, or null (hold_still_vertices off)
   std::unique_ptr<detail::PieceAnchors> anchors_;      // small pieces' anchors, or null (none, or carry_small_pieces off)
+  mutable std::mutex segment_still_mutex_;            // guards segment_still_
+  mutable std::map<std::pair<int, int>, std::shared_ptr<const detail::StillRegions>> segment_still_;  // by key pair
   Points2 keyframe_points_;
   Eigen::MatrixXd shape_metric_;
   ShapeManifoldOptions options_;

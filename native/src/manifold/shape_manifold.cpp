@@ -367,10 +367,28 @@ void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const E
     place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
   }
   const Points blend = vertex_blend / weights.sum();
-  if (still_) still_->hold(positions, blend, options_.reconstruction.placement_weights);
+  const std::shared_ptr<const detail::StillRegions> held = sequence ? segment_still(*sequence, parameter) : nullptr;
+  if (const detail::StillRegions* still = sequence ? held.get() : still_.get()) {
+    still->hold(positions, blend, options_.reconstruction.placement_weights);
+  }
   // After holding: a piece follows its anchors, held or not (held anchors sit on the blend, so a piece
   // on them stays there too).
   if (anchors_) anchors_->carry(positions, blend);
+}
+
+std::shared_ptr<const detail::StillRegions> ShapeManifold::segment_still(const KeyframeSequence& sequence,
+                                                                        double parameter) const {
+  if (!still_) return nullptr;
+  auto [from, to] = sequence.segment_keys(parameter);
+  if (from > to) std::swap(from, to);
+  const std::lock_guard<std::mutex> lock(segment_still_mutex_);
+  std::shared_ptr<const detail::StillRegions>& regions = segment_still_[{from, to}];
+  if (!regions) {
+    RowMatrix pair(2, keyframes_.cols());
+    pair << keyframes_.row(from), keyframes_.row(to);
+    regions = std::make_shared<const detail::StillRegions>(reconstructor_.topology(), pair);
+  }
+  return regions;
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,

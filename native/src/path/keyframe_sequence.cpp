@@ -94,6 +94,11 @@ int KeyframeSequence::segment_count() const {
   return closed_ ? keys : keys - 1;
 }
 
+std::pair<int, int> KeyframeSequence::segment_keys(double parameter) const {
+  const int segment = locate(parameter).first;
+  return {order_[segment], order_[(segment + 1) % order_.size()]};
+}
+
 std::pair<int, double> KeyframeSequence::locate(double parameter) const {
   const int segments = segment_count();
   if (!std::isfinite(parameter) || parameter < 0.0 || parameter > segments) {
