@@ -7,6 +7,8 @@ the settings and the keyframes it was built from are unchanged, so after an undo
 is rebuilt on demand.
 """
 
+import hashlib
+
 import bpy
 import numpy as np
 
@@ -126,6 +128,38 @@ def _choices(settings, names):
     return {name: entries.get(name) or entries.get(renamed.get(name), unlisted) for name in names}
 
 
+def _fingerprint(obj, name):
+    """Digest of shape key `name`'s stored coordinates."""
+    block = obj.data.shape_keys.key_blocks[name]
+    coordinates = np.empty(3 * len(block.data), dtype=np.float32)
+    block.data.foreach_get("co", coordinates)
+    return hashlib.sha1(coordinates.tobytes()).hexdigest()
+
+
+def _path_renames(obj, names):
+    """{old name: new name} that a path through keyframes follows: the keyframe list's renames (_renamed())
+    of keys that still hold the coordinates they had when the path was made, since a key removed and
+    another added in its place look like a rename to the list."""
+    settings = settings_of(obj)
+    fingerprints = {item.name: item.fingerprint for item in settings.path_keys}
+    return {old: new for new, old in _renamed(settings, names).items()
+            if fingerprints.get(old) and fingerprints[old] == _fingerprint(obj, new)}
+
+
+def _visits(obj):
+    """The keyframes a path through keyframes visits, in order, under the names sync_keyframes() gives
+    them (before it runs: building reads the settings before it may change them)."""
+    renames = _path_renames(obj, candidate_keys(obj))
+    return [renames.get(item.name, item.name) for item in settings_of(obj).path_keys]
+
+
+def _listed_items(obj):
+    """{name: keyframe list item}, a renamed key's item under its new name, as sync_keyframes() will list it."""
+    settings = settings_of(obj)
+    new_names = {old: new for new, old in _renamed(settings, candidate_keys(obj)).items()}
+    return {new_names.get(item.name, item.name): item for item in settings.keyframes}
+
+
 def sync_keyframes(obj):
     """Makes the keyframe list match the shape keys, keeping each kept (or renamed) key's choice, point and
     override (_choices()); a path through keyframes follows the same renames. Returns whether anything
@@ -135,9 +169,9 @@ def sync_keyframes(obj):
     if [item.name for item in settings.keyframes] == names:
         return False
     choices = _choices(settings, names)
-    new_names = {old: new for new, old in _renamed(settings, names).items()}
+    renames = _path_renames(obj, names)
     for visit in settings.path_keys:
-        visit.name = new_names.get(visit.name, visit.name)
+        visit.name = renames.get(visit.name, visit.name)
     settings.keyframes.clear()
     for name in names:
         item = settings.keyframes.add()
@@ -171,28 +205,30 @@ def set_keyframes(obj, names):
 
 def _settings_key(obj, names):
     settings = settings_of(obj)
-    overrides = tuple((item.name, round(item.point[0], 12), round(item.point[1], 12))
-                      for item in settings.keyframes if item.override and item.name in names)
-    return (tuple(names), settings.layout_method, _layout_order(settings, names), settings.neighbours,
+    overrides = tuple((name, round(item.point[0], 12), round(item.point[1], 12))
+                      for name, item in _listed_items(obj).items() if item.override and name in names)
+    return (tuple(names), settings.layout_method, _layout_order(obj, names), settings.neighbours,
             settings.relax_layout, settings.interpolation, settings.progressive_steps, settings.domain_tessellation,
             overrides, len(obj.data.vertices))
 
 
-def _layout_order(settings, names):
+def _layout_order(obj, names):
     """(order, closed) of a Keyframe Order layout: the path's keyframes when it visits each keyframe once,
     else the list order; () for the other layouts."""
+    settings = settings_of(obj)
     if settings.layout_method != 'SEQUENCE':
         return ()
-    visits = [item.name for item in settings.path_keys]
+    visits = _visits(obj)
     order = visits if sorted(visits) == sorted(names) else list(names)
     return tuple(names.index(name) for name in order), settings.path_closed
 
 
-def _options(sm, settings, names):
+def _options(sm, obj, names):
     method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA,
               'SEQUENCE': sm.LayoutMethod.Sequence}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
-    order, closed = _layout_order(settings, names) or ((), False)
+    settings = settings_of(obj)
+    order, closed = _layout_order(obj, names) or ((), False)
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours,
                                 order=list(order), closed=closed),
@@ -217,9 +253,9 @@ def read_keyframes(obj, names):
     return keyframes
 
 
-def _given_points(settings, names):
+def _given_points(obj, names):
     """(n, 2) keyframe points placed by hand, rows of NaN where the layout computes them; None if none is."""
-    items = {item.name: item for item in settings.keyframes}
+    items = _listed_items(obj)
     given = [name in items and items[name].override for name in names]
     if not any(given):
         return None
@@ -258,8 +294,8 @@ def build(obj, force=False):
             entry.reconstruction = settings.reconstruction
             return entry
         # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
-    options = _options(sm, settings, names)
-    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(settings, names), names)
+    options = _options(sm, obj, names)
+    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(obj, names), names)
     # Only now, with everything checked, change the settings.
     sync_keyframes(obj)
     items = {item.name: item for item in settings.keyframes}
@@ -383,8 +419,8 @@ def path_through_keyframes(obj, names=None, closed=False):
         raise UserError(f"Not keyframes: {', '.join(_why_not_a_keyframe(obj, name) for name in unknown)}")
     _sequence_of(entry, names, closed)   # refuses an order no sequence can take, before anything changes
     settings = settings_of(obj)
-    before = ([item.name for item in settings.path_keys], settings.path_closed)
-    _store_visits(settings, names, closed)
+    before = ([(item.name, item.fingerprint) for item in settings.path_keys], settings.path_closed)
+    _store_visits(settings, [(name, _fingerprint(obj, name)) for name in names], closed)
     try:
         entry = build(obj)   # a Keyframe Order layout is drawn anew for this order
     except UserError:
@@ -394,10 +430,12 @@ def path_through_keyframes(obj, names=None, closed=False):
     update_picture(obj)
 
 
-def _store_visits(settings, names, closed):
+def _store_visits(settings, visits, closed):
+    """Stores a path's visits, (name, _fingerprint()) each, in order."""
     settings.path_keys.clear()
-    for name in names:
-        settings.path_keys.add().name = name
+    for name, fingerprint in visits:
+        item = settings.path_keys.add()
+        item.name, item.fingerprint = name, fingerprint
     settings.path_closed = bool(closed)
 
 
@@ -409,14 +447,14 @@ def spline(obj):
 def keyframe_sequence(obj, entry):
     """The KeyframeSequence of a path through keyframes, or None for a free path."""
     settings = settings_of(obj)
-    names = [item.name for item in settings.path_keys]
+    names = _visits(obj)
     if not names:
         return None
     gone = [name for name in names if name not in entry.names]
     if gone:
-        raise UserError(f"The path visits {', '.join(repr(n) for n in gone)}, no longer a keyframe (removed, "
-                        "unticked, or renamed along with changes the keyframe list could not follow): use Through "
-                        "Keyframes again, or Edit Path")
+        raise UserError(f"The path visits keys that are no longer keyframes: "
+                        f"{', '.join(_why_not_a_keyframe(obj, name) for name in gone)}; or use Through Keyframes "
+                        "again, or Edit Path")
     return _sequence_of(entry, names, settings.path_closed)
 
 

@@ -75,6 +75,10 @@ class ShapeManifoldPathPoint(bpy.types.PropertyGroup):
 class ShapeManifoldKeyName(bpy.types.PropertyGroup):
     """A shape key, by its `name`: a keyframe a path visits, or a key the add-on wrote."""
 
+    fingerprint: StringProperty(name="Fingerprint", description="Digest of a visited key's stored coordinates "
+                                "when the path was made: the path follows the key renamed only while it holds "
+                                "them (empty: not recorded)", default="")
+
 
 class ShapeManifoldSettings(bpy.types.PropertyGroup):
     """Everything the add-on keeps on an object."""

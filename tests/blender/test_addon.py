@@ -144,8 +144,25 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order
     assert result["renamed_visits"] == ["Basis", "Pushed", "S Curve", "Bend Forward"], result["renamed_visits"]
     assert result["renamed_bake"] == 7
-    assert "'Pushed', no longer a keyframe (removed, unticked" in result["unticked_path"], result["unticked_path"]
+    assert "no longer keyframes: 'Pushed' (tick it in the keyframe list" in result["unticked_path"], result["unticked_path"]
     assert result["visits_after"] == result["renamed_visits"]
+
+
+def test_a_path_through_keyframes_follows_renamed_keys(blender, tmp_path):
+    """A Keyframe Order layout is built in the path's order under the keys' new names (the cached manifold
+    is the one built afresh), a point placed by hand keeps its place, and the path bakes; a key removed
+    while another is added is not taken for a rename, and the bake names the key the path lost."""
+    blender("path_renames.py", "--out", tmp_path / "renames.json")
+    result = json.loads((tmp_path / "renames.json").read_text())
+    assert result["visits"] == ["Basis", "Bend Forward", "Lean Left", "Snake", "Bend Right"], result["visits"]
+    renamed = {name.replace("Lean Left", "Bend Left").replace("Snake", "S Curve"): point
+               for name, point in result["renamed"].items()}
+    assert renamed == result["before"], (result["renamed"], result["before"])
+    assert result["rebuilt"] == result["renamed"]
+    assert result["renamed"]["Lean Left"] == pytest.approx([0.3, 0.4], abs=1e-6)   # float32 settings
+    assert result["frames"] == 9
+    assert "no longer keyframes: 'Snake' (no shape key of 'Column' has this name)" in result["lost"], result["lost"]
+    assert result["path_kept"]
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):

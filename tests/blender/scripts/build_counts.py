@@ -57,7 +57,7 @@ accurate = common.baked_frames(obj)
 entry = core.current_entry(obj)
 plan = core.plan_bake(obj)
 sm = core._native()
-options = core._options(sm, obj.shape_manifold, entry.names)
+options = core._options(sm, obj, entry.names)
 assert options.reconstruction.mode == sm.ReconstructionMode.Accurate
 fresh = sm.ShapeManifold(entry.manifold.topology, blender_mesh.keyframe_stack(obj, entry.names), options,
                          entry.keyframe_points)

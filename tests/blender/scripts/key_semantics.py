@@ -96,14 +96,14 @@ with warnings.catch_warnings(record=True) as caught:
     api.bake(obj, frame_mode='COUNT', frame_count=3, spacing='PARAMETER', reconstruction='FAST')
 few_frames = [str(warning.message) for warning in caught if "between frames" in str(warning.message)]
 
-# Renaming or adding keys never changes which keys are keyframes by itself.
+# Renaming or adding keys never changes which keys are keyframes by itself, and a path through a renamed
+# key follows it as the keyframe list does, and bakes through it.
 blocks["Bend Right"].name = "Bend Right Renamed"   # not a keyframe
 blocks["Push"].name = "Pushed"                     # a keyframe
+renamed_bake = api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')[0]
+renamed_visits = [item.name for item in obj.shape_manifold.path_keys]
 obj.shape_key_add(name="New Sculpt", from_mix=False)
 after_renames = list(api.build(obj))
-# A path through a renamed key follows it as the keyframe list does, and bakes through it.
-renamed_visits = [item.name for item in obj.shape_manifold.path_keys]
-renamed_bake = api.bake(obj, frame_mode='COUNT', frame_count=7, spacing='PARAMETER', reconstruction='FAST')[0]
 # A path through a key that is no longer a keyframe says so and changes nothing.
 api.set_keyframes(obj, ["Basis", "Bend Forward", "S Curve"])
 try:
