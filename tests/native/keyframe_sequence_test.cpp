@@ -189,6 +189,19 @@ TEST_P(KeyframeSequenceFamily, BlendDependsOnTheSegmentsKeysAndTheirNeighboursOn
   }
 }
 
+TEST_P(KeyframeSequenceFamily, KeysReadAreTheSegmentsKeysAndTheirNeighbours) {
+  for (const KeyframeSequence& sequence : sequences()) {
+    for (int segment = 0; segment < sequence.segment_count(); ++segment) {
+      for (double t : {0.0, 0.5, 0.875}) {
+        const std::vector<int> keys = sequence.keys_read(segment + t);
+        EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
+        EXPECT_EQ(std::set<int>(keys.begin(), keys.end()), neighbourhood(sequence, segment)) << segment;
+      }
+    }
+    EXPECT_EQ(sequence.keys_read(sequence.segment_count()), sequence.keys_read(sequence.segment_count() - 0.5));
+  }
+}
+
 // Points blended in groups of 3 turn with their keys; blended coordinate by coordinate they do not,
 // where a point moves along one axis before a key and along another after it.
 TEST(KeyframeSequence, GroupsOfCoordinatesTurnWithTheKeys) {

@@ -45,6 +45,10 @@ class KeyframeSequence {
   /// The keyframes (from, to) at the ends of the segment holding parameter s (the last segment at its
   /// end). @throws std::invalid_argument if s is not a finite number in [0, segment_count()].
   std::pair<int, int> segment_keys(double parameter) const;
+  /// The keyframes that weights() and blend() read at s, in increasing order: the segment's two keys and
+  /// their neighbours in the order (those an open end extrapolates from, past it). Every other keyframe's
+  /// weight is 0 there and its values do not matter. @throws std::invalid_argument as segment_keys().
+  std::vector<int> keys_read(double parameter) const;
 
   /// n weights (sum 1) at parameter s: non-zero only on order[i - 1] .. order[i + 2] for s in segment i.
   /// @throws std::invalid_argument if s is not a finite number in [0, segment_count()].

@@ -7,9 +7,11 @@
 
 namespace shape_manifold::detail {
 
-KeyBlend weighted_blend(const Eigen::Ref<const Eigen::VectorXd>& weights) {
-  const Eigen::VectorXd normalised = weights / weights.sum();
-  return [normalised](const RowMatrix& values, int) -> Eigen::VectorXd { return values.transpose() * normalised; };
+KeyBlend weighted_blend(const Eigen::Ref<const Eigen::VectorXd>& weights, const std::vector<int>& keys) {
+  Eigen::VectorXd used(static_cast<Eigen::Index>(keys.size()));
+  for (std::size_t i = 0; i < keys.size(); ++i) used[static_cast<Eigen::Index>(i)] = weights[keys[i]];
+  used /= used.sum();
+  return [used](const RowMatrix& values, int) -> Eigen::VectorXd { return values.transpose() * used; };
 }
 
 Eigen::Vector3d rotation_log(const Eigen::Matrix3d& rotation) {
@@ -56,13 +58,13 @@ void place_piece(const std::vector<int>& rows, Eigen::Ref<Points> positions, con
   }
   if (!(total > 0.0)) return;
   centroid /= total;
-  std::vector<Eigen::Matrix3d> rotations(static_cast<std::size_t>(keyframes.rows()), Eigen::Matrix3d::Identity());
-  RowMatrix destinations = RowMatrix::Zero(keyframes.rows(), 3);
-  for (int j : keys) {
+  std::vector<Eigen::Matrix3d> rotations(keys.size());
+  RowMatrix destinations(static_cast<Eigen::Index>(keys.size()), 3);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
     const RigidMotion fit =
-        fit_rigid_motion(positions, Eigen::Map<const Points>(keyframes.row(j).data(), V, 3), placement_weights, rows);
-    rotations[static_cast<std::size_t>(j)] = fit.rotation;
-    destinations.row(j) = (fit.rotation * centroid + fit.translation).transpose();
+        fit_rigid_motion(positions, Eigen::Map<const Points>(keyframes.row(keys[i]).data(), V, 3), placement_weights, rows);
+    rotations[i] = fit.rotation;
+    destinations.row(static_cast<Eigen::Index>(i)) = (fit.rotation * centroid + fit.translation).transpose();
   }
   const Eigen::Vector3d destination = blend(destinations, 3);
   const Eigen::Matrix3d rotation = blended_rotation(rotations, blend);
@@ -78,10 +80,12 @@ void place_on_blended_keyframes(const MeshTopology& topology, Eigen::Ref<Points>
   std::vector<int> loose;
   const std::vector<std::vector<int>> pieces = piece_vertices(topology, &loose);
   if (!loose.empty()) {
-    RowMatrix at_keys = RowMatrix::Zero(keyframes.rows(), 3 * static_cast<Eigen::Index>(loose.size()));
-    for (int j : keys) {
-      const Eigen::Map<const Points> keyframe(keyframes.row(j).data(), V, 3);
-      for (std::size_t i = 0; i < loose.size(); ++i) at_keys.row(j).segment<3>(3 * static_cast<Eigen::Index>(i)) = keyframe.row(loose[i]);
+    RowMatrix at_keys(static_cast<Eigen::Index>(keys.size()), 3 * static_cast<Eigen::Index>(loose.size()));
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const Eigen::Map<const Points> keyframe(keyframes.row(keys[k]).data(), V, 3);
+      for (std::size_t i = 0; i < loose.size(); ++i) {
+        at_keys.row(static_cast<Eigen::Index>(k)).segment<3>(3 * static_cast<Eigen::Index>(i)) = keyframe.row(loose[i]);
+      }
     }
     const Eigen::VectorXd blended = blend(at_keys, 3);
     for (std::size_t i = 0; i < loose.size(); ++i) positions.row(loose[i]) = blended.segment<3>(3 * static_cast<Eigen::Index>(i)).transpose();

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -100,7 +101,9 @@ Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& rotations, con
   if (!weights.allFinite() || !(weights.sum() > 0.0)) {
     throw std::invalid_argument("mean_rotation: weights must be finite and sum to a positive value");
   }
-  return detail::blended_rotation(rotations, detail::weighted_blend(weights));
+  std::vector<int> every(rotations.size());
+  std::iota(every.begin(), every.end(), 0);
+  return detail::blended_rotation(rotations, detail::weighted_blend(weights, every));
 }
 
 void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positions,
@@ -122,7 +125,7 @@ void place_on_keyframes(const MeshTopology& topology, Eigen::Ref<Points> positio
   for (Eigen::Index j = 0; j < blend_weights.size(); ++j) {
     if (blend_weights[j] != 0.0) keys.push_back(static_cast<int>(j));
   }
-  detail::place_on_blended_keyframes(topology, positions, keyframes, keys, detail::weighted_blend(blend_weights),
+  detail::place_on_blended_keyframes(topology, positions, keyframes, keys, detail::weighted_blend(blend_weights, keys),
                                      placement_weights);
 }
 

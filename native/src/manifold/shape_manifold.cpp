@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <sstream>
 #include <vector>
 #include <stdexcept>
@@ -356,12 +355,13 @@ void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const E
                           const Eigen::Ref<const Points>& vertex_blend, const KeyframeSequence* sequence,
                           double parameter) const {
   if (sequence) {
-    std::vector<int> every_key(static_cast<std::size_t>(keyframe_count()));
-    std::iota(every_key.begin(), every_key.end(), 0);
-    const detail::KeyBlend blend = [sequence, parameter](const RowMatrix& values, int group) {
-      return sequence->blend(parameter, values, group);
+    const std::vector<int> keys = sequence->keys_read(parameter);
+    const detail::KeyBlend blend = [&](const RowMatrix& values, int group) {
+      RowMatrix every_key = RowMatrix::Zero(keyframe_count(), values.cols());
+      for (std::size_t i = 0; i < keys.size(); ++i) every_key.row(keys[i]) = values.row(static_cast<Eigen::Index>(i));
+      return sequence->blend(parameter, every_key, group);
     };
-    detail::place_on_blended_keyframes(reconstructor_.topology(), positions, keyframes_, every_key, blend,
+    detail::place_on_blended_keyframes(reconstructor_.topology(), positions, keyframes_, keys, blend,
                                        options_.reconstruction.placement_weights);
   } else {
     place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);

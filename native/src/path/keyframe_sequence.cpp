@@ -99,6 +99,19 @@ std::pair<int, int> KeyframeSequence::segment_keys(double parameter) const {
   return {order_[segment], order_[(segment + 1) % order_.size()]};
 }
 
+std::vector<int> KeyframeSequence::keys_read(double parameter) const {
+  const int segment = locate(parameter).first;
+  std::vector<int> keys;
+  for (int offset = -1; offset <= 2; ++offset) {
+    for (const auto& [key, coefficient] : position_terms(segment + offset)) {
+      if (coefficient != 0.0) keys.push_back(key);
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
 std::pair<int, double> KeyframeSequence::locate(double parameter) const {
   const int segments = segment_count();
   if (!std::isfinite(parameter) || parameter < 0.0 || parameter > segments) {
