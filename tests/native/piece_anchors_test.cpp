@@ -25,7 +25,7 @@ struct CardedBar {
 
 constexpr double kGap = 0.01;
 
-CardedBar carded_bar(const std::vector<double>& degrees) {
+CardedBar carded_bar(const std::vector<double>& degrees, bool cards_still = false) {
   const Bar bar = box_bar(20, 1.0, 0.1);
   CardedBar set{bar.mesh, bar.mesh.vertex_count(), {}, {}};
   for (int v = 3; v < set.bar_vertices; v += 9) set.carriers.push_back(v);
@@ -39,8 +39,8 @@ CardedBar carded_bar(const std::vector<double>& degrees) {
     pose.topRows(set.bar_vertices) = twisted(bar, d * M_PI / 180.0);
     for (int c = 0; c < cards; ++c) {
       const bool far = c + 1 == cards;
-      const Eigen::RowVector3d root = far ? Eigen::RowVector3d(0.0, 5.0, 5.0)
-                                          : Eigen::RowVector3d(pose.row(set.carriers[c]) + Eigen::RowVector3d(0, 0, kGap));
+      Eigen::RowVector3d root(0.0, 5.0, 5.0);
+      if (!far) root = (cards_still ? set.mesh.positions : pose).row(set.carriers[c]) + Eigen::RowVector3d(0, 0, kGap);
       for (int k = 0; k < 4; ++k) pose.row(set.bar_vertices + 4 * c + k) = root + card.positions.row(k);
     }
     poses.push_back(pose);
@@ -49,16 +49,20 @@ CardedBar carded_bar(const std::vector<double>& degrees) {
   return set;
 }
 
-// Frames of the keys in order, 8 a step, with or without carrying.
-RowMatrix frames_of(const CardedBar& set, bool carry) {
+// Frames of the keys in order, 8 a step, with or without carrying: by the sequence's weights, or as the
+// sequence's own frames; with or without holding still vertices.
+RowMatrix frames_of(const CardedBar& set, bool carry, bool as_sequence = false, bool hold = true) {
   ShapeManifoldOptions options;
   options.carry_small_pieces = carry;
+  options.hold_still_vertices = hold;
   options.reconstruction.mode = ReconstructionMode::Fast;
   const ShapeManifold manifold(set.mesh.topology(), set.keyframes, options);
   std::vector<int> order(static_cast<std::size_t>(manifold.keyframe_count()));
   for (std::size_t j = 0; j < order.size(); ++j) order[j] = static_cast<int>(j);
   const KeyframeSequence sequence(manifold.keyframe_count(), order, false);
-  return manifold.sample_weights(sequence.weights(sequence.parameters_per_segment(8))).positions;
+  const std::vector<double> parameters = sequence.parameters_per_segment(8);
+  return as_sequence ? manifold.sample_sequence(sequence, parameters).positions
+                     : manifold.sample_weights(sequence.weights(parameters)).positions;
 }
 
 // Largest change over the frames of the distance from each card's root to its carrier.
@@ -110,6 +114,30 @@ TEST(PieceAnchors, CarriedCardsKeepToTheSurfaceTheySitOn) {
     }
     EXPECT_EQ(frame.topRows(set.bar_vertices), other.topRows(set.bar_vertices));
     EXPECT_EQ(frame.bottomRows(4), other.bottomRows(4)) << "the far card";
+  }
+}
+
+// Largest distance over the frames of a card vertex from its rest place.
+double largest_card_move(const CardedBar& set, const RowMatrix& frames) {
+  const Points rest = unstack_pose(set.keyframes, 0);
+  const Eigen::Index cards = rest.rows() - set.bar_vertices;
+  double largest = 0.0;
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    const Points frame = unstack_pose(frames, f);
+    largest = std::max(largest, (frame.bottomRows(cards) - rest.bottomRows(cards)).rowwise().norm().maxCoeff());
+  }
+  return largest;
+}
+
+// Cards that every key leaves where they are (eyes while the lids blink) follow only the part of the
+// surface next to them that the keys leave where it is too (here the bar's untwisted end): carried along
+// by all of it, they would follow its departure from the vertex blend where the bar turns under them.
+TEST(PieceAnchors, CardsTheKeysLeaveWhereTheyAreFollowOnlyWhatTheKeysLeaveToo) {
+  const CardedBar set = carded_bar({0, 90, 200, 300}, true);
+  for (bool as_sequence : {false, true}) {
+    const double riding = largest_card_move(set, frames_of(set, true, as_sequence, false));
+    EXPECT_GT(riding, 0.01) << "the test needs cards that ride far on the turning bar";
+    EXPECT_LT(largest_card_move(set, frames_of(set, true, as_sequence)), 0.02 * riding) << (as_sequence ? "sequence" : "weights");
   }
 }
 

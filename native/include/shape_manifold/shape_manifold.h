@@ -51,7 +51,8 @@ struct ShapeManifoldOptions {
   bool hold_still_vertices = true;
   /// Carry each piece that sits next to a larger one (eyelash cards on a face, eyes in their sockets)
   /// with the larger piece's surface there: the rigid motion of its nearest vertices of larger pieces
-  /// from the vertex blend to the frame. False places every piece on the keyframes on its own, which
+  /// from the vertex blend to the frame; a piece held as a whole (hold_still_vertices) follows only the
+  /// part of that surface the keys leave where it is too. False places every piece on the keyframes on its own, which
   /// puts a small piece where the vertex blend does while the surface next to it is rebuilt from
   /// lengths and angles, so that between keys it sinks into or floats off that surface.
   bool carry_small_pieces = true;

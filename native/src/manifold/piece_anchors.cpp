@@ -77,16 +77,21 @@ PieceAnchors::PieceAnchors(const MeshTopology& topology, const RowMatrix& keyfra
   }
 }
 
-void PieceAnchors::carry(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend) const {
+void PieceAnchors::carry(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend,
+                         const Eigen::Ref<const Eigen::VectorXd>& held, const Eigen::Ref<const Eigen::VectorXd>& still) const {
   for (const Anchored& piece : pieces_) {
+    Eigen::VectorXd weights = piece.weights;
+    if (held.size() && std::all_of(piece.rows.begin(), piece.rows.end(), [&](int v) { return held[v] > 0.0; })) {
+      for (std::size_t k = 0; k < piece.anchors.size(); ++k) weights[static_cast<Eigen::Index>(k)] *= still[piece.anchors[k]];
+      if (!(weights.sum() > 0.0)) continue;
+    }
     const Eigen::Index count = static_cast<Eigen::Index>(piece.anchors.size());
     Points from(count, 3), to(count, 3);
     for (Eigen::Index k = 0; k < count; ++k) {
       from.row(k) = vertex_blend.row(piece.anchors[static_cast<std::size_t>(k)]);
       to.row(k) = positions.row(piece.anchors[static_cast<std::size_t>(k)]);
     }
-    const RigidMotion motion = spread_in_a_plane(from, piece.weights) ? fit_rigid_motion(from, to, piece.weights)
-                                                                       : shift(from, to, piece.weights);
+    const RigidMotion motion = spread_in_a_plane(from, weights) ? fit_rigid_motion(from, to, weights) : shift(from, to, weights);
     for (int v : piece.rows) positions.row(v) = (motion.rotation * positions.row(v).transpose() + motion.translation).transpose();
   }
 }

@@ -34,8 +34,13 @@ class PieceAnchors {
   // Moves each anchored piece of positions (#V x 3, a placed frame) by the weighted rigid fit of its
   // anchors from vertex_blend (the same frame's sum_j c_j X_j / sum_j c_j) onto positions (by their
   // mean shift alone where they lie on a line, about which a fit's turn is arbitrary), larger pieces
-  // first, so that a piece anchored to one that is itself anchored follows its final place.
-  void carry(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend) const;
+  // first, so that a piece anchored to one that is itself anchored follows its final place. A piece
+  // whose every vertex is `held` (#V flags, StillRegions::held(), or empty for none) is one the keys
+  // leave where it is: it follows only its anchors that are `still` too (#V flags, StillRegions::still())
+  // and stays where it is if none is (an eye while the lids blink), rather than ride on a surface that
+  // the keys move and it does not follow.
+  void carry(Eigen::Ref<Points> positions, const Eigen::Ref<const Points>& vertex_blend,
+             const Eigen::Ref<const Eigen::VectorXd>& held, const Eigen::Ref<const Eigen::VectorXd>& still) const;
 
  private:
   struct Anchored {

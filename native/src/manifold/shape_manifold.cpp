@@ -367,13 +367,13 @@ void ShapeManifold::place(Eigen::Ref<Points> positions, const Eigen::Ref<const E
     place_on_keyframes(reconstructor_.topology(), positions, keyframes_, weights, options_.reconstruction.placement_weights);
   }
   const Points blend = vertex_blend / weights.sum();
-  const std::shared_ptr<const detail::StillRegions> held = sequence ? segment_still(*sequence, parameter) : nullptr;
-  if (const detail::StillRegions* still = sequence ? held.get() : still_.get()) {
-    still->hold(positions, blend, options_.reconstruction.placement_weights);
-  }
-  // After holding: a piece follows its anchors, held or not (held anchors sit on the blend, so a piece
-  // on them stays there too).
-  if (anchors_) anchors_->carry(positions, blend);
+  const std::shared_ptr<const detail::StillRegions> segment = sequence ? segment_still(*sequence, parameter) : nullptr;
+  const detail::StillRegions* still = sequence ? segment.get() : still_.get();
+  if (still) still->hold(positions, blend, options_.reconstruction.placement_weights);
+  // After holding: a piece follows its anchors (held anchors sit on the blend, so a piece on them stays
+  // there too), but for a piece the keys leave where it is while its anchors move.
+  const Eigen::VectorXd none;
+  if (anchors_) anchors_->carry(positions, blend, still ? still->held() : none, still ? still->still() : none);
 }
 
 std::shared_ptr<const detail::StillRegions> ShapeManifold::segment_still(const KeyframeSequence& sequence,

@@ -49,7 +49,8 @@ StillRegions::StillRegions(const MeshTopology& topology, const RowMatrix& keyfra
   const std::vector<char> still = still_vertices(topology, keyframes);
   // Regions, not points: a vertex is held when its neighbours are still too, so that a vertex that
   // merely happens to stay in every keyframe (a contact point of captured poses) holds nothing.
-  held_ = Eigen::Map<const Eigen::Matrix<char, Eigen::Dynamic, 1>>(still.data(), V).cast<double>();
+  still_ = Eigen::Map<const Eigen::Matrix<char, Eigen::Dynamic, 1>>(still.data(), V).cast<double>();
+  held_ = still_;
   for (int e = 0; e < topology.edge_count(); ++e) {
     if (!still[edges(e, 0)] || !still[edges(e, 1)]) held_[edges(e, 0)] = held_[edges(e, 1)] = 0.0;
   }

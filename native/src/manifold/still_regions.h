@@ -33,6 +33,8 @@ class StillRegions {
   int held_count() const { return held_count_; }
   // #V flags: 1 for held vertices.
   const Eigen::VectorXd& held() const { return held_; }
+  // #V flags: 1 for still vertices, held or not.
+  const Eigen::VectorXd& still() const { return still_; }
 
   // Moves positions (#V x 3, a placed frame) so that held vertices take their positions in
   // vertex_blend (the same frame's sum_j c_j X_j / sum_j c_j) and the rest follows smoothly; the rigid
@@ -43,6 +45,7 @@ class StillRegions {
 
  private:
   Eigen::VectorXd held_;
+  Eigen::VectorXd still_;
   int held_count_ = 0;
   std::vector<std::vector<int>> held_pieces_;  // the vertices of each connected piece with a held vertex
   void factor_correction(const MeshTopology& topology);
