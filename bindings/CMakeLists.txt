@@ -16,6 +16,7 @@ pybind11_add_module(_native
   bind_loop_surface.cpp
   bind_bspline_path.cpp
   bind_keyframe_sequence.cpp
+  bind_path_ease.cpp
   bind_shape_manifold.cpp
 )
 target_link_libraries(_native PRIVATE shape_manifold)

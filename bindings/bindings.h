@@ -28,6 +28,8 @@ void bind_loop_surface(pybind11::module_& module);
 void bind_bspline_path(pybind11::module_& module);
 /// KeyframeSequence (keyframes visited in order).
 void bind_keyframe_sequence(pybind11::module_& module);
+/// ease_path_ends (retiming of an open path's ends).
+void bind_path_ease(pybind11::module_& module);
 /// ShapeManifoldOptions and ShapeManifold.
 void bind_shape_manifold(pybind11::module_& module);
 

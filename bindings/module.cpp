@@ -32,6 +32,7 @@ PYBIND11_MODULE(_native, module) {
   bind_loop_surface(module);
   bind_bspline_path(module);
   bind_keyframe_sequence(module);
+  bind_path_ease(module);
   bind_shape_manifold(module);
   // The value types, which scripts copy (copy.copy, copy.deepcopy) to vary one setting.
   def_value_copies<shape_manifold::ReconstructionOptions>(module, "ReconstructionOptions");
