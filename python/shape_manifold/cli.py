@@ -66,6 +66,9 @@ def parse_arguments(argv):
                         help="frames in equal steps of the path parameter (default: each segment between two keys or "
                              "points gets the same number), of the drawn path's arc length, or of shape change "
                              "(equal keyframe gaps give even motion)")
+    parser.add_argument("--ease-ends", action="store_true",
+                        help="an open path starts from rest and comes to rest (its first and last segments ease in "
+                             "and out; every key keeps its frame); default: it starts and stops at full speed")
     parser.add_argument("--layout", choices=list(LAYOUTS), default="lle",
                         help="keyframe layout (default lle, the paper's); sequence: the keyframes round a circle "
                              "(--closed) or an arc in the order of --through (or of the files), so that the "
@@ -137,7 +140,7 @@ def path_frames(sm, manifold, names, args):
         path = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
         path_points = path.points
     frames = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
-                                getattr(sm.PathSpacing, SPACINGS[args.spacing]))
+                                getattr(sm.PathSpacing, SPACINGS[args.spacing]), args.ease_ends)
     samples, outside = frames.points, frames.outside
     if args.through:
         missed = [names[key] for key in sampling.keys_between_frames(path, frames.weights)]
@@ -322,6 +325,9 @@ def warn_of_ignored_options(args):
     if args.frames_per_segment and args.spacing != "parameter":
         print(f"shape_manifold: warning: --spacing {args.spacing} has no effect with --frames-per-segment "
               "(every segment gets that many frames, in equal steps)", file=sys.stderr)
+    if args.ease_ends and args.closed:
+        print("shape_manifold: warning: --ease-ends has no effect with --closed (a closed path loops and has no ends)",
+              file=sys.stderr)
     if args.steps != DEFAULT_STEPS and args.interpolation != "progressive":
         print("shape_manifold: warning: --steps has no effect without --interpolation progressive", file=sys.stderr)
 

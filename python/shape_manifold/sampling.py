@@ -11,7 +11,7 @@ Two kinds of path:
 
 import numpy as np
 
-from ._native import KeyframeSequence, PathSpacing
+from ._native import KeyframeSequence, PathSpacing, ease_path_ends
 
 DRAWN_STEPS_PER_SEGMENT = 24
 """Points per segment of a path's drawing in the domain."""
@@ -40,25 +40,45 @@ class PathFrames:
         return manifold.sample_weights(self.weights[begin:end], threads)
 
 
-def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
+                        ease_ends=False):
     """(m,) parameters of a KeyframeSequence's frames: frames_per_segment equal steps a segment (each key is
-    then exactly a frame), or `frames` frames spaced by `spacing`. Raises ValueError as the core does."""
+    then exactly a frame), or `frames` frames spaced by `spacing`; ease_ends: an open sequence starts and
+    stops at rest (eased(); a closed one loops and has no ends). Raises ValueError as the core does."""
     if frames_per_segment:
-        return np.asarray(sequence.parameters_per_segment(frames_per_segment))
-    return np.asarray(manifold.sequence_parameters(sequence, frames, spacing))
+        parameters = sequence.parameters_per_segment(frames_per_segment)
+    else:
+        parameters = manifold.sequence_parameters(sequence, frames, spacing)
+    return eased(parameters, sequence, ease_ends)
 
 
-def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
+                     ease_ends=False):
     """(m, n) weights of a KeyframeSequence's frames, counted as sequence_parameters() counts them."""
-    return sequence.weights_along(sequence_parameters(manifold, sequence, frames, frames_per_segment, spacing))
+    return sequence.weights_along(sequence_parameters(manifold, sequence, frames, frames_per_segment, spacing,
+                                                      ease_ends))
 
 
-def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
+                 ease_ends=False):
     """(m, 2) domain points of a domain path's frames, as sequence_weights() counts them."""
-    if frames_per_segment:
+    if frames_per_segment and not (ease_ends and not spline.closed):
         return np.asarray(spline.sample_per_segment(frames_per_segment))
-    parameters = manifold.path_parameters(spline, frames, spacing)
+    if frames_per_segment:
+        parameters = np.arange(spline.segment_count * frames_per_segment + 1) / frames_per_segment
+    else:
+        parameters = manifold.path_parameters(spline, frames, spacing)
+    parameters = eased(parameters, spline, ease_ends)
     return np.array([spline.evaluate(parameter) for parameter in parameters]).reshape(-1, 2)
+
+
+def eased(parameters, path, ease_ends=True):
+    """(m,) `parameters` of an open path's frames retimed by ease_path_ends() when ease_ends (its motion
+    starts and stops at rest, every key on its frame); a closed path's, or with ease_ends off, as they are."""
+    parameters = np.asarray(parameters, dtype=np.float64)
+    if not ease_ends or path.closed or path.segment_count < 1:
+        return parameters
+    return np.asarray(ease_path_ends(parameters, path.segment_count))
 
 
 def sequence_curve(manifold, sequence, steps_per_segment=DRAWN_STEPS_PER_SEGMENT):
@@ -79,10 +99,10 @@ def point_weights(manifold, points):
     return np.array([manifold.weights_at(point) for point in points]).reshape(len(points), manifold.keyframe_count)
 
 
-def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter):
+def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter, ease_ends=False):
     """PathFrames of a KeyframeSequence (its points are sum_j c_j p_j, never located) or of a domain
-    InterpolatingSpline."""
-    count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing}
+    InterpolatingSpline; ease_ends: an open path's frames start and stop at rest (eased())."""
+    count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing, "ease_ends": ease_ends}
     if isinstance(path, KeyframeSequence):
         parameters = sequence_parameters(manifold, path, **count)
         weights = path.weights_along(parameters)

@@ -109,6 +109,24 @@ def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
 
 
+def test_eased_ends_give_the_python_apis_eased_frames_and_are_said_to_do_nothing_on_a_closed_path(keyframe_files, tmp_path):
+    common = [*keyframe_files, "--through", "half", "straight", "most", "--frames", "9", "--format", "npz",
+              "--mode", "fast", "--ease-ends"]
+    result = run_cli(*common, "-o", tmp_path / "open", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    from shape_manifold import sampling
+    topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
+    manifold = sm.ShapeManifold(topology, keyframes)
+    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3])
+    parameters = sampling.sequence_parameters(manifold, sequence, frames=9, ease_ends=True)
+    assert 0 < parameters[1] < sequence.sample_parameters(9)[1]
+    expected, _ = manifold.sample_sequence(sequence, parameters)
+    with np.load(tmp_path / "open" / "frames.npz") as data:
+        np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
+    closed = run_cli(*common, "--closed", "-o", tmp_path / "closed", cwd=tmp_path)
+    assert closed.returncode == 0 and "--ease-ends has no effect with --closed" in closed.stderr, closed.stderr
+
+
 def test_a_path_leaving_the_domain_is_reported(keyframe_files, tmp_path):
     result = run_cli(*keyframe_files, "--path", "0,0", "50,50", "--frames", "4", "--mode", "fast",
                      "-o", tmp_path / "out", cwd=tmp_path)
