@@ -19,7 +19,7 @@ from . import baking, core
 ShapeManifoldError = core.UserError
 
 _BAKE_SETTINGS = ("start_frame", "frame_count", "frames_per_segment", "frame_mode", "frame_range", "spacing",
-                  "reconstruction", "output", "cache_filepath", "set_scene_range")
+                  "ease_ends", "reconstruction", "output", "cache_filepath", "set_scene_range")
 _BUILD_SETTINGS = ("layout_method", "neighbours", "relax_layout", "interpolation", "progressive_steps",
                    "domain_tessellation")
 
@@ -112,7 +112,8 @@ def sample(obj, points):
 
 def bake(obj, **settings):
     """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
-    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', reconstruction 'AUTO'|'ACCURATE'|'FAST',
+    frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', ease_ends (an open path starts
+    and stops at rest), reconstruction 'AUTO'|'ACCURATE'|'FAST',
     output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). The settings hold for this bake only: the
     object's own stay as they were. Returns (frame count, start frame)."""
     core.check_object(obj)

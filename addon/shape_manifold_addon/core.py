@@ -501,7 +501,8 @@ def frames_to_bake(obj, entry):
     sm = _native()
     start, count = frame_range(obj)
     per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
-    frames = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count, per_segment, _spacing(sm, settings))
+    frames = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count, per_segment, _spacing(sm, settings),
+                                   settings.ease_ends)
     entry.samples_outside = frames.outside
     return frames, start
 

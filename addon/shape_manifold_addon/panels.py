@@ -180,6 +180,9 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         options.use_property_decorate = False
         if settings.frame_range == 'SCENE' or settings.frame_mode == 'COUNT':
             options.prop(settings, "spacing")
+        ease = options.row()
+        ease.active = not settings.path_closed
+        ease.prop(settings, "ease_ends")
         options.prop(settings, "reconstruction")
         options.prop(settings, "output")
         if settings.output == 'PC2':

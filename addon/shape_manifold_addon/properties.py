@@ -128,6 +128,10 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                                     default=12, min=1, max=10000)
     spacing: EnumProperty(name="Spacing", description="Where frames fall along the path", items=SPACINGS,
                           default='PARAMETER')
+    ease_ends: BoolProperty(name="Ease Ends", description="An open path starts from rest and comes to rest: its "
+                            "first and last segments ease in and out, every key keeps its frame (off: it starts "
+                            "and stops at full speed, as linear keys do; a closed path loops and has no ends)",
+                            default=False)
     reconstruction: EnumProperty(name="Quality", description="Solver of the baked frames",
                                  items=RECONSTRUCTION_MODES, default='AUTO')
     output: EnumProperty(name="Output", description="What the bake writes", items=OUTPUTS, default='SHAPE_KEYS')

@@ -106,22 +106,28 @@ def test_live_preview_on_the_horse_shows_the_solver_shape(blender, tmp_path):
 
 
 def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
-    """Through Keyframes in the add-on and --through on the command line, same keys, order, count and spacing."""
+    """Through Keyframes in the add-on and --through on the command line, same keys, order, count and spacing,
+    closed, and open with eased ends."""
     blender("addon_matches_cli.py", "--out", tmp_path / "match.json", "--dir", tmp_path)
     result = json.loads((tmp_path / "match.json").read_text())
     keys = [tmp_path / f"{name}.obj" for name in result["keys"]]
-    out = tmp_path / "cli"
-    process = subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, keys), "--through", *result["order"],
-                              "--closed", "--frames", str(result["count"]), "--spacing", "shape", "--mode", "fast",
-                              "--format", "npz", "-o", str(out)],
-                             env={"PYTHONPATH": str(REPOSITORY / "python"), "PATH": "/usr/bin:/bin"},
-                             capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stderr
-    addon = np.load(tmp_path / "addon_frames.npy")
-    with np.load(out / "frames.npz") as data:
-        cli = data["frames"]
-    assert addon.shape == cli.shape == (20, addon.shape[1], 3)
-    assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max()   # float32 shape keys
+
+    def command_line_frames(out, *options):
+        process = subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, keys), "--through", *result["order"],
+                                  "--frames", str(result["count"]), *options, "--mode", "fast", "--format", "npz",
+                                  "-o", str(out)],
+                                 env={"PYTHONPATH": str(REPOSITORY / "python"), "PATH": "/usr/bin:/bin"},
+                                 capture_output=True, text=True, timeout=300)
+        assert process.returncode == 0, process.stderr
+        with np.load(out / "frames.npz") as data:
+            return data["frames"]
+
+    for addon_file, options in [("addon_frames.npy", ("--closed", "--spacing", "shape")),
+                                ("addon_eased_frames.npy", ("--ease-ends",))]:
+        addon = np.load(tmp_path / addon_file)
+        cli = command_line_frames(tmp_path / addon_file.replace(".npy", ""), *options)
+        assert addon.shape == cli.shape == (20, addon.shape[1], 3), addon_file
+        assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max(), addon_file  # float32 keys
 
 
 def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):

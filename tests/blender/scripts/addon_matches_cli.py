@@ -1,5 +1,6 @@
 """The add-on's Through Keyframes bake, the Python API of the package and the command line make the same
-frames from the same keys in the same order. Writes the twisted bar's shape keys as OBJ files for the
+frames from the same keys in the same order: a closed path spaced by shape change, and an open one with
+eased ends. Writes the twisted bar's shape keys as OBJ files for the
 command line (run by the test outside Blender) and the baked frames as .npy.
 
     blender -b --factory-startup --python-exit-code 1 --python addon_matches_cli.py -- --out R.json --dir DIR
@@ -27,9 +28,17 @@ for block in obj.data.shape_keys.key_blocks:
     sm.write_obj(str(folder / f"{block.name}.obj"), common.key_coordinates(obj, block.name).astype(np.float64),
                  corners, sizes)
 
+
+
+def baked_frames():
+    return np.stack([blender_mesh.key_positions(obj.data.shape_keys.key_blocks[name]) for name in api.baked_key_names(obj)])
+
+
 api.build(obj)
 api.path_through_keyframes(obj, ORDER, closed=True)
 count, _ = api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST')
-baked = np.stack([blender_mesh.key_positions(obj.data.shape_keys.key_blocks[name]) for name in api.baked_key_names(obj)])
-np.save(folder / "addon_frames.npy", baked)
+np.save(folder / "addon_frames.npy", baked_frames())
+api.path_through_keyframes(obj, ORDER, closed=False)
+api.bake(obj, frame_count=20, ease_ends=True, reconstruction='FAST')
+np.save(folder / "addon_eased_frames.npy", baked_frames())
 common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4])
