@@ -7,6 +7,9 @@ vertex positions through the depsgraph:
 
   blender_linear       relative shape keys whose values are keyed 0/1 with linear F-curves, so that frame
                        i * m shows keyframe path[i] and frames between blend two keys linearly
+  blender_bezier       the same keys with the F-curves as keying leaves them (Bezier, auto-clamped
+                       handles: what an artist gets by keying the sliders): two keys are blended
+                       linearly, in a timing that eases out of every key and into the next
   blender_catmull_rom  absolute shape keys (use_relative off), one per path keyframe, eval_time keyed
                        linearly so that frame i * m sits on key i, interpolation KEY_CATMULL_ROM
   blender_bspline      the same with KEY_BSPLINE (an approximating spline: it does not pass the keys)
@@ -34,7 +37,7 @@ import time
 
 import numpy as np
 
-METHODS = ("blender_linear", "blender_catmull_rom", "blender_bspline")
+METHODS = ("blender_linear", "blender_bezier", "blender_catmull_rom", "blender_bspline")
 _ABSOLUTE_INTERPOLATION = {"blender_catmull_rom": "KEY_CATMULL_ROM", "blender_bspline": "KEY_BSPLINE"}
 
 
@@ -129,9 +132,10 @@ def _linear_fcurves(id_data):
             point.interpolation = 'LINEAR'
 
 
-def _relative_linear_object(keyframes, corner_vertices, polygon_sizes, shown, m):
-    """Relative keys over the Basis keyframes[shown[0]]; at frame i * m key shown[i] is 1, the others 0."""
-    obj = _new_object("blender_linear", keyframes[shown[0]], corner_vertices, polygon_sizes)
+def _relative_object(method, keyframes, corner_vertices, polygon_sizes, shown, m):
+    """Relative keys over the Basis keyframes[shown[0]]; at frame i * m key shown[i] is 1, the others 0;
+    linear F-curves for blender_linear, keying's own (Bezier) for blender_bezier."""
+    obj = _new_object(method, keyframes[shown[0]], corner_vertices, polygon_sizes)
     obj.shape_key_add(name="Basis", from_mix=False)
     blocks = {index: _add_key(obj, f"key {index}", keyframes[index]) for index in dict.fromkeys(shown[1:].tolist())
               if index != shown[0]}
@@ -139,7 +143,8 @@ def _relative_linear_object(keyframes, corner_vertices, polygon_sizes, shown, m)
         for index, block in blocks.items():
             block.value = 1.0 if index == index_shown else 0.0
             block.keyframe_insert("value", frame=step * m)
-    _linear_fcurves(obj.data.shape_keys)
+    if method == "blender_linear":
+        _linear_fcurves(obj.data.shape_keys)
     return obj
 
 
@@ -198,8 +203,8 @@ def _blender_main(given, taken):
     count = frame_count(len(path), m, closed)
     out = {"blender_version": bpy.app.version_string}
     for method in METHODS:
-        if method == "blender_linear":
-            obj = _relative_linear_object(keyframes, corners, sizes, shown_keys(path, closed), m)
+        if method in ("blender_linear", "blender_bezier"):
+            obj = _relative_object(method, keyframes, corners, sizes, shown_keys(path, closed), m)
         else:
             obj = _absolute_object(method, keyframes, corners, sizes, path, m, closed)
         out[f"frames_{method}"], out[f"seconds_{method}"] = _evaluate_frames(obj, count, keep)

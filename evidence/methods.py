@@ -1,6 +1,7 @@
 """The interpolation methods the evidence run compares, all on one Case (cases.py):
 
-  blender_linear, blender_catmull_rom, blender_bspline   Blender's own shape keys (blender_baselines.py)
+  blender_linear, blender_bezier,       Blender's own shape keys (blender_baselines.py)
+  blender_catmull_rom, blender_bspline
   piecewise_linear      lengths and angles blended linearly between consecutive keyframes, reconstructed
                         with our Reconstructor on the linear vertex blend (C0 at the keyframes)
   ours_sequence         the shape manifold's frames of the keys in order (KeyframeSequence): C2 weights
@@ -95,7 +96,7 @@ def piecewise_linear_frames(case, topology, accurate=False, threads=0):
 
 
 def blender_frames(case):
-    """Blender's three key interpolations of the case ({method: result} for blender_baselines.METHODS)."""
+    """Blender's four key interpolations of the case ({method: result} for blender_baselines.METHODS)."""
     evaluated = blender_baselines.evaluate_in_blender(case.keyframes, case.corner_vertices, case.polygon_sizes,
                                                       case.path, case.frames_per_segment, closed=case.closed)
     return {method: {"frames": evaluated[method]["frames"], "seconds_per_frame": float(np.median(evaluated[method]["seconds"])),

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
-COLOURS = {"blender_linear": "tab:red", "blender_catmull_rom": "tab:orange", "blender_bspline": "tab:brown",
+COLOURS = {"blender_linear": "tab:red", "blender_bezier": "tab:pink", "blender_catmull_rom": "tab:orange", "blender_bspline": "tab:brown",
            "piecewise_linear": "tab:purple", "ours_sequence": "black", "ours_exact": "tab:blue",
            "ours_progressive5": "tab:green"}
 PANELS = [("length_deviation_max", "edge-length deviation, max over edges"),

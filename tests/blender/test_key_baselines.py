@@ -1,5 +1,6 @@
 """evidence/blender_baselines.py returns Blender's own frames: the keys at their frames, the
-vertex average halfway along a linear relative-key blend, and the spline settings in effect; on a
+vertex average halfway along a linear relative-key blend, the Bezier one easing between its two keys,
+and the spline settings in effect; on a
 closed path the loop: the seam's step blends the last key into the first, and the splines are the
 uniform cyclic ones."""
 
@@ -75,7 +76,7 @@ def test_every_method_has_every_frame(evaluated):
 
 
 @pytest.mark.parametrize("run", ["evaluated", "evaluated_closed"])
-@pytest.mark.parametrize("method", ["blender_linear", "blender_catmull_rom"])
+@pytest.mark.parametrize("method", ["blender_linear", "blender_bezier", "blender_catmull_rom"])
 def test_key_frames_show_the_keys(request, run, method):
     keys, path, result = request.getfixturevalue(run)
     float32 = 1e-6 * np.abs(keys).max()
@@ -89,6 +90,21 @@ def test_linear_relative_keys_halfway_are_the_vertex_average(evaluated):
     for step in range(len(path) - 1):
         average = 0.5 * (keys[path[step]] + keys[path[step + 1]])
         np.testing.assert_allclose(result["blender_linear"]["frames"][step * M + M // 2], average, atol=float32)
+
+
+def test_bezier_relative_keys_blend_two_keys_easing_out_of_one_and_into_the_next(evaluated):
+    keys, path, result = evaluated
+    float32 = 1e-6 * np.abs(keys).max()
+    for step in range(len(path) - 1):
+        before, after = keys[path[step]], keys[path[step + 1]]
+        frames = result["blender_bezier"]["frames"][step * M:(step + 1) * M + 1]
+        change = (after - before).ravel()
+        weights = [float(np.dot((frame - before).ravel(), change) / np.dot(change, change)) for frame in frames]
+        for frame, weight in zip(frames, weights):
+            np.testing.assert_allclose(frame, before + weight * (after - before), atol=float32)   # the two keys only
+        assert weights[0] == pytest.approx(0, abs=1e-6) and weights[-1] == pytest.approx(1, abs=1e-6)
+        assert weights[M // 2] == pytest.approx(0.5, abs=1e-6)
+        assert weights[1] < 0.8 / M and weights[-2] > 1 - 0.8 / M, weights   # eased: slower than linear at the keys
 
 
 def test_the_spline_interpolations_are_in_effect(evaluated):
