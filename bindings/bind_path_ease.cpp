@@ -17,8 +17,8 @@ void bind_path_ease(py::module_& module) {
       py::arg("parameters"), py::arg("segment_count"),
       "(m,) parameters of an open path's frames (a KeyframeSequence's or an InterpolatingSpline's, key i at "
       "s = i) retimed to start from rest and come to rest: the first and last segments ease in and out, every "
-      "key keeps its parameter and the motion stays C2 (C1 on a single segment). Raises ValueError if "
-      "segment_count < 1 or a parameter lies outside [0, segment_count].");
+      "key keeps its parameter and the motion stays C2. Raises ValueError if segment_count < 1 or a parameter "
+      "is not a finite number in [0, segment_count].");
 }
 
 }  // namespace shape_manifold::bindings

@@ -478,6 +478,14 @@ class InterpolatingSpline:
 
 # Keyframes visited in order (keyframe_sequence.h) -------------------------------------------------
 
+def ease_path_ends(parameters: npt.ArrayLike, segment_count: int) -> _Float64Array:
+    """(m,) parameters of an open path's frames (a KeyframeSequence's or an InterpolatingSpline's, key i
+    at s = i) retimed to start from rest and come to rest.
+
+    The first and last segments ease in and out, every key keeps its parameter, and the motion stays C2.
+    Raises ValueError if segment_count < 1 or a parameter is not a finite number in [0, segment_count].
+    """
+
 class KeyframeSequence:
     """Keyframes visited in a given order, open or closed. Between keys order[i] and order[i+1] only
     order[i-1] .. order[i+2] carry weight (a quintic Hermite blend with Catmull-Rom velocities and central
@@ -514,15 +522,6 @@ class KeyframeSequence:
         """(count,) parameters in equal steps of s (closed: one step short of the start)."""
 
 # Keyframes in the plane (shape_layout.h, control_mesh.h, paper sections 3 and 4.1) -----------------
-
-def ease_path_ends(parameters: npt.ArrayLike, segment_count: int) -> _Float64Array:
-    """(m,) parameters of an open path's frames (a KeyframeSequence's or an InterpolatingSpline's, key i
-    at s = i) retimed to start from rest and come to rest.
-
-    The first and last segments ease in and out, every key keeps its parameter, and the motion stays C2
-    (C1 on a single segment). Raises ValueError if segment_count < 1 or a parameter lies outside
-    [0, segment_count].
-    """
 
 class LayoutMethod(_Enum):
     """Dimension reduction placing the keyframes in the plane (a pybind11 enum, like EdgeKind)."""

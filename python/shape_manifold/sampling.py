@@ -64,15 +64,16 @@ def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing
     """(m, 2) domain points of a domain path's frames, as sequence_weights() counts them."""
     if frames_per_segment and not (ease_ends and not spline.closed):
         return np.asarray(spline.sample_per_segment(frames_per_segment))
-    if frames_per_segment:
-        parameters = np.arange(spline.segment_count * frames_per_segment + 1) / frames_per_segment
+    if frames_per_segment:   # as sample_per_segment() places them
+        parameters = [segment + step / frames_per_segment for segment in range(spline.segment_count)
+                      for step in range(frames_per_segment)] + [spline.segment_count]
     else:
         parameters = manifold.path_parameters(spline, frames, spacing)
     parameters = eased(parameters, spline, ease_ends)
     return np.array([spline.evaluate(parameter) for parameter in parameters]).reshape(-1, 2)
 
 
-def eased(parameters, path, ease_ends=True):
+def eased(parameters, path, ease_ends=False):
     """(m,) `parameters` of an open path's frames retimed by ease_path_ends() when ease_ends (its motion
     starts and stops at rest, every key on its frame); a closed path's, or with ease_ends off, as they are."""
     parameters = np.asarray(parameters, dtype=np.float64)

@@ -67,7 +67,7 @@ TEST_P(PathEaseFamily, ASequenceThroughTheKeysEasesInAndOutAndShowsEveryKeyOnIts
   }
   auto step = [](const RowMatrix& points, Eigen::Index f) { return (points.row(f + 1) - points.row(f)).norm(); };
   const Eigen::Index last = after.rows() - 2;
-  // e(1/16) is 0.011: the first step shrinks to about a fifth.
+  // e(1/16) is 0.011: the first step shrinks to about 0.18 of the plain one.
   EXPECT_LT(step(after, 0), 0.25 * step(before, 0));
   EXPECT_LT(step(after, last), 0.25 * step(before, last));
   // The steps grow out of the start one by one: no frame is held still and no frame jumps.

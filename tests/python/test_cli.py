@@ -125,6 +125,10 @@ def test_eased_ends_give_the_python_apis_eased_frames_and_are_said_to_do_nothing
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
     closed = run_cli(*common, "--closed", "-o", tmp_path / "closed", cwd=tmp_path)
     assert closed.returncode == 0 and "--ease-ends has no effect with --closed" in closed.stderr, closed.stderr
+    cycle = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
+    plain, _ = manifold.sample_sequence(cycle, sampling.sequence_parameters(manifold, cycle, frames=9))
+    with np.load(tmp_path / "closed" / "frames.npz") as data:
+        np.testing.assert_allclose(data["frames"], plain, rtol=0, atol=1e-12)
 
 
 def test_a_path_leaving_the_domain_is_reported(keyframe_files, tmp_path):

@@ -45,16 +45,17 @@ def test_an_eased_open_path_starts_and_stops_at_rest_with_every_key_on_its_frame
     np.testing.assert_allclose(eased.weights[on_a_key], plain.weights[on_a_key], rtol=0, atol=1e-9)
     assert on_a_key[0] and on_a_key[-1]
     before, after = frame_steps(manifold, plain), frame_steps(manifold, eased)
-    # 16 frames a segment: e(1/16) = 0.011, about a fifth of the plain first step at even speed.
+    # 16 frames a segment: e(1/16) = 0.011, 0.18 of the plain first step at even speed.
     assert after[0] < 0.3 * before[0] and after[-1] < 0.3 * before[-1]
     assert np.all(np.diff(after[:3]) > 0), "the motion speeds up out of the first key frame by frame"
 
 
 @pytest.mark.parametrize("kind", ["sequence", "domain"])
-def test_a_closed_path_has_no_ends_to_ease(manifold, kind):
+@pytest.mark.parametrize("count", [{"frames_per_segment": 6}, {"frames": 30}], ids=["per segment", "frames"])
+def test_a_closed_path_has_no_ends_to_ease(manifold, kind, count):
     path = paths(manifold, closed=True)[kind]
-    plain = sampling.frames_of(manifold, path, frames=30)
-    eased = sampling.frames_of(manifold, path, frames=30, ease_ends=True)
+    plain = sampling.frames_of(manifold, path, **count)
+    eased = sampling.frames_of(manifold, path, ease_ends=True, **count)
     np.testing.assert_array_equal(eased.weights, plain.weights)
 
 

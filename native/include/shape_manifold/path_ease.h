@@ -12,7 +12,7 @@ namespace shape_manifold {
 /// from s = 1 to segment_count - 1, on the first segment e(s) = 3 s^2 - 3 s^3 + s^4 (and its mirror
 /// image on the last), which has no velocity at s = 0 and meets the identity at s = 1 with the same
 /// value, velocity and acceleration; one segment alone eases in and out as 3 s^2 - 2 s^3. So every key
-/// stays at its frame, the motion stays C2 where the frames were (C1 on a single segment), and it starts
+/// stays at its frame, the motion stays C2 where the frames were, and it starts
 /// and stops at rest; the first and last segments run up to 1.25 (one segment 1.5) times as fast at
 /// their middle, to arrive on time.
 /// @throws std::invalid_argument if segment_count < 1 or a parameter is not a finite number in

@@ -29,8 +29,8 @@ for block in obj.data.shape_keys.key_blocks:
                  corners, sizes)
 
 
-
 def baked_frames():
+    """(frames, #V, 3) coordinates of the shape keys the last bake wrote, in frame order."""
     return np.stack([blender_mesh.key_positions(obj.data.shape_keys.key_blocks[name]) for name in api.baked_key_names(obj)])
 
 
