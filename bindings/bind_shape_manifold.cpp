@@ -208,7 +208,8 @@ void bind_manifold(py::module_& module) {
       .def_property_readonly(
           "shape_metric", [](const ShapeManifold& m) { return owning_array(Eigen::MatrixXd(m.shape_metric()),
                                                                          {m.keyframe_count(), m.keyframe_count()}); },
-          "(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a weight step d")
+          "(n, n) Gram matrix of the keyframes' shape-change features (layout features, the pieces' placement and the "
+          "whole mesh's rigid motion): sqrt(d @ G @ d) is the shape change of a weight step d")
       .def(
           "sequence_parameters",
           [](const ShapeManifold& m, const KeyframeSequence& sequence, int count, PathSpacing spacing) {

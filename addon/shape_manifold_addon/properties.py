@@ -31,7 +31,7 @@ SPACINGS = (
     ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames "
      "(through keyframes, each key on the frame nearest its share where the frames do not divide evenly)"),
     ('ARC_LENGTH', "Arc Length", "Equal steps of length along the path: constant speed through the domain"),
-    ('SHAPE_CHANGE', "Shape Change", "Equal steps of shape change: keyframe gaps of equal size give even motion"),
+    ('SHAPE_CHANGE', "Shape Change", "Equal steps of shape change, the whole mesh's turns and moves included: keyframe gaps of equal size give even motion"),
 )
 OUTPUTS = (
     ('SHAPE_KEYS', "Shape Keys", "One shape key per frame, keyed to show at its frame"),

@@ -818,7 +818,8 @@ class ShapeManifold:
         ReconstructionReport). Releases the GIL."""
     @property
     def shape_metric(self) -> _Float64Array:
-        """(n, n) Gram matrix of the keyframes' layout features: sqrt(d @ G @ d) is the shape change of a step d."""
+        """(n, n) Gram matrix of the keyframes' shape-change features (layout features, the pieces' placement and the
+        whole mesh's rigid motion): sqrt(d @ G @ d) is the shape change of a step d."""
     def sequence_parameters(self, sequence: KeyframeSequence, count: int, spacing: PathSpacing = ...) -> _Float64Array:
         """(count,) parameters of a KeyframeSequence in equal steps of s, of its drawn curve or of shape change."""
     def path_parameters(self, path: InterpolatingSpline, count: int, spacing: PathSpacing = ...) -> _Float64Array:

@@ -368,6 +368,41 @@ TEST(LayoutFeatures, PiecesAreToldApartByHowTheySitAgainstTheLargest) {
   EXPECT_EQ(combined.leftCols(features.cols()), layout_features(features));
 }
 
+// The whole mesh's own turn and move count in the shape-change features, by two routes: the motion that
+// made the keyframes, and the last 12 columns; the layout's columns before them are left as they were.
+TEST(ShapeChangeFeatures, TheWholeMeshTurningAndMovingCountsAsItsPiecesDo) {
+  for (const MeshFamily& family : mesh_families()) {
+    const MeshTopology topology = family.mesh.topology();
+    if (topology.triangle_count() == 0) continue;
+    std::mt19937 random(11);
+    const RigidMotion whole = random_motion(random, 2.0);
+    const RowMatrix keyframes = stack_poses({family.mesh.positions, moved(family.mesh.positions, whole),
+                                             jittered(family.mesh.positions, 0.02, random)});
+    const RowMatrix features = pose_features(topology, keyframes);
+    const RowMatrix combined = shape_change_features(topology, keyframes, features);
+    const RowMatrix layout = layout_features(topology, keyframes, features);
+    ASSERT_EQ(combined.cols(), layout.cols() + 12) << family.name;
+    EXPECT_EQ(combined.leftCols(layout.cols()), layout) << family.name;
+    // The largest piece's edges weigh its columns, as a piece's edges weigh its own (layout_features()).
+    std::vector<int> loose;
+    const std::vector<std::vector<int>> pieces = piece_vertices(topology, &loose);
+    const auto largest = std::max_element(pieces.begin(), pieces.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const int piece = static_cast<int>(largest - pieces.begin());
+    int edges = 0;
+    for (Eigen::Index e = 0; e < topology.edge_count(); ++e) edges += topology.vertex_piece()[topology.edges()(e, 0)] == piece;
+    const double weight = std::sqrt(static_cast<double>(edges));
+    const double angle = Eigen::AngleAxisd(whole.rotation).angle();
+    EXPECT_NEAR(combined.row(1).tail<12>().head<9>().norm(), weight * 2.0 * std::sin(angle / 2.0), 1e-9 * weight) << family.name;
+    Eigen::Vector3d start = Eigen::Vector3d::Zero();
+    for (int v : *largest) start += family.mesh.positions.row(v).transpose();
+    start /= static_cast<double>(largest->size());
+    const Eigen::Vector3d end = whole.rotation * start + whole.translation;
+    const double mean_length = features.rightCols(topology.edge_count()).mean();
+    EXPECT_NEAR(combined.row(1).tail<3>().norm(), weight * (end - start).norm() / mean_length, 1e-9 * weight) << family.name;
+    EXPECT_LT(combined.row(0).tail<12>().norm(), 1e-12) << family.name;
+  }
+}
+
 // Turns just short of and just past half a turn are near each other (a rotation vector would put them
 // 2 pi apart), and a turn counts as much as the same turn back.
 TEST(LayoutFeatures, TurnsThroughHalfATurnStayClose) {

@@ -114,6 +114,23 @@ def test_shape_change_spacing_gives_even_motion_over_uneven_key_gaps(bar):
     assert uniform.max() / uniform.min() > 1.5   # the key gaps are uneven, so uniform steps are not
 
 
+def test_shape_change_spacing_does_not_jump_through_a_turn_of_the_whole_mesh():
+    # Key 1 is key 0 twisted a little, turned by 120 degrees and moved: lengths and angles hardly change,
+    # but the frames turn, so spacing by shape change must give that step its share of frames.
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    topology = sm.MeshTopology.from_polygons((SEGMENTS + 1) * 4, triangles.ravel(), np.full(len(triangles), 3))
+    angle = np.radians(120.0)
+    turn = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(angle), -np.sin(angle)], [0.0, np.sin(angle), np.cos(angle)]])
+    straight = pm.twisted_bar(SEGMENTS, 0)
+    keys = np.stack([straight, pm.twisted_bar(SEGMENTS, 5) @ turn.T + [0.5, 0.0, 0.0],
+                     pm.twisted_bar(SEGMENTS, 150) @ turn.T + [0.5, 0.0, 0.0]])
+    manifold = sm.ShapeManifold(topology, keys)
+    sequence = sm.KeyframeSequence(len(keys), [0, 1, 2])
+    frames, _ = manifold.sample_sequence(sequence, manifold.sequence_parameters(sequence, 31, sm.PathSpacing.ShapeChange))
+    steps = np.linalg.norm(np.diff(frames, axis=0), axis=2).max(axis=1)
+    assert steps.max() <= 3.0 * np.median(steps), np.round(steps / np.median(steps), 2)
+
+
 def test_free_paths_can_be_spaced_by_shape_change(bar):
     topology, keys = bar
     manifold = sm.ShapeManifold(topology, keys)

@@ -16,8 +16,8 @@ namespace shape_manifold {
 enum class PathSpacing {
   Parameter,  ///< equal steps of the curve parameter s: every segment gets the same share of samples
   ArcLength,  ///< equal steps of arc length: the samples move at constant speed along the curve
-  /// equal steps of shape change (ShapeManifold::path_parameters, sequence_parameters): equal keyframe
-  /// gaps give even motion; a curve alone does not know the shapes, so InterpolatingSpline refuses it
+  /// equal steps of shape change (ShapeManifold::path_parameters, sequence_parameters; the whole mesh's
+  /// turns and moves included): equal keyframe gaps give even motion; a curve alone does not know the shapes, so InterpolatingSpline refuses it
   ShapeChange,
 };
 

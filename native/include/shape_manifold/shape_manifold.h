@@ -150,9 +150,9 @@ class ShapeManifold {
   SequenceResult sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
                                  int threads = 0) const;
 
-  /// n x n Gram matrix G = F~ F~^T of the keyframes' layout features (layout_features() with the
-  /// pieces' placement, centred on their mean): sqrt(d^T G d) is the shape change of a step d of the weights, in the units of the
-  /// layout features (radians, lengths over their mean).
+  /// n x n Gram matrix G = F~ F~^T of the keyframes' shape_change_features() (layout features, the pieces'
+  /// placement and the whole mesh's rigid motion, centred on their mean): sqrt(d^T G d) is the shape change
+  /// of a step d of the weights, in the units of the layout features (radians, lengths over their mean).
   const Eigen::MatrixXd& shape_metric() const { return shape_metric_; }
   /// `count` parameters of `sequence` (whose keyframe_count() must be n) in equal steps of s
   /// (Parameter), of the drawn domain curve sum_j c_j p_j (ArcLength) or of shape change (ShapeChange).
@@ -213,10 +213,21 @@ RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features);
 /// 3 of the displacement of its centroid over the mean edge length, times the square root of the piece's
 /// edge count (so that it weighs as much as its edges changing by as much would); for each vertex on no
 /// face, its displacement against the largest piece over the mean edge length (3 columns). A mesh of one
-/// piece and no such vertex gets no more columns. What ShapeManifold lays out and measures shape change in.
+/// piece and no such vertex gets no more columns. What ShapeManifold lays out (shape change is measured in
+/// these and the whole mesh's own motion: shape_change_features()).
 /// @param keyframes n x 3#V positions; @param features n x 2#E, their pose_features().
 /// @throws std::invalid_argument if the sizes disagree with the topology.
 RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                           const Eigen::Ref<const RowMatrix>& features);
+
+/// layout_features(topology, keyframes, features) followed by 12 columns of the largest piece's own rigid
+/// motion from keyframe 0 to keyframe j, as layout_features() gives the other pieces' relative to it: what
+/// the frames show of a turn or a move of the whole mesh, which lengths and angles do not see (a body
+/// turning between two keys of the same shape). What ShapeManifold measures shape change in (shape_metric(),
+/// PathSpacing::ShapeChange), so that frames spaced by it do not jump through such a turn; the layout
+/// leaves it out, since where a keyframe stands is no part of its pose. A mesh without faces gets no more
+/// columns. @throws std::invalid_argument as layout_features().
+RowMatrix shape_change_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                                const Eigen::Ref<const RowMatrix>& features);
 
 }  // namespace shape_manifold

@@ -160,22 +160,65 @@ int largest_piece(const MeshTopology& topology, std::vector<std::vector<int>>& r
 
 }  // namespace
 
-RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
-                          const Eigen::Ref<const RowMatrix>& features) {
-  const Eigen::Index n = keyframes.rows(), V = topology.vertex_count(), E = topology.edge_count();
-  if (keyframes.cols() != 3 * V || features.rows() != n || features.cols() != 2 * E) {
-    throw std::invalid_argument("layout_features: need n x " + std::to_string(3 * V) + " keyframes and n x " +
+namespace {
+
+Eigen::Vector3d centroid(const Eigen::Ref<const Points>& pose, const std::vector<int>& vertices) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int v : vertices) sum += pose.row(v).transpose();
+  return sum / static_cast<double>(vertices.size());
+}
+
+// The 12 columns of a piece's rigid `motion` from keyframe 0 to keyframe j, whose centroid goes from
+// `start` to `end`, seen from `frame` (the largest piece's motion; the identity for the largest piece
+// itself): the turn as R - I over sqrt(2) (|.| = 2 sin(angle / 2), the angle for small turns), continuous
+// through half a turn, where a rotation vector jumps, and the centroid's displacement over `unit`, all
+// times `weight`.
+Eigen::Matrix<double, 1, 12> motion_columns(const RigidMotion& frame, const RigidMotion& motion, const Eigen::Vector3d& start,
+                                            const Eigen::Vector3d& end, double weight, double unit) {
+  const Eigen::Matrix3d turn = frame.rotation.transpose() * motion.rotation - Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d moved = frame.rotation.transpose() * (end - frame.translation) - start;
+  Eigen::Matrix<double, 1, 12> columns;
+  columns << weight / std::sqrt(2.0) * turn.reshaped<Eigen::RowMajor>().transpose(), weight / unit * moved.transpose();
+  return columns;
+}
+
+// The keyframes' sizes checked against the topology (layout_features() and shape_change_features()).
+void require_keyframe_sizes(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                            const Eigen::Ref<const RowMatrix>& features, const char* caller) {
+  const Eigen::Index V = topology.vertex_count(), E = topology.edge_count();
+  if (keyframes.cols() != 3 * V || features.rows() != keyframes.rows() || features.cols() != 2 * E) {
+    throw std::invalid_argument(std::string(caller) + ": need n x " + std::to_string(3 * V) + " keyframes and n x " +
                                 std::to_string(2 * E) + " features of the same n keyframes");
   }
+}
+
+// Edges of each piece of rows (piece_vertices() order).
+std::vector<int> piece_edge_counts(const MeshTopology& topology, std::size_t pieces) {
+  std::vector<int> counts(pieces, 0);
+  for (Eigen::Index e = 0; e < topology.edge_count(); ++e) {
+    ++counts[static_cast<std::size_t>(topology.vertex_piece()[topology.edges()(e, 0)])];
+  }
+  return counts;
+}
+
+double mean_target_length(const Eigen::Ref<const RowMatrix>& features) {
+  const double mean_length = features.rightCols(features.cols() / 2).cwiseAbs().mean();
+  return mean_length > 0.0 ? mean_length : 1.0;
+}
+
+}  // namespace
+
+RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                          const Eigen::Ref<const RowMatrix>& features) {
+  require_keyframe_sizes(topology, keyframes, features, "layout_features");
+  const Eigen::Index n = keyframes.rows(), V = topology.vertex_count();
   std::vector<std::vector<int>> rows;
   std::vector<int> loose;
   const int base = largest_piece(topology, rows, loose);
   RowMatrix scaled = layout_features(features);
   if (base < 0 || (rows.size() < 2 && loose.empty())) return scaled;
-  std::vector<int> piece_edges(rows.size(), 0);
-  for (Eigen::Index e = 0; e < E; ++e) ++piece_edges[static_cast<std::size_t>(topology.vertex_piece()[topology.edges()(e, 0)])];
-  const double mean_length = features.rightCols(E).cwiseAbs().mean();
-  const double unit = mean_length > 0.0 ? mean_length : 1.0;
+  const std::vector<int> piece_edges = piece_edge_counts(topology, rows.size());
+  const double unit = mean_target_length(features);
   auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
   const Eigen::VectorXd unweighted;
   RowMatrix placement = RowMatrix::Zero(n, 12 * static_cast<Eigen::Index>(rows.size() - 1) + 3 * static_cast<Eigen::Index>(loose.size()));
@@ -185,20 +228,8 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
     for (std::size_t p = 0; p < rows.size(); ++p) {
       if (static_cast<int>(p) == base) continue;
       const RigidMotion motion = fit_rigid_motion(pose(0), pose(j), unweighted, rows[p]);
-      Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
-      for (int v : rows[p]) {
-        start += pose(0).row(v).transpose();
-        end += pose(j).row(v).transpose();
-      }
-      start /= static_cast<double>(rows[p].size());
-      end /= static_cast<double>(rows[p].size());
-      // The turn as R - I over sqrt(2) (|.| = 2 sin(angle / 2), the angle for small turns), continuous
-      // through half a turn, where a rotation vector jumps.
-      const Eigen::Matrix3d turn = base_motion.rotation.transpose() * motion.rotation - Eigen::Matrix3d::Identity();
-      const Eigen::Vector3d moved = base_motion.rotation.transpose() * (end - base_motion.translation) - start;
-      const double weight = std::sqrt(static_cast<double>(piece_edges[p]));
-      placement.row(j).segment<9>(column) = weight / std::sqrt(2.0) * turn.reshaped<Eigen::RowMajor>().transpose();
-      placement.row(j).segment<3>(column + 9) = weight / unit * moved.transpose();
+      placement.row(j).segment<12>(column) = motion_columns(base_motion, motion, centroid(pose(0), rows[p]), centroid(pose(j), rows[p]),
+                                                            std::sqrt(static_cast<double>(piece_edges[p])), unit);
       column += 12;
     }
     for (int v : loose) {
@@ -213,11 +244,33 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
   return combined;
 }
 
+RowMatrix shape_change_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                                const Eigen::Ref<const RowMatrix>& features) {
+  require_keyframe_sizes(topology, keyframes, features, "shape_change_features");
+  const RowMatrix layout = layout_features(topology, keyframes, features);
+  std::vector<std::vector<int>> rows;
+  std::vector<int> loose;
+  const int base = largest_piece(topology, rows, loose);
+  if (base < 0) return layout;
+  const Eigen::Index n = keyframes.rows(), V = topology.vertex_count();
+  const std::vector<int>& vertices = rows[static_cast<std::size_t>(base)];
+  const double weight = std::sqrt(static_cast<double>(piece_edge_counts(topology, rows.size())[static_cast<std::size_t>(base)]));
+  const double unit = mean_target_length(features);
+  auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
+  RowMatrix combined = RowMatrix::Zero(n, layout.cols() + 12);
+  combined.leftCols(layout.cols()) = layout;
+  for (Eigen::Index j = 1; j < n; ++j) {
+    const RigidMotion motion = fit_rigid_motion(pose(0), pose(j), Eigen::VectorXd(), vertices);
+    combined.row(j).tail<12>() = motion_columns(RigidMotion(), motion, centroid(pose(0), vertices), centroid(pose(j), vertices), weight, unit);
+  }
+  return combined;
+}
+
 ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                              const ShapeManifoldOptions& options, const Points2& keyframe_points)
     : keyframes_(keyframes),
       features_(pose_features(checked(topology, keyframes), keyframes)),
-      shape_metric_(gram_matrix(layout_features(topology, keyframes_, features_))),
+      shape_metric_(gram_matrix(shape_change_features(topology, keyframes_, features_))),
       options_(options),
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
