@@ -10,6 +10,7 @@ package is bl_ext.<repository>.shape_manifold_addon instead.)
 """
 
 import math
+import numbers
 import warnings
 
 import numpy as np
@@ -40,17 +41,18 @@ def _checked(obj, names, values):
             if value not in allowed:
                 raise ShapeManifoldError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
         elif prop.type in ('INT', 'FLOAT'):
-            number = value if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+            # numpy's numbers (a count read from an array) are numbers too; a bool is not one.
+            number = value if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)) else None
             if number is None or not math.isfinite(number) or not prop.hard_min <= number <= prop.hard_max:
                 raise ShapeManifoldError(f"{name} must be a number in [{prop.hard_min:g}, {prop.hard_max:g}], "
                                          f"got {value!r}")
             if prop.type == 'INT' and number != int(number):
                 raise ShapeManifoldError(f"{name} must be a whole number, got {value!r}")
-        elif prop.type == 'BOOLEAN' and not isinstance(value, bool):
-            raise ShapeManifoldError(f"{name} must be True or False, got {value!r}")
+        elif prop.type == 'BOOLEAN' and not isinstance(value, (bool, np.bool_)):
+            raise ShapeManifoldError(f"{name} must be True or False, got {value!r} ({type(value).__name__})")
         elif prop.type == 'STRING' and not isinstance(value, str):
             raise ShapeManifoldError(f"{name} must be a string, got {value!r}")
-        checked[name] = int(value) if prop.type == 'INT' else value
+        checked[name] = {'INT': int, 'FLOAT': float, 'BOOLEAN': bool}.get(prop.type, lambda kept: kept)(value)
     return checked
 
 
@@ -127,11 +129,14 @@ def bake(obj, **settings):
         missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frames_to_bake(obj, entry)[0].weights,
                                           obj.shape_manifold.spacing, entry.names)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
+        loops = settings.get("ease_ends") and obj.shape_manifold.path_closed
     finally:
         _apply(obj, kept)
     if outside:
         warnings.warn(f"{outside} of {count} frames lie outside the domain and show the shape at its nearest outline "
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
+    if loops:
+        warnings.warn("ease_ends has no effect on a closed path: it loops and has no ends", stacklevel=2)
     for warning in (missed, adding):
         if warning:
             warnings.warn(warning[0].upper() + warning[1:], stacklevel=2)

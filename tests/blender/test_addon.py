@@ -122,6 +122,7 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
         with np.load(out / "frames.npz") as data:
             return data["frames"]
 
+    assert result["closed_eased_unchanged"] and any("no effect on a closed path" in w for w in result["warned"]), result
     for addon_file, options in [("addon_frames.npy", ("--closed", "--spacing", "shape")),
                                 ("addon_eased_frames.npy", ("--ease-ends",))]:
         addon = np.load(tmp_path / addon_file)
@@ -195,7 +196,7 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
 def test_nothing_of_the_artists_is_lost(blender, tmp_path):
     blender("data_loss.py", "--out", tmp_path / "loss.json", "--dir", tmp_path / "files")
     cases = json.loads((tmp_path / "loss.json").read_text())["cases"]
-    assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "nan path position",
+    assert set(cases) == {"user keys named like the add-on's", "bad enum value", "bad number", "bad flag", "nan path position",
                           "pc2 write fails", "pc2 path is a folder", "shared mesh", "linked object",
                           "linked object preview", "linked object clear"}
 

@@ -8,6 +8,7 @@ command line (run by the test outside Blender) and the baked frames as .npy.
 
 import pathlib
 import sys
+import warnings
 
 import numpy as np
 
@@ -37,8 +38,14 @@ def baked_frames():
 api.build(obj)
 api.path_through_keyframes(obj, ORDER, closed=True)
 count, _ = api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST')
-np.save(folder / "addon_frames.npy", baked_frames())
+closed = baked_frames()
+np.save(folder / "addon_frames.npy", closed)
+with warnings.catch_warnings(record=True) as caught:   # a closed path has no ends to ease: said, and unchanged
+    warnings.simplefilter("always")
+    api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST', ease_ends=True)
+closed_eased_unchanged = bool(np.array_equal(baked_frames(), closed))
 api.path_through_keyframes(obj, ORDER, closed=False)
 api.bake(obj, frame_count=20, ease_ends=True, reconstruction='FAST')
 np.save(folder / "addon_eased_frames.npy", baked_frames())
-common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4])
+common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4],
+                    closed_eased_unchanged=closed_eased_unchanged, warned=[str(w.message) for w in caught])

@@ -64,6 +64,9 @@ api.bake(obj, frame_count=4, reconstruction='FAST', spacing='SHAPE_CHANGE')
 assert (settings.reconstruction, settings.spacing, settings.frame_count) == (quality, spacing, 48)
 expect_refusal("bad enum value", lambda: api.bake(obj, frame_count=7, spacing='SIDEWAYS'), "spacing must be one of")
 expect_refusal("bad number", lambda: api.bake(obj, frame_count=math.nan), "frame_count must be a number")
+expect_refusal("bad flag", lambda: api.bake(obj, frame_count=7, ease_ends="yes"), "ease_ends must be True or False")
+api.bake(obj, frame_count=np.int64(4), ease_ends=np.bool_(True), reconstruction='FAST')   # numpy's values are taken
+assert len(api.baked_key_names(obj)) == 4 and settings.ease_ends is False
 expect_refusal("nan path position", lambda: api.preview(obj, math.nan), "position must be a number")
 
 # A PC2 write that fails leaves the shape-key bake in place.
