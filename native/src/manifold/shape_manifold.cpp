@@ -244,25 +244,38 @@ RowMatrix layout_features(const MeshTopology& topology, const Eigen::Ref<const R
   return combined;
 }
 
-RowMatrix shape_change_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
-                                const Eigen::Ref<const RowMatrix>& features) {
-  require_keyframe_sizes(topology, keyframes, features, "shape_change_features");
-  const RowMatrix layout = layout_features(topology, keyframes, features);
+namespace {
+
+// The 12 columns shape_change_features() appends to the layout features: the largest piece's own rigid
+// motion from keyframe 0 to each keyframe (n x 0 for a mesh without faces).
+RowMatrix whole_motion_columns(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                               const Eigen::Ref<const RowMatrix>& features) {
   std::vector<std::vector<int>> rows;
   std::vector<int> loose;
   const int base = largest_piece(topology, rows, loose);
-  if (base < 0) return layout;
   const Eigen::Index n = keyframes.rows(), V = topology.vertex_count();
+  if (base < 0) return RowMatrix::Zero(n, 0);
   const std::vector<int>& vertices = rows[static_cast<std::size_t>(base)];
   const double weight = std::sqrt(static_cast<double>(piece_edge_counts(topology, rows.size())[static_cast<std::size_t>(base)]));
   const double unit = mean_target_length(features);
   auto pose = [&](Eigen::Index j) { return Eigen::Map<const Points>(keyframes.row(j).data(), V, 3); };
-  RowMatrix combined = RowMatrix::Zero(n, layout.cols() + 12);
-  combined.leftCols(layout.cols()) = layout;
+  RowMatrix columns = RowMatrix::Zero(n, 12);
   for (Eigen::Index j = 1; j < n; ++j) {
     const RigidMotion motion = fit_rigid_motion(pose(0), pose(j), Eigen::VectorXd(), vertices);
-    combined.row(j).tail<12>() = motion_columns(RigidMotion(), motion, centroid(pose(0), vertices), centroid(pose(j), vertices), weight, unit);
+    columns.row(j) = motion_columns(RigidMotion(), motion, centroid(pose(0), vertices), centroid(pose(j), vertices), weight, unit);
   }
+  return columns;
+}
+
+}  // namespace
+
+RowMatrix shape_change_features(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
+                                const Eigen::Ref<const RowMatrix>& features) {
+  require_keyframe_sizes(topology, keyframes, features, "shape_change_features");
+  const RowMatrix layout = layout_features(topology, keyframes, features);
+  const RowMatrix motion = whole_motion_columns(topology, keyframes, features);
+  RowMatrix combined(layout.rows(), layout.cols() + motion.cols());
+  combined << layout, motion;
   return combined;
 }
 
@@ -270,11 +283,14 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
                              const ShapeManifoldOptions& options, const Points2& keyframe_points)
     : keyframes_(keyframes),
       features_(pose_features(checked(topology, keyframes), keyframes)),
-      shape_metric_(gram_matrix(shape_change_features(topology, keyframes_, features_))),
       options_(options),
       reconstructor_(topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
+  // The Gram matrix of shape_change_features(), as the sum of its two blocks' (both centred), so that the
+  // layout features are made once for the metric and the layout.
+  const RowMatrix layout = layout_features(topology, keyframes_, features_);
+  shape_metric_ = gram_matrix(layout) + gram_matrix(whole_motion_columns(topology, keyframes_, features_));
   blend_ = std::make_unique<detail::FeatureBlend>(topology, features_);
   if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(topology, keyframes_);
   if (options.carry_small_pieces) {
@@ -289,7 +305,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   if (std::count(given.begin(), given.end(), 1) < n) {
     // Paper 4.1, eqs. (1)-(2): the computed layout; section 3 step 2: its Delaunay triangulation is the
     // control mesh; step 3 (section 4.2): the limit surface over it.
-    keyframe_points_ = compute_layout(layout_features(topology, keyframes_, features_), options.layout);
+    keyframe_points_ = compute_layout(layout, options.layout);
     surface_ = std::make_unique<LoopSurface>(n, delaunay_triangulation(keyframe_points_), options.surface);
     domain_ = options.relax_layout ? least_relaxed_domain(*surface_, keyframe_points_, options.domain_tessellation)
                                    : std::make_unique<ShapeDomain>(*surface_, keyframe_points_, options.domain_tessellation);
