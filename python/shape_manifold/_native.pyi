@@ -512,8 +512,9 @@ class KeyframeSequence:
         """(m, D) blends of the keyframes' (n, D) values at (m,) parameters, each group of `group` consecutive columns
         (3: a vertex's coordinates, its change measured as a distance) on its own: weights_along() @ values, except
         that where a group changes over one segment next to a key by less than still_ratio times its change over the
-        other, its velocity and acceleration there shrink in proportion (0 for no change), so that what two
-        consecutive keys agree on stays still between them (still_ratio 0: weights_along() @ values). Raises
+        other, its velocity and acceleration there shrink smoothly with the ratio (0 for no change, so that what two
+        consecutive keys agree on stays still between them, and no crease where a key's change fades out;
+        still_ratio 0: weights_along() @ values). Raises
         ValueError on wrong shapes, a NaN or an infinite value, a group that does not divide D, a negative
         still_ratio or a parameter outside [0, segment_count]."""
     def parameters_per_segment(self, frames_per_segment: int) -> _Float64Array:

@@ -237,6 +237,39 @@ INSTANTIATE_TEST_SUITE_P(Orders, KeyframeSequenceFamily,
                          ::testing::Values(Family{2, 2, false}, Family{3, 2, true}, Family{4, 4, false},
                                            Family{6, 6, true}, Family{12, 20, false}, Family{9, 15, true}));
 
+// Largest second difference across the columns of any row: the sharpest bend of a profile.
+double sharpest_bend(const RowMatrix& rows) {
+  const Eigen::Index D = rows.cols();
+  return (rows.rightCols(D - 2) - 2.0 * rows.middleCols(1, D - 2) + rows.leftCols(D - 2)).cwiseAbs().maxCoeff();
+}
+
+// A face rig's local key fades out across the mesh: columns are positions along a profile, one key moves
+// every column, the next only some, its change falling smoothly to 0 over a band. With a still ratio as
+// high as the manifold's vertex blend uses, the velocity a key gives each column then fades as smoothly,
+// whatever the two changes' sizes: the frames bend no more sharply across the columns than the keys do,
+// where a share proportional to the smaller change broke off at the ratio, a crease inside the band.
+TEST(KeyframeSequence, AKeysFalloffBlendsWithoutACrease) {
+  constexpr double kRatio = 0.3;
+  const int columns = 401;
+  Eigen::RowVectorXd fade(columns);
+  for (int c = 0; c < columns; ++c) {
+    const double x = std::clamp((c / (columns - 1.0) - 0.3) / 0.4, 0.0, 1.0);
+    fade[c] = x * x * (3.0 - 2.0 * x);
+  }
+  for (bool closed : {false, true}) {
+    const KeyframeSequence sequence(5, {0, 1, 2, 3, 4}, closed);
+    for (double local_size : {0.05, 0.3, 1.0, 3.0}) {
+      RowMatrix keys = RowMatrix::Zero(5, columns);
+      keys.row(1).setConstant(1.0);         // moves every column
+      keys.row(3) = local_size * fade;      // moves the band and beyond, fading out inside the band
+      std::vector<double> parameters;
+      for (double s = 0.0; s < sequence.segment_count(); s += 1.0 / 32.0) parameters.push_back(s);
+      EXPECT_LT(sharpest_bend(sequence.blend(parameters, keys, 1, kRatio)), 1.05 * sharpest_bend(keys))
+          << "local key of size " << local_size << (closed ? ", closed" : ", open");
+    }
+  }
+}
+
 TEST(KeyframeSequence, ReproducesQuadraticMotionAwayFromTheEnds) {
   const KeyframeSequence sequence(7, {0, 1, 2, 3, 4, 5, 6});
   const auto quadratic = [](double s) { return 0.3 - 1.2 * s + 0.7 * s * s; };

@@ -136,6 +136,14 @@ Eigen::MatrixXd gram_matrix(const RowMatrix& features) {
 // Chords per segment over which path_parameters() measures shape change.
 constexpr int kShapeChangeResolution = 64;
 
+// still_ratio of a sequence's vertex-space blend (KeyframeSequence::blend), the reference its frames are
+// placed on and lean towards: where a local key's change fades out across the mesh (a face rig's keys),
+// the velocity a vertex keeps at a key then rises with its change over as much of the falloff as the
+// change itself does, instead of within its first few rings, which creased the frames along a line
+// there. Lengths and angles keep the default, as their reconstruction spreads such a line out and a
+// higher ratio would slow captured motion's features at keys.
+constexpr double kVertexStillRatio = 0.3;
+
 }  // namespace
 
 RowMatrix layout_features(const Eigen::Ref<const RowMatrix>& features) {
@@ -403,7 +411,7 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const 
                                                                            double parameter) const {
   require_sequence_over(sequence, keyframe_count());
   const Eigen::VectorXd weights = sequence.weights(parameter);
-  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_, 3)};
+  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_, 3, kVertexStillRatio)};
 }
 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,

@@ -44,9 +44,12 @@ void require_values(const Eigen::Ref<const RowMatrix>& values, int group, double
   }
 }
 
-/// Per column, the share of a key's velocity and acceleration that its group of `group` columns keeps:
-/// the group's smaller change (Euclidean length) over the key's two segments, `before` and `after`,
-/// over still_ratio times the larger, at most 1.
+/// Per column, the share of a key's velocity and acceleration that its group of `group` columns keeps,
+/// from q, the group's smaller change (Euclidean length) over the key's two segments, `before` and
+/// `after`, over still_ratio times the larger: 1 - (1 - q)^2 below q = 1, else 1. The share is 0 for no
+/// change, rises with slope 2 / still_ratio (so a key's velocity is at most about its smaller change
+/// over still_ratio) and joins 1 with slope 0: across a local key's falloff, where q runs from 0 to
+/// above 1, the share is as smooth as the keys and makes no crease.
 Eigen::ArrayXd group_shares(const Eigen::ArrayXd& before, const Eigen::ArrayXd& after, int group, double still_ratio) {
   const Eigen::Index groups = before.size() / group;
   const auto grouped_length = [&](const Eigen::ArrayXd& change) {
@@ -55,7 +58,7 @@ Eigen::ArrayXd group_shares(const Eigen::ArrayXd& before, const Eigen::ArrayXd& 
   };
   const Eigen::ArrayXd in = grouped_length(before), out = grouped_length(after);
   const Eigen::ArrayXd smaller = in.min(out), bound = still_ratio * in.max(out);
-  const Eigen::ArrayXd share = (smaller < bound).select(smaller / bound, 1.0);
+  const Eigen::ArrayXd share = (smaller < bound).select(1.0 - (1.0 - smaller / bound).square(), 1.0);
   Eigen::ArrayXd shares(before.size());
   for (Eigen::Index g = 0; g < groups; ++g) shares.segment(g * group, group).setConstant(share[g]);
   return shares;
