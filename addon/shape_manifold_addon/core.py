@@ -195,6 +195,7 @@ def set_keyframes(obj, names):
     missing = [name for name in names if name not in obj.data.shape_keys.key_blocks]
     if missing:
         raise UserError(f"'{obj.name}' has no shape key named {', '.join(repr(n) for n in missing)}")
+    keyframe_input.require_enough(names)
     sync_keyframes(obj)
     wanted = set(names)
     for item in settings_of(obj).keyframes:

@@ -38,13 +38,18 @@ def data_pointers(obj):
     return (obj.data.as_pointer(), key.as_pointer() if key is not None else 0)
 
 
+def require_enough(names):
+    """Raises UserError unless `names` holds at least 3 different shape keys: fewer span no manifold."""
+    if len(set(names)) < 3:
+        chosen = ", ".join(repr(n) for n in dict.fromkeys(names)) or "none"
+        raise UserError(f"{len(set(names))} keyframe(s) chosen ({chosen}): choose at least 3 shape keys "
+                        "(the Basis may be one)")
+
+
 def read(sm, obj, names):
     """Reads and checks the named shape keys of a mesh object (raises UserError naming the problem)."""
     mesh = obj.data
-    if len(names) < 3:
-        chosen = ", ".join(repr(n) for n in names) or "none"
-        raise UserError(f"{len(names)} keyframe(s) chosen ({chosen}): choose at least 3 shape keys "
-                        "(the Basis may be one)")
+    require_enough(names)
     if len(mesh.polygons) == 0:
         raise UserError(f"Degenerate mesh: '{obj.name}' has no faces")
     corners, sizes = blender_mesh.polygons(mesh)

@@ -52,7 +52,7 @@ def test_bad_input_reports_and_changes_nothing(blender, tmp_path):
     assert set(messages) == {"not a mesh", "no shape keys", "fewer than 3 keyframes", "only two shape keys",
                              "edit mode", "identical keys", "keyframes on one point", "no faces", "zero-length edge", "no path",
                              "pc2 unsaved", "one-frame scene range", "path through an unticked key",
-                             "path through no shape key"}
+                             "path through no shape key", "two keyframes given"}
     assert all("Traceback" not in text for text in messages.values())
 
 

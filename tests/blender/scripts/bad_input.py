@@ -115,6 +115,16 @@ expect_error("no path", obj, "Path Through Keyframes", operators=("shape_manifol
              check_api=False)
 # A path through a shape key that is not ticked, or that does not exist, says which and what to do.
 chosen = core.chosen_keyframes(obj)
+# Fewer than 3 keyframes are refused when given, not at the next build, and leave the ticks as they were.
+for too_few in (chosen[:2], [chosen[0], chosen[0], chosen[1]]):
+    try:
+        api.set_keyframes(obj, too_few)
+    except api.ShapeManifoldError as error:
+        assert "choose at least 3" in str(error) and repr(chosen[1]) in str(error), str(error)
+        messages.setdefault("two keyframes given", str(error))
+    else:
+        raise AssertionError(f"set_keyframes({too_few}) was accepted")
+    assert core.chosen_keyframes(obj) == chosen, core.chosen_keyframes(obj)
 api.set_keyframes(obj, chosen[:-1])
 for case, visit, needle in (("path through an unticked key", chosen[-1], "tick it in the keyframe list"),
                             ("path through no shape key", "No Such Key", "no shape key of")):
