@@ -150,10 +150,9 @@ class VIEW3D_PT_shape_manifold_path(_SubPanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.operator("object.shape_manifold_path_through_keyframes", text="Through Keyframes", icon='IPO_LINEAR')
         row.operator("object.shape_manifold_clear_path", text="", icon='X')
-        row = layout.row()
-        visits = len(settings.path_keys)
-        row.label(text=f"Through {visits} keyframes" if visits else f"{len(settings.path_points)} points")
-        row.prop(settings, "path_closed", text="Closed")
+        visits = len(settings.path_keys)   # label and checkbox on rows of their own: never cut when narrow
+        layout.label(text=f"Through {visits} keyframes" if visits else f"{len(settings.path_points)} points")
+        layout.prop(settings, "path_closed")
         layout.prop(settings, "path_position", slider=True)
         layout.operator("object.shape_manifold_clear_preview", icon='HIDE_ON')
 
