@@ -513,7 +513,7 @@ class KeyframeSequence:
         (3: a vertex's coordinates, its change measured as a distance) on its own: weights_along() @ values, except
         that where a group changes over one segment next to a key by less than still_ratio times its change over the
         other, its velocity and acceleration there shrink smoothly with the ratio (0 for no change, so that what two
-        consecutive keys agree on stays still between them, and no crease where a key's change fades out;
+        consecutive keys agree on stays still between them; near 0.3, no crease where a key's change fades out;
         still_ratio 0: weights_along() @ values). Raises
         ValueError on wrong shapes, a NaN or an infinite value, a group that does not divide D, a negative
         still_ratio or a parameter outside [0, segment_count]."""

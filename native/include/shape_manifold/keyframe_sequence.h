@@ -66,11 +66,11 @@ class KeyframeSequence {
   /// segments by less than `still_ratio` times its change over the other (a part that two consecutive
   /// keys agree on, as a face rig's keys leave the mouth to one key and the brows to another): there its
   /// velocity and acceleration at that key keep the share 1 - (1 - q)^2 of q = smaller change over
-  /// still_ratio times the larger, 0 for no change, rising smoothly to 1 at q = 1, so that a key's
-  /// falloff (a change fading to 0 across the mesh) makes no crease. So what two consecutive keys agree
-  /// on stays at that value between them, instead of leaning towards the next key's; the blend stays C2
-  /// and interpolating, and depends on the same keys as weights(s). A still_ratio of 0 gives weights(s)
-  /// applied to every column.
+  /// still_ratio times the larger, 0 for no change, rising smoothly to 1 at q = 1 (with a still_ratio
+  /// near 0.3, a key's falloff, a change fading to 0 across the mesh, then blends without a crease).
+  /// So what two consecutive keys agree on stays at that value between them, instead of leaning
+  /// towards the next key's; the blend stays C2 and interpolating, and depends on the same keys as
+  /// weights(s). A still_ratio of 0 gives weights(s) applied to every column.
   /// @throws std::invalid_argument if s is outside [0, segment_count()], values is not n x D or has a
   ///         non-finite entry, group is not a positive divisor of D, or still_ratio is negative or not finite.
   Eigen::VectorXd blend(double parameter, const Eigen::Ref<const RowMatrix>& values, int group = 1,

@@ -411,7 +411,8 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const 
                                                                            double parameter) const {
   require_sequence_over(sequence, keyframe_count());
   const Eigen::VectorXd weights = sequence.weights(parameter);
-  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)), sequence.blend(parameter, keyframes_, 3, kVertexStillRatio)};
+  return {blend_->blend_towards(weights, sequence.blend(parameter, features_)),
+          sequence.blend(parameter, keyframes_, 3, kVertexStillRatio)};
 }
 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
