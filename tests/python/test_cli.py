@@ -309,7 +309,7 @@ def test_a_run_stopped_by_ctrl_c_or_sigterm_leaves_nothing(held_run, stop, statu
     process, out, _ = held_run
     process.send_signal(stop)
     _, stderr = process.communicate(timeout=120)
-    assert process.returncode == status and "nothing was written" in stderr
+    assert process.returncode == status and "nothing was written" in stderr, stderr[-2000:]
     assert not out.exists()   # the folder it had created, with every staged file, is gone
 
 
