@@ -335,12 +335,13 @@ def warn_of_ignored_options(args):
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     warn_of_ignored_options(args)
-    with terminations_raised():
-        return run(args)
+    with StopSignals() as stops:
+        return run(args, stops)
 
 
-def run(args):
-    """The run of parsed arguments: returns the exit status (0 done, 2 an error, 130 Ctrl+C, 143 SIGTERM)."""
+def run(args, stops):
+    """The run of parsed arguments: returns the exit status (0 done, 2 an error, 130 Ctrl+C, 143 SIGTERM).
+    `stops` (StopSignals) tells an error that a stop caused from one of the run's own."""
     try:
         sm = importlib.import_module(__package__)   # the package this command line belongs to
         paths = keyframe_files(args.keyframes)
@@ -357,39 +358,62 @@ def run(args):
         with writing_to(args):
             earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there
             written = write_outputs(sm, manifold, frames, (corners, sizes), (names, curve, path_points, samples),
-                                    earlier, args)
+                                    earlier, args, stops)
     except (ValueError, RuntimeError, OSError) as error:
+        if stops.received is not None:
+            return stopped(stops.received, args)
         print(f"shape_manifold: error: {error}", file=sys.stderr)
         return 2
     except (KeyboardInterrupt, Terminated) as stop:
-        what = "interrupted" if isinstance(stop, KeyboardInterrupt) else "terminated"
-        print(f"\nshape_manifold: {what}: nothing was written to {args.out}", file=sys.stderr)
-        return 130 if isinstance(stop, KeyboardInterrupt) else 143
+        return stopped(stop, args)
     print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture_path(args)}",
           file=sys.stderr)
     return 0
+
+
+def stopped(stop, args):
+    """Reports a run stopped by `stop` (KeyboardInterrupt or Terminated); returns its exit status."""
+    what = "interrupted" if isinstance(stop, KeyboardInterrupt) else "terminated"
+    print(f"\nshape_manifold: {what}: nothing was written to {args.out}", file=sys.stderr)
+    return 130 if isinstance(stop, KeyboardInterrupt) else 143
 
 
 class Terminated(BaseException):
     """SIGTERM (a render farm's timeout, kill): handled as Ctrl+C is, so that nothing is left half-written."""
 
 
-def _terminate(_signal, _frame):
-    raise Terminated()
+class StopSignals:
+    """Ctrl+C (SIGINT) and SIGTERM while the `with` block runs, in the main thread (where Python handles
+    signals; elsewhere nothing changes). Each raises KeyboardInterrupt or Terminated and is kept in `received`,
+    so that a stop which code on its way turned into another error, or swallowed, is still known to be one:
+    Python itself turns an exception raised while a class is created (as during an import) into a
+    RuntimeError."""
 
+    STOPS = {signal.SIGINT: KeyboardInterrupt, signal.SIGTERM: Terminated}
 
-@contextlib.contextmanager
-def terminations_raised():
-    """SIGTERM raises Terminated while the block runs (in the main thread, where Python handles signals)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, _terminate)
-    try:
-        yield
-    finally:
-        if previous is not None:   # None: a handler installed outside Python, which Python cannot put back
-            signal.signal(signal.SIGTERM, previous)
+    def __init__(self):
+        self.received = None
+        self._previous = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._previous = {number: signal.signal(number, self._stop) for number in self.STOPS}
+        return self
+
+    def __exit__(self, *_exception):
+        for number, previous in self._previous.items():
+            if previous is not None:   # None: a handler installed outside Python, which Python cannot put back
+                signal.signal(number, previous)
+        self._previous = {}
+
+    def raise_if_received(self):
+        """Raises the stop received, if one was (one that something on its way swallowed)."""
+        if self.received is not None:
+            raise self.received
+
+    def _stop(self, number, _frame):
+        self.received = self.STOPS[number]()
+        raise self.received
 
 
 @contextlib.contextmanager
@@ -466,10 +490,10 @@ def _running(pid):
     return True
 
 
-def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args):
+def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args, stops):
     """Solves and writes the frames and the domain picture, all staged and moved into place only when every
-    one is written; then removes the earlier run's frames that the new ones did not replace. Returns the
-    frame files. On any failure OUT is left as it was."""
+    one is written and no stop was received (`stops`, StopSignals); then removes the earlier run's frames that
+    the new ones did not replace. Returns the frame files. On any failure OUT is left as it was."""
     from .domain_picture import draw_domain
     files = StagedFiles()
     try:
@@ -477,6 +501,7 @@ def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args):
         names, curve, path_points, samples = drawing
         files.write("the domain picture", picture_path(args),
                     lambda path: draw_domain(manifold, names, curve, args.closed, path_points, samples, path))
+        stops.raise_if_received()
         files.commit()
     except BaseException:
         files.discard()

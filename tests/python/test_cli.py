@@ -1,5 +1,6 @@
 """`python3 -m shape_manifold`: keyframe files in, frames and a domain picture out; clear errors."""
 
+import contextlib
 import os
 import pathlib
 import shutil
@@ -311,6 +312,32 @@ def test_a_run_stopped_by_ctrl_c_or_sigterm_leaves_nothing(held_run, stop, statu
     _, stderr = process.communicate(timeout=120)
     assert process.returncode == status and "nothing was written" in stderr, stderr[-2000:]
     assert not out.exists()   # the folder it had created, with every staged file, is gone
+
+
+def stop_turned_into_a_runtime_error(*_arguments, **_keywords):
+    """SIGTERM while a class is created, as during an import: Python raises a RuntimeError in its place."""
+    class Descriptor:
+        def __set_name__(self, owner, name):
+            signal.raise_signal(signal.SIGTERM)
+
+    type("Owner", (), {"attribute": Descriptor()})
+
+
+def stop_swallowed(*_arguments, **_keywords):
+    with contextlib.suppress(BaseException):
+        signal.raise_signal(signal.SIGTERM)
+
+
+@pytest.mark.parametrize("solve_and_write", [stop_turned_into_a_runtime_error, stop_swallowed])
+def test_a_stop_that_code_on_its_way_turns_into_an_error_or_swallows_still_stops_the_run(
+        keyframe_files, tmp_path, monkeypatch, capsys, solve_and_write):
+    from shape_manifold import cli
+
+    monkeypatch.setattr(cli, "solve_and_write", solve_and_write)
+    status = cli.main([*map(str, keyframe_files), "--through", "straight", "half", "--frames", "3", "--mode", "fast",
+                       "-o", str(tmp_path / "out")])
+    assert status == 143 and "terminated: nothing was written" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
 
 
 def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path, held_run):
