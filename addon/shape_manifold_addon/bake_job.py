@@ -34,8 +34,13 @@ class BakeJob:
         return not self._thread.is_alive()
 
     def cancel(self):
-        """Stops after the frames being solved; waits for the thread (a fraction of a second)."""
+        """Stops the thread before its next frames and returns at once: the frames being solved (an accurate
+        frame of a large mesh takes minutes) are dropped when they are done, and nothing waits for them."""
         self._cancelled.set()
+
+    def stop(self):
+        """Cancels and waits for the thread to end."""
+        self.cancel()
         self._thread.join()
 
     def _run(self):
@@ -46,6 +51,8 @@ class BakeJob:
                 if self._cancelled.is_set():
                     return
                 parts.append(self._solve(self.plan, first, first + FRAMES_PER_STEP))
+                if self._cancelled.is_set():
+                    return
                 self.done = min(first + FRAMES_PER_STEP, self.total)
             self.frames = np.concatenate(parts)
         except Exception as error:  # reported by the operator in Blender's thread
@@ -61,7 +68,7 @@ def running_jobs():
 def _cancel_running():
     """Blender is quitting: stop every bake's thread before the interpreter goes."""
     for job in list(session.bake_jobs):
-        job.cancel()
+        job.stop()
 
 
 def _lower_priority():

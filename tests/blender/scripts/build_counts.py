@@ -78,7 +78,7 @@ job = bake_job.BakeJob(plan, lambda plan, first, last: release.wait(10) and core
 obj.shape_manifold.reconstruction = 'FAST'
 during = core.build(obj)
 release.set()
-job.cancel()
+job.stop()
 assert during is not plan.entry, "a Quality change mutated the manifold a bake was solving on"
 assert plan.entry.reconstruction == 'ACCURATE' and during.reconstruction == 'FAST'
 

@@ -328,35 +328,50 @@ def steps():
     obj.shape_manifold.reconstruction = 'ACCURATE'
     keys_before = [b.name for b in obj.data.shape_keys.key_blocks]
     from shape_manifold_addon import bake_job
-    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
-    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
-    for _ in range(50):   # until the frames are being solved in the background
-        yield 0.1
-        if bake_job.running_jobs():
-            break
-    assert bake_job.running_jobs(), "no bake is running"
-    with timer_ticks() as ticks:
-        for _ in range(12):    # at least 3 s, and until 3 ticks (another job on the machine slows redraws down)
-            yield 0.5
-            if len(ticks) >= 3 and time.perf_counter() - ticks[0] >= 3.0:
+    with slowed("solve_bake"):   # every frame takes seconds, as an accurate frame of a large mesh does
+        window.event_simulate(type='F5', value='PRESS', x=x, y=y)
+        window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+        for _ in range(50):   # until the frames are being solved in the background
+            yield 0.1
+            if bake_job.running_jobs():
                 break
-    assert bake_job.running_jobs(), "the bake finished too soon"
-    assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
-    # Bake pressed again while one runs is refused: one bake an object at a time.
-    window.event_simulate(type='F5', value='PRESS', x=x, y=y)
-    window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
-    yield 0.3
-    assert len(bake_job.running_jobs()) == 1, f"{len(bake_job.running_jobs())} bakes of one object run at once"
+        assert bake_job.running_jobs(), "no bake is running"
+        with timer_ticks() as ticks:
+            for _ in range(12):    # at least 3 s, and until 3 ticks (another job on the machine slows redraws down)
+                yield 0.5
+                if len(ticks) >= 3 and time.perf_counter() - ticks[0] >= 3.0:
+                    break
+        assert bake_job.running_jobs(), "the bake finished too soon"
+        assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
+        # Bake pressed again while one runs is refused: one bake an object at a time.
+        window.event_simulate(type='F5', value='PRESS', x=x, y=y)
+        window.event_simulate(type='F5', value='RELEASE', x=x, y=y)
+        yield 0.3
+        assert len(bake_job.running_jobs()) == 1, f"{len(bake_job.running_jobs())} bakes of one object run at once"
+        gaps = np.diff(ticks)
+        result["tick_gaps"] = gaps.tolist()
+        # A bake that blocked the interface would run no timer until it ends (minutes); here Blender's loop keeps
+        # going, at the pace of its software-GL redraws under Xvfb (0.3 to 0.7 s with both cores busy).
+        assert len(ticks) >= 3 and gaps.max() < 2.0, f"timer gaps {gaps.round(2).tolist()} while baking"
+        result["ticks_while_baking"] = len(ticks)
+        bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
+        # Esc returns at once, without waiting for the frame being solved, whose thread then stops. Pressed
+        # just as a frame begins, when waiting for it would stop Blender's loop for SLOW_SOLVE_SECONDS.
+        with timer_ticks() as ticks:
+            job = bake_job.running_jobs()[0]
+            solved = job.done
+            while job.done == solved or not ticks:
+                yield 0.02
+            window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
+            window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
+            for _ in range(5):
+                yield 0.5
     gaps = np.diff(ticks)
-    result["tick_gaps"] = gaps.tolist()
-    # A bake that blocked the interface would run no timer until it ends (minutes); here Blender's loop keeps
-    # going, at the pace of its software-GL redraws under Xvfb (0.3 to 0.7 s with both cores busy).
-    assert len(ticks) >= 3 and gaps.max() < 2.0, f"timer gaps {gaps.round(2).tolist()} while baking"
-    result["ticks_while_baking"] = len(ticks)
-    bpy.ops.screen.screenshot(filepath=str(shots / "baking.png"))
-    window.event_simulate(type='ESC', value='PRESS', x=x, y=y)
-    window.event_simulate(type='ESC', value='RELEASE', x=x, y=y)
-    yield 1.0
+    assert len(ticks) >= 3 and gaps.max() < 0.8 * SLOW_SOLVE_SECONDS, f"timer gaps {gaps.round(2).tolist()} after Esc"
+    for _ in range(40):
+        if not bake_job.running_jobs():
+            break
+        yield 0.25
     assert not bake_job.running_jobs(), "Esc did not stop the bake"
     assert [b.name for b in obj.data.shape_keys.key_blocks] == keys_before, "a cancelled bake changed the keys"
     assert obj.shape_manifold.baked_count == 0 and not obj.shape_manifold.bake_keys
