@@ -6,6 +6,7 @@ find_package(pybind11 CONFIG REQUIRED)
 
 pybind11_add_module(_native
   module.cpp
+  bind_cancellation.cpp
   bind_mesh_topology.cpp
   bind_mesh_features.cpp
   bind_mesh_reconstruction.cpp

@@ -62,14 +62,14 @@ std::string report_repr(const ReconstructionReport& r) {
 }
 
 py::tuple reconstruct_frame(Reconstructor& reconstructor, const ArrayLike& features, const ArrayLike& reference,
-                            bool warm_start) {
+                            bool warm_start, const Cancellation* cancellation) {
   const MeshTopology& topology = reconstructor.topology();
   const auto target = vector_view(features, "features", {"2#E", feature_count(topology)});
   const auto placement = points_view(reference, "reference", {"#V", topology.vertex_count()});
   ReconstructionResult result;
   {
     py::gil_scoped_release release;
-    result = reconstructor.reconstruct(target.map, placement.map, warm_start);
+    result = reconstructor.reconstruct(target.map, placement.map, warm_start, cancellation);
   }
   return positions_and_report(std::move(result));
 }
@@ -87,7 +87,7 @@ py::tuple reconstruct_once(const MeshTopology& topology, const ArrayLike& featur
 }
 
 py::tuple reconstruct_frames(const Reconstructor& prototype, const ArrayLike& features, const ArrayLike& references,
-                             int threads) {
+                             int threads, const Cancellation* cancellation) {
   if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
   const MeshTopology& topology = prototype.topology();
   const auto targets = stack_view(features, "features", {{"m", -1}, {"2#E", feature_count(topology)}});
@@ -97,7 +97,7 @@ py::tuple reconstruct_frames(const Reconstructor& prototype, const ArrayLike& fe
   SequenceResult result;
   {
     py::gil_scoped_release release;
-    result = reconstruct_sequence(prototype, targets.map, placements.map, threads);
+    result = reconstruct_sequence(prototype, targets.map, placements.map, threads, cancellation);
   }
   py::array positions = owning_array(std::move(result.positions), {frames, topology.vertex_count(), 3});
   return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
@@ -184,11 +184,13 @@ void bind_reconstructor(py::module_& module) {
            "entry, options.min_relative_height is outside (0, 0.5), max_shell_iterations is negative, "
            "shell_tolerance, bending_weight, area_weight, anchor_weight or misfit_scale is negative or not finite, or threads is not 0, 1 or 2.")
       .def("reconstruct", &reconstruct_frame, py::arg("features"), py::arg("reference"), py::arg("warm_start") = true,
+           py::arg("cancellation") = nullptr,
            "Reconstructs one frame from a (2#E,) feature vector (e.g. a blend sum_j c_j F_j), placed per piece on "
            "the (#V, 3) reference (normally the vertex blend sum_j c_j X_j), which loose vertices copy. warm_start: "
            "accurate mode starts from the previous result when its energy is lower than the fast result's. Returns "
            "(positions (#V, 3) float64, ReconstructionReport). Raises ValueError on wrong sizes, a NaN or infinite "
-           "value or a negative target length. Releases the GIL.")
+           "value or a negative target length. Releases the GIL; a Cancellation requested meanwhile stops accurate "
+           "mode within an iteration, raising Cancelled.")
       .def("reset_warm_start", &Reconstructor::reset_warm_start, "Forgets the previous solution: the next frame starts cold.")
       .def_property_readonly(
           "options", [](const Reconstructor& r) { return r.options(); }, "ReconstructionOptions in force (a copy)")
@@ -208,11 +210,12 @@ void bind_mesh_reconstruction(py::module_& module) {
              "One-shot, cold reconstruction of one frame: see Reconstructor.reconstruct(). Returns "
              "(positions (#V, 3) float64, ReconstructionReport).");
   module.def("reconstruct_sequence", &reconstruct_frames, py::arg("reconstructor"), py::arg("features"),
-             py::arg("references"), py::arg("threads") = 0,
+             py::arg("references"), py::arg("threads") = 0, py::arg("cancellation") = nullptr,
              "Reconstructs m frames, features (m, 2#E) and references (m, #V, 3), on `threads` threads (0: all "
              "hardware threads), each warm-starting along its own contiguous run of frames with a copy of "
              "`reconstructor` (whose own warm state is not used or changed). Returns (positions (m, #V, 3) "
-             "float64, list of m ReconstructionReport). Releases the GIL.");
+             "float64, list of m ReconstructionReport). Releases the GIL; a Cancellation requested meanwhile stops "
+             "every thread within a frame or an accurate iteration, raising Cancelled.");
 }
 
 }  // namespace shape_manifold::bindings

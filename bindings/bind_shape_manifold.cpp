@@ -43,27 +43,28 @@ py::tuple preview(ShapeManifold& manifold, const ArrayLike& point) {
   return py::make_tuple(owning_array(std::move(result.positions), {rows, 3}), result.report);
 }
 
-py::tuple sample(const ShapeManifold& manifold, const ArrayLike& points, int threads) {
+py::tuple sample(const ShapeManifold& manifold, const ArrayLike& points, int threads, const Cancellation* cancellation) {
   if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
   require_shape(points, "points", {{"m", -1}, {"2", 2}});
   const Points2 samples = points2(points, "points");
   SequenceResult result;
   {
     py::gil_scoped_release release;
-    result = manifold.sample(samples, threads);
+    result = manifold.sample(samples, threads, cancellation);
   }
   const py::ssize_t frames = samples.rows();
   py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
   return py::make_tuple(std::move(positions), py::cast(std::move(result.reports)));
 }
 
-py::tuple sample_weights(const ShapeManifold& manifold, const ArrayLike& weights, int threads) {
+py::tuple sample_weights(const ShapeManifold& manifold, const ArrayLike& weights, int threads,
+                         const Cancellation* cancellation) {
   if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
   const auto rows = stack_view(weights, "weights", {{"m", -1}, {"n", manifold.keyframe_count()}});
   SequenceResult result;
   {
     py::gil_scoped_release release;
-    result = manifold.sample_weights(rows.map, threads);
+    result = manifold.sample_weights(rows.map, threads, cancellation);
   }
   const py::ssize_t frames = rows.map.rows();
   py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
@@ -82,13 +83,13 @@ py::tuple preview_weights(ShapeManifold& manifold, const ArrayLike& weights) {
 }
 
 py::tuple sample_sequence(const ShapeManifold& manifold, const KeyframeSequence& sequence, const ArrayLike& parameters,
-                          int threads) {
+                          int threads, const Cancellation* cancellation) {
   if (threads < 0) throw py::value_error("threads must be >= 0 (0: all hardware threads), got " + std::to_string(threads));
   const std::vector<double> at = parameters_from(parameters);
   SequenceResult result;
   {
     py::gil_scoped_release release;
-    result = manifold.sample_sequence(sequence, at, threads);
+    result = manifold.sample_sequence(sequence, at, threads, cancellation);
   }
   const auto frames = static_cast<py::ssize_t>(at.size());
   py::array positions = owning_array(std::move(result.positions), {frames, manifold.topology().vertex_count(), 3});
@@ -189,15 +190,17 @@ void bind_manifold(py::module_& module) {
            "Raises ValueError for options the constructor refuses.")
       .def("preview", &preview, py::arg("point"),
            "Fast, warm-started shape at a 2D domain point: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
-      .def("sample", &sample, py::arg("points"), py::arg("threads") = 0,
+      .def("sample", &sample, py::arg("points"), py::arg("threads") = 0, py::arg("cancellation") = nullptr,
            "Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all). "
-           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.")
-      .def("sample_weights", &sample_weights, py::arg("weights"), py::arg("threads") = 0,
+           "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL; a Cancellation "
+           "requested meanwhile stops it within a frame or an accurate iteration, raising Cancelled.")
+      .def("sample_weights", &sample_weights, py::arg("weights"), py::arg("threads") = 0, py::arg("cancellation") = nullptr,
            "Frames of (m, n) weights over the keyframes, as sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j "
            "(a KeyframeSequence's frames: sample_sequence()). Releases the GIL.")
       .def("preview_weights", &preview_weights, py::arg("weights"),
            "Fast, warm-started shape of (n,) weights: (positions (#V, 3), ReconstructionReport). Releases the GIL.")
       .def("sample_sequence", &sample_sequence, py::arg("sequence"), py::arg("parameters"), py::arg("threads") = 0,
+           py::arg("cancellation") = nullptr,
            "Frames of a KeyframeSequence at (m,) parameters, as sample(): its blend_along() of the keyframes' lengths "
            "and angles and of their positions, so that what two consecutive keys agree on stays still between them. "
            "Returns (positions (m, #V, 3), list of m ReconstructionReport). Releases the GIL.")

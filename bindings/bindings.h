@@ -7,6 +7,8 @@
 
 namespace shape_manifold::bindings {
 
+/// Cancellation and the Cancelled exception.
+void bind_cancellation(pybind11::module_& module);
 /// MeshTopology, EdgeKind and TopologyReport.
 void bind_mesh_topology(pybind11::module_& module);
 /// dihedral_angle, mesh_features and pose_features.

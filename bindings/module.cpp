@@ -3,7 +3,8 @@
 ///
 /// Errors: the core throws std::invalid_argument for bad input and std::runtime_error when a solve
 /// or a file write fails. pybind11's built-in translation already raises ValueError and RuntimeError
-/// for exactly these (tests/python/test_errors.py checks both), so no translator is registered here.
+/// for exactly these (tests/python/test_errors.py checks both); only Cancelled, thrown by a computation
+/// whose Cancellation was requested, gets a Python exception of its own (bind_cancellation).
 
 #include "bindings.h"
 #include "value_copies.h"
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_native, module) {
       "Shape Manifold core: mesh topology, edge-length and dihedral-angle features, reconstruction of "
       "meshes from (blended) features, shell energy, rigid alignment and mesh files. Arrays are numpy "
       "arrays: positions (#V, 3) float, features (2#E,) float (angles then lengths), indices int.";
+  bind_cancellation(module);
   bind_mesh_topology(module);
   bind_mesh_features(module);
   bind_mesh_reconstruction(module);

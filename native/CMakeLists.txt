@@ -21,6 +21,7 @@ set_target_properties(METIS::metis PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
 shape_manifold_library(shape_manifold_core
   SOURCES
+    src/core/cancellation.cpp
     src/core/mesh_topology.cpp
     src/core/mesh_features.cpp
     src/core/ring_holonomy.cpp

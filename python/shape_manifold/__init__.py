@@ -70,6 +70,8 @@ except ImportError as error:
 
 try:
     from ._native import (
+        Cancellation,
+        Cancelled,
         EdgeKind,
         InterpolatingSpline,
         InterpolationMode,
@@ -115,6 +117,8 @@ from .quality import reconstruction_mode  # noqa: E402
 from . import domain_scene, sampling  # noqa: E402,F401  (for the add-on too: what a domain picture shows, a path's frames)
 
 __all__ = [
+    "Cancellation",
+    "Cancelled",
     "EdgeKind",
     "InterpolatingSpline",
     "InterpolationMode",

@@ -172,6 +172,24 @@ def pose_features(topology: MeshTopology, poses: npt.ArrayLike) -> _Float64Array
     coordinate (magnitude above 1e30). Releases the GIL.
     """
 
+class Cancelled(Exception):
+    """Raised by a computation whose Cancellation was requested: what it had computed is dropped."""
+
+class Cancellation:
+    """A request to stop frames being solved, from another thread (an Esc, a Ctrl+C).
+
+    Give it as `cancellation` to ShapeManifold.sample(), sample_weights(), sample_sequence(),
+    Reconstructor.reconstruct() or reconstruct_sequence(), which release the GIL; request() then stops
+    them within a frame or an accurate-mode iteration, raising Cancelled. Once requested it stays so.
+    """
+
+    def __init__(self) -> None: ...
+    def request(self) -> None:
+        """Asks every computation given this to stop (from any thread, at any time)."""
+    @property
+    def requested(self) -> bool:
+        """Whether request() has been called."""
+
 class ReconstructionMode(_Enum):
     """Which solver a reconstruction runs (a pybind11 enum, like EdgeKind)."""
 
@@ -272,7 +290,8 @@ class Reconstructor:
         negative, shell_tolerance, bending_weight, area_weight, anchor_weight or misfit_scale is negative or not
         finite, or threads is not 0, 1 or 2."""
     def reconstruct(
-        self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True
+        self, features: npt.ArrayLike, reference: npt.ArrayLike, warm_start: bool = True,
+        cancellation: Cancellation | None = None,
     ) -> tuple[_Float64Array, ReconstructionReport]:
         """Reconstructs one frame: returns ((#V, 3) positions, report).
 
@@ -280,6 +299,7 @@ class Reconstructor:
         reference: (#V, 3) positions the result is placed on, piece by piece (normally the vertex
         blend sum_j c_j X_j); loose vertices copy it.
         warm_start: accurate mode starts from the previous result when its energy is lower.
+        cancellation: requested meanwhile, stops accurate mode within an iteration (Cancelled).
         Raises ValueError on wrong shapes, non-finite input or a negative target length,
         RuntimeError if a solve fails.
         Releases the GIL.
@@ -299,13 +319,15 @@ def reconstruct_mesh(
     """One-shot, cold reconstruction of one frame: see Reconstructor.reconstruct()."""
 
 def reconstruct_sequence(
-    reconstructor: Reconstructor, features: npt.ArrayLike, references: npt.ArrayLike, threads: int = 0
+    reconstructor: Reconstructor, features: npt.ArrayLike, references: npt.ArrayLike, threads: int = 0,
+    cancellation: Cancellation | None = None,
 ) -> tuple[_Float64Array, list[ReconstructionReport]]:
     """Reconstructs m frames: features (m, 2#E), references (m, #V, 3) -> ((m, #V, 3), m reports).
 
     Runs on `threads` threads (0: all hardware threads), each warm-starting along its own contiguous
     run of frames with a copy of `reconstructor` (its options; its own warm state is neither used nor
-    changed). Releases the GIL.
+    changed). Releases the GIL; a `cancellation` requested meanwhile stops every thread within a
+    frame or an accurate iteration (Cancelled).
     """
 
 def shell_energy(
@@ -800,15 +822,21 @@ class ShapeManifold:
         the factorisations are kept, warm starts forgotten. Raises ValueError for options the constructor refuses."""
     def preview(self, point: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
         """Fast, warm-started shape at a 2D domain point. Releases the GIL."""
-    def sample(self, points: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
-        """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all)."""
-    def sample_weights(self, weights: npt.ArrayLike, threads: int = 0) -> tuple[_Float64Array, list[ReconstructionReport]]:
+    def sample(
+        self, points: npt.ArrayLike, threads: int = 0, cancellation: Cancellation | None = None
+    ) -> tuple[_Float64Array, list[ReconstructionReport]]:
+        """Frames at (m, 2) domain points with the options' reconstruction mode, on `threads` threads (0: all);
+        a `cancellation` requested meanwhile stops them within a frame or an accurate iteration (Cancelled)."""
+    def sample_weights(
+        self, weights: npt.ArrayLike, threads: int = 0, cancellation: Cancellation | None = None
+    ) -> tuple[_Float64Array, list[ReconstructionReport]]:
         """Frames of (m, n) weights over the keyframes, as sample() (a KeyframeSequence's: sample_sequence()).
         Raises ValueError naming the row whose weights do not sum to 1 (to 1e-6 of the sum of their magnitudes)."""
     def preview_weights(self, weights: npt.ArrayLike) -> tuple[_Float64Array, ReconstructionReport]:
         """Fast, warm-started shape of (n,) weights (summing to 1, else ValueError). Releases the GIL."""
     def sample_sequence(
-        self, sequence: KeyframeSequence, parameters: npt.ArrayLike, threads: int = 0
+        self, sequence: KeyframeSequence, parameters: npt.ArrayLike, threads: int = 0,
+        cancellation: Cancellation | None = None,
     ) -> tuple[_Float64Array, list[ReconstructionReport]]:
         """Frames of a KeyframeSequence at (m,) parameters, as sample(): its blend_along() of the keyframes' lengths
         and angles and of their positions, so that what two consecutive keys agree on stays still between them (a

@@ -33,11 +33,13 @@ class PathFrames:
     def __len__(self):
         return len(self.weights)
 
-    def solve(self, manifold, begin=0, end=None, threads=0):
-        """(positions (k, #V, 3), reports) of frames begin .. end - 1 with the manifold's reconstruction."""
+    def solve(self, manifold, begin=0, end=None, threads=0, cancellation=None):
+        """(positions (k, #V, 3), reports) of frames begin .. end - 1 with the manifold's reconstruction; a
+        Cancellation requested meanwhile (from another thread) stops it within a frame or an accurate
+        iteration, raising Cancelled."""
         if self.sequence is not None:
-            return manifold.sample_sequence(self.sequence, self.parameters[begin:end], threads)
-        return manifold.sample_weights(self.weights[begin:end], threads)
+            return manifold.sample_sequence(self.sequence, self.parameters[begin:end], threads, cancellation)
+        return manifold.sample_weights(self.weights[begin:end], threads, cancellation)
 
 
 def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,

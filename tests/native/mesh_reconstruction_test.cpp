@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -387,6 +390,61 @@ TEST_P(ModeTest, OneReconstructorCalledFromFourThreadsAtOnceGivesTheSerialResult
   for (std::size_t i = 0; i < blends.size(); ++i) {
     EXPECT_LE(max_vertex_distance(concurrent[i], serial[i]), 1e-12 * bounding_box_diagonal(serial[i])) << "blend " << i;
   }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Cancellation from another thread (a bake's Esc, a Ctrl+C).
+
+TEST_P(ModeTest, ARequestedCancellationStopsBeforeAnyFrameAndAnUnrequestedOneChangesNothing) {
+  const Sequence sequence = sphere_walk(4);
+  const Reconstructor prototype(sequence.topology, options_for(GetParam()));
+  Cancellation requested, unrequested;
+  requested.request();
+  for (int threads : {1, 2}) {
+    EXPECT_THROW(reconstruct_sequence(prototype, sequence.features, sequence.references, threads, &requested), Cancelled);
+    const SequenceResult plain = reconstruct_sequence(prototype, sequence.features, sequence.references, threads);
+    const SequenceResult given = reconstruct_sequence(prototype, sequence.features, sequence.references, threads, &unrequested);
+    EXPECT_TRUE(given.positions == plain.positions) << threads << " thread(s)";
+  }
+  Reconstructor single(prototype);
+  const Points reference = unstack_pose(sequence.references, 0);
+  EXPECT_THROW(single.reconstruct(sequence.features.row(0).transpose(), reference, true, &requested), Cancelled);
+  // The cancelled call left no warm state behind: the next frame is the one a fresh reconstructor gives.
+  Reconstructor fresh(prototype);
+  EXPECT_TRUE(single.reconstruct(sequence.features.row(0).transpose(), reference).positions ==
+              fresh.reconstruct(sequence.features.row(0).transpose(), reference).positions);
+}
+
+TEST(Reconstruction, ACancellationRequestedWhileAccurateModeIteratesStopsItThere) {
+  // One accurate frame iterated to rounding (a second or more here): a request from another thread
+  // once it runs ends it with Cancelled rather than a result.
+  const TestMesh grid = open_grid(59, 59);
+  const Points bent = wobbled(grid.positions);
+  const MeshTopology topology = grid.topology();
+  const Blend half = blend(pose_features(topology, stack_poses({grid.positions, bent})), grid.positions, bent, 0.5);
+  ReconstructionOptions options = options_for(ReconstructionMode::Accurate);
+  options.shell_tolerance = 0.0;
+  options.max_shell_iterations = 1000000;
+  options.anchor_weight = 0.0;
+  Reconstructor reconstructor(topology, options);
+  Cancellation cancellation;
+  std::atomic<bool> started{false};
+  std::exception_ptr outcome;
+  int iterations = -1;
+  std::thread solving([&] {
+    try {
+      started = true;
+      iterations = reconstructor.reconstruct(half.features, half.reference, false, &cancellation).report.shell_iterations;
+    } catch (...) {
+      outcome = std::current_exception();
+    }
+  });
+  while (!started) std::this_thread::yield();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  cancellation.request();
+  solving.join();
+  ASSERT_TRUE(outcome) << "the frame ended on its own after " << iterations << " iterations, before the request";
+  EXPECT_THROW(std::rethrow_exception(outcome), Cancelled);
 }
 
 // ---------------------------------------------------------------------------------------------------

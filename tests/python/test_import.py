@@ -119,6 +119,8 @@ def test_stubs_declare_every_exposed_name_and_member():
             exposed_members = public_names(exposed)
             if hasattr(exposed, "__members__"):  # a pybind11 enum: its values plus name and value
                 exposed_members &= set(exposed.__members__) | {"name", "value"}
+            if issubclass(exposed, BaseException):   # an exception: what it adds to Python's own
+                exposed_members -= public_names(BaseException)
             assert exposed_members <= members, f"{name}: stub lacks {sorted(exposed_members - members)}"
             assert members - {"__init__", "__int__", "__index__", "__members__"} <= public_names(exposed), name
 

@@ -16,6 +16,7 @@
 /// Both place the result by a weighted rigid fit of each connected piece onto a reference the caller
 /// gives, normally the vertex-space blend sum_j c_j X_j.
 
+#include "shape_manifold/cancellation.h"
 #include "shape_manifold/mesh_features.h"
 #include "shape_manifold/mesh_topology.h"
 #include "shape_manifold/shell_energy.h"
@@ -118,11 +119,13 @@ class Reconstructor {
   /// @param warm_start accurate mode: start from the previous call's result when its energy for
   ///        these features, pull towards this frame's fast result included, is lower than the fast
   ///        result's (fast mode is a direct solve and needs no start).
+  /// @param cancellation checked before the frame and each of accurate mode's iterations (null: none).
   /// @throws std::invalid_argument on wrong sizes, non-finite input, reference coordinates too large to
   ///         compute with (see require_computable()) or a negative target length (the message names
-  ///         the edge); std::runtime_error if a solve fails.
+  ///         the edge); std::runtime_error if a solve fails; Cancelled once cancellation is requested.
   ReconstructionResult reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
-                                   const Eigen::Ref<const Points>& reference, bool warm_start = true);
+                                   const Eigen::Ref<const Points>& reference, bool warm_start = true,
+                                   const Cancellation* cancellation = nullptr);
 
   /// A reconstructor sharing this one's factorisations but with other options (and no warm state).
   /// @throws std::invalid_argument as the constructor does.
@@ -158,9 +161,12 @@ struct SequenceResult {
 /// frames with a copy of `prototype` (its options, but one factorisation thread each where there are
 /// several workers; its factorisations are shared).
 /// @param features m x 2#E, one frame per row; @param references m x 3#V, each row the #V x 3
-/// reference of a frame flattened row-major; @param threads 0 for all hardware threads.
-/// @throws std::invalid_argument on mismatched sizes or non-finite input.
+/// reference of a frame flattened row-major; @param threads 0 for all hardware threads;
+/// @param cancellation checked before each frame and each of accurate mode's iterations (null: none).
+/// @throws std::invalid_argument on mismatched sizes or non-finite input; Cancelled once cancellation
+///         is requested (every worker stops within a step).
 SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen::Ref<const RowMatrix>& features,
-                               const Eigen::Ref<const RowMatrix>& references, int threads = 0);
+                                    const Eigen::Ref<const RowMatrix>& references, int threads = 0,
+                                    const Cancellation* cancellation = nullptr);
 
 }  // namespace shape_manifold

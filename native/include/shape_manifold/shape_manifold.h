@@ -136,19 +136,23 @@ class ShapeManifold {
   ReconstructionResult preview_sequence(const KeyframeSequence& sequence, double parameter);
 
   /// Frames at m domain points (m x 2), reconstructed with the options' mode on `threads` threads
-  /// (0: all hardware threads), each thread warm-starting along its run of frames.
+  /// (0: all hardware threads), each thread warm-starting along its run of frames; `cancellation`
+  /// (null: none), requested from another thread, stops them within a frame or an accurate iteration.
   /// @returns positions m x 3#V (row f: frame f's #V x 3 flattened) and a report per frame.
-  SequenceResult sample(const Eigen::Ref<const Points2>& points, int threads = 0) const;
+  /// @throws Cancelled once cancellation is requested.
+  SequenceResult sample(const Eigen::Ref<const Points2>& points, int threads = 0,
+                        const Cancellation* cancellation = nullptr) const;
   /// Frames of m x n weights over the keyframes (row f: frame f's weights, each summing to 1), as
   /// sample(): shapes sum_j c_j F_j placed on sum_j c_j X_j (a KeyframeSequence's frames:
   /// sample_sequence(), which keeps still what two consecutive keys agree on).
   /// @throws std::invalid_argument on a wrong number of columns, a non-finite weight or a row that
   /// does not sum to 1 (to 1e-6 of the sum of its magnitudes).
-  SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0) const;
+  SequenceResult sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads = 0,
+                                const Cancellation* cancellation = nullptr) const;
   /// Frames of a keys-in-order `sequence` at its `parameters`, each as preview_sequence() blends it, as
   /// sample() reconstructs them. @throws std::invalid_argument as preview_sequence().
   SequenceResult sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
-                                 int threads = 0) const;
+                                 int threads = 0, const Cancellation* cancellation = nullptr) const;
 
   /// n x n Gram matrix G = F~ F~^T of the keyframes' shape_change_features() (layout features, the pieces'
   /// placement and the whole mesh's rigid motion, centred on their mean): sqrt(d^T G d) is the shape change
@@ -181,7 +185,7 @@ class ShapeManifold {
   // Frames of these m features and references (rows), reconstructed and placed by their weights' rows,
   // or, given a sequence, as its frames at `parameters`.
   SequenceResult solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
-                              int threads, const KeyframeSequence* sequence = nullptr,
+                              int threads, const Cancellation* cancellation, const KeyframeSequence* sequence = nullptr,
                               const std::vector<double>& parameters = {}) const;
 
   RowMatrix keyframes_;

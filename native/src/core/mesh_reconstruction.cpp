@@ -148,10 +148,12 @@ void Reconstructor::reset_warm_start() {
 }
 
 ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::VectorXd>& features,
-                                                const Eigen::Ref<const Points>& reference, bool warm_start) {
+                                                const Eigen::Ref<const Points>& reference, bool warm_start,
+                                                const Cancellation* cancellation) {
   const detail::ReconstructionSystem& system = *system_;
   const MeshTopology& topology = system.topology;
   detail::check_frame_input(topology, features, reference);
+  check_cancellation(cancellation);
   const std::lock_guard<std::mutex> lock(workspace_->busy);  // the workspace below serves one call at a time
   const int E = topology.edge_count();
   ReconstructionResult result;
@@ -178,7 +180,7 @@ ReconstructionResult Reconstructor::reconstruct(const Eigen::Ref<const Eigen::Ve
     }
     if (!workspace_->shell) workspace_->shell = std::make_unique<detail::ShellSolver>(topology);
     const detail::ShellSolveReport shell = workspace_->shell->minimize(
-        objective, result.positions, options_.max_shell_iterations, options_.shell_tolerance, threads);
+        objective, result.positions, options_.max_shell_iterations, options_.shell_tolerance, threads, cancellation);
     report.shell_iterations = shell.iterations;
     report.converged = shell.converged;
   }
@@ -197,7 +199,8 @@ ReconstructionResult reconstruct_mesh(const MeshTopology& topology, const Eigen:
 }
 
 SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen::Ref<const RowMatrix>& features,
-                                    const Eigen::Ref<const RowMatrix>& references, int threads) {
+                                    const Eigen::Ref<const RowMatrix>& references, int threads,
+                                    const Cancellation* cancellation) {
   const MeshTopology& topology = prototype.topology();
   const Eigen::Index frames = features.rows();
   if (references.rows() != frames) {
@@ -222,7 +225,7 @@ SequenceResult reconstruct_sequence(const Reconstructor& prototype, const Eigen:
       for (Eigen::Index f = begin; f < end; ++f) {
         const Eigen::VectorXd row = features.row(f).transpose();
         Eigen::Map<const Points> reference(references.row(f).data(), topology.vertex_count(), 3);
-        ReconstructionResult frame = reconstructor.reconstruct(row, reference, true);
+        ReconstructionResult frame = reconstructor.reconstruct(row, reference, true, cancellation);
         result.positions.row(f) = Eigen::Map<const Eigen::RowVectorXd>(frame.positions.data(), frame.positions.size());
         result.reports[f] = frame.report;
       }

@@ -367,14 +367,16 @@ ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen
   return result;
 }
 
-SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, int threads) const {
+SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, int threads,
+                                     const Cancellation* cancellation) const {
   require_finite(points, "path samples");
   RowMatrix weights(points.rows(), keyframe_count());
   for (Eigen::Index f = 0; f < points.rows(); ++f) weights.row(f) = weights_at(points.row(f).transpose()).transpose();
-  return sample_weights(weights, threads);
+  return sample_weights(weights, threads, cancellation);
 }
 
-SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads) const {
+SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads,
+                                             const Cancellation* cancellation) const {
   if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};  // no frames, as sample() of no points
   if (weights.cols() != keyframe_count()) {
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + ") in each row, got " +
@@ -382,7 +384,7 @@ SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& 
   }
   require_finite(weights, "weights");
   for (Eigen::Index f = 0; f < weights.rows(); ++f) check_weights(weights.row(f).transpose(), keyframe_count(), "weights of row " + std::to_string(f));
-  return solve_frames(weights, blend_->blend_rows(weights), weights * keyframes_, threads);
+  return solve_frames(weights, blend_->blend_rows(weights), weights * keyframes_, threads, cancellation);
 }
 
 ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& sequence, double parameter) {
@@ -394,7 +396,7 @@ ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& seq
 }
 
 SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, const std::vector<double>& parameters,
-                                              int threads) const {
+                                              int threads, const Cancellation* cancellation) const {
   require_sequence_over(sequence, keyframe_count());
   const Eigen::Index m = static_cast<Eigen::Index>(parameters.size());
   RowMatrix weights(m, keyframe_count()), features(m, features_.cols()), references(m, keyframes_.cols());
@@ -404,7 +406,7 @@ SequenceResult ShapeManifold::sample_sequence(const KeyframeSequence& sequence, 
     features.row(f) = blended.transpose();
     references.row(f) = reference.transpose();
   }
-  return solve_frames(weights, features, references, threads, &sequence, parameters);
+  return solve_frames(weights, features, references, threads, cancellation, &sequence, parameters);
 }
 
 std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const KeyframeSequence& sequence,
@@ -416,10 +418,10 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const 
 }
 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
-                                           int threads, const KeyframeSequence* sequence,
-                                           const std::vector<double>& parameters) const {
+                                           int threads, const Cancellation* cancellation,
+                                           const KeyframeSequence* sequence, const std::vector<double>& parameters) const {
   if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};
-  SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads);
+  SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads, cancellation);
   const int V = reconstructor_.topology().vertex_count();
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {
     Eigen::Map<Points> frame(result.positions.row(f).data(), V, 3);

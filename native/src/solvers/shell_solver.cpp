@@ -154,7 +154,7 @@ BlockCholesky::Rhs ShellSolver::normal_system(const ShellEnergy& energy, const P
 }
 
 ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positions, int max_iterations,
-                                       double tolerance, int threads) {
+                                       double tolerance, int threads, const Cancellation* cancellation) {
   ShellSolveReport report;
   Eigen::VectorXd residuals;
   std::vector<ResidualGradient> gradients;
@@ -166,6 +166,7 @@ ShellSolveReport ShellSolver::minimize(const ShellEnergy& energy, Points& positi
   double damping = kInitialDamping, growth = 2.0;
   const double noise = kRoundingDecreasePerResidual * static_cast<double>(residuals.size());
   while (current > kNegligibleEnergy && report.iterations < max_iterations) {
+    check_cancellation(cancellation);
     ++report.iterations;
     assemble(positions, residuals, gradients);
     const Eigen::VectorXd undamped = diagonal_entries();

@@ -7,6 +7,7 @@
 // semi-definite). It is made of 3 x 3 blocks over vertex pairs that share a residual; its pattern
 // depends on connectivity only and is analysed once (block Cholesky). Internal.
 
+#include "shape_manifold/cancellation.h"
 #include "solvers/block_cholesky.h"
 #include "shape_manifold/shell_energy.h"
 
@@ -27,9 +28,10 @@ class ShellSolver {
   explicit ShellSolver(const MeshTopology& topology);
   // Improves `positions` (#V x 3) in place until the linear model of the residuals promises a
   // decrease below `tolerance` times the energy (converged: the gradient test) or `max_iterations`
-  // have run; factors on `threads` threads (1 or 2).
+  // have run; factors on `threads` threads (1 or 2). Checks `cancellation` (may be null) before each
+  // iteration and throws Cancelled once it is requested.
   ShellSolveReport minimize(const ShellEnergy& energy, Points& positions, int max_iterations, double tolerance,
-                            int threads);
+                            int threads, const Cancellation* cancellation = nullptr);
   // The damped system that minimize() factors at `positions`: H + damping diag(H) (a unit diagonal
   // for vertices on no residual) assembled into normal(), not factored, and the right-hand side
   // -J^T r in column 0 of the result (columns 1 and 2 zero; minimize() solves column 0 alone), so
