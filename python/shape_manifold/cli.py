@@ -297,15 +297,18 @@ class StagedFiles:
         self._staged = []
 
 
-def solve_and_write(sm, manifold, frames, corners, sizes, args, files):
+def solve_and_write(sm, manifold, frames, corners, sizes, args, files, stops):
     """Solves the frames in chunks, printing progress, and writes them as staged `files` (StagedFiles):
-    each OBJ as soon as its chunk is solved, an .npz once all are."""
+    each OBJ as soon as its chunk is solved, an .npz once all are. A stop (`stops`, StopSignals) ends a
+    chunk being solved within a frame or an accurate iteration."""
     chunk = 16
     frame_paths = frame_files(args.out, len(frames), args.format)
     solved = []
     start = time.monotonic()
     for begin in range(0, len(frames), chunk):
-        positions, _ = frames.solve(manifold, begin, begin + chunk, args.threads)
+        cancellation = sm.Cancellation()
+        positions, _ = stops.wait_for(lambda: frames.solve(manifold, begin, begin + chunk, args.threads, cancellation),
+                                      cancellation)
         if args.format == "npz":
             solved.append(positions)
         else:
@@ -406,6 +409,33 @@ class StopSignals:
                 signal.signal(number, previous)
         self._previous = {}
 
+    def wait_for(self, compute, cancellation):
+        """compute() on a worker thread while this one waits where Python runs its signal handlers: returns
+        what compute() returns or raises what it raises. A stop meanwhile requests `cancellation` (the
+        sm.Cancellation that compute() solves with), which ends compute() within a frame or an accurate
+        iteration, and is raised once it has."""
+        outcome, finished = {}, threading.Event()   # not Thread.join(): one that a stop interrupted no longer waits
+
+        def work():
+            try:
+                outcome["value"] = compute()
+            except BaseException as error:   # raised again in this thread, below
+                outcome["error"] = error
+            finally:
+                finished.set()
+
+        threading.Thread(target=work, name="shape_manifold frames", daemon=True).start()
+        try:
+            while not finished.wait(0.1):
+                pass
+        except BaseException:
+            cancellation.request()
+            finished.wait()
+            raise
+        if "error" in outcome:
+            raise outcome["error"]
+        return outcome["value"]
+
     def raise_if_received(self):
         """Raises the stop received, if one was (one that something on its way swallowed)."""
         if self.received is not None:
@@ -497,7 +527,7 @@ def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args, stops)
     from .domain_picture import draw_domain
     files = StagedFiles()
     try:
-        solve_and_write(sm, manifold, frames, *polygons, args, files)
+        solve_and_write(sm, manifold, frames, *polygons, args, files, stops)
         names, curve, path_points, samples = drawing
         files.write("the domain picture", picture_path(args),
                     lambda path: draw_domain(manifold, names, curve, args.closed, path_points, samples, path))

@@ -7,6 +7,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 
 import numpy as np
@@ -338,6 +339,22 @@ def test_a_stop_that_code_on_its_way_turns_into_an_error_or_swallows_still_stops
                        "-o", str(tmp_path / "out")])
     assert status == 143 and "terminated: nothing was written" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_stop_while_frames_are_solved_cancels_them_and_is_raised_once_they_have_stopped():
+    from shape_manifold import cli
+    cancellation, stopped_solving = sm.Cancellation(), []
+
+    def solving():   # frames being solved: until cancelled, as the core solves them
+        while not cancellation.requested:
+            time.sleep(0.01)
+        stopped_solving.append(True)
+        raise sm.Cancelled()
+
+    threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGTERM)).start()
+    with cli.StopSignals() as stops, pytest.raises(cli.Terminated):
+        stops.wait_for(solving, cancellation)
+    assert stopped_solving == [True]
 
 
 def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path, held_run):
