@@ -1,6 +1,7 @@
 """A bake's solving on a worker thread, so that Blender stays responsive: the thread only calls the
 compiled module (which releases the GIL), never Blender's data; the modal operator polls it on a timer
-and writes the frames, in Blender's thread, only when all are solved. Cancelling drops everything."""
+and writes the frames, in Blender's thread, only when all are solved. Cancelling drops everything: the
+solve stops within a frame or an accurate iteration (a Cancellation)."""
 
 import atexit
 import os
@@ -8,9 +9,10 @@ import threading
 
 import numpy as np
 
+from . import native
 from .session import session
 
-FRAMES_PER_STEP = 1   # frames solved between checks for a cancel (and progress updates)
+FRAMES_PER_STEP = 1   # frames solved between progress updates
 BACKGROUND_NICENESS = 10   # the solving threads yield the cores to Blender's own (drawing, events)
 
 
@@ -24,7 +26,7 @@ class BakeJob:
         self.error = None
         self.frames = None
         self._solve = solve
-        self._cancelled = threading.Event()
+        self._cancellation = native.module().Cancellation()
         self._thread = threading.Thread(target=self._run, name="Shape Manifold bake", daemon=True)
         session.bake_jobs.add(self)
         self._thread.start()
@@ -34,9 +36,9 @@ class BakeJob:
         return not self._thread.is_alive()
 
     def cancel(self):
-        """Stops the thread before its next frames and returns at once: the frames being solved (an accurate
-        frame of a large mesh takes minutes) are dropped when they are done, and nothing waits for them."""
-        self._cancelled.set()
+        """Stops the solve within a frame or an accurate iteration, dropping what it had solved, and returns at
+        once: nothing waits for the thread to end."""
+        self._cancellation.request()
 
     def stop(self):
         """Cancels and waits for the thread to end."""
@@ -48,15 +50,12 @@ class BakeJob:
         parts = []
         try:
             for first in range(0, self.total, FRAMES_PER_STEP):
-                if self._cancelled.is_set():
-                    return
-                parts.append(self._solve(self.plan, first, first + FRAMES_PER_STEP))
-                if self._cancelled.is_set():
-                    return
+                parts.append(self._solve(self.plan, first, first + FRAMES_PER_STEP, self._cancellation))
                 self.done = min(first + FRAMES_PER_STEP, self.total)
             self.frames = np.concatenate(parts)
-        except Exception as error:  # reported by the operator in Blender's thread
-            self.error = error
+        except Exception as error:  # reported by the operator in Blender's thread, unless it is the cancel's
+            if not self._cancellation.requested:
+                self.error = error
 
 
 def running_jobs():

@@ -786,16 +786,17 @@ def missed_keys_warning(sequence, weights, spacing, names):
             f"(the path visits {visits} keys): {remedy} to show every key")
 
 
-def solve_bake(plan, first, last):
-    """(last - first, #V, 3) frames first .. last - 1 of a plan; touches no Blender data (any thread)."""
-    return _solved(plan.entry, plan.frames, first, last)
+def solve_bake(plan, first, last, cancellation=None):
+    """(last - first, #V, 3) frames first .. last - 1 of a plan; touches no Blender data (any thread). A
+    Cancellation requested meanwhile stops it, raising Cancelled."""
+    return _solved(plan.entry, plan.frames, first, last, cancellation)
 
 
-def _solved(entry, path_frames, begin, end):
+def _solved(entry, path_frames, begin, end, cancellation=None):
     """(end - begin, #V, 3) frames begin .. end - 1 of a sampling.PathFrames on the entry's manifold; a
     reconstruction that fails is a UserError."""
     try:
-        frames, _ = path_frames.solve(entry.manifold, begin, end)
+        frames, _ = path_frames.solve(entry.manifold, begin, end, cancellation=cancellation)
     except (ValueError, RuntimeError) as error:
         raise UserError(f"Reconstruction failed: {error}") from None
     return np.asarray(frames)

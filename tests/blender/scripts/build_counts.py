@@ -74,13 +74,36 @@ import threading  # noqa: E402
 from shape_manifold_addon import bake_job  # noqa: E402
 release = threading.Event()
 plan = core.plan_bake(obj)
-job = bake_job.BakeJob(plan, lambda plan, first, last: release.wait(10) and core.solve_bake(plan, first, last))
+job = bake_job.BakeJob(plan, lambda plan, first, last, cancellation: release.wait(10) and core.solve_bake(plan, first, last))
 obj.shape_manifold.reconstruction = 'FAST'
 during = core.build(obj)
 release.set()
 job.stop()
 assert during is not plan.entry, "a Quality change mutated the manifold a bake was solving on"
 assert plan.entry.reconstruction == 'ACCURATE' and during.reconstruction == 'FAST'
+
+# Cancelling a bake reaches the frames being solved: the solve is handed the job's Cancellation, and
+# the Cancelled it then raises is the cancel's, not an error to report.
+import time  # noqa: E402
+handed = []
+
+
+def solving_until_cancelled(plan, first, last, cancellation):
+    handed.append(cancellation)
+    while not cancellation.requested:
+        time.sleep(0.01)
+    raise core._native().Cancelled()
+
+
+job = bake_job.BakeJob(plan, solving_until_cancelled)
+deadline = time.monotonic() + 10
+while not handed and time.monotonic() < deadline:
+    time.sleep(0.01)
+job.cancel()
+while not job.finished and time.monotonic() < deadline:
+    time.sleep(0.01)
+assert handed and job.finished, "the cancel did not reach the frames being solved"
+assert job.error is None and job.frames is None, job.error
 
 # Edits are noticed: a keyframe's coordinate changed through the data API, then by foreach_set + update().
 release_counts = dict(counts)
