@@ -209,9 +209,9 @@ def picture_path(args):
 
 def check_output(args, keyframe_paths, frame_count):
     """Checks, before anything is solved or written, that the run can write where it is told, over none of
-    its keyframes and none of its own files. Returns the frame files of an earlier run in OUT, which the
-    run replaces once all its files are written (--force; without it such a folder is refused). Raises
-    ValueError naming the path."""
+    its keyframes and none of its own files, and over no existing picture file unless --force. Returns the
+    frame files of an earlier run in OUT, which the run replaces once all its files are written (--force;
+    without it such a folder is refused). Raises ValueError naming the path."""
     out, picture = args.out, picture_path(args)
     if out.exists() and not out.is_dir():
         raise ValueError(f"-o {out} is a file, not a folder")
@@ -231,6 +231,10 @@ def check_output(args, keyframe_paths, frame_count):
     if earlier and not args.force:
         raise ValueError(f"{out} holds {len(earlier)} frame file(s) of an earlier run ({earlier[0].name} ...): "
                          "use --force to replace them, or another folder")
+    if picture.is_file() and not args.force:
+        raise ValueError(f"--png {picture} exists: use --force to replace it, or choose another name"
+                         if args.png else f"{picture} exists: use --force to replace it, --png to name the picture "
+                         "otherwise, or another folder")
     return earlier
 
 
@@ -315,8 +319,13 @@ def solve_and_write(sm, manifold, frames, corners, sizes, args, files, stops):
             for index, frame in enumerate(positions, begin):
                 files.write("frame", frame_paths[index], lambda path: sm.write_obj(path, frame, corners, sizes))
         done = begin + len(positions)
-        print(f"\rframes {done}/{len(frames)}  {time.monotonic() - start:.1f} s", end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
+        progress = f"frames {done}/{len(frames)}  {time.monotonic() - start:.1f} s"
+        if sys.stderr.isatty():   # one line counting up; a log (a farm's) gets a line per chunk
+            print(f"\r{progress}", end="", file=sys.stderr, flush=True)
+        else:
+            print(progress, file=sys.stderr, flush=True)
+    if sys.stderr.isatty():
+        print(file=sys.stderr)
     if args.format == "npz":
         frames = np.concatenate(solved)
         files.write("the frames", frame_paths[0],

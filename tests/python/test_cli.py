@@ -25,10 +25,15 @@ SANITIZER_ENVIRONMENT = {name: os.environ[name] for name in ("LD_PRELOAD", "ASAN
                          if name in os.environ}
 
 
-def run_cli(*arguments, cwd):
-    return subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)], cwd=cwd,
-                          env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin", **SANITIZER_ENVIRONMENT},
-                          capture_output=True, text=True, timeout=120)
+def run_cli(*arguments, cwd, newline=None):
+    """The run's CompletedProcess, its output as text (newline="": with its carriage returns as written)."""
+    result = subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, arguments)], cwd=cwd,
+                            env={"PYTHONPATH": str(PYTHON_PACKAGE_DIR), "PATH": "/usr/bin:/bin", **SANITIZER_ENVIRONMENT},
+                            capture_output=True, timeout=120)
+    for stream in ("stdout", "stderr"):
+        text = getattr(result, stream).decode()
+        setattr(result, stream, text if newline == "" else text.replace("\r\n", "\n").replace("\r", "\n"))
+    return result
 
 
 @pytest.fixture
@@ -56,6 +61,15 @@ def test_frames_through_named_keyframes_and_a_picture(keyframe_files, tmp_path):
     picture = (out / "domain.png").read_bytes()
     assert picture[:8] == b"\x89PNG\r\n\x1a\n" and len(picture) > 10_000
     assert "frames 7/7" in result.stderr
+
+
+def test_progress_into_a_log_is_a_line_per_chunk_of_frames(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--through", "straight", "most", "--frames", "40", "--mode", "fast",
+                     "-o", tmp_path / "out", cwd=tmp_path, newline="")
+    assert result.returncode == 0, result.stderr
+    assert "\r" not in result.stderr   # stderr is a pipe here, as a farm's log is
+    lines = result.stderr.split("\n")
+    assert [line.split()[1] for line in lines if line.startswith("frames ")] == ["16/40", "32/40", "40/40"]
 
 
 def test_npz_output_from_a_folder_and_points(keyframe_files, tmp_path):
@@ -261,9 +275,24 @@ def test_a_picture_through_a_link_is_written_where_the_link_points(keyframe_file
     link = tmp_path / "link.png"
     link.symlink_to(target)
     result = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast",
-                     "-o", tmp_path / "out", "--png", link, cwd=tmp_path)
+                     "-o", tmp_path / "out", "--png", link, "--force", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert link.is_symlink() and target.read_bytes().startswith(b"\x89PNG")
+
+
+@pytest.mark.parametrize("named", [False, True], ids=["domain.png in OUT", "--png elsewhere"])
+def test_an_existing_picture_is_replaced_only_with_force(keyframe_files, tmp_path, named):
+    out = tmp_path / "out"
+    picture = tmp_path / "mine.png" if named else out / "domain.png"
+    picture.parent.mkdir(exist_ok=True)
+    picture.write_bytes(b"the user's own picture")
+    common = [*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast", "-o", out,
+              *(["--png", picture] if named else [])]
+    refused = run_cli(*common, cwd=tmp_path)
+    assert refused.returncode == 2 and f"{picture} exists" in refused.stderr and "--force" in refused.stderr
+    assert picture.read_bytes() == b"the user's own picture" and not list(out.glob("frame_*"))
+    assert run_cli(*common, "--force", cwd=tmp_path).returncode == 0
+    assert picture.read_bytes().startswith(b"\x89PNG")
 
 
 def test_force_keeps_a_picture_written_over_an_earlier_frame(keyframe_files, tmp_path):
