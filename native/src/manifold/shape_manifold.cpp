@@ -138,11 +138,14 @@ constexpr int kShapeChangeResolution = 64;
 
 // still_ratio of a sequence's vertex-space blend (KeyframeSequence::blend), the reference its frames are
 // placed on and lean towards: where a local key's change fades out across the mesh (a face rig's keys),
-// the velocity a vertex keeps at a key then rises with its change over as much of the falloff as the
-// change itself does, instead of within its first few rings, which creased the frames along a line
-// there. Lengths and angles keep the default, as their reconstruction spreads such a line out and a
-// higher ratio would slow captured motion's features at keys.
-constexpr double kVertexStillRatio = 0.3;
+// the velocity a vertex keeps at a key then rises with its change over more of the falloff than at the
+// default ratio, where it rose within the first few rings and creased the frames along a line there. A
+// ratio as high as the falloff wants (0.3) slows many vertices of a whole expression at the key by
+// different shares, and closed lips, a few sliver widths apart, then cross each other: shards. This is
+// the compromise between the two (test_local_key_falloff.py, test_face_keys_in_order.py). Lengths and
+// angles keep the default, as their reconstruction spreads such a line out and a higher ratio would
+// slow captured motion's features at keys.
+constexpr double kVertexStillRatio = 0.03;
 
 }  // namespace
 
