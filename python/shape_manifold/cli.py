@@ -332,6 +332,17 @@ def solve_and_write(sm, manifold, frames, corners, sizes, args, files, stops):
                     lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners, polygon_sizes=sizes))
 
 
+def warn_of_topology(report):
+    """Connectivity that the frames treat apart (a TopologyReport): said, as the frames are still made."""
+    kinds = [(report.non_manifold_edge_count, "edge(s) of three or more faces (duplicated faces, fins)",
+              "no bending is kept across them"),
+             (report.seam_edge_count, "edge(s) where a non-orientable piece closes", "no bending is kept across them"),
+             (report.loose_vertex_count, "vertex(es) on no face", "they follow the keys' vertex blend")]
+    for count, what, effect in kinds:
+        if count:
+            print(f"shape_manifold: warning: the mesh has {count} {what}: {effect}", file=sys.stderr)
+
+
 def warn_of_ignored_options(args):
     """Options that the others given make of no effect: said, not silently dropped."""
     if args.frames_per_segment and args.spacing != "parameter":
@@ -360,6 +371,7 @@ def run(args, stops):
         names = [p.stem for p in paths]
         check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
+        warn_of_topology(topology.report)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)

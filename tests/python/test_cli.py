@@ -63,6 +63,26 @@ def test_frames_through_named_keyframes_and_a_picture(keyframe_files, tmp_path):
     assert "frames 7/7" in result.stderr
 
 
+def test_a_duplicated_face_is_said_and_the_frames_are_still_made(keyframe_files, tmp_path):
+    doubled = []
+    for path in keyframe_files:
+        positions, corners, sizes = sm.read_mesh(str(path))
+        doubled.append(tmp_path / "doubled" / path.name)
+        doubled[-1].parent.mkdir(exist_ok=True)
+        sm.write_obj(str(doubled[-1]), positions, np.concatenate([corners, corners[:3]]), np.append(sizes, 3))
+    result = run_cli(*doubled, "--through", "straight", "half", "--frames", "3", "--mode", "fast", "-o",
+                     tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    triangles = np.concatenate([corners, corners[:3]]).reshape(-1, 3)
+    sides = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    _, faces_per_side = np.unique(sides, axis=0, return_counts=True)
+    shared = int((faces_per_side >= 3).sum())   # counted here, apart from the core's topology
+    assert shared > 0 and f"warning: the mesh has {shared} edge(s) of three or more faces (duplicated faces, fins)" in result.stderr
+    clean = run_cli(*keyframe_files, "--through", "straight", "half", "--frames", "3", "--mode", "fast", "-o",
+                    tmp_path / "clean", cwd=tmp_path)
+    assert clean.returncode == 0 and "warning: the mesh" not in clean.stderr
+
+
 def test_progress_into_a_log_is_a_line_per_chunk_of_frames(keyframe_files, tmp_path):
     result = run_cli(*keyframe_files, "--through", "straight", "most", "--frames", "40", "--mode", "fast",
                      "-o", tmp_path / "out", cwd=tmp_path, newline="")
