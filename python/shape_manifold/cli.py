@@ -29,7 +29,7 @@ try:
 except ImportError:
     fcntl = None
 
-from .mesh_files import keyframe_files, read_keyframes
+from .mesh_files import TexturedObj, keyframe_files, read_keyframes, texture_coordinates
 
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
@@ -301,10 +301,12 @@ class StagedFiles:
         self._staged = []
 
 
-def solve_and_write(sm, manifold, frames, corners, sizes, args, files, stops):
+def solve_and_write(sm, manifold, frames, corners, sizes, texture, args, files, stops):
     """Solves the frames in chunks, printing progress, and writes them as staged `files` (StagedFiles):
-    each OBJ as soon as its chunk is solved, an .npz once all are. A stop (`stops`, StopSignals) ends a
-    chunk being solved within a frame or an accurate iteration."""
+    each OBJ as soon as its chunk is solved (with the first keyframe's UV layout, `texture`, a TexturedObj
+    or None), an .npz once all are. A stop (`stops`, StopSignals) ends a chunk being solved within a frame
+    or an accurate iteration."""
+    write_frame = texture.write if texture is not None else lambda path, frame: sm.write_obj(path, frame, corners, sizes)
     chunk = 16
     frame_paths = frame_files(args.out, len(frames), args.format)
     solved = []
@@ -317,7 +319,7 @@ def solve_and_write(sm, manifold, frames, corners, sizes, args, files, stops):
             solved.append(positions)
         else:
             for index, frame in enumerate(positions, begin):
-                files.write("frame", frame_paths[index], lambda path: sm.write_obj(path, frame, corners, sizes))
+                files.write("frame", frame_paths[index], lambda path: write_frame(path, frame))
         done = begin + len(positions)
         progress = f"frames {done}/{len(frames)}  {time.monotonic() - start:.1f} s"
         if sys.stderr.isatty():   # one line counting up; a log (a farm's) gets a line per chunk
@@ -372,6 +374,8 @@ def run(args, stops):
         check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
         warn_of_topology(topology.report)
+        layout = texture_coordinates(paths[0], len(corners))   # OBJ frames keep it
+        texture = None if layout is None else TexturedObj(*layout, corners, sizes)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
@@ -381,7 +385,7 @@ def run(args, stops):
         check_output(args, paths, len(frames))
         with writing_to(args):
             earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there
-            written = write_outputs(sm, manifold, frames, (corners, sizes), (names, curve, path_points, samples),
+            written = write_outputs(sm, manifold, frames, (corners, sizes, texture), (names, curve, path_points, samples),
                                     earlier, args, stops)
     except (ValueError, RuntimeError, OSError) as error:
         if stops.received is not None:

@@ -53,3 +53,58 @@ def read_keyframes(paths):
         keyframes.append(other)
     topology = MeshTopology.from_polygons(len(positions), corners, sizes)
     return topology, np.stack(keyframes), corners, sizes
+
+
+def texture_coordinates(path, corner_count):
+    """(uvs (k, 2) float64, corner_uvs (corner_count,) int) of an OBJ file's texture coordinates (its `vt`
+    lines, and each face corner's `v/vt` index), in the order read_mesh() gives the polygons' corners; None
+    where the file is no OBJ, has no texture coordinates, or a corner has none (then there is no UV layout
+    to keep)."""
+    path = pathlib.Path(path)
+    if path.suffix.lower() != ".obj":
+        return None
+    uvs, corner_uvs = [], []
+    with open(path, encoding="utf-8", errors="replace") as file:
+        for number, line in enumerate(file, 1):
+            fields = line.split("#", 1)[0].split()
+            try:
+                if fields[:1] == ["vt"]:
+                    uvs.append((float(fields[1]), float(fields[2])))
+                elif fields[:1] == ["f"]:
+                    for corner in fields[1:]:
+                        parts = corner.split("/")
+                        if len(parts) < 2 or not parts[1]:
+                            return None
+                        index = int(parts[1])
+                        corner_uvs.append(index - 1 if index > 0 else len(uvs) + index)
+            except (IndexError, ValueError):
+                raise ValueError(f"{path}: line {number} ({line.strip()!r}): a texture coordinate needs 2 numbers, a "
+                                 "corner's vt index an integer") from None
+    corner_uvs = np.asarray(corner_uvs, dtype=np.int64)
+    if not uvs or len(corner_uvs) != corner_count or corner_uvs.min() < 0 or corner_uvs.max() >= len(uvs):
+        return None
+    return np.asarray(uvs, dtype=np.float64), corner_uvs
+
+
+class TexturedObj:
+    """Writes frames as OBJ files that keep a keyframe's UV layout (texture_coordinates()): the positions,
+    then the `vt` lines and the faces with their `v/vt` indices, which are the same in every frame and made
+    once."""
+
+    def __init__(self, uvs, corner_uvs, corner_vertices, polygon_sizes):
+        lines = [f"vt {u!r} {v!r}" for u, v in uvs.tolist()]
+        offset = 0
+        for size in np.asarray(polygon_sizes).tolist():
+            corners = zip(corner_vertices[offset:offset + size].tolist(), corner_uvs[offset:offset + size].tolist())
+            lines.append("f " + " ".join(f"{vertex + 1}/{uv + 1}" for vertex, uv in corners))
+            offset += size
+        self._faces = "\n".join(lines) + "\n"
+
+    def write(self, path, positions):
+        """Writes (#V, 3) positions with the layout to path; raises OSError if the file cannot be written."""
+        positions = np.asarray(positions, dtype=np.float64)
+        if not np.isfinite(positions).all():
+            raise ValueError(f"{path}: positions hold a NaN or infinite coordinate, which OBJ cannot hold faithfully")
+        with open(path, "w", encoding="utf-8") as file:
+            file.write("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in positions.tolist()))
+            file.write(self._faces)

@@ -74,3 +74,58 @@ def test_no_files_or_two_folders_are_refused(pose_folder, paths, message):
         paths = [pose_folder, pose_folder / "sub"]
     with pytest.raises(ValueError, match=message):
         sm.keyframe_files(paths)
+
+
+def textured_obj(path, positions, corner_vertices, polygon_sizes, uvs, corner_uvs, relative=False, normals=False):
+    """Writes an OBJ with texture coordinates: `v/vt` corners (relative: negative vt indices; normals: `v/vt/vn`)."""
+    lines = [f"v {x} {y} {z}" for x, y, z in positions] + [f"vt {u} {v}" for u, v in uvs]
+    if normals:
+        lines.append("vn 0 0 1")
+    offset = 0
+    for size in polygon_sizes:
+        corners = []
+        for vertex, uv in zip(corner_vertices[offset:offset + size], corner_uvs[offset:offset + size]):
+            index = uv - len(uvs) if relative else uv + 1
+            corners.append(f"{vertex + 1}/{index}" + ("/1" if normals else ""))
+        lines.append("f " + " ".join(corners))
+        offset += size
+    path.write_text("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("relative, normals", [(False, False), (True, False), (False, True)])
+def test_texture_coordinates_are_read_in_corner_order_and_kept_by_the_frames_written(tmp_path, quad_torus, relative, normals):
+    corners, sizes = quad_torus.corner_vertices, quad_torus.polygon_sizes
+    rng = np.random.default_rng(5)
+    uvs = rng.random((len(corners), 2))                  # a UV per corner: seams everywhere
+    corner_uvs = rng.permutation(len(corners))
+    source = tmp_path / "key.obj"
+    textured_obj(source, quad_torus.positions, corners, sizes, uvs, corner_uvs, relative, normals)
+    read_uvs, read_corner_uvs = sm.mesh_files.texture_coordinates(source, len(corners))
+    np.testing.assert_allclose(read_uvs, uvs, rtol=1e-15)
+    np.testing.assert_array_equal(read_corner_uvs, corner_uvs)
+    frame = quad_torus.positions * 1.5 + 0.25
+    written = tmp_path / "frame.obj"
+    sm.mesh_files.TexturedObj(read_uvs, read_corner_uvs, corners, sizes).write(written, frame)
+    positions, frame_corners, frame_sizes = sm.read_mesh(str(written))
+    np.testing.assert_array_equal(positions, frame)   # written to the last bit
+    np.testing.assert_array_equal(frame_corners, corners)
+    np.testing.assert_array_equal(frame_sizes, sizes)
+    again_uvs, again_corner_uvs = sm.mesh_files.texture_coordinates(written, len(corners))
+    np.testing.assert_array_equal(again_uvs[again_corner_uvs], uvs[corner_uvs])
+
+
+def test_a_mesh_without_a_whole_uv_layout_has_none_and_a_malformed_one_is_named(tmp_path, quad_torus):
+    corners, sizes = quad_torus.corner_vertices, quad_torus.polygon_sizes
+    plain = tmp_path / "plain.obj"
+    sm.write_obj(str(plain), quad_torus.positions, corners, sizes)
+    assert sm.mesh_files.texture_coordinates(plain, len(corners)) is None
+    partial = tmp_path / "partial.obj"
+    textured_obj(partial, quad_torus.positions, corners, sizes, np.zeros((len(corners), 2)), np.arange(len(corners)))
+    text = partial.read_text().replace("f 1/1 ", "f 1 ", 1)
+    partial.write_text(text)
+    assert sm.mesh_files.texture_coordinates(partial, len(corners)) is None
+    assert sm.mesh_files.texture_coordinates(tmp_path / "any.off", len(corners)) is None
+    broken = tmp_path / "broken.obj"
+    broken.write_text("vt 0.5 half\n" + plain.read_text())
+    with pytest.raises(ValueError, match=r"broken.obj: line \d+ \('vt 0.5 half'\)"):
+        sm.mesh_files.texture_coordinates(broken, len(corners))
