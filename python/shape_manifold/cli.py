@@ -84,7 +84,9 @@ def parse_arguments(argv):
                         help="reconstruction: fast, accurate (each frame refined on the shell energy; patches can "
                              "snap between frames, and it takes seconds to minutes a frame on large meshes), or "
                              "auto (default: fast)")
-    parser.add_argument("--format", choices=["obj", "npz"], default="obj", help="frames as OBJ files (default) or one .npz")
+    parser.add_argument("--format", choices=["obj", "npz"], default="obj",
+                        help="frames as OBJ files (default) or one .npz (frames, corner_vertices, polygon_sizes, and "
+                             "uvs and corner_uvs where the first keyframe has a UV layout)")
     parser.add_argument("--png", type=pathlib.Path, help="picture of the domain (default OUT/domain.png)")
     parser.add_argument("--threads", type=int, default=0, help="threads for reconstruction (default: all cores)")
     # A leading space keeps "-0.5,0.3" a value: float() ignores it, argparse no longer sees an option.
@@ -330,8 +332,10 @@ def solve_and_write(sm, manifold, frames, corners, sizes, texture, args, files, 
         print(file=sys.stderr)
     if args.format == "npz":
         frames = np.concatenate(solved)
+        layout = {} if texture is None else {"uvs": texture.uvs, "corner_uvs": texture.corner_uvs}
         files.write("the frames", frame_paths[0],
-                    lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners, polygon_sizes=sizes))
+                    lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners, polygon_sizes=sizes,
+                                                     **layout))
 
 
 def warn_of_topology(report):
@@ -394,7 +398,8 @@ def run(args, stops):
         return 2
     except (KeyboardInterrupt, Terminated) as stop:
         return stopped(stop, args)
-    print(f"wrote {len(written)} frame file(s) to {args.out} and the domain picture {picture_path(args)}",
+    what = f"{len(frames)} frames to {written[0]}" if args.format == "npz" else f"{len(written)} frame file(s) to {args.out}"
+    print(f"wrote {what} and the domain picture {picture_path(args)}",
           file=sys.stderr)
     return 0
 

@@ -92,6 +92,7 @@ class TexturedObj:
     once."""
 
     def __init__(self, uvs, corner_uvs, corner_vertices, polygon_sizes):
+        self.uvs, self.corner_uvs = uvs, corner_uvs   # (k, 2) and (#corners,), as texture_coordinates() gives them
         lines = [f"vt {u!r} {v!r}" for u, v in uvs.tolist()]
         offset = 0
         for size in np.asarray(polygon_sizes).tolist():

@@ -104,6 +104,11 @@ def test_obj_frames_keep_the_first_keyframes_uv_layout(keyframe_files, tmp_path)
         np.testing.assert_array_equal(frame_uvs[frame_corner_uvs], uvs)   # each corner keeps its UV
     key, _, _ = sm.read_mesh(str(textured[2]))
     np.testing.assert_allclose(sm.read_mesh(str(frames[-1]))[0], key, atol=1e-9 * sm.bounding_box_diagonal(key))
+    packed = run_cli(*textured, "--through", "straight", "half", "--frames-per-segment", "2", "--mode", "fast",
+                     "--format", "npz", "-o", tmp_path / "packed", cwd=tmp_path)
+    assert packed.returncode == 0 and f"wrote 3 frames to {tmp_path / 'packed' / 'frames.npz'}" in packed.stderr
+    with np.load(tmp_path / "packed" / "frames.npz") as archive:
+        np.testing.assert_array_equal(archive["uvs"][archive["corner_uvs"]], uvs)
 
 
 def test_progress_into_a_log_is_a_line_per_chunk_of_frames(keyframe_files, tmp_path):
