@@ -1,7 +1,5 @@
 """`python3 -m shape_manifold`: see shape_manifold.cli."""
 
-import sys
+from .cli import exit_with, main
 
-from .cli import main
-
-sys.exit(main())
+exit_with(main())

@@ -408,11 +408,25 @@ def stopped(stop, args):
     """Reports a run stopped by `stop` (KeyboardInterrupt or Terminated); returns its exit status."""
     what = "interrupted" if isinstance(stop, KeyboardInterrupt) else "terminated"
     print(f"\nshape_manifold: {what}: nothing was written to {args.out}", file=sys.stderr)
-    return 130 if isinstance(stop, KeyboardInterrupt) else 143
+    return STOPPED_STATUS[KeyboardInterrupt if isinstance(stop, KeyboardInterrupt) else Terminated]
+
+
+def exit_with(status):
+    """Ends the process with `status`, main()'s. A stop's is kept exact by os._exit once the output is flushed:
+    CPython 3.11 ends a `-m` run by SIGINT, whatever status it exits with, once a KeyboardInterrupt has passed
+    through Python source that C code ran (PyRun_String, as compiled extension modules do)."""
+    if status in STOPPED_STATUS.values():
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    sys.exit(status)
 
 
 class Terminated(BaseException):
     """SIGTERM (a render farm's timeout, kill): handled as Ctrl+C is, so that nothing is left half-written."""
+
+
+STOPPED_STATUS = {KeyboardInterrupt: 130, Terminated: 143}   # a shell's 128 + the signal's number
 
 
 class StopSignals:

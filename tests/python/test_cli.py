@@ -418,6 +418,33 @@ def test_a_stop_that_code_on_its_way_turns_into_an_error_or_swallows_still_stops
     assert not (tmp_path / "out").exists()
 
 
+# Run as `python3 -m stopped_inside_c`: a run whose frames are stopped by Ctrl+C raised inside Python source that
+# C code runs (PyRun_String, as compiled extension modules do), after which CPython 3.11 ends a `-m` run by
+# SIGINT whatever status it exits with.
+STOPPED_INSIDE_C = """
+import ctypes, runpy, signal
+from shape_manifold import cli
+
+def solve_and_write(*_arguments, **_keywords):
+    run = ctypes.pythonapi.PyRun_String
+    run.restype, run.argtypes = ctypes.py_object, [ctypes.c_char_p, ctypes.c_int, ctypes.py_object, ctypes.py_object]
+    run(b"import signal; signal.raise_signal(signal.SIGINT)", 257, {}, {})
+
+cli.solve_and_write = solve_and_write
+runpy.run_module("shape_manifold", run_name="__main__")
+"""
+
+
+def test_a_stop_raised_inside_c_code_running_python_still_exits_with_its_status(keyframe_files, tmp_path):
+    (tmp_path / "stopped_inside_c.py").write_text(STOPPED_INSIDE_C)
+    result = subprocess.run(["/usr/bin/python3", "-m", "stopped_inside_c", *map(str, keyframe_files), "--through",
+                             "straight", "half", "--frames", "3", "--mode", "fast", "-o", str(tmp_path / "out")],
+                            cwd=tmp_path, env={"PYTHONPATH": f"{tmp_path}:{PYTHON_PACKAGE_DIR}", "PATH": "/usr/bin:/bin",
+                                               **SANITIZER_ENVIRONMENT}, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 130 and "interrupted: nothing was written" in result.stderr, result.stderr[-2000:]
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_stop_while_frames_are_solved_cancels_them_and_is_raised_once_they_have_stopped():
     from shape_manifold import cli
     cancellation, stopped_solving = sm.Cancellation(), []
