@@ -91,6 +91,27 @@ TEST(PieceAnchors, AnchorsEveryCardNearALargerPieceAndNothingElse) {
   }
 }
 
+// The halves of a bar cut open along its length (as an import splits a mesh at its UV seams) are no cards
+// on each other's surface: neither rides on the other, whose few anchors next to its centroid would swing
+// it by their fit's turn; the cards on the cut bar still ride on it.
+TEST(PieceAnchors, PiecesOfAlikeSizeRideOnNoneOfEachOther) {
+  const Bar bar = box_bar(20, 1.0, 0.1);
+  std::vector<int> copied;
+  const TestMesh halves = split_along(bar.mesh, 1, 0.0, &copied);
+  ASSERT_FALSE(copied.empty());
+  std::vector<Points> poses;
+  for (double degrees : {0.0, 90.0, 200.0}) poses.push_back(with_copies(twisted(bar, degrees * M_PI / 180.0), copied));
+  const MeshTopology topology = halves.topology();
+  ASSERT_EQ(topology.report().piece_count, 2);
+  EXPECT_EQ(detail::PieceAnchors(topology, stack_poses(poses)).anchored_count(), 0);
+  CardedBar set = carded_bar({0, 90, 200});
+  const TestMesh cut_cards = split_along(set.mesh, 1, 0.0, &copied);
+  std::vector<Points> carded;
+  for (Eigen::Index j = 0; j < set.keyframes.rows(); ++j) carded.push_back(with_copies(unstack_pose(set.keyframes, j), copied));
+  EXPECT_EQ(detail::PieceAnchors(cut_cards.topology(), stack_poses(carded)).anchored_count(),
+            static_cast<int>(set.carriers.size())) << "the cards, on either half";
+}
+
 // Carried, the cards keep to the surface they sit on between keys; on their own they drift off it, as
 // far as the reconstruction departs from the vertex blend there. Keys are exact either way, the cards
 // stay rigid, and the far card and the bar do not change.

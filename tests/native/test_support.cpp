@@ -139,6 +139,45 @@ TestMesh combined(const TestMesh& first, const TestMesh& second) {
   return mesh;
 }
 
+TestMesh split_along(const TestMesh& mesh, int axis, double at, std::vector<int>* copied) {
+  std::vector<char> above;
+  std::vector<char> used_below(static_cast<std::size_t>(mesh.vertex_count()), 0);
+  std::size_t offset = 0;
+  for (int size : mesh.sizes) {
+    double centroid = 0.0;
+    for (int k = 0; k < size; ++k) centroid += mesh.positions(mesh.corners[offset + k], axis) / size;
+    above.push_back(centroid > at);
+    for (int k = 0; k < size && !above.back(); ++k) used_below[static_cast<std::size_t>(mesh.corners[offset + k])] = 1;
+    offset += static_cast<std::size_t>(size);
+  }
+  TestMesh split = mesh;
+  std::vector<int> copy_of(static_cast<std::size_t>(mesh.vertex_count()), -1), sources;
+  offset = 0;
+  for (std::size_t p = 0; p < mesh.sizes.size(); ++p) {
+    for (int k = 0; k < mesh.sizes[p] && above[p]; ++k) {
+      int& v = split.corners[offset + static_cast<std::size_t>(k)];
+      if (!used_below[static_cast<std::size_t>(v)]) continue;
+      int& copy = copy_of[static_cast<std::size_t>(v)];
+      if (copy < 0) {
+        copy = mesh.vertex_count() + static_cast<int>(sources.size());
+        sources.push_back(v);
+      }
+      v = copy;
+    }
+    offset += static_cast<std::size_t>(mesh.sizes[p]);
+  }
+  split.positions = with_copies(mesh.positions, sources);
+  if (copied) *copied = sources;
+  return split;
+}
+
+Points with_copies(const Points& pose, const std::vector<int>& copied) {
+  Points out(pose.rows() + static_cast<Eigen::Index>(copied.size()), 3);
+  out.topRows(pose.rows()) = pose;
+  for (std::size_t k = 0; k < copied.size(); ++k) out.row(pose.rows() + static_cast<Eigen::Index>(k)) = pose.row(copied[k]);
+  return out;
+}
+
 TestMesh two_pieces() {
   TestMesh cloth = open_grid(3, 3);
   cloth.positions.col(0).array() += 5.0;  // well clear of the unit sphere

@@ -47,6 +47,12 @@ TestMesh with_loose_vertex(TestMesh mesh, int index);
 TestMesh with_flipped_faces(TestMesh mesh, int every, int* reversed = nullptr);
 /// Both meshes as one (the second's vertices numbered after the first's).
 TestMesh combined(const TestMesh& first, const TestMesh& second);
+/// `mesh` cut open where the polygons with a centroid above `at` along `axis` meet the others, as a glTF
+/// import or a game export splits a mesh at its UV seams: those polygons get copies of the vertices they
+/// share with the others, appended in order; `copied` (if given) receives the vertex each copy copies.
+TestMesh split_along(const TestMesh& mesh, int axis, double at, std::vector<int>* copied = nullptr);
+/// A pose of the mesh split_along() cut (its #V x 3 positions) with the copies' rows appended.
+Points with_copies(const Points& pose, const std::vector<int>& copied);
 
 /// A smooth, generic, non-rigid deformation: moves every procedural mesh off its symmetric, flat or
 /// planar special case so that no feature is accidentally 0 or equal to another.

@@ -61,7 +61,7 @@ PieceAnchors::PieceAnchors(const MeshTopology& topology, const RowMatrix& keyfra
     std::vector<std::pair<double, int>> near;
     for (int v = 0; v < V; ++v) {
       const int piece = topology.vertex_piece()[v];
-      if (piece < 0 || rows[piece].size() <= size) continue;   // strictly larger pieces only
+      if (piece < 0 || rows[piece].size() < kLargerBy * size) continue;
       const double distance = (rest.row(v) - centroid).norm();
       if (distance <= reach) near.emplace_back(distance, v);
     }

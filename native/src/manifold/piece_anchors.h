@@ -14,19 +14,24 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <vector>
 
 namespace shape_manifold::detail {
 
 class PieceAnchors {
  public:
-  // keyframes: n x 3#V. A piece is anchored to the kAnchors vertices of strictly larger pieces (more
-  // vertices) nearest its centroid in keyframe 0, among those within twice its radius plus the mesh's
-  // mean edge length; a piece with none there, and the largest pieces, are not anchored.
+  // keyframes: n x 3#V. A piece is anchored to the kAnchors vertices of pieces at least kLargerBy times
+  // larger (in vertices) nearest its centroid in keyframe 0, among those within twice its radius plus the
+  // mesh's mean edge length; a piece with none there, and the largest pieces, are not anchored.
   PieceAnchors(const MeshTopology& topology, const RowMatrix& keyframes);
 
   // Most anchors a piece gets.
   static constexpr int kAnchors = 8;
+  // How many times a piece's vertices the pieces it rides on have at least. A piece as large as the one
+  // next to it (the halves of a mesh split along a seam, a garment over a body) is no card on a surface:
+  // a few anchors close together would swing it by their fit's turn over its whole size.
+  static constexpr std::size_t kLargerBy = 4;
 
   // Number of anchored pieces (none: carry() changes nothing).
   int anchored_count() const { return static_cast<int>(pieces_.size()); }
