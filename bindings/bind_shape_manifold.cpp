@@ -153,7 +153,7 @@ void bind_manifold(py::module_& module) {
            "keyframes of identical shape, or a degenerate layout.")
       .def_property_readonly("keyframe_count", &ShapeManifold::keyframe_count)
       .def_property_readonly("features", [](const ShapeManifold& m) { return row_matrix(m.features()); },
-                             "(n, 2#E) keyframe features (a copy)")
+                             "(n, 2#E) keyframe features over the edges of welded_topology (a copy)")
       .def_property_readonly("keyframe_points",
                              [](const ShapeManifold& m) { return owning_array(Points2(m.keyframe_points()), {m.keyframe_count(), 2}); },
                              "(n, 2) keyframe positions in the domain")
@@ -165,7 +165,13 @@ void bind_manifold(py::module_& module) {
                              "(#T, 3) Delaunay control mesh over the keyframe points")
       .def_property_readonly("surface", &ShapeManifold::surface, py::return_value_policy::reference_internal)
       .def_property_readonly("domain", &ShapeManifold::domain, py::return_value_policy::reference_internal)
-      .def_property_readonly("topology", &ShapeManifold::topology, py::return_value_policy::reference_internal)
+      .def_property_readonly("topology", &ShapeManifold::topology, py::return_value_policy::reference_internal,
+                             "the connectivity of the keyframes, as given")
+      .def_property_readonly("welded_topology", &ShapeManifold::welded_topology, py::return_value_policy::reference_internal,
+                             "the connectivity the manifold works on: topology with the seams of a mesh cut open along its "
+                             "UV seams or hard edges closed (features are over its edges)")
+      .def_property_readonly("seam_vertex_count", &ShapeManifold::seam_vertex_count,
+                             "number of vertices joined to a copy of theirs at a seam (0: none)")
       .def("weights_at", [](const ShapeManifold& m, const ArrayLike& point) {
              Eigen::VectorXd w = m.weights_at(domain_point(point));
              const py::ssize_t n = w.size();

@@ -65,6 +65,7 @@ shape_manifold_library(shape_manifold_path
   SOURCES src/path/bspline_path.cpp src/path/keyframe_sequence.cpp src/path/path_ease.cpp
   PUBLIC shape_manifold_core)
 shape_manifold_library(shape_manifold
-  SOURCES src/manifold/shape_manifold.cpp src/manifold/feature_blend.cpp src/manifold/piece_anchors.cpp src/manifold/still_regions.cpp
+  SOURCES src/manifold/shape_manifold.cpp src/manifold/feature_blend.cpp src/manifold/piece_anchors.cpp src/manifold/seam_weld.cpp
+          src/manifold/still_regions.cpp
   PUBLIC shape_manifold_core shape_manifold_layout shape_manifold_surface shape_manifold_path
   PRIVATE Threads::Threads)

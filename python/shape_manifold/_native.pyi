@@ -795,7 +795,7 @@ class ShapeManifold:
     def keyframe_count(self) -> int: ...
     @property
     def features(self) -> _Float64Array:
-        """(n, 2#E) keyframe features (a copy)"""
+        """(n, 2#E) keyframe features over the edges of welded_topology (a copy)"""
     @property
     def keyframe_points(self) -> _Float64Array:
         """(n, 2) keyframe positions in the domain"""
@@ -807,7 +807,15 @@ class ShapeManifold:
     @property
     def domain(self) -> ShapeDomain: ...
     @property
-    def topology(self) -> MeshTopology: ...
+    def topology(self) -> MeshTopology:
+        """the connectivity of the keyframes, as given"""
+    @property
+    def welded_topology(self) -> MeshTopology:
+        """the connectivity the manifold works on: topology with the seams of a mesh cut open along its UV seams or
+        hard edges closed (features are over its edges)"""
+    @property
+    def seam_vertex_count(self) -> int:
+        """number of vertices joined to a copy of theirs at a seam (0: none)"""
     def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
         """(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline)."""
     def features_for(self, weights: npt.ArrayLike) -> _Float64Array:

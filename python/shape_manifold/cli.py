@@ -386,6 +386,9 @@ def run(args, stops):
         with keyframes_named(sm, names):
             manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
             frames, curve, samples, path_points = path_frames(sm, manifold, names, args)
+        if manifold.seam_vertex_count:
+            print(f"{manifold.seam_vertex_count} vertices on seams (copies of others there in every keyframe, as an "
+                  "export splits a mesh at its UV seams) move as one with them", file=sys.stderr)
         check_output(args, paths, len(frames))
         with writing_to(args):
             earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there

@@ -41,6 +41,7 @@ endfunction()
 shape_manifold_test(layout_tests shape_manifold_layout shape_layout_test.cpp control_mesh_test.cpp layout_relaxation_test.cpp)
 shape_manifold_test(surface_tests shape_manifold_surface loop_surface_test.cpp shape_domain_test.cpp)
 shape_manifold_test(path_tests shape_manifold_path bspline_path_test.cpp keyframe_sequence_test.cpp path_ease_test.cpp)
-shape_manifold_test(manifold_tests shape_manifold test_support.cpp shape_manifold_test.cpp feature_blend_test.cpp piece_anchors_test.cpp still_regions_test.cpp)
+shape_manifold_test(manifold_tests shape_manifold test_support.cpp shape_manifold_test.cpp feature_blend_test.cpp piece_anchors_test.cpp seam_weld_test.cpp
+                    still_regions_test.cpp)
 # The feature blend and the still regions are internal to the manifold.
 target_include_directories(manifold_tests PRIVATE ${PROJECT_SOURCE_DIR}/native/src)

@@ -63,6 +63,25 @@ def test_frames_through_named_keyframes_and_a_picture(keyframe_files, tmp_path):
     assert "frames 7/7" in result.stderr
 
 
+def test_a_mesh_cut_open_at_its_seams_is_said_and_its_copies_stay_together(tmp_path):
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    keys = [pm.twisted_bar(SEGMENTS, degrees) for degrees in (0, 120, 250)]
+    above = keys[0][triangles].mean(axis=1)[:, 2] > 5.0
+    shared = np.intersect1d(triangles[above].ravel(), triangles[~above].ravel())
+    copy_of = np.arange(len(keys[0]))
+    copy_of[shared] = len(keys[0]) + np.arange(len(shared))
+    cut = np.where(above[:, None], copy_of[triangles], triangles)
+    paths = []
+    for name, key in zip(("a", "b", "c"), keys):
+        paths.append(tmp_path / f"{name}.obj")
+        sm.write_obj(str(paths[-1]), np.concatenate([key, key[shared]]), cut.ravel(), np.full(len(cut), 3))
+    result = run_cli(*paths, "--through", "a", "b", "c", "--frames", "5", "--mode", "fast", "-o", tmp_path / "out",
+                     cwd=tmp_path)
+    assert result.returncode == 0 and f"{len(shared)} vertices on seams" in result.stderr, result.stderr
+    frame = sm.read_mesh(str(tmp_path / "out" / "frame_0001.obj"))[0]
+    np.testing.assert_array_equal(frame[len(keys[0]):], frame[shared])
+
+
 def test_a_duplicated_face_is_said_and_the_frames_are_still_made(keyframe_files, tmp_path):
     doubled = []
     for path in keyframe_files:

@@ -167,3 +167,31 @@ def test_what_no_shape_key_moves_stays_in_every_frame_unless_the_options_say_not
     assert np.abs(held[:, untouched] - keys[0][untouched]).max() <= 1e-9 * diagonal
     assert np.abs(free[:, untouched] - keys[0][untouched]).max() >= 1e-4 * diagonal, "unheld, they should sway here"
     assert np.abs(free - held).max() <= 0.1 * diagonal, "holding moved the frames far"
+
+
+def cut_open(triangles, positions, at):
+    """The bar cut open along z = at, as a glTF import splits a mesh at its UV seams: the triangles above
+    get copies of the vertices they share with those below. Returns (triangles, copied vertex of each copy)."""
+    above = positions[triangles].mean(axis=1)[:, 2] > at
+    shared = np.intersect1d(triangles[above].ravel(), triangles[~above].ravel())
+    copy_of = np.arange(len(positions))
+    copy_of[shared] = len(positions) + np.arange(len(shared))
+    cut = triangles.copy()
+    cut[above] = copy_of[triangles[above]]
+    return cut, shared
+
+
+def test_a_mesh_cut_open_at_a_seam_gives_the_frames_of_the_whole_mesh_with_every_copy_on_its_vertex():
+    triangles = pm.bar_triangles(SEGMENTS)
+    keys = np.stack([pm.twisted_bar(SEGMENTS, degrees) for degrees in (0, 120, 250)])
+    cut, copied = cut_open(triangles, keys[0], 5.0)
+    cut_keys = np.concatenate([keys, keys[:, copied]], axis=1)
+    whole = sm.ShapeManifold(sm.MeshTopology.from_triangles(keys.shape[1], triangles), keys)
+    opened = sm.ShapeManifold(sm.MeshTopology.from_triangles(cut_keys.shape[1], cut), cut_keys)
+    assert opened.topology.report.piece_count == 2 and opened.welded_topology.report.piece_count == 1
+    assert opened.seam_vertex_count == len(copied) > 0 and whole.seam_vertex_count == 0
+    weights = np.array([[0.5, 0.5, 0.0], [0.1, 0.3, 0.6]])
+    frames, _ = opened.sample_weights(weights)
+    assert frames.shape == (2, cut_keys.shape[1], 3)
+    np.testing.assert_array_equal(frames[:, len(keys[0]):], frames[:, copied])
+    np.testing.assert_allclose(frames[:, :len(keys[0])], whole.sample_weights(weights)[0], atol=1e-9)

@@ -23,6 +23,9 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 ///         NaN, infinite or too large coordinate (see require_computable()) at the edge's four vertices.
 double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Points>& positions, int edge);
 
+/// Mean length of the topology's edges in `positions` (#V x 3, unchecked), 0 for a mesh without edges.
+double mean_edge_length(const MeshTopology& topology, const Eigen::Ref<const Points>& positions);
+
 /// Feature vector of one pose: a 2|E| vector, angles (radians) of edges 0..#E-1 first, then their
 /// lengths (the units of the positions). Edges without an angle hold 0 there.
 /// @param positions #V x 3 vertex positions.

@@ -24,6 +24,7 @@ namespace shape_manifold {
 namespace detail {
 class FeatureBlend;
 class PieceAnchors;
+class SeamWeld;
 class StillRegions;
 }
 
@@ -80,10 +81,11 @@ class ShapeManifold {
 
   /// Number of keyframes n.
   int keyframe_count() const { return static_cast<int>(keyframes_.rows()); }
-  /// n x 2#E keyframe features (angles unwrapped across keyframes, then lengths).
+  /// n x 2#E keyframe features (angles unwrapped across keyframes, then lengths) over the edges of
+  /// welded_topology().
   const RowMatrix& features() const { return features_; }
-  /// n x 3#V keyframe positions.
-  const RowMatrix& keyframes() const { return keyframes_; }
+  /// n x 3#V keyframe positions, as given.
+  const RowMatrix& keyframes() const;
   /// n x 2 keyframe positions in the domain (computed, relaxed where its domain folded, or given).
   const Points2& keyframe_points() const { return keyframe_points_; }
   /// #T x 3 Delaunay control mesh over the keyframe points.
@@ -92,8 +94,18 @@ class ShapeManifold {
   const LoopSurface& surface() const { return *surface_; }
   /// The 2D domain: outline, tessellation, point location.
   const ShapeDomain& domain() const { return *domain_; }
-  /// The connectivity of the keyframes.
-  const MeshTopology& topology() const { return reconstructor_.topology(); }
+  /// The connectivity of the keyframes, as given: every frame has its #V vertices.
+  const MeshTopology& topology() const;
+  /// The connectivity the manifold works on: topology() with its seams closed. A mesh cut open along its
+  /// UV seams or hard edges (as glTF imports and game exports store it) has copies of a vertex there that
+  /// coincide in every keyframe; rebuilt from lengths and angles piece by piece, the pieces would part
+  /// along the cuts between keys. So boundary vertices within 1e-5 of their mean edge length of each
+  /// other in every keyframe are joined where two boundary edges become one edge of two triangles that
+  /// no keyframe folds back on each other (the rims of a double-sided card stay apart), and every copy
+  /// gets its vertex's position in each frame. topology() itself where there is no such seam.
+  const MeshTopology& welded_topology() const { return reconstructor_.topology(); }
+  /// Number of vertices joined to a copy of theirs at a seam (#V of topology() - #V of welded_topology()).
+  int seam_vertex_count() const;
   /// The options in force.
   const ShapeManifoldOptions& options() const { return options_; }
   /// Changes the reconstruction options of sample() and preview() (preview stays in fast mode) without
@@ -105,7 +117,7 @@ class ShapeManifold {
   /// n weights (sum 1) over the keyframes of the domain point nearest to `point` (points outside
   /// the domain snap to its outline); the keyframe's own point gives exactly that keyframe.
   Eigen::VectorXd weights_at(const Eigen::Vector2d& point) const;
-  /// 2#E features sum_j c_j F_j for n weights. A blend with negative weights (outside the keyframes'
+  /// 2#E features sum_j c_j F_j for n weights (the edges of welded_topology()). A blend with negative weights (outside the keyframes'
   /// convex hull, as an interpolating surface or sequence has next to a keyframe) can flip a triangle
   /// that is thin in the keyframes: its lengths break a triangle inequality, which no mesh has. Such a
   /// triangle's edges (lengths and angles) are pulled towards the convex blend of the keyframes of
@@ -176,6 +188,9 @@ class ShapeManifold {
              const Eigen::Ref<const Points>& vertex_blend, const KeyframeSequence* sequence = nullptr,
              double parameter = 0.0) const;
 
+  // The vertex blend sum_j c_j X_j of welded_topology()'s vertices.
+  Points vertex_blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+
   // What the two keys of a sequence's segment at s agree on (StillRegions of those two keyframes),
   // built once per pair of keys; null with hold_still_vertices off.
   std::shared_ptr<const detail::StillRegions> segment_still(const KeyframeSequence& sequence, double parameter) const;
@@ -188,7 +203,8 @@ class ShapeManifold {
                               int threads, const Cancellation* cancellation, const KeyframeSequence* sequence = nullptr,
                               const std::vector<double>& parameters = {}) const;
 
-  RowMatrix keyframes_;
+  std::unique_ptr<const detail::SeamWeld> weld_;      // the seams closed, or null (none)
+  RowMatrix keyframes_;                               // of welded_topology()
   RowMatrix features_;
   std::unique_ptr<const detail::FeatureBlend> blend_;  // sum_j c_j F_j with lengths every triangle can take
   std::unique_ptr<const detail::StillRegions> still_;  // what no keyframe moves, or null (hold_still_vertices off)

@@ -119,6 +119,15 @@ double dihedral_angle(const MeshTopology& topology, const Eigen::Ref<const Point
   return topology.edge_kinds()[edge] == EdgeKind::Interior ? interior_dihedral(topology, positions, edge) : 0.0;
 }
 
+double mean_edge_length(const MeshTopology& topology, const Eigen::Ref<const Points>& positions) {
+  if (topology.edge_count() == 0) return 0.0;
+  double total = 0.0;
+  for (int e = 0; e < topology.edge_count(); ++e) {
+    total += (positions.row(topology.edges()(e, 0)) - positions.row(topology.edges()(e, 1))).norm();
+  }
+  return total / topology.edge_count();
+}
+
 Eigen::VectorXd mesh_features(const MeshTopology& topology, const Eigen::Ref<const Points>& positions) {
   check_positions(topology, positions);
   const int E = topology.edge_count();

@@ -13,15 +13,6 @@ namespace shape_manifold::detail {
 
 namespace {
 
-double mean_edge_length(const MeshTopology& topology, const Eigen::Ref<const Points>& positions) {
-  if (topology.edge_count() == 0) return 0.0;
-  double total = 0.0;
-  for (int e = 0; e < topology.edge_count(); ++e) {
-    total += (positions.row(topology.edges()(e, 0)) - positions.row(topology.edges()(e, 1))).norm();
-  }
-  return total / topology.edge_count();
-}
-
 // Whether weighted points span a plane at least (else a fit's turn about their line is arbitrary).
 bool spread_in_a_plane(const Points& points, const Eigen::VectorXd& weights) {
   const Eigen::RowVector3d mean = (weights.transpose() * points) / weights.sum();

@@ -3,6 +3,7 @@
 #include "core/blended_placement.h"
 #include "manifold/feature_blend.h"
 #include "manifold/piece_anchors.h"
+#include "manifold/seam_weld.h"
 #include "manifold/still_regions.h"
 
 #include "shape_manifold/layout_relaxation.h"
@@ -292,20 +293,22 @@ RowMatrix shape_change_features(const MeshTopology& topology, const Eigen::Ref<c
 
 ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes,
                              const ShapeManifoldOptions& options, const Points2& keyframe_points)
-    : keyframes_(keyframes),
-      features_(pose_features(checked(topology, keyframes), keyframes)),
+    : weld_(detail::SeamWeld::find(checked(topology, keyframes), keyframes)),
+      keyframes_(weld_ ? weld_->keyframes() : RowMatrix(keyframes)),
+      features_(pose_features(weld_ ? weld_->topology() : topology, keyframes_)),
       options_(options),
-      reconstructor_(topology, options.reconstruction),
+      reconstructor_(weld_ ? weld_->topology() : topology, options.reconstruction),
       preview_reconstructor_(reconstructor_.with_options(fast_mode(options.reconstruction))) {
   const int n = keyframe_count();
+  const MeshTopology& welded = welded_topology();
   // The Gram matrix of shape_change_features(), as the sum of its two blocks' (both centred), so that the
   // layout features are made once for the metric and the layout.
-  const RowMatrix layout = layout_features(topology, keyframes_, features_);
-  shape_metric_ = gram_matrix(layout) + gram_matrix(whole_motion_columns(topology, keyframes_, features_));
-  blend_ = std::make_unique<detail::FeatureBlend>(topology, features_);
-  if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(topology, keyframes_);
+  const RowMatrix layout = layout_features(welded, keyframes_, features_);
+  shape_metric_ = gram_matrix(layout) + gram_matrix(whole_motion_columns(welded, keyframes_, features_));
+  blend_ = std::make_unique<detail::FeatureBlend>(welded, features_);
+  if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(welded, keyframes_);
   if (options.carry_small_pieces) {
-    anchors_ = std::make_unique<detail::PieceAnchors>(topology, keyframes_);
+    anchors_ = std::make_unique<detail::PieceAnchors>(welded, keyframes_);
     if (anchors_->anchored_count() == 0) anchors_.reset();
   }
   if (keyframe_points.rows() != 0 && keyframe_points.rows() != n) {
@@ -344,6 +347,12 @@ void ShapeManifold::set_reconstruction_options(const ReconstructionOptions& opti
 
 ShapeManifold::~ShapeManifold() = default;
 
+const RowMatrix& ShapeManifold::keyframes() const { return weld_ ? weld_->input_keyframes() : keyframes_; }
+
+const MeshTopology& ShapeManifold::topology() const { return weld_ ? weld_->input_topology() : reconstructor_.topology(); }
+
+int ShapeManifold::seam_vertex_count() const { return weld_ ? weld_->joined_count() : 0; }
+
 Eigen::VectorXd ShapeManifold::weights_at(const Eigen::Vector2d& point) const {
   if (!point.allFinite()) throw std::invalid_argument("domain point holds a NaN or infinite coordinate");
   return domain_->weights_at(point);
@@ -356,6 +365,10 @@ Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::Vector
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
   check_weights(weights, keyframe_count(), "weights");
+  return weld_ ? weld_->expand(vertex_blend(weights)) : vertex_blend(weights);
+}
+
+Points ShapeManifold::vertex_blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
   const Eigen::RowVectorXd blend = weights.transpose() * keyframes_;
   return Eigen::Map<const Points>(blend.data(), keyframes_.cols() / 3, 3);
 }
@@ -364,9 +377,10 @@ ReconstructionResult ShapeManifold::preview(const Eigen::Vector2d& point) { retu
 
 ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen::VectorXd>& weights) {
   check_weights(weights, keyframe_count(), "weights");
-  const Points reference = reference_for(weights);
+  const Points reference = vertex_blend(weights);
   ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference, true);
   place(result.positions, weights, reference);
+  if (weld_) result.positions = weld_->expand(result.positions);
   return result;
 }
 
@@ -380,7 +394,7 @@ SequenceResult ShapeManifold::sample(const Eigen::Ref<const Points2>& points, in
 
 SequenceResult ShapeManifold::sample_weights(const Eigen::Ref<const RowMatrix>& weights, int threads,
                                              const Cancellation* cancellation) const {
-  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};  // no frames, as sample() of no points
+  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes().cols()), {}};  // no frames, as sample() of no points
   if (weights.cols() != keyframe_count()) {
     throw std::invalid_argument("need one weight per keyframe (" + std::to_string(keyframe_count()) + ") in each row, got " +
                                 std::to_string(weights.cols()));
@@ -395,6 +409,7 @@ ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& seq
   const Eigen::Map<const Points> placed_on(reference.data(), reference.size() / 3, 3);
   ReconstructionResult result = preview_reconstructor_.reconstruct(features, placed_on, true);
   place(result.positions, sequence.weights(parameter), placed_on, &sequence, parameter);
+  if (weld_) result.positions = weld_->expand(result.positions);
   return result;
 }
 
@@ -423,7 +438,7 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> ShapeManifold::sequence_blend(const 
 SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMatrix& features, const RowMatrix& references,
                                            int threads, const Cancellation* cancellation,
                                            const KeyframeSequence* sequence, const std::vector<double>& parameters) const {
-  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes_.cols()), {}};
+  if (weights.rows() == 0) return SequenceResult{RowMatrix(0, keyframes().cols()), {}};
   SequenceResult result = reconstruct_sequence(reconstructor_, features, references, threads, cancellation);
   const int V = reconstructor_.topology().vertex_count();
   for (Eigen::Index f = 0; f < weights.rows(); ++f) {
@@ -431,6 +446,7 @@ SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMa
     place(frame, weights.row(f).transpose(), Eigen::Map<const Points>(references.row(f).data(), V, 3), sequence,
           sequence ? parameters[static_cast<std::size_t>(f)] : 0.0);
   }
+  if (weld_) result.positions = weld_->expand_rows(result.positions);
   return result;
 }
 

@@ -1,0 +1,105 @@
+#include "manifold/seam_weld.h"
+
+#include "shape_manifold/keyframe_sequence.h"
+#include "shape_manifold/shape_manifold.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace shape_manifold::test {
+namespace {
+
+// Three poses of a mesh: as it is, and deformed smoothly once and twice.
+std::vector<Points> three_poses(const Points& positions) {
+  return {positions, wobbled(positions), 1.1 * wobbled(wobbled(positions))};
+}
+
+RowMatrix stacked_with_copies(const std::vector<Points>& poses, const std::vector<int>& copied) {
+  std::vector<Points> out;
+  for (const Points& pose : poses) out.push_back(with_copies(pose, copied));
+  return stack_poses(out);
+}
+
+// Frames of blends inside and outside the keyframes' hull, then of the keys in order, each route of the
+// manifold's.
+RowMatrix frames_of(ShapeManifold& manifold) {
+  RowMatrix weights(3, 3);
+  weights << 0.5, 0.5, 0.0, 0.2, 0.3, 0.5, -0.1, 0.6, 0.5;
+  const KeyframeSequence sequence(3, {0, 1, 2}, false);
+  const RowMatrix blends = manifold.sample_weights(weights).positions;
+  const RowMatrix in_order = manifold.sample_sequence(sequence, {0.25, 0.5, 1.5}).positions;
+  const Points preview = manifold.preview_weights(weights.row(1).transpose()).positions;
+  RowMatrix frames(blends.rows() + in_order.rows() + 1, blends.cols());
+  frames << blends, in_order, Eigen::Map<const Eigen::RowVectorXd>(preview.data(), preview.size());
+  return frames;
+}
+
+class SeamWeldTest : public ::testing::TestWithParam<MeshFamily> {};
+
+// A mesh cut open (as a glTF import splits it at its UV seams) gives the frames of the whole mesh, each
+// copy where its vertex is: the cut stays closed between keys, and the pieces keep the bending across it.
+TEST_P(SeamWeldTest, AMeshCutOpenGivesTheFramesOfTheWholeMesh) {
+  const TestMesh& mesh = GetParam().mesh;
+  std::vector<int> copied;
+  const TestMesh cut = split_along(mesh, 1, mesh.positions.col(1).mean(), &copied);
+  ASSERT_FALSE(copied.empty());
+  const std::vector<Points> poses = three_poses(mesh.positions);
+  ShapeManifold whole(mesh.topology(), stack_poses(poses));
+  ShapeManifold opened(cut.topology(), stacked_with_copies(poses, copied));
+  const RowMatrix expected = frames_of(whole), frames = frames_of(opened);
+  const int V = mesh.vertex_count();
+  const double scale = (mesh.positions.colwise().maxCoeff() - mesh.positions.colwise().minCoeff()).norm();
+  const bool manifold_cut = mesh.topology().report().non_manifold_edge_count == 0;
+  if (manifold_cut) {
+    EXPECT_EQ(opened.seam_vertex_count(), static_cast<int>(copied.size()));
+    EXPECT_EQ(opened.welded_topology().vertex_count(), V);
+  }
+  EXPECT_EQ(opened.topology().vertex_count(), cut.vertex_count());
+  EXPECT_EQ(opened.keyframes(), stacked_with_copies(poses, copied));
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    const Points frame = unstack_pose(frames, f);
+    for (std::size_t k = 0; k < copied.size() && manifold_cut; ++k) {
+      EXPECT_EQ(frame.row(V + static_cast<Eigen::Index>(k)), frame.row(copied[k])) << "frame " << f << ", copy " << k;
+    }
+    if (manifold_cut) EXPECT_LT(max_vertex_distance(frame.topRows(V), unstack_pose(expected, f)), 1e-9 * scale) << "frame " << f;
+  }
+  const RowMatrix keys = opened.sample_weights(RowMatrix::Identity(3, 3)).positions;
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_LT(max_vertex_distance(unstack_pose(keys, j), unstack_pose(opened.keyframes(), j)), 1e-9 * scale) << "key " << j;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, SeamWeldTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
+
+// The two sides of a double-sided card lie back to back along its rim: they are no seam, and stay apart.
+TEST(SeamWeld, TheSidesOfADoubleSidedCardStayApart) {
+  const TestMesh card = open_grid(3, 3);
+  const TestMesh sides = combined(card, with_flipped_faces(card, 1));
+  std::vector<Points> poses;
+  for (const Points& pose : three_poses(card.positions)) {
+    Points both(2 * pose.rows(), 3);
+    both << pose, pose;
+    poses.push_back(both);
+  }
+  EXPECT_EQ(detail::SeamWeld::find(sides.topology(), stack_poses(poses)), nullptr);
+}
+
+// Copies that one keyframe moves apart (closed lips that a key opens) are no seam: every keyframe keeps
+// them apart as it has them.
+TEST(SeamWeld, CopiesThatAKeyframeMovesApartStayApart) {
+  const TestMesh grid = open_grid(6, 5);
+  std::vector<int> copied;
+  const TestMesh cut = split_along(grid, 0, grid.positions.col(0).mean(), &copied);
+  RowMatrix keyframes = stacked_with_copies(three_poses(grid.positions), copied);
+  for (std::size_t k = 0; k < copied.size(); ++k) keyframes(2, 3 * (grid.vertex_count() + static_cast<Eigen::Index>(k)) + 2) += 0.05;
+  EXPECT_EQ(detail::SeamWeld::find(cut.topology(), keyframes), nullptr);
+  const ShapeManifold manifold(cut.topology(), keyframes);
+  EXPECT_EQ(manifold.seam_vertex_count(), 0);
+  EXPECT_LT(max_vertex_distance(unstack_pose(manifold.sample_weights(RowMatrix::Identity(3, 3)).positions, 2),
+                                unstack_pose(keyframes, 2)), 1e-9);
+}
+
+}  // namespace
+}  // namespace shape_manifold::test
