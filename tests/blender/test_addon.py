@@ -155,6 +155,17 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["visits_after"] == result["renamed_visits"]
 
 
+def test_a_mesh_through_gltf_bakes_as_before_with_its_seams_closed(blender, tmp_path):
+    """Blender's glTF import cuts a mesh open along its UV seams and hard edges (a vertex per UV and normal,
+    the copies together in every shape key), as game and web characters' face rigs arrive: its bake keeps
+    every copy with the others and is the bake of the mesh before the round trip (float32 keys)."""
+    blender("gltf_seams.py", "--out", tmp_path / "seams.json", "--glb", tmp_path / "bar.glb")
+    result = json.loads((tmp_path / "seams.json").read_text())
+    assert result["imported_vertices"] > result["vertices"] and result["placement"] == 0.0, result
+    assert result["frames"] == result["expected_frames"] == 25, result
+    assert result["largest_gap"] < 1e-6 and result["largest_distance"] < 1e-5, result
+
+
 def test_a_path_through_keyframes_follows_renamed_keys(blender, tmp_path):
     """A Keyframe Order layout is built in the path's order under the keys' new names (the cached manifold
     is the one built afresh), a point placed by hand keeps its place, and the path bakes; a key removed
