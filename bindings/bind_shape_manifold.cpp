@@ -168,10 +168,11 @@ void bind_manifold(py::module_& module) {
       .def_property_readonly("topology", &ShapeManifold::topology, py::return_value_policy::reference_internal,
                              "the connectivity of the keyframes, as given")
       .def_property_readonly("welded_topology", &ShapeManifold::welded_topology, py::return_value_policy::reference_internal,
-                             "the connectivity the manifold works on: topology with the seams of a mesh cut open along its "
-                             "UV seams or hard edges closed (features are over its edges)")
+                             "the connectivity the manifold works on: topology with the vertices that coincide in every "
+                             "keyframe joined (the seams of a mesh cut open at its UV seams, doubled vertices on edges of "
+                             "no length); features are over its edges")
       .def_property_readonly("seam_vertex_count", &ShapeManifold::seam_vertex_count,
-                             "number of vertices joined to a copy of theirs at a seam (0: none)")
+                             "number of vertices joined to another that coincides with them in every keyframe (0: none)")
       .def("weights_at", [](const ShapeManifold& m, const ArrayLike& point) {
              Eigen::VectorXd w = m.weights_at(domain_point(point));
              const py::ssize_t n = w.size();

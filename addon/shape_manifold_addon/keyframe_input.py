@@ -74,10 +74,12 @@ def _topology(sm, obj, positions, corners, sizes, names):
     scale = max(float(np.ptp(positions[0], axis=0).max()), 0.0)
     if scale == 0.0:
         raise UserError(f"Degenerate mesh: every vertex of '{names[0]}' is at the same place")
-    for name, pose in zip(names, positions):
-        lengths = np.linalg.norm(pose[edges[:, 0]] - pose[edges[:, 1]], axis=1)
-        short = int(np.count_nonzero(lengths <= 1e-9 * scale))
-        if short:
-            raise UserError(f"Degenerate mesh: {short} edge(s) of zero length in shape key '{name}' "
-                            "(merge the doubled vertices)")
+    # Doubled vertices that every keyframe keeps together move as one (the manifold joins them); a key that
+    # brings two neighbours together alone has a triangle no lengths and angles can rebuild.
+    short = np.linalg.norm(positions[:, edges[:, 0]] - positions[:, edges[:, 1]], axis=2) <= 1e-9 * scale
+    alone = short & ~short.all(axis=0)
+    for name, edges_of_no_length in zip(names, alone):
+        if edges_of_no_length.any():
+            raise UserError(f"Degenerate mesh: {int(edges_of_no_length.sum())} edge(s) of zero length in shape key "
+                            f"'{name}' that other keyframes move apart (merge the doubled vertices)")
     return topology

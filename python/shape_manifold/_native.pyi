@@ -811,11 +811,12 @@ class ShapeManifold:
         """the connectivity of the keyframes, as given"""
     @property
     def welded_topology(self) -> MeshTopology:
-        """the connectivity the manifold works on: topology with the seams of a mesh cut open along its UV seams or
-        hard edges closed (features are over its edges)"""
+        """the connectivity the manifold works on: topology with the vertices that coincide in every keyframe joined
+        (the seams of a mesh cut open at its UV seams, doubled vertices on edges of no length); features are over
+        its edges"""
     @property
     def seam_vertex_count(self) -> int:
-        """number of vertices joined to a copy of theirs at a seam (0: none)"""
+        """number of vertices joined to another that coincides with them in every keyframe (0: none)"""
     def weights_at(self, point: npt.ArrayLike) -> _Float64Array:
         """(n,) weights over the keyframes at a 2D domain point (outside points snap to the outline)."""
     def features_for(self, weights: npt.ArrayLike) -> _Float64Array:

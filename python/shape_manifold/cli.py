@@ -387,8 +387,8 @@ def run(args, stops):
             manifold = sm.ShapeManifold(topology, keyframes, manifold_options(sm, args, mode, names))
             frames, curve, samples, path_points = path_frames(sm, manifold, names, args)
         if manifold.seam_vertex_count:
-            print(f"{manifold.seam_vertex_count} vertices on seams (copies of others there in every keyframe, as an "
-                  "export splits a mesh at its UV seams) move as one with them", file=sys.stderr)
+            print(f"{manifold.seam_vertex_count} vertices lie on others in every keyframe (a mesh split at its UV "
+                  "seams, doubled vertices) and move as one with them", file=sys.stderr)
         check_output(args, paths, len(frames))
         with writing_to(args):
             earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there

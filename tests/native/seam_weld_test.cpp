@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <utility>
 #include <vector>
 
 namespace shape_manifold::test {
@@ -72,6 +74,53 @@ TEST_P(SeamWeldTest, AMeshCutOpenGivesTheFramesOfTheWholeMesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, SeamWeldTest, ::testing::ValuesIn(mesh_families()), param_name<MeshFamily>);
+
+// `cut` (split_along() of a mesh, `copied` its copies' vertices) closed again by a strip of quads of no
+// area between each cut edge and its copy: the doubled vertices an extrusion cancelled by the artist leaves,
+// joined to their originals by edges of no length.
+TestMesh bridged(TestMesh cut, const std::vector<int>& copied, int vertices) {
+  std::set<std::pair<int, int>> below;   // directed sides of the polygons on original vertices only
+  std::vector<std::pair<int, int>> above;   // directed sides between two copies
+  std::size_t offset = 0;
+  for (int size : cut.sizes) {
+    for (int k = 0; k < size; ++k) {
+      const int p = cut.corners[offset + static_cast<std::size_t>(k)], q = cut.corners[offset + static_cast<std::size_t>((k + 1) % size)];
+      if (p >= vertices && q >= vertices) above.emplace_back(p, q);
+      else if (p < vertices && q < vertices) below.emplace(p, q);
+    }
+    offset += static_cast<std::size_t>(size);
+  }
+  for (const auto& [p, q] : above) {
+    const int from = copied[static_cast<std::size_t>(p - vertices)], to = copied[static_cast<std::size_t>(q - vertices)];
+    if (!below.count({to, from})) continue;
+    cut.corners.insert(cut.corners.end(), {q, p, from, to});
+    cut.sizes.push_back(4);
+  }
+  return cut;
+}
+
+// Doubled vertices that every keyframe keeps on their originals, joined to them by edges of no length and
+// quads of no area, move as one with them: the frames are those of the mesh without them, as exact at the
+// keys (an edge of no length has no direction, which left the keys 1e-4 of the diagonal off).
+TEST(SeamWeld, DoubledVerticesOnEdgesOfNoLengthMoveAsOne) {
+  for (const TestMesh& mesh : {icosphere(2), open_grid(6, 5), quad_grid(6, 5)}) {
+    std::vector<int> copied;
+    const TestMesh doubled = bridged(split_along(mesh, 1, mesh.positions.col(1).mean(), &copied), copied, mesh.vertex_count());
+    ASSERT_GT(doubled.sizes.size(), mesh.sizes.size());
+    const std::vector<Points> poses = three_poses(wobbled(mesh.positions));
+    ShapeManifold whole(mesh.topology(), stack_poses(poses));
+    ShapeManifold with_doubles(doubled.topology(), stacked_with_copies(poses, copied));
+    EXPECT_EQ(with_doubles.seam_vertex_count(), static_cast<int>(copied.size()));
+    EXPECT_EQ(with_doubles.welded_topology().triangle_count(), mesh.topology().triangle_count());
+    const RowMatrix expected = frames_of(whole), frames = frames_of(with_doubles);
+    const double scale = (mesh.positions.colwise().maxCoeff() - mesh.positions.colwise().minCoeff()).norm();
+    for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+      const Points frame = unstack_pose(frames, f);
+      EXPECT_LT(max_vertex_distance(frame.topRows(mesh.vertex_count()), unstack_pose(expected, f)), 1e-9 * scale) << "frame " << f;
+      for (std::size_t k = 0; k < copied.size(); ++k) EXPECT_EQ(frame.row(mesh.vertex_count() + static_cast<Eigen::Index>(k)), frame.row(copied[k]));
+    }
+  }
+}
 
 // The two sides of a double-sided card lie back to back along its rim: they are no seam, and stay apart.
 TEST(SeamWeld, TheSidesOfADoubleSidedCardStayApart) {

@@ -77,7 +77,7 @@ def test_a_mesh_cut_open_at_its_seams_is_said_and_its_copies_stay_together(tmp_p
         sm.write_obj(str(paths[-1]), np.concatenate([key, key[shared]]), cut.ravel(), np.full(len(cut), 3))
     result = run_cli(*paths, "--through", "a", "b", "c", "--frames", "5", "--mode", "fast", "-o", tmp_path / "out",
                      cwd=tmp_path)
-    assert result.returncode == 0 and f"{len(shared)} vertices on seams" in result.stderr, result.stderr
+    assert result.returncode == 0 and f"{len(shared)} vertices lie on others in every keyframe" in result.stderr, result.stderr
     frame = sm.read_mesh(str(tmp_path / "out" / "frame_0001.obj"))[0]
     np.testing.assert_array_equal(frame[len(keys[0]):], frame[shared])
 

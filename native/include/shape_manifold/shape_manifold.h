@@ -96,15 +96,18 @@ class ShapeManifold {
   const ShapeDomain& domain() const { return *domain_; }
   /// The connectivity of the keyframes, as given: every frame has its #V vertices.
   const MeshTopology& topology() const;
-  /// The connectivity the manifold works on: topology() with its seams closed. A mesh cut open along its
-  /// UV seams or hard edges (as glTF imports and game exports store it) has copies of a vertex there that
-  /// coincide in every keyframe; rebuilt from lengths and angles piece by piece, the pieces would part
-  /// along the cuts between keys. So boundary vertices within 1e-5 of their mean edge length of each
-  /// other in every keyframe are joined where two boundary edges become one edge of two triangles that
-  /// no keyframe folds back on each other (the rims of a double-sided card stay apart), and every copy
-  /// gets its vertex's position in each frame. topology() itself where there is no such seam.
+  /// The connectivity the manifold works on: topology() with the vertices that coincide in every keyframe
+  /// joined. A mesh cut open along its UV seams or hard edges (as glTF imports and game exports store it)
+  /// has copies of a vertex there, and a cancelled extrusion leaves doubled vertices on edges of no length;
+  /// rebuilt from lengths and angles piece by piece, the pieces would part along the cuts between keys, and
+  /// an edge of no length has no direction to rebuild. So vertices on boundary edges or on edges of no
+  /// length that lie within 1e-5 of their mean edge length of each other in every keyframe are joined where
+  /// that closes a seam (two boundary edges become one edge of two triangles that do not lie back to back,
+  /// as the rims of a double-sided card do) or collapses an edge of no length (the triangles round it, of
+  /// no area, drop out), and every copy gets its vertex's position in each frame. topology() itself where
+  /// there is nothing to join.
   const MeshTopology& welded_topology() const { return reconstructor_.topology(); }
-  /// Number of vertices joined to a copy of theirs at a seam (#V of topology() - #V of welded_topology()).
+  /// Number of vertices joined to another (#V of topology() - #V of welded_topology()).
   int seam_vertex_count() const;
   /// The options in force.
   const ShapeManifoldOptions& options() const { return options_; }

@@ -30,16 +30,28 @@ Eigen::Map<const Points> pose(const Eigen::Ref<const RowMatrix>& keyframes, Eige
   return Eigen::Map<const Points>(keyframes.row(j).data(), keyframes.cols() / 3, 3);
 }
 
-// Groups of boundary vertices within `tolerance` of each other in every keyframe: parent[v] leads to the
-// group's lowest vertex (union-find), v itself where v is in none.
+// Whether vertices a and b lie within `tolerance` of each other in every keyframe.
+bool coincide(const Eigen::Ref<const RowMatrix>& keyframes, int a, int b, double tolerance) {
+  for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
+    const Eigen::Map<const Points> positions = pose(keyframes, j);
+    if ((positions.row(a) - positions.row(b)).norm() > tolerance) return false;
+  }
+  return true;
+}
+
+// Groups of vertices on boundary edges or on edges of no length (within `tolerance` in every keyframe)
+// that lie within `tolerance` of each other in every keyframe: parent[v] leads to the group's lowest
+// vertex (union-find), v itself where v is in none.
 std::vector<int> coincident_groups(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes, double tolerance) {
   const int V = topology.vertex_count();
   std::vector<int> parent(static_cast<std::size_t>(V));
   std::iota(parent.begin(), parent.end(), 0);
-  std::vector<char> on_boundary(static_cast<std::size_t>(V), 0);
+  std::vector<char> candidate(static_cast<std::size_t>(V), 0);
   for (int e = 0; e < topology.edge_count(); ++e) {
-    if (topology.edge_kinds()[static_cast<std::size_t>(e)] != EdgeKind::Boundary) continue;
-    on_boundary[static_cast<std::size_t>(topology.edges()(e, 0))] = on_boundary[static_cast<std::size_t>(topology.edges()(e, 1))] = 1;
+    const int a = topology.edges()(e, 0), b = topology.edges()(e, 1);
+    if (topology.edge_kinds()[static_cast<std::size_t>(e)] == EdgeKind::Boundary || coincide(keyframes, a, b, tolerance)) {
+      candidate[static_cast<std::size_t>(a)] = candidate[static_cast<std::size_t>(b)] = 1;
+    }
   }
   // Grid cells of the tolerance's size in keyframe 0: copies lie in the same cell or next to it.
   const Eigen::Map<const Points> rest = pose(keyframes, 0);
@@ -50,15 +62,8 @@ std::vector<int> coincident_groups(const MeshTopology& topology, const Eigen::Re
   };
   std::map<std::array<std::int64_t, 3>, std::vector<int>> cells;
   for (int v = 0; v < V; ++v) {
-    if (on_boundary[static_cast<std::size_t>(v)]) cells[cell_of(v)].push_back(v);
+    if (candidate[static_cast<std::size_t>(v)]) cells[cell_of(v)].push_back(v);
   }
-  const auto coincide = [&](int a, int b) {
-    for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
-      const Eigen::Map<const Points> positions = pose(keyframes, j);
-      if ((positions.row(a) - positions.row(b)).norm() > tolerance) return false;
-    }
-    return true;
-  };
   for (const auto& [cell, members] : cells) {
     for (int a : members) {
       for (int dx = -1; dx <= 1; ++dx) {
@@ -67,7 +72,7 @@ std::vector<int> coincident_groups(const MeshTopology& topology, const Eigen::Re
             const auto next = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
             if (next == cells.end()) continue;
             for (int b : next->second) {
-              if (b <= a || !coincide(a, b)) continue;
+              if (b <= a || !coincide(keyframes, a, b, tolerance)) continue;
               const int ra = root_of(parent, a), rb = root_of(parent, b);
               parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
             }
@@ -88,7 +93,7 @@ void set_apart(std::vector<int>& group, const std::vector<char>& apart) {
 }
 
 // Whether triangles `first` and `second` (of the input) lie back to back in every keyframe: the corners
-// they do not share coincide too, as the two sides of a double-sided card do.
+// they do not share after welding (`group`) coincide too, as the two sides of a double-sided card do.
 bool back_to_back(const Eigen::Ref<const RowMatrix>& keyframes, const Triangles& triangles, int first, int second,
                   const std::vector<int>& group, double tolerance) {
   const auto apex = [&](int t, int other) {
@@ -100,50 +105,64 @@ bool back_to_back(const Eigen::Ref<const RowMatrix>& keyframes, const Triangles&
     }
     return triangles(t, 0);
   };
-  const int a = apex(first, second), b = apex(second, first);
-  for (Eigen::Index j = 0; j < keyframes.rows(); ++j) {
-    if ((pose(keyframes, j).row(a) - pose(keyframes, j).row(b)).norm() > tolerance) return false;
-  }
-  return true;
+  return coincide(keyframes, apex(first, second), apex(second, first), tolerance);
 }
 
-// One check of the groups: marks in `apart` the leaders of groups to set apart (a copy sharing a triangle
-// with another, a joined edge that is not two boundary edges of triangles that are not back to back
-// becoming one, or no joined edge at all). Returns whether it marked any.
+// A side of a triangle after welding: the triangle, which of its sides, and the input edge it was.
+struct Side {
+  int triangle;
+  int side;
+  int edge;
+};
+
+// One check of the groups: marks in `apart` the leaders of groups to set apart, and returns whether it
+// marked any. A group is kept where it closes a seam or collapses an edge of no length: it is the end of
+// an edge that two triangles from different input edges come to share (not lying back to back), or the
+// triangles round a collapsed edge (which have no area) drop out. It is set apart where an edge it ends
+// would have more than two triangles, or two of one piece that run it the same way, and where it does
+// neither.
 bool groups_to_set_apart(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes, const std::vector<int>& group,
                          double tolerance, std::vector<char>& apart) {
   const int V = topology.vertex_count();
   std::vector<int> members(static_cast<std::size_t>(V), 0);
   for (int leader : group) ++members[static_cast<std::size_t>(leader)];
   const auto grouped = [&](int leader) { return members[static_cast<std::size_t>(leader)] > 1; };
+  const auto welded = [&](int t, int k) { return group[static_cast<std::size_t>(topology.triangles()(t, k % 3))]; };
   apart.assign(static_cast<std::size_t>(V), 0);
-  std::vector<char> closes_a_seam(static_cast<std::size_t>(V), 0);
-  const Triangles& triangles = topology.triangles();
+  std::vector<char> joins(static_cast<std::size_t>(V), 0);
+  std::unordered_map<std::int64_t, std::vector<Side>> sides;   // by welded edge, for edges with a grouped end
   for (int t = 0; t < topology.triangle_count(); ++t) {
+    bool collapsed = false;
     for (int k = 0; k < 3; ++k) {
-      const int a = group[static_cast<std::size_t>(triangles(t, k))], b = group[static_cast<std::size_t>(triangles(t, (k + 1) % 3))];
-      if (a == b) apart[static_cast<std::size_t>(a)] = 1;
+      if (welded(t, k) == welded(t, k + 1)) collapsed = joins[static_cast<std::size_t>(welded(t, k))] = 1;
+    }
+    for (int k = 0; k < 3 && !collapsed; ++k) {
+      const int a = welded(t, k), b = welded(t, k + 1);
+      if (grouped(a) || grouped(b)) sides[static_cast<std::int64_t>(std::min(a, b)) * V + std::max(a, b)].push_back({t, k, topology.triangle_edges()(t, k)});
     }
   }
-  // The input edges that become each welded edge with a grouped end.
-  std::unordered_map<std::int64_t, std::vector<int>> joined;
-  for (int e = 0; e < topology.edge_count(); ++e) {
-    const int a = group[static_cast<std::size_t>(topology.edges()(e, 0))], b = group[static_cast<std::size_t>(topology.edges()(e, 1))];
-    if (a != b && (grouped(a) || grouped(b))) joined[static_cast<std::int64_t>(std::min(a, b)) * V + std::max(a, b)].push_back(e);
-  }
-  for (const auto& [key, edges] : joined) {
-    if (edges.size() < 2) continue;
-    bool closes = edges.size() == 2;
-    for (int e : edges) closes = closes && topology.edge_kinds()[static_cast<std::size_t>(e)] == EdgeKind::Boundary;
-    closes = closes && !back_to_back(keyframes, triangles, topology.edge_triangles()(edges[0], 0),
-                                     topology.edge_triangles()(edges[1], 0), group, tolerance);
-    std::vector<char>& mark = closes ? closes_a_seam : apart;
-    mark[static_cast<std::size_t>(key / V)] = mark[static_cast<std::size_t>(key % V)] = 1;
+  for (const auto& [key, around] : sides) {
+    const int a = static_cast<int>(key / V), b = static_cast<int>(key % V);
+    bool fits = around.size() <= 2;
+    if (fits && around.size() == 2) {
+      const Side& first = around[0];
+      const Side& second = around[1];
+      // The triangles run the edge opposite ways, or come from pieces whose orientations are the input's
+      // to choose (the welded topology orients them alike).
+      fits = welded(first.triangle, first.side) != welded(second.triangle, second.side) ||
+             topology.vertex_piece()[static_cast<std::size_t>(topology.triangles()(first.triangle, 0))] !=
+                 topology.vertex_piece()[static_cast<std::size_t>(topology.triangles()(second.triangle, 0))];
+      if (fits && first.edge != second.edge) {
+        fits = !back_to_back(keyframes, topology.triangles(), first.triangle, second.triangle, group, tolerance);
+        if (fits) joins[static_cast<std::size_t>(a)] = joins[static_cast<std::size_t>(b)] = 1;
+      }
+    }
+    if (!fits) apart[static_cast<std::size_t>(a)] = apart[static_cast<std::size_t>(b)] = 1;
   }
   bool any = false;
   for (int v = 0; v < V; ++v) {
     char& marked = apart[static_cast<std::size_t>(v)];
-    if (grouped(v) && group[static_cast<std::size_t>(v)] == v && !closes_a_seam[static_cast<std::size_t>(v)]) marked = 1;
+    if (grouped(v) && group[static_cast<std::size_t>(v)] == v && !joins[static_cast<std::size_t>(v)]) marked = 1;
     if (!grouped(v)) marked = 0;
     any = any || marked;
   }
@@ -154,7 +173,7 @@ bool groups_to_set_apart(const MeshTopology& topology, const Eigen::Ref<const Ro
 
 std::unique_ptr<const SeamWeld> SeamWeld::find(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes) {
   const double edge = mean_edge_length(topology, pose(keyframes, 0));
-  if (!(edge > 0.0) || topology.report().boundary_edge_count == 0) return nullptr;
+  if (!(edge > 0.0)) return nullptr;
   const double tolerance = kCoincident * edge;
   std::vector<int> group = coincident_groups(topology, keyframes, tolerance);
   std::vector<char> apart;
@@ -169,17 +188,24 @@ std::unique_ptr<const SeamWeld> SeamWeld::find(const MeshTopology& topology, con
     welded_of[v] = group[v] == static_cast<int>(v) ? count++ : welded_of[static_cast<std::size_t>(group[v])];
   }
   if (count == topology.vertex_count()) return nullptr;
-  return std::unique_ptr<const SeamWeld>(new SeamWeld(topology, keyframes, std::move(welded_of), count));
+  std::unique_ptr<const SeamWeld> weld(new SeamWeld(topology, keyframes, std::move(welded_of), count));
+  // Pieces joined at two seams of which one turns them over would make a one-sided surface.
+  if (weld->topology().report().seam_edge_count > topology.report().seam_edge_count) return nullptr;
+  return weld;
 }
 
 namespace {
 
+// The input's triangles on the welded vertices, but for those a collapsed edge of no length takes out.
 MeshTopology welded_topology(const MeshTopology& input, const std::vector<int>& welded_of, int count) {
-  Triangles triangles = input.triangles();
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
-    for (int k = 0; k < 3; ++k) triangles(t, k) = welded_of[static_cast<std::size_t>(triangles(t, k))];
+  Triangles triangles(input.triangle_count(), 3);
+  Eigen::Index kept = 0;
+  for (Eigen::Index t = 0; t < input.triangles().rows(); ++t) {
+    for (int k = 0; k < 3; ++k) triangles(kept, k) = welded_of[static_cast<std::size_t>(input.triangles()(t, k))];
+    const auto corner = triangles.row(kept);
+    if (corner[0] != corner[1] && corner[1] != corner[2] && corner[2] != corner[0]) ++kept;
   }
-  return MeshTopology::from_triangles(count, triangles);
+  return MeshTopology::from_triangles(count, triangles.topRows(kept));
 }
 
 }  // namespace

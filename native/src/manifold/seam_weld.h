@@ -1,11 +1,14 @@
 #pragma once
-// Seams of a mesh cut into pieces along its UV seams or hard edges, as glTF imports and game exports store
-// a mesh (one vertex per UV and normal): the copies of a vertex there coincide in every keyframe and
-// move as one in Blender's blend. Rebuilt from lengths and angles on their own, the pieces would part
-// along the cut between keys, and a piece would lose the bending across it. Internal to the manifold.
+// Vertices that coincide in every keyframe and move as one in Blender's blend: the copies of a mesh cut
+// into pieces along its UV seams and hard edges, as glTF imports and game exports store a mesh (one vertex
+// per UV and normal), and the doubled vertices an extrusion that was cancelled leaves, joined to their
+// originals by edges of no length. Rebuilt from lengths and angles on their own, the pieces would part
+// along the cut between keys and lose the bending across it, and an edge of no length has no direction
+// to rebuild. Internal to the manifold.
 //
-// SeamWeld joins such copies into one vertex, so that the manifold works on the mesh as it was before the
-// cut, and gives every copy its vertex's position in each frame.
+// SeamWeld joins such vertices into one, so that the manifold works on the mesh as it was before the cut
+// or without the doubles (the triangles round an edge of no length, which have no area, drop out), and
+// gives every copy its vertex's position in each frame.
 
 #include "shape_manifold/mesh_features.h"
 #include "shape_manifold/mesh_topology.h"
@@ -19,12 +22,13 @@ namespace shape_manifold::detail {
 
 class SeamWeld {
  public:
-  // The seams of `topology` in keyframes (n x 3#V), or null where there are none. Vertices are joined
-  // where they lie on boundary edges and within kCoincident of their mean edge length of each other in
-  // every keyframe, and only where they close a seam: each joined vertex is the end of a joined edge,
-  // two boundary edges that become one edge of two triangles that do not lie back to back (the rims of a
-  // double-sided card, whose triangles' third corners coincide too, stay apart). Copies that share a
-  // triangle stay apart too.
+  // What of `topology` to join in keyframes (n x 3#V), or null where nothing is. Vertices on boundary
+  // edges or on edges of no length are joined where they lie within kCoincident of their mean edge length
+  // of each other in every keyframe, and only where that closes a seam or collapses an edge of no length:
+  // each joined vertex ends an edge that two triangles from different edges come to share, not lying back
+  // to back (the rims of a double-sided card, whose triangles' third corners coincide too, stay apart), or
+  // ends an edge of no length; and no edge gets more than two triangles, or two of one piece that run it
+  // the same way.
   static std::unique_ptr<const SeamWeld> find(const MeshTopology& topology, const Eigen::Ref<const RowMatrix>& keyframes);
 
   // Share of the mean edge length within which copies coincide in every keyframe.

@@ -108,6 +108,16 @@ squashed[1] = squashed[0]                      # two neighbouring vertices of th
 flat = common.make_examples.make_object("Squashed", squashed, polygons,
                                          {"Bend Left": poses["Bend Left"], "S Curve": poses["S Curve"]})
 expect_error("zero-length edge", flat, "zero length")
+# Doubled neighbours that every keyframe keeps together are no problem: they move as one.
+doubled = {name: pose.copy() for name, pose in poses.items()}
+for pose in [squashed, *doubled.values()]:
+    pose[1] = pose[0]
+kept = common.make_examples.make_object("Doubled", squashed, polygons,
+                                         {"Bend Left": doubled["Bend Left"], "S Curve": doubled["S Curve"]})
+api.build(kept)
+middle = np.mean(list(api.keyframe_points(kept).values()), axis=0)
+frame = api.sample(kept, [middle])[0]
+assert np.array_equal(frame[0], frame[1]), "the doubled vertices parted"
 
 # Bake without a path, and a PC2 bake to a relative path in an unsaved file.
 bpy.context.view_layer.objects.active = obj
