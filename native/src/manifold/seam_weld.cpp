@@ -57,7 +57,9 @@ std::vector<int> coincident_groups(const MeshTopology& topology, const Eigen::Re
   const Eigen::Map<const Points> rest = pose(keyframes, 0);
   const auto cell_of = [&](int v) {
     std::array<std::int64_t, 3> cell{};
-    for (int k = 0; k < 3; ++k) cell[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(std::floor(rest(v, k) / tolerance));
+    for (int k = 0; k < 3; ++k) {   // cells beyond +-2^62 tolerances lump together (coincide() still decides)
+      cell[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(std::clamp(std::floor(rest(v, k) / tolerance), -0x1p62, 0x1p62));
+    }
     return cell;
   };
   std::map<std::array<std::int64_t, 3>, std::vector<int>> cells;
