@@ -56,7 +56,8 @@ def parse_arguments(argv):
     route = parser.add_mutually_exclusive_group(required=True)
     route.add_argument("--path", nargs="+", action="extend", metavar="X,Y", type=domain_point,
                        help="2D domain points to pass through (--path=X,Y may repeat)")
-    route.add_argument("--through", nargs="+", metavar="NAME", help="keyframe names to pass through, in order")
+    route.add_argument("--through", nargs="+", metavar="NAME",
+                       help="keyframe names to pass through, in order (a name twice in a row holds that key for a segment)")
     parser.add_argument("--closed", action="store_true", help="closed (periodic) path, for cycles such as walks")
     count = parser.add_mutually_exclusive_group()
     count.add_argument("--frames", type=positive_int, default=60, help="frames along the whole path (default 60)")
@@ -179,8 +180,8 @@ def frame_count_of(args):
 
 def check_route(sm, args, names):
     """Checks what the path asks for before anything is read or built: the --through names and their order
-    (no key twice in a row, nor at both ends of a closed path), and at most MAX_FRAMES frames in all. Raises
-    ValueError naming the problem."""
+    (a closed path not ending on its first key, to which it returns by itself; a key twice in a row is a
+    hold), and at most MAX_FRAMES frames in all. Raises ValueError naming the problem."""
     if args.through:
         with keyframes_named(sm, names):
             sm.KeyframeSequence(len(names), keyframe_order(names, args.through), args.closed)

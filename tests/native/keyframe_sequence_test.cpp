@@ -389,9 +389,34 @@ TEST(KeyframeSequence, ZeroMetricFallsBackToEqualParameterSteps) {
   for (std::size_t f = 0; f < uniform.size(); ++f) EXPECT_NEAR(parameters[f], uniform[f], 1e-14);
 }
 
+// A key twice in a row is a hold: over that segment every value stays at the key's, and the segments on
+// either side come to rest at it and leave it from rest (their velocity there is 0), while the blend stays
+// C2; the weights alone would swing out of the key and back. Spaced by a metric, the hold has no length.
+TEST(KeyframeSequence, AKeyTwiceInARowIsAHold) {
+  std::mt19937 generator(7);
+  std::normal_distribution<double> normal;
+  RowMatrix values(4, 6);
+  for (Eigen::Index i = 0; i < values.size(); ++i) values.data()[i] = normal(generator);
+  for (bool closed : {false, true}) {
+    const KeyframeSequence sequence(4, {0, 1, 1, 2, 3}, closed);
+    for (double t = 0.0; t <= 1.0; t += 0.125) {
+      EXPECT_LT((sequence.blend(1.0 + t, values).transpose() - values.row(1)).cwiseAbs().maxCoeff(), 1e-14) << "t " << t;
+    }
+    const double h = 1e-4;
+    for (double key : {1.0, 2.0}) {
+      const Eigen::VectorXd at = sequence.blend(key, values);
+      const Eigen::VectorXd before = sequence.blend(key - h, values), after = sequence.blend(key + h, values);
+      EXPECT_LT((at - before).cwiseAbs().maxCoeff(), 1e-6) << "comes to rest at s = " << key;
+      EXPECT_LT((after - at).cwiseAbs().maxCoeff(), 1e-6) << "leaves from rest at s = " << key;
+    }
+    EXPECT_GT((sequence.weights(1.5) - Eigen::VectorXd::Unit(4, 1)).cwiseAbs().maxCoeff(), 0.01) << "the weights swing";
+    const Eigen::MatrixXd metric = values * values.transpose();
+    for (double s : sequence.sample_parameters(25, metric)) EXPECT_FALSE(s > 1.0 && s < 2.0) << "a sample inside the hold: " << s;
+  }
+}
+
 TEST(KeyframeSequence, RefusesBadInput) {
   EXPECT_THROW(KeyframeSequence(3, {0}), std::invalid_argument);
-  EXPECT_THROW(KeyframeSequence(3, {0, 0, 1}), std::invalid_argument);
   EXPECT_THROW(KeyframeSequence(3, {0, 3}), std::invalid_argument);
   EXPECT_THROW(KeyframeSequence(3, {-1, 2}), std::invalid_argument);
   EXPECT_THROW(KeyframeSequence(3, {0, 1, 0}, true), std::invalid_argument);

@@ -510,10 +510,20 @@ def test_a_folder_where_no_file_can_be_made_is_refused_before_solving(keyframe_f
     assert not (tmp_path / "out").exists()
 
 
-@pytest.mark.parametrize("order, closed", [(["straight", "straight", "half"], []), (["straight", "half", "straight"], ["--closed"])])
-def test_a_key_twice_in_a_row_is_refused_before_building(keyframe_files, tmp_path, order, closed):
-    result = run_cli(*keyframe_files, "--through", *order, *closed, "--frames", "4", "-o", tmp_path / "out", cwd=tmp_path)
+def test_a_closed_path_ending_on_its_first_key_is_refused_before_building(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "straight", "--closed", "--frames", "4",
+                     "-o", tmp_path / "out", cwd=tmp_path)
     assert result.returncode == 2 and "'straight'" in result.stderr and "building" not in result.stderr
+
+
+def test_a_key_twice_in_a_row_holds_it_for_a_segment(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "half", "most", "--frames-per-segment", "4",
+                     "--mode", "fast", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    half = sm.read_mesh(str(keyframe_files[2]))[0]
+    held = [sm.read_mesh(str(out / f"frame_{index:04d}.obj"))[0] for index in range(4, 9)]
+    assert max(np.abs(frame - half).max() for frame in held) <= 1e-6 * sm.bounding_box_diagonal(half)
 
 
 def run_cli_as_nobody(*arguments, cwd):

@@ -32,8 +32,8 @@ def test_keyframes_of_the_same_shape_are_named(bar):
     assert "keyframes 'walk' and 'jump'" in named and "1 and 3" not in named
 
 
-def test_a_sequence_repeating_a_key_names_it(bar):
-    message = core_message(lambda: sm.KeyframeSequence(4, [0, 2, 2, 1], False))
+def test_a_closed_sequence_ending_on_its_first_key_names_it(bar):
+    message = core_message(lambda: sm.KeyframeSequence(4, [2, 0, 1, 2], True))
     named = sm.named_keyframes(message, NAMES)
     assert "'run'" in named and "keyframe 2" not in named
 

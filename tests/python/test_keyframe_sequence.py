@@ -141,9 +141,19 @@ def test_free_paths_can_be_spaced_by_shape_change(bar):
         path.sample(9, sm.PathSpacing.ShapeChange)
 
 
+def test_a_key_twice_in_a_row_holds_its_shape_and_the_motion_eases_into_and_out_of_it(bar):
+    topology, keys = bar
+    _, _, frames = sequence_frames(topology, keys, [0, 2, 2, 4], False, steps=8)
+    diagonal = sm.bounding_box_diagonal(keys[0])
+    held = np.abs(frames[8:17] - keys[2]).max(axis=(1, 2))
+    assert held.max() <= 1e-9 * diagonal, held
+    steps = np.linalg.norm(np.diff(frames, axis=0), axis=2).max(axis=1)
+    # coming to rest and leaving from rest: the steps next to the hold are the smallest of their segments
+    assert steps[7] < 0.5 * steps[:7].max() and steps[16] < 0.5 * steps[17:].max(), steps
+
+
 @pytest.mark.parametrize("order, closed, message", [
     ([0], False, "at least 2 keys"),
-    ([0, 0, 1], False, "same keyframe"),
     ([0, 9], False, "outside"),
     ([0, 1, 0], True, "do not repeat"),
 ])

@@ -25,12 +25,14 @@ namespace shape_manifold {
 /// Parameter: s in [0, segment_count()]; key order[i] sits at s = i (its weight there is exactly 1),
 /// segment i covers [i, i + 1]. Open sequences have natural ends (no acceleration at the first and last
 /// key: the missing neighbour is extrapolated linearly); closed ones run from the last key back to the
-/// first and are C2 at the seam too. A key may appear several times (not twice in a row).
+/// first and are C2 at the seam too. A key may appear several times; twice in a row it is a hold: blend()
+/// stays at its values over that segment (nothing changes there, so nothing moves) and the segments on
+/// either side ease into and out of it (weights() alone overshoot there).
 class KeyframeSequence {
  public:
   /// @param keyframe_count n, the number of keyframes the weights run over (n >= 1).
-  /// @param order indices into the keyframes in visiting order, at least 2, each in [0, n), no index
-  ///        twice in a row (nor, when closed, last equal to first).
+  /// @param order indices into the keyframes in visiting order, at least 2, each in [0, n); when closed,
+  ///        the last not equal to the first (the sequence returns to it by itself).
   /// @throws std::invalid_argument naming the offending entry.
   KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed = false);
 
@@ -93,8 +95,8 @@ class KeyframeSequence {
   /// As sample_parameters(count), in equal steps of the length of the weight curve under `metric`:
   /// integral of sqrt(c'(s)^T G c'(s)) ds, measured over `resolution` chords per segment. With G the
   /// Gram matrix of the keyframes' features, equal steps of shape change; with G = P P^T of their
-  /// domain points, equal steps of the drawn curve's arc length. A curve of length 0 falls back to
-  /// equal steps of s.
+  /// domain points, equal steps of the drawn curve's arc length. A hold (a key twice in a row) has no
+  /// length, so it gets no samples inside. A curve of length 0 falls back to equal steps of s.
   /// @param metric n x n symmetric positive semi-definite. @throws std::invalid_argument on a wrong
   ///        size, a non-finite entry, count < 1 or resolution < 1.
   std::vector<double> sample_parameters(int count, const Eigen::Ref<const Eigen::MatrixXd>& metric,

@@ -81,10 +81,6 @@ KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, b
       throw std::invalid_argument("sequence entry " + std::to_string(i) + " is keyframe " + std::to_string(order_[i]) +
                                   ", outside [0, " + std::to_string(keyframe_count_) + ")");
     }
-    if (i > 0 && order_[i] == order_[i - 1]) {
-      throw std::invalid_argument("sequence entries " + std::to_string(i - 1) + " and " + std::to_string(i) +
-                                  " are the same keyframe " + std::to_string(order_[i]) + " (a segment needs two keys)");
-    }
   }
   if (closed_ && order_.front() == order_.back()) {
     throw std::invalid_argument("a closed sequence returns to its first key by itself: do not repeat keyframe " +
@@ -247,7 +243,13 @@ std::vector<double> KeyframeSequence::sample_parameters(int count, const Eigen::
     for (int k = 0; k < resolution; ++k) knots.push_back(segment + static_cast<double>(k) / resolution);
   }
   knots.push_back(segment_count());
-  return equal_length_parameters(knots, weights(knots), metric, count, !closed_);
+  RowMatrix along = weights(knots);
+  // A hold stands at its key (blend() stays there): it has no length, where its weights swing.
+  for (std::size_t j = 0; j + 1 < knots.size(); ++j) {
+    const auto [from, to] = segment_keys(knots[j]);
+    if (from == to) along.row(static_cast<Eigen::Index>(j)) = Eigen::RowVectorXd::Unit(keyframe_count_, from);
+  }
+  return equal_length_parameters(knots, along, metric, count, !closed_);
 }
 
 std::vector<double> equal_length_parameters(const std::vector<double>& knots, const Eigen::Ref<const RowMatrix>& weights,
