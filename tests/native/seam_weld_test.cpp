@@ -53,19 +53,20 @@ TEST_P(SeamWeldTest, AMeshCutOpenGivesTheFramesOfTheWholeMesh) {
   const RowMatrix expected = frames_of(whole), frames = frames_of(opened);
   const int V = mesh.vertex_count();
   const double scale = (mesh.positions.colwise().maxCoeff() - mesh.positions.colwise().minCoeff()).norm();
-  const bool manifold_cut = mesh.topology().report().non_manifold_edge_count == 0;
-  if (manifold_cut) {
-    EXPECT_EQ(opened.seam_vertex_count(), static_cast<int>(copied.size()));
-    EXPECT_EQ(opened.welded_topology().vertex_count(), V);
-  }
+  // Where the mesh is manifold and its triangles agree in orientation, the cut closes again; elsewhere the
+  // copies are only kept together.
+  const TopologyReport report = mesh.topology().report();
+  const bool closes = report.non_manifold_edge_count == 0 && report.reoriented_triangle_count == 0;
+  EXPECT_EQ(opened.seam_vertex_count(), static_cast<int>(copied.size()));
+  if (closes) EXPECT_EQ(opened.welded_topology().vertex_count(), V);
   EXPECT_EQ(opened.topology().vertex_count(), cut.vertex_count());
   EXPECT_EQ(opened.keyframes(), stacked_with_copies(poses, copied));
   for (Eigen::Index f = 0; f < frames.rows(); ++f) {
     const Points frame = unstack_pose(frames, f);
-    for (std::size_t k = 0; k < copied.size() && manifold_cut; ++k) {
+    for (std::size_t k = 0; k < copied.size(); ++k) {
       EXPECT_EQ(frame.row(V + static_cast<Eigen::Index>(k)), frame.row(copied[k])) << "frame " << f << ", copy " << k;
     }
-    if (manifold_cut) EXPECT_LT(max_vertex_distance(frame.topRows(V), unstack_pose(expected, f)), 1e-9 * scale) << "frame " << f;
+    if (closes) EXPECT_LT(max_vertex_distance(frame.topRows(V), unstack_pose(expected, f)), 1e-9 * scale) << "frame " << f;
   }
   const RowMatrix keys = opened.sample_weights(RowMatrix::Identity(3, 3)).positions;
   for (int j = 0; j < 3; ++j) {
@@ -122,17 +123,41 @@ TEST(SeamWeld, DoubledVerticesOnEdgesOfNoLengthMoveAsOne) {
   }
 }
 
-// The two sides of a double-sided card lie back to back along its rim: they are no seam, and stay apart.
-TEST(SeamWeld, TheSidesOfADoubleSidedCardStayApart) {
-  const TestMesh card = open_grid(3, 3);
-  const TestMesh sides = combined(card, with_flipped_faces(card, 1));
-  std::vector<Points> poses;
-  for (const Points& pose : three_poses(card.positions)) {
-    Points both(2 * pose.rows(), 3);
-    both << pose, pose;
-    poses.push_back(both);
+// A double-sided card: each vertex of one side moves with its twin on the other. Cut into quads of their own
+// (as a flat-shaded card arrives from glTF), each side closes again: a quad's edge pairs with its neighbour's
+// on the same side, which faces its way, not with the other side's lying on it.
+TEST(SeamWeld, TheSidesOfADoubleSidedCardStayTogether) {
+  const TestMesh card = quad_grid(4, 3);
+  TestMesh quads;   // every quad of the card with its own four vertices
+  std::size_t offset = 0;
+  for (std::size_t q = 0; q < card.sizes.size(); ++q) {
+    TestMesh one;
+    one.positions.resize(card.sizes[q], 3);
+    for (int k = 0; k < card.sizes[q]; ++k) {
+      one.positions.row(k) = card.positions.row(card.corners[offset + static_cast<std::size_t>(k)]);
+      one.corners.push_back(k);
+    }
+    one.sizes.push_back(card.sizes[q]);
+    offset += static_cast<std::size_t>(card.sizes[q]);
+    quads = q == 0 ? one : combined(quads, one);
   }
-  EXPECT_EQ(detail::SeamWeld::find(sides.topology(), stack_poses(poses)), nullptr);
+  for (const TestMesh& side : {card, quads}) {
+    const TestMesh sides = combined(side, with_flipped_faces(side, 1));
+    const int V = side.vertex_count();
+    std::vector<Points> poses;
+    for (const Points& pose : three_poses(side.positions)) {
+      Points both(2 * V, 3);
+      both << pose, pose;
+      poses.push_back(both);
+    }
+    ShapeManifold manifold(sides.topology(), stack_poses(poses));
+    EXPECT_LE(manifold.welded_topology().vertex_count(), 2 * card.vertex_count()) << "each side in one piece";
+    const RowMatrix frames = frames_of(manifold);
+    for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+      const Points frame = unstack_pose(frames, f);
+      EXPECT_EQ(frame.topRows(V), frame.bottomRows(V)) << "frame " << f;
+    }
+  }
 }
 
 // Copies that one keyframe moves apart (closed lips that a key opens) are no seam: every keyframe keeps
@@ -148,6 +173,25 @@ TEST(SeamWeld, CopiesThatAKeyframeMovesApartStayApart) {
   EXPECT_EQ(manifold.seam_vertex_count(), 0);
   EXPECT_LT(max_vertex_distance(unstack_pose(manifold.sample_weights(RowMatrix::Identity(3, 3)).positions, 2),
                                 unstack_pose(keyframes, 2)), 1e-9);
+}
+
+// Copies a key keeps a hair apart (float rounding, within 1e-4 of an edge) still move as one, and every key
+// stays exactly as it is: each copy gets the blend of its own offset.
+TEST(SeamWeld, CopiesAHairApartMoveAsOneAndTheKeysStayExact) {
+  const TestMesh grid = open_grid(6, 5);
+  std::vector<int> copied;
+  const TestMesh cut = split_along(grid, 0, grid.positions.col(0).mean(), &copied);
+  RowMatrix keyframes = stacked_with_copies(three_poses(grid.positions), copied);
+  const double hair = 1e-6 * mean_edge_length(grid.topology(), grid.positions);
+  for (std::size_t k = 0; k < copied.size(); ++k) keyframes(2, 3 * (grid.vertex_count() + static_cast<Eigen::Index>(k))) += hair;
+  ShapeManifold manifold(cut.topology(), keyframes);
+  EXPECT_EQ(manifold.seam_vertex_count(), static_cast<int>(copied.size()));
+  const RowMatrix keys = manifold.sample_weights(RowMatrix::Identity(3, 3)).positions;
+  EXPECT_LT((keys - keyframes).cwiseAbs().maxCoeff(), 1e-12);
+  const Points frame = manifold.preview_weights(Eigen::Vector3d(0.2, 0.3, 0.5)).positions;
+  for (std::size_t k = 0; k < copied.size(); ++k) {
+    EXPECT_NEAR((frame.row(grid.vertex_count() + static_cast<Eigen::Index>(k)) - frame.row(copied[k])).norm(), 0.5 * hair, 1e-12);
+  }
 }
 
 }  // namespace

@@ -97,17 +97,20 @@ class ShapeManifold {
   /// The connectivity of the keyframes, as given: every frame has its #V vertices.
   const MeshTopology& topology() const;
   /// The connectivity the manifold works on: topology() with the vertices that coincide in every keyframe
-  /// joined. A mesh cut open along its UV seams or hard edges (as glTF imports and game exports store it)
-  /// has copies of a vertex there, and a cancelled extrusion leaves doubled vertices on edges of no length;
-  /// rebuilt from lengths and angles piece by piece, the pieces would part along the cuts between keys, and
-  /// an edge of no length has no direction to rebuild. So vertices on boundary edges or on edges of no
-  /// length that lie within 1e-5 of their mean edge length of each other in every keyframe are joined where
-  /// that closes a seam (two boundary edges become one edge of two triangles that do not lie back to back,
-  /// as the rims of a double-sided card do) or collapses an edge of no length (the triangles round it, of
-  /// no area, drop out), and every copy gets its vertex's position in each frame. topology() itself where
-  /// there is nothing to join.
+  /// along seams joined. A mesh cut open along its UV seams or hard edges (as glTF imports and game exports
+  /// store it) has copies of a vertex there, and a cancelled extrusion leaves doubled vertices on edges of
+  /// no length; rebuilt from lengths and angles piece by piece, the pieces would part along the cuts
+  /// between keys, and an edge of no length has no direction to rebuild. So vertices within 1e-4 of the
+  /// mean edge length of each other in every keyframe are joined where two boundary edges become one edge
+  /// of two triangles that run it opposite ways (of several such edges lying on each other, as on the two
+  /// sides of a double-sided card cut into quads, those whose triangles face alike), and where an edge has
+  /// no length (its triangles, without area, drop out). Other vertices that lie on each other in every
+  /// keyframe are put at their mean in each frame. Each copy then gets its welded vertex's position plus
+  /// the blend of its own offsets from it in the keyframes, so keyframes stay exact. topology() itself
+  /// where nothing is joined.
   const MeshTopology& welded_topology() const { return reconstructor_.topology(); }
-  /// Number of vertices joined to another (#V of topology() - #V of welded_topology()).
+  /// Number of vertices that lie on another in every keyframe and move as one with it, joined or put at
+  /// their mean (0: none).
   int seam_vertex_count() const;
   /// The options in force.
   const ShapeManifoldOptions& options() const { return options_; }

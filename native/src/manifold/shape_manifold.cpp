@@ -365,7 +365,7 @@ Eigen::VectorXd ShapeManifold::features_for(const Eigen::Ref<const Eigen::Vector
 
 Points ShapeManifold::reference_for(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
   check_weights(weights, keyframe_count(), "weights");
-  return weld_ ? weld_->expand(vertex_blend(weights)) : vertex_blend(weights);
+  return weld_ ? weld_->expand(vertex_blend(weights), weights) : vertex_blend(weights);
 }
 
 Points ShapeManifold::vertex_blend(const Eigen::Ref<const Eigen::VectorXd>& weights) const {
@@ -380,7 +380,7 @@ ReconstructionResult ShapeManifold::preview_weights(const Eigen::Ref<const Eigen
   const Points reference = vertex_blend(weights);
   ReconstructionResult result = preview_reconstructor_.reconstruct(features_for(weights), reference, true);
   place(result.positions, weights, reference);
-  if (weld_) result.positions = weld_->expand(result.positions);
+  if (weld_) result.positions = weld_->expand(result.positions, weights);
   return result;
 }
 
@@ -408,8 +408,9 @@ ReconstructionResult ShapeManifold::preview_sequence(const KeyframeSequence& seq
   auto [features, reference] = sequence_blend(sequence, parameter);
   const Eigen::Map<const Points> placed_on(reference.data(), reference.size() / 3, 3);
   ReconstructionResult result = preview_reconstructor_.reconstruct(features, placed_on, true);
-  place(result.positions, sequence.weights(parameter), placed_on, &sequence, parameter);
-  if (weld_) result.positions = weld_->expand(result.positions);
+  const Eigen::VectorXd weights = sequence.weights(parameter);
+  place(result.positions, weights, placed_on, &sequence, parameter);
+  if (weld_) result.positions = weld_->expand(result.positions, weights);
   return result;
 }
 
@@ -446,7 +447,7 @@ SequenceResult ShapeManifold::solve_frames(const RowMatrix& weights, const RowMa
     place(frame, weights.row(f).transpose(), Eigen::Map<const Points>(references.row(f).data(), V, 3), sequence,
           sequence ? parameters[static_cast<std::size_t>(f)] : 0.0);
   }
-  if (weld_) result.positions = weld_->expand_rows(result.positions);
+  if (weld_) result.positions = weld_->expand_rows(result.positions, weights);
   return result;
 }
 
