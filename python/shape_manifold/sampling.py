@@ -108,7 +108,8 @@ def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=Path
     count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing, "ease_ends": ease_ends}
     if isinstance(path, KeyframeSequence):
         parameters = sequence_parameters(manifold, path, **count)
-        weights = path.weights_along(parameters)
+        # The weights blended as the frames are (the whole vector one group): a hold's stand at its key.
+        weights = path.blend_along(parameters, np.eye(manifold.keyframe_count), manifold.keyframe_count)
         return PathFrames(weights, weights @ np.asarray(manifold.keyframe_points), 0, path, parameters)
     points = path_samples(manifold, path, **count)
     return PathFrames(point_weights(manifold, points), points, samples_outside(manifold, points))

@@ -143,7 +143,8 @@ def test_free_paths_can_be_spaced_by_shape_change(bar):
 
 def test_a_key_twice_in_a_row_holds_its_shape_and_the_motion_eases_into_and_out_of_it(bar):
     topology, keys = bar
-    _, _, frames = sequence_frames(topology, keys, [0, 2, 2, 4], False, steps=8)
+    _, weights, frames = sequence_frames(topology, keys, [0, 2, 2, 4], False, steps=8)
+    np.testing.assert_array_equal(weights[8:17], np.tile(np.eye(len(keys))[2], (9, 1)))   # the picture's point stays too
     diagonal = sm.bounding_box_diagonal(keys[0])
     held = np.abs(frames[8:17] - keys[2]).max(axis=(1, 2))
     assert held.max() <= 1e-9 * diagonal, held
@@ -229,7 +230,7 @@ def test_a_sequence_preview_is_its_frame_and_the_path_frames_solve_it(rig):
     manifold = sm.ShapeManifold(topology, keys)
     sequence = sm.KeyframeSequence(4, [0, 2, 1, 3], closed=True)
     path_frames = sampling.frames_of(manifold, sequence, frames=10)
-    np.testing.assert_array_equal(path_frames.weights, sequence.weights_along(path_frames.parameters))
+    np.testing.assert_allclose(path_frames.weights, sequence.weights_along(path_frames.parameters), rtol=0, atol=1e-15)
     frames, _ = path_frames.solve(manifold)
     tail, _ = path_frames.solve(manifold, 6, 10)
     np.testing.assert_allclose(tail, frames[6:], rtol=0, atol=1e-9)
