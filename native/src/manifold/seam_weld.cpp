@@ -204,7 +204,9 @@ bool groups_to_set_apart(const MeshTopology& topology, const std::vector<int>& g
   for (int t = 0; t < topology.triangle_count(); ++t) {
     bool collapsed = false;
     for (int k = 0; k < 3; ++k) {
-      if (welded(t, k) == welded(t, k + 1)) collapsed = joins[static_cast<std::size_t>(welded(t, k))] = 1;
+      if (welded(t, k) != welded(t, k + 1)) continue;
+      collapsed = true;
+      joins[static_cast<std::size_t>(welded(t, k))] = 1;
     }
     for (int k = 0; k < 3 && !collapsed; ++k) {
       const int a = welded(t, k), b = welded(t, k + 1);
