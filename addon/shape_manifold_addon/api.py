@@ -130,6 +130,7 @@ def bake(obj, **settings):
                                           obj.shape_manifold.spacing, entry.names)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
         loops = settings.get("ease_ends") and obj.shape_manifold.path_closed
+        unspaced = settings.get("spacing", 'PARAMETER') != 'PARAMETER' and obj.shape_manifold.frame_mode == 'PER_SEGMENT'
     finally:
         _apply(obj, kept)
     if outside:
@@ -137,6 +138,9 @@ def bake(obj, **settings):
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
     if loops:
         warnings.warn("ease_ends has no effect on a closed path: it loops and has no ends", stacklevel=2)
+    if unspaced:
+        warnings.warn(f"spacing {settings['spacing']!r} has no effect with frame_mode 'PER_SEGMENT': every segment gets "
+                      "frames_per_segment frames, in equal steps", stacklevel=2)
     for warning in (missed, adding):
         if warning:
             warnings.warn(warning[0].upper() + warning[1:], stacklevel=2)

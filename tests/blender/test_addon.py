@@ -123,6 +123,7 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
             return data["frames"]
 
     assert result["closed_eased_unchanged"] and any("no effect on a closed path" in w for w in result["warned"]), result
+    assert any("'ARC_LENGTH' has no effect with frame_mode 'PER_SEGMENT'" in w for w in result["warned"]), result
     for addon_file, options in [("addon_frames.npy", ("--closed", "--spacing", "shape")),
                                 ("addon_eased_frames.npy", ("--ease-ends",))]:
         addon = np.load(tmp_path / addon_file)

@@ -43,7 +43,9 @@ np.save(folder / "addon_frames.npy", closed)
 with warnings.catch_warnings(record=True) as caught:   # a closed path has no ends to ease: said, and unchanged
     warnings.simplefilter("always")
     api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST', ease_ends=True)
-closed_eased_unchanged = bool(np.array_equal(baked_frames(), closed))
+    closed_eased_unchanged = bool(np.array_equal(baked_frames(), closed))
+    # Frames per segment are in equal steps: a spacing given with them is said to have no effect.
+    api.bake(obj, frame_mode='PER_SEGMENT', frames_per_segment=4, spacing='ARC_LENGTH', reconstruction='FAST')
 api.path_through_keyframes(obj, ORDER, closed=False)
 api.bake(obj, frame_count=20, ease_ends=True, reconstruction='FAST')
 np.save(folder / "addon_eased_frames.npy", baked_frames())
