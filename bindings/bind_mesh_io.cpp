@@ -8,12 +8,20 @@
 
 #include <pybind11/stl/filesystem.h>
 
+#include <cerrno>
 #include <filesystem>
+#include <system_error>
 
 namespace shape_manifold::bindings {
 namespace {
 
 py::tuple read_mesh_arrays(const std::filesystem::path& path) {
+  std::error_code unknown;
+  if (!std::filesystem::exists(path, unknown) && !unknown) {   // Python's error for it, as open() raises
+    errno = ENOENT;
+    PyErr_SetFromErrnoWithFilenameObject(PyExc_FileNotFoundError, py::str(path.string()).ptr());
+    throw py::error_already_set();
+  }
   PolygonMesh mesh = read_mesh(path.string());
   const py::ssize_t V = mesh.positions.rows();
   const auto corners = static_cast<py::ssize_t>(mesh.corner_vertices.size());
@@ -42,8 +50,8 @@ void bind_mesh_io(py::module_& module) {
   module.def("read_mesh", &read_mesh_arrays, py::arg("path"),
              "Reads an .obj, .off or .ply (ASCII or binary, either byte order) file, keeping vertex and polygon "
              "order. Returns (positions (#V, 3) float64, corner_vertices int32, polygon_sizes int32), ready for "
-             "MeshTopology.from_polygons(). Raises ValueError naming the file and the line or element for a "
-             "missing file, an unknown extension, a malformed or truncated entry, a NaN or infinite coordinate, "
+             "MeshTopology.from_polygons(). Raises FileNotFoundError for a missing file, ValueError naming the file "
+             "and the line or element for a file that cannot be opened, an unknown extension, a malformed or truncated entry, a NaN or infinite coordinate, "
              "a face of fewer than 3 corners or a corner outside the vertices (OBJ corners start at 1).");
   module.def("write_obj", &write_obj_arrays, py::arg("path"), py::arg("positions"), py::arg("corner_vertices"),
              py::arg("polygon_sizes"),

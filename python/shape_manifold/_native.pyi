@@ -393,8 +393,9 @@ def read_mesh(path: _Path) -> tuple[_Float64Array, _Int32Array, _Int32Array]:
     """Reads an .obj, .off or .ply file (ASCII or binary, either byte order), keeping vertex and polygon order.
 
     Returns (positions (#V, 3), corner_vertices, polygon_sizes), ready for
-    MeshTopology.from_polygons(). Raises ValueError naming the file and the line or element for a
-    missing file, an unknown extension, a malformed or truncated entry, a NaN or infinite coordinate,
+    MeshTopology.from_polygons(). Raises FileNotFoundError for a missing file, ValueError naming the file
+    and the line or element for a file that cannot be opened, an unknown extension, a malformed or truncated
+    entry, a NaN or infinite coordinate,
     a face of fewer than 3 corners or a corner outside the vertices (OBJ corners start at 1).
     """
 

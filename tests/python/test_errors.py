@@ -262,8 +262,12 @@ def test_alignment_inputs_must_agree(topology, mesh):
 # Files and exception translation ---------------------------------------------------------------------
 
 def test_reading_bad_files(tmp_path):
-    with raises_value_error("cannot open the file"):
+    with pytest.raises(FileNotFoundError) as missing:
         sm.read_mesh(tmp_path / "missing.obj")
+    assert missing.value.filename == str(tmp_path / "missing.obj")
+    (tmp_path / "folder.obj").mkdir()   # there, but no mesh in it
+    with raises_value_error(f"{tmp_path / 'folder.obj'}: "):
+        sm.read_mesh(tmp_path / "folder.obj")
     (tmp_path / "mesh.stl").write_text("solid")
     with raises_value_error("unknown mesh format '.stl'"):
         sm.read_mesh(tmp_path / "mesh.stl")
