@@ -72,6 +72,8 @@ def build(obj, **settings):
     core.check_object(obj)
     _apply(obj, _checked(obj, _BUILD_SETTINGS, settings))
     entry = core.build(obj)
+    for warning in core.topology_warnings(entry):
+        warnings.warn(warning, stacklevel=2)
     return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
 
 

@@ -322,6 +322,12 @@ def outside_warning(entry):
             "inside, or use Through Keyframes.")
 
 
+def topology_warnings(entry):
+    """Sentences for the artist on what of the mesh the frames treat apart (fins, non-orientable seams,
+    vertices on no face), which still bakes."""
+    return [note[0].upper() + note[1:] for note in _native().mesh_files.topology_notes(entry.manifold.topology.report)]
+
+
 def fold_warning(entry):
     """A sentence for the artist when the entry's domain folds over itself (where weights can jump), else None."""
     folded = entry.manifold.domain.folded_triangle_count

@@ -92,9 +92,9 @@ class OBJECT_OT_shape_manifold_build(bpy.types.Operator):
 
         def action(obj):
             entry = core.build(obj, force=self.force)
-            warning = core.fold_warning(entry)
-            if warning:
-                self.report({'WARNING'}, warning)
+            for warning in [*core.topology_warnings(entry), core.fold_warning(entry)]:
+                if warning:
+                    self.report({'WARNING'}, warning)
             return f"Shape manifold of {len(entry.names)} keyframes: {', '.join(entry.names)}"
         return _run(self, context, action)
 

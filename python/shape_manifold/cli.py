@@ -29,7 +29,7 @@ try:
 except ImportError:
     fcntl = None
 
-from .mesh_files import TexturedObj, keyframe_files, read_keyframes, texture_coordinates
+from .mesh_files import TexturedObj, keyframe_files, read_keyframes, texture_coordinates, topology_notes
 
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
@@ -341,13 +341,8 @@ def solve_and_write(sm, manifold, frames, corners, sizes, texture, args, files, 
 
 def warn_of_topology(report):
     """Connectivity that the frames treat apart (a TopologyReport): said, as the frames are still made."""
-    kinds = [(report.non_manifold_edge_count, "edge(s) of three or more faces (duplicated faces, fins)",
-              "no bending is kept across them"),
-             (report.seam_edge_count, "edge(s) where a non-orientable piece closes", "no bending is kept across them"),
-             (report.loose_vertex_count, "vertex(es) on no face", "they follow the keys' vertex blend")]
-    for count, what, effect in kinds:
-        if count:
-            print(f"shape_manifold: warning: the mesh has {count} {what}: {effect}", file=sys.stderr)
+    for note in topology_notes(report):
+        print(f"shape_manifold: warning: {note}", file=sys.stderr)
 
 
 def warn_of_ignored_options(args):

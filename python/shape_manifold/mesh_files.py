@@ -55,6 +55,16 @@ def read_keyframes(paths):
     return topology, np.stack(keyframes), corners, sizes
 
 
+def topology_notes(report):
+    """Sentences for the user on what of a mesh (its TopologyReport) the frames treat apart, which are still
+    made: edges of three or more faces, edges where a non-orientable piece closes, vertices on no face."""
+    kinds = [(report.non_manifold_edge_count, "edge(s) of three or more faces (duplicated faces, fins)",
+              "no bending is kept across them"),
+             (report.seam_edge_count, "edge(s) where a non-orientable piece closes", "no bending is kept across them"),
+             (report.loose_vertex_count, "vertex(es) on no face", "they follow the keys' vertex blend")]
+    return [f"the mesh has {count} {what}: {effect}" for count, what, effect in kinds if count]
+
+
 def texture_coordinates(path, corner_count):
     """(uvs (k, 2) float64, corner_uvs (corner_count,) int) of an OBJ file's texture coordinates (its `vt`
     lines, and each face corner's `v/vt` index), in the order read_mesh() gives the polygons' corners; None

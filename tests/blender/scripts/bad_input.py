@@ -6,6 +6,7 @@ operator's error report) and change nothing.
 
 import pathlib
 import sys
+import warnings
 
 import bpy
 import numpy as np
@@ -108,6 +109,14 @@ squashed[1] = squashed[0]                      # two neighbouring vertices of th
 flat = common.make_examples.make_object("Squashed", squashed, polygons,
                                          {"Bend Left": poses["Bend Left"], "S Curve": poses["S Curve"]})
 expect_error("zero-length edge", flat, "zero length")
+# A vertex on no face builds, and is said, as the command line says it.
+lonely = {name: np.vstack([pose, [5.0, 5.0, 5.0]]) for name, pose in poses.items()}
+loose_vertex = common.make_examples.make_object("Loose Vertex", np.vstack([positions, [5.0, 5.0, 5.0]]), polygons,
+                                                {"Bend Left": lonely["Bend Left"], "S Curve": lonely["S Curve"]})
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    api.build(loose_vertex)
+assert any("1 vertex(es) on no face" in str(w.message) for w in caught), [str(w.message) for w in caught]
 # Doubled neighbours that every keyframe keeps together are no problem: they move as one.
 doubled = {name: pose.copy() for name, pose in poses.items()}
 for pose in [squashed, *doubled.values()]:
