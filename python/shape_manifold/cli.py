@@ -11,6 +11,7 @@ the path and its samples.
 """
 
 import argparse
+import collections
 import contextlib
 import importlib
 import os
@@ -29,7 +30,7 @@ try:
 except ImportError:
     fcntl = None
 
-from .mesh_files import TexturedObj, keyframe_files, read_keyframes, texture_coordinates, topology_notes
+from .mesh_files import ObjFrames, keyframe_files, read_keyframes, texture_coordinates, topology_notes
 
 LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequence"}
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
@@ -304,12 +305,25 @@ class StagedFiles:
         self._staged = []
 
 
-def solve_and_write(sm, manifold, frames, corners, sizes, texture, args, files, stops):
+FrameSource = collections.namedtuple("FrameSource", "obj uvs")
+"""What frames keep of the first keyframe's file: `obj`, an ObjFrames or None; `uvs`, its UV layout or None."""
+
+
+def frame_source(path, corners, sizes, args):
+    """The FrameSource of the first keyframe file for the format asked for: its lines for OBJ frames, its UV
+    layout for an .npz."""
+    if args.format == "npz":
+        return FrameSource(None, texture_coordinates(path, len(corners)))
+    return FrameSource(ObjFrames.of(path, corners, sizes, args.out), None)
+
+
+def solve_and_write(sm, manifold, frames, corners, sizes, source, args, files, stops):
     """Solves the frames in chunks, printing progress, and writes them as staged `files` (StagedFiles):
-    each OBJ as soon as its chunk is solved (with the first keyframe's UV layout, `texture`, a TexturedObj
-    or None), an .npz once all are. A stop (`stops`, StopSignals) ends a chunk being solved within a frame
-    or an accurate iteration."""
-    write_frame = texture.write if texture is not None else lambda path, frame: sm.write_obj(path, frame, corners, sizes)
+    each OBJ as soon as its chunk is solved (as the first keyframe's file with its vertices moved,
+    `source.obj`, an ObjFrames, where it is an OBJ), an .npz once all are (with the first keyframe's UV
+    layout, `source.uvs`, texture_coordinates() or None). A stop (`stops`, StopSignals) ends a chunk
+    being solved within a frame or an accurate iteration."""
+    write_frame = source.obj.write if source.obj is not None else lambda path, frame: sm.write_obj(path, frame, corners, sizes)
     chunk = 16
     frame_paths = frame_files(args.out, len(frames), args.format)
     solved = []
@@ -333,7 +347,7 @@ def solve_and_write(sm, manifold, frames, corners, sizes, texture, args, files, 
         print(file=sys.stderr)
     if args.format == "npz":
         frames = np.concatenate(solved)
-        layout = {} if texture is None else {"uvs": texture.uvs, "corner_uvs": texture.corner_uvs}
+        layout = {} if source.uvs is None else dict(zip(("uvs", "corner_uvs"), source.uvs))
         files.write("the frames", frame_paths[0],
                     lambda path: np.savez_compressed(path, frames=frames, corner_vertices=corners, polygon_sizes=sizes,
                                                      **layout))
@@ -374,8 +388,7 @@ def run(args, stops):
         check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
         warn_of_topology(topology.report)
-        layout = texture_coordinates(paths[0], len(corners))   # OBJ frames keep it
-        texture = None if layout is None else TexturedObj(*layout, corners, sizes)
+        source = frame_source(paths[0], corners, sizes, args)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)
@@ -388,7 +401,7 @@ def run(args, stops):
         check_output(args, paths, len(frames))
         with writing_to(args):
             earlier = check_output(args, paths, len(frames))   # again, now that no other run can write there
-            written = write_outputs(sm, manifold, frames, (corners, sizes, texture), (names, curve, path_points, samples),
+            written = write_outputs(sm, manifold, frames, (corners, sizes, source), (names, curve, path_points, samples),
                                     earlier, args, stops)
     except (ValueError, RuntimeError, OSError) as error:
         if stops.received is not None:

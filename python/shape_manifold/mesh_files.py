@@ -1,6 +1,7 @@
 """Keyframes read from mesh files: the files of a set (named ones, or a folder's in name order) and
 their poses with the one connectivity they share, as the command line and scripts take them."""
 
+import os
 import pathlib
 
 import numpy as np
@@ -96,26 +97,170 @@ def texture_coordinates(path, corner_count):
     return np.asarray(uvs, dtype=np.float64), corner_uvs
 
 
-class TexturedObj:
-    """Writes frames as OBJ files that keep a keyframe's UV layout (texture_coordinates()): the positions,
-    then the `vt` lines and the faces with their `v/vt` indices, which are the same in every frame and made
-    once."""
+class ObjFrames:
+    """Writes frames as the keyframe OBJ file they come from with its vertices moved. Every line but the
+    positions and the normals stays as it is: objects, groups, materials (`mtllib`, pointed at from the
+    output folder), smoothing groups, texture coordinates, a vertex's colour after its position. Normals
+    are made again in each frame: each (vertex, normal) pair of the file's corners gets the mean of the
+    normals of the faces that share it, weighted by their angles there, so edges the file has hard stay
+    hard and smooth ones smooth."""
 
-    def __init__(self, uvs, corner_uvs, corner_vertices, polygon_sizes):
-        self.uvs, self.corner_uvs = uvs, corner_uvs   # (k, 2) and (#corners,), as texture_coordinates() gives them
-        lines = [f"vt {u!r} {v!r}" for u, v in uvs.tolist()]
-        offset = 0
-        for size in np.asarray(polygon_sizes).tolist():
-            corners = zip(corner_vertices[offset:offset + size].tolist(), corner_uvs[offset:offset + size].tolist())
-            lines.append("f " + " ".join(f"{vertex + 1}/{uv + 1}" for vertex, uv in corners))
-            offset += size
-        self._faces = "\n".join(lines) + "\n"
+    @classmethod
+    def of(cls, path, corner_vertices, polygon_sizes, folder):
+        """The writer of frames into `folder` (str or pathlib.Path) like the keyframe at `path`, whose
+        read_mesh() polygons are (corner_vertices, polygon_sizes); None where path is no OBJ or its lines
+        do not give those polygons (frames are then written plain). Raises OSError if path cannot be read."""
+        path = pathlib.Path(path)
+        if path.suffix.lower() != ".obj":
+            return None
+        lines = path.read_text(encoding="utf-8", errors="surrogateescape").splitlines()
+        parsed = _ObjLines(path.parent, pathlib.Path(folder))
+        for line in lines:
+            parsed.add(line)
+        if not parsed.gives(corner_vertices, polygon_sizes):
+            return None
+        return cls(parsed, np.asarray(corner_vertices), np.asarray(polygon_sizes))
+
+    def __init__(self, parsed, corner_vertices, polygon_sizes):
+        self._parts = parsed.parts                      # str, or range of vertices, or NORMALS where they go
+        self._tails = parsed.vertex_tails               # what follows each vertex's position on its line
+        self._corner_normal = np.asarray(parsed.corner_normal, dtype=np.int64)   # normal of each corner, -1 none
+        self._normal_count = parsed.normal_count
+        self._corners = corner_vertices
+        self._corner_polygon = np.repeat(np.arange(len(polygon_sizes)), polygon_sizes)
+        self._polygon_starts = np.cumsum(polygon_sizes) - polygon_sizes
+        ends = self._polygon_starts + polygon_sizes - 1
+        self._next_corner = np.arange(len(corner_vertices)) + 1        # round each polygon
+        self._next_corner[ends] = self._polygon_starts
+        self._previous_corner = np.arange(len(corner_vertices)) - 1
+        self._previous_corner[self._polygon_starts] = ends
 
     def write(self, path, positions):
-        """Writes (#V, 3) positions with the layout to path; raises OSError if the file cannot be written."""
+        """Writes (#V, 3) positions in the file's lines to path; raises ValueError for a NaN or infinite
+        coordinate, OSError if the file cannot be written."""
         positions = np.asarray(positions, dtype=np.float64)
         if not np.isfinite(positions).all():
             raise ValueError(f"{path}: positions hold a NaN or infinite coordinate, which OBJ cannot hold faithfully")
-        with open(path, "w", encoding="utf-8") as file:
-            file.write("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in positions.tolist()))
-            file.write(self._faces)
+        vertices = [f"v {x!r} {y!r} {z!r}{tail}\n" for (x, y, z), tail in zip(positions.tolist(), self._tails)]
+        normals = "".join(f"vn {x!r} {y!r} {z!r}\n" for x, y, z in self._normals(positions).tolist())
+        with open(path, "w", encoding="utf-8", errors="surrogateescape") as file:
+            for part in self._parts:
+                file.write(part if isinstance(part, str) else normals if part is NORMALS else
+                           "".join(vertices[part.start:part.stop]))
+
+    def _normals(self, positions):
+        """(normal count, 3) unit normals of the frame at positions: each the sum of the unit normals
+        (Newell's) of the faces whose corners name it, weighted by the angle of each corner, as Blender
+        makes them (Thuermer and Wuethrich 1998)."""
+        corner_points = positions[self._corners]
+        area = np.add.reduceat(np.cross(corner_points, corner_points[self._next_corner]), self._polygon_starts, axis=0)
+        face = unit(area)[self._corner_polygon]
+        ahead = corner_points[self._next_corner] - corner_points
+        behind = corner_points[self._previous_corner] - corner_points
+        angle = np.arctan2(np.linalg.norm(np.cross(ahead, behind), axis=1), np.einsum("ij,ij->i", ahead, behind))
+        named = self._corner_normal >= 0
+        weighted = face[named] * angle[named, None]
+        normals = np.column_stack([np.bincount(self._corner_normal[named], weighted[:, axis], self._normal_count)
+                                   for axis in range(3)]).reshape(-1, 3)
+        return unit(normals)
+
+
+def unit(vectors):
+    """(k, 3) vectors scaled to length 1; those of length 0 (a face of no area) become +z."""
+    lengths = np.linalg.norm(vectors, axis=1, keepdims=True)
+    return np.where(lengths > 0.0, vectors / np.where(lengths > 0.0, lengths, 1.0), [0.0, 0.0, 1.0])
+
+
+NORMALS = object()
+"""Where ObjFrames writes a frame's normals: before the first face."""
+
+
+class _ObjLines:
+    """An OBJ file's lines taken apart for ObjFrames, one at a time (add()), as read_mesh() reads them."""
+
+    def __init__(self, source_folder, output_folder):
+        self.source_folder, self.output_folder = source_folder, output_folder
+        self.parts, self.vertex_tails = [], []
+        self.corner_normal, self.corner_vertices, self.polygon_sizes = [], [], []
+        self.normal_count = 0
+        self._normal_ids = {}          # (vertex, normal line) -> the normal written for them
+        self._file_normals = 0         # `vn` lines read so far
+        self._faces_begun = False
+
+    def add(self, line):
+        fields = line.split("#", 1)[0].split()
+        tag = fields[0] if fields else ""
+        if tag == "v" and len(fields) >= 4:
+            self._add_vertex(line, fields)
+        elif tag == "vn":
+            self._file_normals += 1
+        elif tag == "f":
+            self._add_face(fields[1:])
+        elif tag == "mtllib":
+            self._text(self._material_libraries(line) + "\n")
+        else:
+            self._text(line + "\n")
+
+    def gives(self, corner_vertices, polygon_sizes):
+        """Whether the faces read are those polygons, corner by corner."""
+        return (np.array_equal(np.asarray(self.corner_vertices, dtype=np.int64), np.asarray(corner_vertices)) and
+                np.array_equal(np.asarray(self.polygon_sizes, dtype=np.int64), np.asarray(polygon_sizes)))
+
+    def _text(self, text):
+        if self.parts and isinstance(self.parts[-1], str):
+            self.parts[-1] += text
+        else:
+            self.parts.append(text)
+
+    def _add_vertex(self, line, fields):
+        code = line.split("#", 1)
+        # What follows the position (a colour, a weight, a comment) stays on the line.
+        after_position = code[0].split(None, 4)[4] if len(fields) > 4 else ""
+        comment = "#" + code[1] if len(code) > 1 else ""
+        self.vertex_tails.append((" " + after_position.strip() if after_position.strip() else "") +
+                                 (" " + comment if comment else ""))
+        index = len(self.vertex_tails) - 1
+        if self.parts and isinstance(self.parts[-1], range) and self.parts[-1].stop == index:
+            self.parts[-1] = range(self.parts[-1].start, index + 1)
+        else:
+            self.parts.append(range(index, index + 1))
+
+    def _add_face(self, corners):
+        if not self._faces_begun:
+            self._faces_begun = True
+            self.parts.append(NORMALS)
+        written = []
+        for corner in corners:
+            vertex, _, rest = corner.partition("/")
+            texture, _, normal = rest.partition("/")
+            try:
+                number = int(vertex)
+                index = number - 1 if number > 0 else len(self.vertex_tails) + number
+                normal_line = None if not normal else int(normal) - 1 if int(normal) > 0 else self._file_normals + int(normal)
+            except ValueError:
+                index, normal_line = -1, None     # read_mesh() refuses such a corner; gives() then fails
+            self.corner_vertices.append(index)
+            if normal_line is None:
+                self.corner_normal.append(-1)
+                written.append(vertex + ("/" + texture if texture else ""))
+                continue
+            new = self._normal_ids.setdefault((index, normal_line), len(self._normal_ids))
+            self.normal_count = len(self._normal_ids)
+            self.corner_normal.append(new)
+            written.append(f"{vertex}/{texture}/{new + 1}")
+        self.polygon_sizes.append(len(corners))
+        self._text("f " + " ".join(written) + "\n")
+
+    def _material_libraries(self, line):
+        """The `mtllib` line with each library named from the output folder, where the frames are."""
+        names = line.split("#", 1)[0].split(None, 1)[1:] or [""]
+        whole = names[0].strip()
+        libraries = [whole] if (self.source_folder / whole).is_file() else whole.split()
+        moved = []
+        for name in libraries:
+            target = os.path.abspath(self.source_folder / name)
+            try:
+                moved.append(pathlib.Path(os.path.relpath(target, os.path.abspath(self.output_folder))).as_posix())
+            except ValueError:            # another drive: no relative path
+                moved.append(pathlib.Path(target).as_posix())
+        return "mtllib " + " ".join(moved)

@@ -102,12 +102,13 @@ def test_a_duplicated_face_is_said_and_the_frames_are_still_made(keyframe_files,
     assert clean.returncode == 0 and "warning: the mesh" not in clean.stderr
 
 
-def test_obj_frames_keep_the_first_keyframes_uv_layout(keyframe_files, tmp_path):
+def test_obj_frames_keep_the_first_keyframes_uv_layout_groups_and_materials(keyframe_files, tmp_path):
     textured = []
     for path in keyframe_files:
         positions, corners, sizes = sm.read_mesh(str(path))
         uvs = np.column_stack([np.arange(len(corners)) / len(corners), np.linspace(1.0, 0.0, len(corners))])
         lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in positions.tolist()] + [f"vt {u!r} {v!r}" for u, v in uvs.tolist()]
+        lines += ["g body", "usemtl skin"]
         triangles = corners.reshape(-1, 3) + 1
         lines += [f"f {a}/{3 * t + 1} {b}/{3 * t + 2} {c}/{3 * t + 3}" for t, (a, b, c) in enumerate(triangles.tolist())]
         textured.append(tmp_path / "textured" / path.name)
@@ -119,6 +120,7 @@ def test_obj_frames_keep_the_first_keyframes_uv_layout(keyframe_files, tmp_path)
     assert result.returncode == 0, result.stderr
     frames = sorted(out.glob("frame_*.obj"))
     for frame in frames:
+        assert "\ng body\nusemtl skin\n" in frame.read_text()   # and the groups and materials
         frame_uvs, frame_corner_uvs = sm.mesh_files.texture_coordinates(frame, len(corners))
         np.testing.assert_array_equal(frame_uvs[frame_corner_uvs], uvs)   # each corner keeps its UV
     key, _, _ = sm.read_mesh(str(textured[2]))

@@ -105,13 +105,104 @@ def test_texture_coordinates_are_read_in_corner_order_and_kept_by_the_frames_wri
     np.testing.assert_array_equal(read_corner_uvs, corner_uvs)
     frame = quad_torus.positions * 1.5 + 0.25
     written = tmp_path / "frame.obj"
-    sm.mesh_files.TexturedObj(read_uvs, read_corner_uvs, corners, sizes).write(written, frame)
+    sm.mesh_files.ObjFrames.of(source, corners, sizes, tmp_path).write(written, frame)
     positions, frame_corners, frame_sizes = sm.read_mesh(str(written))
     np.testing.assert_array_equal(positions, frame)   # written to the last bit
     np.testing.assert_array_equal(frame_corners, corners)
     np.testing.assert_array_equal(frame_sizes, sizes)
     again_uvs, again_corner_uvs = sm.mesh_files.texture_coordinates(written, len(corners))
     np.testing.assert_array_equal(again_uvs[again_corner_uvs], uvs[corner_uvs])
+
+
+def dressed_obj(path, mesh, shading):
+    """Writes `mesh` as an OBJ a modelling program might: comments, a material library, an object, two groups
+    with a material each, smoothing groups, a colour after each position, a UV per corner and normals, one
+    per vertex (`shading` 'smooth') or one per face ('flat'). Returns the lines that are neither positions,
+    normals nor faces."""
+    corners, sizes = mesh.corner_vertices, mesh.polygon_sizes
+    header = ["# exported for a test", "mtllib looks.mtl", "o Dressed"]
+    lines = header + [f"v {x!r} {y!r} {z!r} 0.5 0.25 1" for x, y, z in mesh.positions.tolist()]
+    lines += [f"vt {c / len(corners)!r} 0.5" for c in range(len(corners))]
+    lines += [f"vn 0 0 {1 + i}" for i in range(len(mesh.positions) if shading == "smooth" else len(sizes))]
+    starts = np.cumsum(sizes) - sizes
+    halves = [("g front", "usemtl skin", "s 1"), ("g back", "usemtl cloth", "s off")]
+    kept = list(header)
+    for face, (start, size) in enumerate(zip(starts.tolist(), sizes.tolist())):
+        if face in (0, len(sizes) // 2):
+            lines += halves[face > 0]
+            kept += halves[face > 0]
+        normal = lambda vertex: vertex if shading == "smooth" else face
+        lines.append("f " + " ".join(f"{v + 1}/{c + 1}/{normal(v) + 1}"
+                                     for c, v in enumerate(corners[start:start + size].tolist(), start)))
+    path.write_text("\n".join(lines) + "\n")
+    return kept
+
+
+def angle_weighted_normals(positions, corners, sizes):
+    """(#corners, 3) each polygon's unit normal (from its fan triangles' cross products) times the corner's
+    angle (from the cosine of its sides)."""
+    starts = np.cumsum(sizes) - sizes
+    weighted = np.zeros((len(corners), 3))
+    for start, size in zip(starts.tolist(), sizes.tolist()):
+        ring = positions[corners[start:start + size]]
+        normal = np.cross(ring[1:-1] - ring[0], ring[2:] - ring[0]).sum(axis=0)
+        ahead, behind = np.roll(ring, -1, axis=0) - ring, np.roll(ring, 1, axis=0) - ring
+        cosine = (ahead * behind).sum(axis=1) / np.linalg.norm(ahead, axis=1) / np.linalg.norm(behind, axis=1)
+        weighted[start:start + size] = np.outer(np.arccos(np.clip(cosine, -1.0, 1.0)), normal / np.linalg.norm(normal))
+    return weighted
+
+
+def frame_normals(path):
+    """(normals (k, 3), each corner's normal index) of an OBJ frame's `vn` lines and `v/vt/vn` corners."""
+    normals, corner_normals = [], []
+    for line in path.read_text().splitlines():
+        fields = line.split()
+        if fields[:1] == ["vn"]:
+            normals.append([float(value) for value in fields[1:]])
+        elif fields[:1] == ["f"]:
+            corner_normals += [int(corner.split("/")[2]) - 1 for corner in fields[1:]]
+    return np.asarray(normals), np.asarray(corner_normals)
+
+
+@pytest.mark.parametrize("shading", ["smooth", "flat"])
+def test_obj_frames_keep_every_line_of_the_keyframe_and_make_its_normals_again(tmp_path, procedural_mesh, shading):
+    mesh, corners, sizes = procedural_mesh, procedural_mesh.corner_vertices, procedural_mesh.polygon_sizes
+    source = tmp_path / "keys" / "key.obj"
+    source.parent.mkdir()
+    (source.parent / "looks.mtl").write_text("newmtl skin\nnewmtl cloth\n")
+    kept = dressed_obj(source, mesh, shading)
+    frame = pm.bend(mesh.positions, 0.8) * 2.0
+    written = tmp_path / "out" / "frame.obj"
+    written.parent.mkdir()
+    sm.mesh_files.ObjFrames.of(source, corners, sizes, written.parent).write(written, frame)
+    positions, frame_corners, frame_sizes = sm.read_mesh(str(written))
+    np.testing.assert_array_equal(positions, frame)
+    np.testing.assert_array_equal(frame_corners, corners)
+    np.testing.assert_array_equal(frame_sizes, sizes)
+    lines = written.read_text().splitlines()
+    other = [line for line in lines if line.split()[0] not in ("v", "vt", "vn", "f")]
+    assert other == [line.replace("looks.mtl", "../keys/looks.mtl") for line in kept]
+    assert all(line.endswith(" 0.5 0.25 1") for line in lines if line.startswith("v "))   # the colours
+    source_faces = [line.split() for line in source.read_text().splitlines() if line.startswith("f ")]
+    frame_faces = [line.split() for line in lines if line.startswith("f ")]
+    assert [[c.rsplit("/", 1)[0] for c in face] for face in frame_faces] == \
+        [[c.rsplit("/", 1)[0] for c in face] for face in source_faces]          # the UVs
+    normals, corner_normals = frame_normals(written)
+    weighted = angle_weighted_normals(frame, corners, sizes)
+    if shading == "smooth":
+        expected = np.zeros((len(frame), 3))
+        np.add.at(expected, corners, weighted)
+        expected = expected[corners]
+    else:
+        expected = weighted
+    expected /= np.linalg.norm(expected, axis=1, keepdims=True)
+    np.testing.assert_allclose(normals[corner_normals], expected, atol=1e-12)
+
+
+def test_a_keyframe_that_is_no_obj_gives_no_obj_frames(tmp_path):
+    off = tmp_path / "key.off"
+    off.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+    assert sm.mesh_files.ObjFrames.of(off, np.arange(3), np.array([3]), tmp_path) is None
 
 
 def test_a_mesh_without_a_whole_uv_layout_has_none_and_a_malformed_one_is_named(tmp_path, quad_torus):
