@@ -64,9 +64,12 @@ def key_pulses(key, names, frames):
     """Keys each named shape key 0 / 1 / 0 at frame - 1, frame, frame + 1 with LINEAR interpolation, so
     that key i shows alone (value 1) at frames[i]; the first key has no 0 before its frame and the last
     none after it, so that before and after the frames the first and the last hold (an F-curve keeps its
-    end values), as an animation holds its first and last pose. The keys must not be animated yet."""
+    end values), as an animation holds its first and last pose. The keys are new: an F-curve already on
+    one's path is what a deleted key of that name left (Blender keeps it) and is replaced."""
     blocks = key.key_blocks
     ensure_slot(key)
+    leftovers = {value_path(name) for name in names}
+    remove_fcurves(key, lambda path: path in leftovers)
     for name, frame in zip(names, frames):
         block = blocks[name]
         block.value = 0.0

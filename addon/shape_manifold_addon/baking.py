@@ -59,8 +59,9 @@ def remove_bake(obj):
     active = _remember_active(obj)
     names = bake_key_names(obj)
     key = obj.data.shape_keys
-    if key is not None and names:
-        ours = {animation.value_path(name) for name in names}
+    if key is not None and obj.shape_manifold.bake_keys:
+        # Also the F-curves of bake keys deleted by hand: Blender keeps a deleted key's F-curve.
+        ours = {animation.value_path(item.name) for item in obj.shape_manifold.bake_keys}
         animation.remove_fcurves(key, lambda path: path in ours)
         _remove_bake_action(obj)
         for name in names:

@@ -46,6 +46,14 @@ def test_baked_file_plays_without_the_addon(blender, baked, tmp_path):
     assert len(errors) == 2 and max(errors.values()) < 1e-5
 
 
+def test_a_bake_with_a_key_deleted_by_hand_bakes_again_cleanly(blender, tmp_path):
+    blender("rebake_after_edits.py", "--out", tmp_path / "rebake.json")
+    result = json.loads((tmp_path / "rebake.json").read_text())
+    assert result["left_by_blender"]   # the case this covers: Blender kept the deleted key's F-curve
+    assert result["baked"] == 6 and max(result["shown"]) < 1e-6
+    assert result["orphans"] == [] and result["points"] == [2, 3, 3, 3, 3, 2]
+
+
 def test_bad_input_reports_and_changes_nothing(blender, tmp_path):
     blender("bad_input.py", "--out", tmp_path / "bad.json")
     messages = json.loads((tmp_path / "bad.json").read_text())["messages"]
