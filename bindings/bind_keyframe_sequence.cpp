@@ -14,17 +14,36 @@
 namespace shape_manifold::bindings {
 namespace {
 
-KeyframeSequence sequence_from(int keyframe_count, const py::object& order, bool closed) {
+KeyframeSequence sequence_from(int keyframe_count, const py::object& order, bool closed, const py::object& key_times) {
   const py::array indices = py::array::ensure(order);
   if (!indices || indices.ndim() != 1) throw py::value_error("order must be a 1-D sequence of keyframe indices");
-  return KeyframeSequence(keyframe_count, index_vector(indices, "order"), closed);
+  std::vector<double> times;
+  if (!key_times.is_none()) {
+    const auto view = vector_view(key_times.cast<ArrayLike>(), "key_times", {"keys", -1});
+    times.assign(view.map.data(), view.map.data() + view.map.size());
+  }
+  return KeyframeSequence(keyframe_count, index_vector(indices, "order"), closed, std::move(times));
+}
+
+// Whether the keys sit at the default times 0, 1, 2, ... (the repr then leaves them out).
+bool default_times(const KeyframeSequence& sequence) {
+  for (std::size_t i = 0; i < sequence.key_times().size(); ++i) {
+    if (sequence.key_times()[i] != static_cast<double>(i)) return false;
+  }
+  return true;
 }
 
 std::string sequence_repr(const KeyframeSequence& sequence) {
   std::ostringstream text;
   text << "KeyframeSequence(keyframe_count=" << sequence.keyframe_count() << ", order=[";
   for (std::size_t i = 0; i < sequence.order().size(); ++i) text << (i ? ", " : "") << sequence.order()[i];
-  text << "], closed=" << (sequence.closed() ? "True" : "False") << ")";
+  text << "], closed=" << (sequence.closed() ? "True" : "False");
+  if (!default_times(sequence)) {
+    text << ", key_times=[";
+    for (std::size_t i = 0; i < sequence.key_times().size(); ++i) text << (i ? ", " : "") << sequence.key_times()[i];
+    text << "]";
+  }
+  text << ")";
   return text.str();
 }
 
@@ -35,10 +54,26 @@ void bind_keyframe_sequence(py::module_& module) {
       module, "KeyframeSequence",
       "Keyframes visited in a given order, open or closed. Between keys order[i] and order[i+1] only "
       "order[i-1] .. order[i+2] carry weight (a quintic Hermite blend with Catmull-Rom velocities and central "
-      "second differences: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i.")
+      "second differences, in time: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i "
+      "and at time key_times[i].")
       .def(py::init(&sequence_from), py::arg("keyframe_count"), py::arg("order"), py::arg("closed") = false,
-           "keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n), none twice "
-           "in a row). Raises ValueError naming the offending entry.")
+           py::arg("key_times") = py::none(),
+           "keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n); a key twice in a "
+           "row is a hold; closed: not ending on its first key); key_times: the time (frame) of each key, increasing, "
+           "closed with one more entry, the time the cycle is back at its first key (None: key i at time i). "
+           "Raises ValueError naming the offending entry.")
+      .def_property_readonly(
+          "key_times", [](const KeyframeSequence& s) { return vector_array(s.key_times()); },
+          "(segment_count + 1,) the time of each key (closed: and of the return to the first)")
+      .def(
+          "parameters_at_times",
+          [](const KeyframeSequence& s, const ArrayLike& times) {
+            const auto view = vector_view(times, "times", {"m", -1});
+            return vector_array(s.parameters_at_times({view.map.data(), view.map.data() + view.map.size()}));
+          },
+          py::arg("times"),
+          "(m,) parameters s of (m,) times: key i's time gives s = i, times within a segment s in proportion. Raises "
+          "ValueError for a time outside [key_times[0], key_times[-1]].")
       .def_property_readonly("keyframe_count", &KeyframeSequence::keyframe_count, "number of keyframes n")
       .def_property_readonly(
           "order", [](const KeyframeSequence& s) { return std::vector<int>(s.order()); }, "keyframe indices in order")
@@ -90,7 +125,7 @@ void bind_keyframe_sequence(py::module_& module) {
           "sample_parameters",
           [](const KeyframeSequence& s, int count) { return vector_array(s.sample_parameters(count)); },
           py::arg("count"),
-          "(count,) parameters in equal steps of s (closed: one step short of the start, to loop cleanly). For "
+          "(count,) parameters in equal steps of time (closed: one step short of the start, to loop cleanly). For "
           "equal steps of shape change or of the drawn curve use ShapeManifold.sequence_parameters().")
       .def("__repr__", &sequence_repr);
 }

@@ -512,11 +512,22 @@ def ease_path_ends(parameters: npt.ArrayLike, segment_count: int) -> _Float64Arr
 class KeyframeSequence:
     """Keyframes visited in a given order, open or closed. Between keys order[i] and order[i+1] only
     order[i-1] .. order[i+2] carry weight (a quintic Hermite blend with Catmull-Rom velocities and central
-    second differences: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i."""
+    second differences, in time: C2 and interpolating, whatever the keys' layout). Key order[i] sits at s = i
+    and at time key_times[i]."""
 
-    def __init__(self, keyframe_count: int, order: npt.ArrayLike, closed: bool = False) -> None:
-        """keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n), none twice
-        in a row). Raises ValueError naming the offending entry."""
+    def __init__(
+        self, keyframe_count: int, order: npt.ArrayLike, closed: bool = False, key_times: npt.ArrayLike | None = None
+    ) -> None:
+        """keyframe_count n; order: keyframe indices in visiting order (at least 2, each in [0, n); a key twice in
+        a row is a hold; closed: not ending on its first key); key_times: the time (frame) of each key,
+        increasing, closed with one more entry, the time the cycle is back at its first key (None: key i at
+        time i). Raises ValueError naming the offending entry."""
+    @property
+    def key_times(self) -> _Float64Array:
+        """(segment_count + 1,) the time of each key (closed: and of the return to the first)."""
+    def parameters_at_times(self, times: npt.ArrayLike) -> _Float64Array:
+        """(m,) parameters s of (m,) times: key i's time gives s = i, times within a segment s in proportion.
+        Raises ValueError for a time outside [key_times[0], key_times[-1]]."""
     @property
     def keyframe_count(self) -> int: ...
     @property
@@ -543,7 +554,7 @@ class KeyframeSequence:
     def parameters_per_segment(self, frames_per_segment: int) -> _Float64Array:
         """(segment_count * m (+ 1 if open),) parameters, m equal steps a segment: key i is entry i * m."""
     def sample_parameters(self, count: int) -> _Float64Array:
-        """(count,) parameters in equal steps of s (closed: one step short of the start)."""
+        """(count,) parameters in equal steps of time (closed: one step short of the start)."""
 
 # Keyframes in the plane (shape_layout.h, control_mesh.h, paper sections 3 and 4.1) -----------------
 

@@ -43,22 +43,35 @@ class PathFrames:
 
 
 def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
-                        ease_ends=False):
-    """(m,) parameters of a KeyframeSequence's frames: frames_per_segment equal steps a segment (each key is
-    then exactly a frame), or `frames` frames spaced by `spacing`; ease_ends: an open sequence starts and
-    stops at rest (eased(); a closed one loops and has no ends). Raises ValueError as the core does."""
-    if frames_per_segment:
+                        ease_ends=False, every_frame=False):
+    """(m,) parameters of a KeyframeSequence's frames: one at every whole frame of its key_times
+    (every_frame, whole_frames()), frames_per_segment equal steps a segment (each key is then exactly a
+    frame), or `frames` frames spaced by `spacing`; ease_ends: an open sequence starts and stops at rest
+    (eased(); a closed one loops and has no ends). Raises ValueError as the core does."""
+    if every_frame:
+        parameters = whole_frames(sequence)
+    elif frames_per_segment:
         parameters = sequence.parameters_per_segment(frames_per_segment)
     else:
         parameters = manifold.sequence_parameters(sequence, frames, spacing)
     return eased(parameters, sequence, ease_ends)
 
 
+def whole_frames(sequence):
+    """(m,) parameters of a KeyframeSequence at every whole frame from its first key's time (key_times[0]):
+    open, up to its last key's; closed, up to the last before it is back at its first. A key at a whole
+    number of frames from the first is exactly a frame."""
+    times = np.asarray(sequence.key_times)
+    span = times[-1] - times[0]
+    count = int(np.ceil(span - 1e-9)) if sequence.closed else int(np.floor(span + 1e-9)) + 1
+    return sequence.parameters_at_times(np.minimum(times[0] + np.arange(count), times[-1]))
+
+
 def sequence_weights(manifold, sequence, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
-                     ease_ends=False):
+                     ease_ends=False, every_frame=False):
     """(m, n) weights of a KeyframeSequence's frames, counted as sequence_parameters() counts them."""
     return sequence.weights_along(sequence_parameters(manifold, sequence, frames, frames_per_segment, spacing,
-                                                      ease_ends))
+                                                      ease_ends, every_frame))
 
 
 def path_samples(manifold, spline, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter,
@@ -102,15 +115,20 @@ def point_weights(manifold, points):
     return np.array([manifold.weights_at(point) for point in points]).reshape(len(points), manifold.keyframe_count)
 
 
-def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter, ease_ends=False):
-    """PathFrames of a KeyframeSequence (its points are sum_j c_j p_j, never located) or of a domain
-    InterpolatingSpline; ease_ends: an open path's frames start and stop at rest (eased())."""
+def frames_of(manifold, path, frames=None, frames_per_segment=None, spacing=PathSpacing.Parameter, ease_ends=False,
+              every_frame=False):
+    """PathFrames of a KeyframeSequence (its points are sum_j c_j p_j, never located; every_frame: one at
+    every whole frame of its key_times) or of a domain InterpolatingSpline; ease_ends: an open path's frames
+    start and stop at rest (eased()). Raises ValueError for every_frame with a spline, which has no key times."""
     count = {"frames": frames, "frames_per_segment": frames_per_segment, "spacing": spacing, "ease_ends": ease_ends}
     if isinstance(path, KeyframeSequence):
-        parameters = sequence_parameters(manifold, path, **count)
+        parameters = sequence_parameters(manifold, path, **count, every_frame=every_frame)
         # The weights blended as the frames are (the whole vector one group): a hold's stand at its key.
         weights = path.blend_along(parameters, np.eye(manifold.keyframe_count), manifold.keyframe_count)
         return PathFrames(weights, weights @ np.asarray(manifold.keyframe_points), 0, path, parameters)
+    if every_frame:
+        raise ValueError("frames at every whole frame need a keyframe sequence, whose keys have times; a domain "
+                         "path has none")
     points = path_samples(manifold, path, **count)
     return PathFrames(point_weights(manifold, points), points, samples_outside(manifold, points))
 

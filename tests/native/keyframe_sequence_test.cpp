@@ -34,17 +34,46 @@ struct Family {
   bool closed;
 };
 
+// Increasing times of `count` keys, gaps drawn from [0.5, 2.5]: keys at uneven times.
+std::vector<double> uneven_times(int count, unsigned seed) {
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> gap(0.5, 2.5);
+  std::vector<double> times{-1.0};
+  while (static_cast<int>(times.size()) < count) times.push_back(times.back() + gap(generator));
+  return times;
+}
+
 class KeyframeSequenceFamily : public ::testing::TestWithParam<Family> {
  protected:
+  // Random orders, every other one with its keys at uneven times.
   std::vector<KeyframeSequence> sequences() const {
     std::vector<KeyframeSequence> all;
     for (unsigned seed = 1; seed <= 8; ++seed) {
-      all.emplace_back(GetParam().n, random_order(GetParam().n, GetParam().keys, GetParam().closed, seed),
-                       GetParam().closed);
+      const std::vector<int> order = random_order(GetParam().n, GetParam().keys, GetParam().closed, seed);
+      const int times = static_cast<int>(order.size()) + (GetParam().closed ? 1 : 0);
+      all.emplace_back(GetParam().n, order, GetParam().closed, seed % 2 ? std::vector<double>{} : uneven_times(times, seed));
     }
     return all;
   }
 };
+
+// The parameter at time t of a sequence.
+double at_time(const KeyframeSequence& sequence, double t) { return sequence.parameters_at_times({t}).front(); }
+
+// One-sided first and second differences of f in time at a key (time t) from the right and, from the
+// left, at time `left` (the same key; a closed sequence's seam its end): velocity and acceleration must
+// agree from both sides, to the differences' truncation (relative to their size: a short segment's
+// curve bends more sharply).
+template <class F>
+void expect_c2_at(const F& f, double t, double left, double h, const std::string& what) {
+  const double right_velocity = (-3.0 * f(t) + 4.0 * f(t + h) - f(t + 2 * h)) / (2 * h);
+  const double left_velocity = (3.0 * f(left) - 4.0 * f(left - h) + f(left - 2 * h)) / (2 * h);
+  EXPECT_NEAR(right_velocity, left_velocity, 1e-4 * std::max(1.0, std::abs(right_velocity))) << "velocity at " << what;
+  const double right_acceleration = (2.0 * f(t) - 5.0 * f(t + h) + 4.0 * f(t + 2 * h) - f(t + 3 * h)) / (h * h);
+  const double left_acceleration = (2.0 * f(left) - 5.0 * f(left - h) + 4.0 * f(left - 2 * h) - f(left - 3 * h)) / (h * h);
+  EXPECT_NEAR(right_acceleration, left_acceleration, 1e-3 * std::max(1.0, std::abs(right_acceleration)))
+      << "acceleration at " << what;
+}
 
 // The keys a frame on `segment` may draw on: the segment's two keys and their neighbours in the order.
 std::set<int> neighbourhood(const KeyframeSequence& sequence, int segment) {
@@ -93,18 +122,10 @@ TEST_P(KeyframeSequenceFamily, CurvesThroughTheKeysAreC2AtEveryKey) {
   for (const KeyframeSequence& sequence : sequences()) {
     Eigen::VectorXd values(sequence.keyframe_count());
     for (auto& v : values) v = value(generator);
-    const auto f = [&](double s) { return sequence.weights(s).dot(values); };
-    const int first = sequence.closed() ? 0 : 1;
-    for (int key = first; key < sequence.segment_count(); ++key) {
-      const double h = 1e-3;
-      const double s = key;
-      const double left = key == 0 ? sequence.segment_count() : s;  // a closed sequence's seam
-      const double right_slope = (-3.0 * f(s) + 4.0 * f(s + h) - f(s + 2 * h)) / (2 * h);
-      const double left_slope = (3.0 * f(left) - 4.0 * f(left - h) + f(left - 2 * h)) / (2 * h);
-      EXPECT_NEAR(right_slope, left_slope, 1e-4) << "first derivative at key " << key;
-      const double right_curvature = (2.0 * f(s) - 5.0 * f(s + h) + 4.0 * f(s + 2 * h) - f(s + 3 * h)) / (h * h);
-      const double left_curvature = (2.0 * f(left) - 5.0 * f(left - h) + 4.0 * f(left - 2 * h) - f(left - 3 * h)) / (h * h);
-      EXPECT_NEAR(right_curvature, left_curvature, 1e-3) << "second derivative at key " << key;
+    const auto f = [&](double t) { return sequence.weights(at_time(sequence, t)).dot(values); };
+    const std::vector<double>& times = sequence.key_times();
+    for (int key = sequence.closed() ? 0 : 1; key < sequence.segment_count(); ++key) {
+      expect_c2_at(f, times[key], key == 0 ? times.back() : times[key], 1e-3, "key " + std::to_string(key));
     }
   }
 }
@@ -137,15 +158,10 @@ TEST_P(KeyframeSequenceFamily, BlendHitsEveryKeyAndIsC2AtEveryKey) {
       EXPECT_LT((sequence.blend(i, values, 1, 0.5) - values.row(sequence.order()[i]).transpose()).cwiseAbs().maxCoeff(), 1e-14);
     }
     for (int c = 0; c < 4; ++c) {
-      const auto f = [&](double s) { return sequence.blend(s, values, 1, 0.5)[c]; };
-      const int first = sequence.closed() ? 0 : 1;
-      for (int key = first; key < sequence.segment_count(); ++key) {
-        const double h = 2.5e-4, s = key, left = key == 0 ? sequence.segment_count() : s;
-        EXPECT_NEAR((-3.0 * f(s) + 4.0 * f(s + h) - f(s + 2 * h)) / (2 * h),
-                    (3.0 * f(left) - 4.0 * f(left - h) + f(left - 2 * h)) / (2 * h), 1e-4) << "first derivative at key " << key;
-        EXPECT_NEAR((2.0 * f(s) - 5.0 * f(s + h) + 4.0 * f(s + 2 * h) - f(s + 3 * h)) / (h * h),
-                    (2.0 * f(left) - 5.0 * f(left - h) + 4.0 * f(left - 2 * h) - f(left - 3 * h)) / (h * h), 1e-3)
-            << "second derivative at key " << key;
+      const auto f = [&](double t) { return sequence.blend(at_time(sequence, t), values, 1, 0.5)[c]; };
+      const std::vector<double>& times = sequence.key_times();
+      for (int key = sequence.closed() ? 0 : 1; key < sequence.segment_count(); ++key) {
+        expect_c2_at(f, times[key], key == 0 ? times.back() : times[key], 2.5e-4, "key " + std::to_string(key));
       }
     }
   }
@@ -276,6 +292,44 @@ TEST(KeyframeSequence, ReproducesQuadraticMotionAwayFromTheEnds) {
   Eigen::VectorXd values(7);
   for (int k = 0; k < 7; ++k) values[k] = quadratic(k);
   for (double s = 1.0; s <= 5.0; s += 0.125) EXPECT_NEAR(sequence.weights(s).dot(values), quadratic(s), 1e-12) << s;
+}
+
+// Keys at uneven times on a quadratic of time: the curve is that quadratic between them (each key's
+// velocity and acceleration are the parabola's through it and its neighbours), away from the open ends.
+TEST(KeyframeSequence, KeysAtUnevenTimesReproduceQuadraticMotionInTime) {
+  const std::vector<double> times{0.0, 0.5, 2.0, 2.75, 5.0, 5.5, 8.0};
+  const KeyframeSequence sequence(7, {0, 1, 2, 3, 4, 5, 6}, false, times);
+  const auto quadratic = [](double t) { return 0.3 - 1.2 * t + 0.7 * t * t; };
+  Eigen::VectorXd values(7);
+  for (int k = 0; k < 7; ++k) values[k] = quadratic(times[k]);
+  for (double t = times[1]; t <= times[5]; t += 0.0625) {
+    EXPECT_NEAR(sequence.weights(at_time(sequence, t)).dot(values), quadratic(t), 1e-12) << t;
+  }
+  EXPECT_EQ(sequence.parameters_at_times(times), (std::vector<double>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_DOUBLE_EQ(at_time(sequence, 1.25), 1.5);   // halfway through the second segment
+}
+
+// Times in equal steps are the sequence without times, whatever their unit.
+TEST(KeyframeSequence, KeysAtEvenTimesAreTheSequenceWithoutTimes) {
+  for (const bool closed : {false, true}) {
+    const KeyframeSequence plain(4, {0, 2, 1, 3}, closed);
+    const KeyframeSequence timed(4, {0, 2, 1, 3}, closed, closed ? std::vector<double>{10, 14, 18, 22, 26}
+                                                                   : std::vector<double>{10, 14, 18, 22});
+    const RowMatrix values = RowMatrix::Random(4, 3);
+    for (double s = 0.0; s <= plain.segment_count(); s += 0.125) {
+      EXPECT_LT((plain.weights(s) - timed.weights(s)).cwiseAbs().maxCoeff(), 1e-14) << s;
+      EXPECT_LT((plain.blend(s, values, 3) - timed.blend(s, values, 3)).cwiseAbs().maxCoeff(), 1e-14) << s;
+    }
+    EXPECT_EQ(plain.sample_parameters(11), timed.sample_parameters(11));
+  }
+}
+
+// Uneven times: samples in equal steps of time, each key on the sample at its time.
+TEST(KeyframeSequence, SamplesOfKeysAtUnevenTimesAreEvenInTime) {
+  const KeyframeSequence open(3, {0, 1, 2}, false, {1.0, 3.0, 4.0});
+  EXPECT_EQ(open.sample_parameters(4), (std::vector<double>{0.0, 0.5, 1.0, 2.0}));
+  const KeyframeSequence closed(3, {0, 1, 2}, true, {1.0, 3.0, 4.0, 8.0});
+  EXPECT_EQ(closed.sample_parameters(7), (std::vector<double>{0.0, 0.5, 1.0, 2.0, 2.25, 2.5, 2.75}));
 }
 
 TEST(KeyframeSequence, OpenEndsAreNatural) {
@@ -421,6 +475,11 @@ TEST(KeyframeSequence, RefusesBadInput) {
   EXPECT_THROW(KeyframeSequence(3, {-1, 2}), std::invalid_argument);
   EXPECT_THROW(KeyframeSequence(3, {0, 1, 0}, true), std::invalid_argument);
   EXPECT_THROW(KeyframeSequence(0, {0, 1}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 2}, false, {0.0, 1.0}), std::invalid_argument);        // one short
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 2}, true, {0.0, 1.0, 2.0}), std::invalid_argument);    // no return
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 2}, false, {0.0, 1.0, 1.0}), std::invalid_argument);   // not increasing
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 2}, false, {0.0, std::nan(""), 2.0}), std::invalid_argument);
+  EXPECT_THROW(KeyframeSequence(3, {0, 1, 2}, false, {0.0, 1.0, 2.0}).parameters_at_times({2.5}), std::invalid_argument);
   const KeyframeSequence sequence(3, {0, 1, 2});
   EXPECT_THROW(sequence.weights(2.5), std::invalid_argument);
   EXPECT_THROW(sequence.weights(std::nan("")), std::invalid_argument);

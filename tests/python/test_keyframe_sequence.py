@@ -141,6 +141,38 @@ def test_free_paths_can_be_spaced_by_shape_change(bar):
         path.sample(9, sm.PathSpacing.ShapeChange)
 
 
+def test_keys_at_their_frames_give_a_steady_motion_its_steady_frames():
+    # A bar twisting at 15 degrees a frame, keyed at uneven frames: the frames at every whole frame, timed by
+    # the keys' frames, twist as the motion does; with the keys' gaps ignored (each segment in equal steps),
+    # the twist runs fast through the short gaps and slow through the long ones.
+    triangles = pm.bar_triangles(SEGMENTS, True)
+    topology = sm.MeshTopology.from_polygons((SEGMENTS + 1) * 4, triangles.ravel(), np.full(len(triangles), 3))
+    key_frames = [0, 1, 4, 5, 9]
+    keys = np.stack([pm.twisted_bar(SEGMENTS, 15 * frame) for frame in key_frames])
+    manifold = sm.ShapeManifold(topology, keys)
+    order = list(range(len(keys)))
+    timed = sm.KeyframeSequence(len(keys), order, False, key_frames)
+    parameters = sampling.sequence_parameters(manifold, timed, every_frame=True)
+    np.testing.assert_array_equal(parameters[key_frames], order)   # every key on its frame
+    untimed = sm.KeyframeSequence(len(keys), order, False)
+
+    def twist_error(sequence):
+        frames, _ = manifold.sample_sequence(sequence, parameters)
+        return max(abs(pm.bar_end_twist_degrees(frame) - 15 * f) for f, frame in enumerate(frames))
+
+    timed_error, untimed_error = twist_error(timed), twist_error(untimed)
+    assert timed_error < 0.25 * untimed_error and untimed_error > 2.0, (timed_error, untimed_error)
+
+
+def test_frames_at_every_whole_frame_of_the_keys_times():
+    open_sequence = sm.KeyframeSequence(3, [0, 1, 2], False, [10, 13, 14.5])
+    np.testing.assert_allclose(sampling.whole_frames(open_sequence), [0, 1 / 3, 2 / 3, 1, 5 / 3])
+    closed = sm.KeyframeSequence(3, [0, 1, 2], True, [10, 12, 13, 16])
+    np.testing.assert_allclose(sampling.whole_frames(closed), [0, 0.5, 1, 2, 2 + 1 / 3, 2 + 2 / 3])
+    with pytest.raises(ValueError, match="need a keyframe sequence"):
+        sampling.frames_of(None, sm.InterpolatingSpline(np.eye(2), False), every_frame=True)
+
+
 def test_a_key_twice_in_a_row_holds_its_shape_and_the_motion_eases_into_and_out_of_it(bar):
     topology, keys = bar
     _, weights, frames = sequence_frames(topology, keys, [0, 2, 2, 4], False, steps=8)

@@ -4,10 +4,11 @@
 /// two consecutive keys is made from those two keys and their neighbours in the sequence only, never
 /// from keys elsewhere in the list, whatever the 2D layout of the keys. The weights over the keyframes
 /// are a C2 interpolating scheme with local support: on segment i (from key order[i] to
-/// order[i + 1]) a quintic Hermite curve whose first derivatives at the keys are the central
-/// differences of Catmull-Rom and whose second derivatives are the central second differences, so
-/// only order[i - 1] .. order[i + 2] carry weight and value, velocity and acceleration agree at every
-/// key from both sides. blend() applies the same curve to each value on its own, with the velocity
+/// order[i + 1]) a quintic Hermite curve in time whose first and second derivatives at each key are
+/// those of the parabola through the key and its two neighbours at their times (for keys a frame
+/// apart, the central differences of Catmull-Rom and the central second differences), so only
+/// order[i - 1] .. order[i + 2] carry weight and value, velocity and acceleration agree at every key
+/// from both sides, and keys at uneven times give even motion. blend() applies the same curve to each value on its own, with the velocity
 /// and acceleration of what two consecutive keys agree on taken down, so that it stays still.
 
 #include "shape_manifold/mesh_features.h"  // RowMatrix
@@ -23,7 +24,8 @@ namespace shape_manifold {
 /// An ordered visit of keyframes, open or closed (a cycle such as a walk).
 ///
 /// Parameter: s in [0, segment_count()]; key order[i] sits at s = i (its weight there is exactly 1),
-/// segment i covers [i, i + 1]. Open sequences have natural ends (no acceleration at the first and last
+/// segment i covers [i, i + 1], in equal steps of time from key_times()[i] to key_times()[i + 1]
+/// (parameters_at_times()). Open sequences have natural ends (no acceleration at the first and last
 /// key: the missing neighbour is extrapolated linearly); closed ones run from the last key back to the
 /// first and are C2 at the seam too. A key may appear several times; twice in a row it is a hold: blend()
 /// stays at its values over that segment (nothing changes there, so nothing moves) and the segments on
@@ -33,8 +35,11 @@ class KeyframeSequence {
   /// @param keyframe_count n, the number of keyframes the weights run over (n >= 1).
   /// @param order indices into the keyframes in visiting order, at least 2, each in [0, n); when closed,
   ///        the last not equal to the first (the sequence returns to it by itself).
+  /// @param key_times the time of each key in order (frames, seconds: any unit), increasing, with a closed
+  ///        sequence's last entry the time it is back at its first key (so order.size() + 1 entries; open:
+  ///        order.size()). Empty: key i at time i, segments of equal duration.
   /// @throws std::invalid_argument naming the offending entry.
-  KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed = false);
+  KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed = false, std::vector<double> key_times = {});
 
   /// Number of keyframes n the weights run over.
   int keyframe_count() const { return keyframe_count_; }
@@ -42,6 +47,11 @@ class KeyframeSequence {
   const std::vector<int>& order() const { return order_; }
   /// Whether the sequence runs from its last key back to its first.
   bool closed() const { return closed_; }
+  /// The time of each key, segment_count() + 1 entries (the last a closed sequence's return to its first).
+  const std::vector<double>& key_times() const { return key_times_; }
+  /// Parameters s of `times` (each in [key_times().front(), key_times().back()]): key i's time gives s = i,
+  /// times within a segment s in proportion. @throws std::invalid_argument for a time outside or not finite.
+  std::vector<double> parameters_at_times(const std::vector<double>& times) const;
   /// Number of segments: order().size() - 1 when open, order().size() when closed.
   int segment_count() const;
   /// The keyframes (from, to) at the ends of the segment holding parameter s (the last segment at its
@@ -85,11 +95,11 @@ class KeyframeSequence {
   /// is exactly sample i * frames_per_segment. @throws std::invalid_argument if frames_per_segment < 1.
   std::vector<double> parameters_per_segment(int frames_per_segment) const;
   /// `count` parameters from the first key to the end (open: the last key included; closed: one step
-  /// short of the first key, so that the samples loop cleanly), in equal steps of s, so far as every key
-  /// can be a sample: where the steps do not divide into the segments, key j is sample round(j steps /
-  /// segments) and s runs between the keys along the cubic spline through those points (natural at an
-  /// open sequence's ends, periodic round a closed one), so that the speed changes smoothly. Fewer steps
-  /// than segments: equal steps of s.
+  /// short of the first key, so that the samples loop cleanly), in equal steps of time. Where the keys'
+  /// segments are of equal duration, so far as every key can be a sample: where the steps do not divide
+  /// into the segments, key j is sample round(j steps / segments) and s runs between the keys along the
+  /// cubic spline through those points (natural at an open sequence's ends, periodic round a closed one),
+  /// so that the speed changes smoothly; fewer steps than segments: equal steps of s.
   /// @throws std::invalid_argument if count < 1.
   std::vector<double> sample_parameters(int count) const;
   /// As sample_parameters(count), in equal steps of the length of the weight curve under `metric`:
@@ -105,6 +115,9 @@ class KeyframeSequence {
  private:
   // Segment of parameter s and s's position within it (throws as weights()).
   std::pair<int, double> locate(double parameter) const;
+  // Duration of segment j, also of the segments an open end extrapolates (as its end segment) and, closed,
+  // round the cycle.
+  double gap(int segment) const;
   // Key terms (keyframe, coefficient) of sequence position p, one or, past an open end, the two of
   // its linear extrapolation; the second has coefficient 0 when unused.
   std::array<std::pair<int, double>, 2> position_terms(int position) const;
@@ -114,6 +127,8 @@ class KeyframeSequence {
   int keyframe_count_;
   std::vector<int> order_;
   bool closed_;
+  std::vector<double> key_times_;
+  bool even_ = true;  // all segments of one duration
 };
 
 /// `count` parameters in [0, end] in equal steps of the length of a tabulated weight curve: `knots`

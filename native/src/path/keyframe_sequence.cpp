@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -21,11 +22,37 @@ Eigen::Array<double, 6, 1> hermite_basis(double t) {
   return h;
 }
 
-/// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i: the quintic Hermite basis with
-/// p'_i = (p_{i+1} - p_{i-1}) / 2 and p''_i = p_{i+1} - 2 p_i + p_{i-1}, collected per key.
-Eigen::Vector4d local_weights(double t) {
+/// Coefficients over a key's previous, own and next position of its velocity and acceleration: those
+/// of the parabola through the three at their times, `before` and `after` the gaps to the key's
+/// neighbours (for gaps of 1, the central differences (p_{i+1} - p_{i-1}) / 2 and p_{i+1} - 2 p_i + p_{i-1}
+/// of Catmull-Rom).
+struct KeyDerivatives {
+  Eigen::Vector3d velocity, acceleration;
+};
+
+KeyDerivatives key_derivatives(double before, double after) {
+  const double span = before + after;
+  const double slope_in = 1.0 / before, slope_out = 1.0 / after;  // of the chords' slopes (p_i - p_{i-1}) / before, ...
+  KeyDerivatives d;
+  // Velocity: the chords' slopes weighted each by the other gap.
+  d.velocity << -after * slope_in / span, (after * slope_in - before * slope_out) / span, before * slope_out / span;
+  // Acceleration: the change of the chords' slopes over half the span.
+  d.acceleration << 2.0 * slope_in / span, -2.0 * (slope_in + slope_out) / span, 2.0 * slope_out / span;
+  return d;
+}
+
+/// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i, whose gaps (durations) are
+/// gaps[0] (segment i - 1), gaps[1] (segment i, t's) and gaps[2] (segment i + 1): the quintic Hermite
+/// basis in time, with each key's velocity and acceleration from key_derivatives().
+Eigen::Vector4d local_weights(double t, const std::array<double, 3>& gaps) {
   const Eigen::Array<double, 6, 1> h = hermite_basis(t);
-  return {-0.5 * h[2] + h[4], h[0] - 0.5 * h[3] - 2.0 * h[4] + h[5], h[1] + 0.5 * h[2] + h[4] - 2.0 * h[5], 0.5 * h[3] + h[5]};
+  const double length = gaps[1];
+  Eigen::Vector4d weights(0.0, h[0], h[1], 0.0);
+  for (int end = 0; end < 2; ++end) {
+    const KeyDerivatives d = key_derivatives(gaps[end], gaps[end + 1]);
+    weights.segment<3>(end) += length * h[2 + end] * d.velocity + length * length * h[4 + end] * d.acceleration;
+  }
+  return weights;
 }
 
 /// Throws unless values is n x D and finite, group a positive divisor of D and still_ratio finite and >= 0.
@@ -70,8 +97,8 @@ void require_count(int value, const char* name) {
 
 }  // namespace
 
-KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed)
-    : keyframe_count_(keyframe_count), order_(std::move(order)), closed_(closed) {
+KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, bool closed, std::vector<double> key_times)
+    : keyframe_count_(keyframe_count), order_(std::move(order)), closed_(closed), key_times_(std::move(key_times)) {
   require_count(keyframe_count_, "keyframe_count");
   if (order_.size() < 2) {
     throw std::invalid_argument("a keyframe sequence needs at least 2 keys, got " + std::to_string(order_.size()));
@@ -86,6 +113,44 @@ KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, b
     throw std::invalid_argument("a closed sequence returns to its first key by itself: do not repeat keyframe " +
                                 std::to_string(order_.front()) + " at its end");
   }
+  const std::size_t times = static_cast<std::size_t>(segment_count()) + 1;
+  if (key_times_.empty()) {
+    for (std::size_t i = 0; i < times; ++i) key_times_.push_back(static_cast<double>(i));
+  }
+  if (key_times_.size() != times) {
+    throw std::invalid_argument("key_times needs one time per key" + std::string(closed_ ? " and the time the closed sequence is back at its first, " : ", ") +
+                                std::to_string(times) + " entries, got " + std::to_string(key_times_.size()));
+  }
+  for (std::size_t i = 0; i < times; ++i) {
+    if (!std::isfinite(key_times_[i]) || (i > 0 && !(key_times_[i] > key_times_[i - 1]))) {
+      throw std::invalid_argument("key_times must be finite and increasing: entry " + std::to_string(i) + " is " +
+                                  std::to_string(key_times_[i]) + (i > 0 ? ", after " + std::to_string(key_times_[i - 1]) : ""));
+    }
+  }
+  for (std::size_t i = 1; i + 1 < times; ++i) {
+    even_ = even_ && key_times_[i + 1] - key_times_[i] == key_times_[1] - key_times_[0];
+  }
+}
+
+double KeyframeSequence::gap(int segment) const {
+  const int segments = segment_count();
+  const int j = closed_ ? ((segment % segments) + segments) % segments : std::clamp(segment, 0, segments - 1);
+  return key_times_[j + 1] - key_times_[j];
+}
+
+std::vector<double> KeyframeSequence::parameters_at_times(const std::vector<double>& times) const {
+  std::vector<double> parameters;
+  parameters.reserve(times.size());
+  for (const double time : times) {
+    if (!(std::isfinite(time) && time >= key_times_.front() && time <= key_times_.back())) {
+      throw std::invalid_argument("time " + std::to_string(time) + " is outside the keys' times [" +
+                                  std::to_string(key_times_.front()) + ", " + std::to_string(key_times_.back()) + "]");
+    }
+    const auto after = std::upper_bound(key_times_.begin(), key_times_.end(), time);
+    const int segment = std::min(static_cast<int>(after - key_times_.begin()) - 1, segment_count() - 1);
+    parameters.push_back(segment + std::min(1.0, (time - key_times_[segment]) / gap(segment)));
+  }
+  return parameters;
 }
 
 int KeyframeSequence::segment_count() const {
@@ -139,7 +204,7 @@ Eigen::RowVectorXd KeyframeSequence::position_row(int position, const Eigen::Ref
 
 Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
   const auto [segment, t] = locate(parameter);
-  const Eigen::Vector4d local = local_weights(t);
+  const Eigen::Vector4d local = local_weights(t, {gap(segment - 1), gap(segment), gap(segment + 1)});
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(keyframe_count_);
   for (int offset = -1; offset <= 2; ++offset) {
     for (const auto& [key, coefficient] : position_terms(segment + offset)) weights[key] += coefficient * local[offset + 1];
@@ -155,13 +220,19 @@ Eigen::VectorXd KeyframeSequence::blend(double parameter, const Eigen::Ref<const
   for (int offset = -1; offset <= 2; ++offset) p[offset + 1] = position_row(segment + offset, values);
   const Eigen::Array<double, 6, 1> h = hermite_basis(t);
   Eigen::RowVectorXd blended = h[0] * p[1] + h[1] * p[2];
+  const double length = gap(segment);
   for (int end = 0; end < 2; ++end) {
-    // Key p[1 + end]: central first and second differences (as in local_weights()), each group's
-    // scaled by its smaller change over the key's two segments against still_ratio times the larger.
+    // Key p[1 + end]: its velocity and acceleration (as in local_weights()), each group's scaled by its
+    // smaller change over the key's two segments against still_ratio times the larger.
+    const KeyDerivatives d = key_derivatives(gap(segment - 1 + end), gap(segment + end));
     const Eigen::ArrayXd before = (p[1 + end] - p[end]).transpose().array();
     const Eigen::ArrayXd after = (p[2 + end] - p[1 + end]).transpose().array();
     const Eigen::ArrayXd share = group_shares(before, after, group, still_ratio);
-    blended.array() += (share * (h[2 + end] * 0.5 * (before + after) + h[4 + end] * (after - before))).transpose();
+    const Eigen::RowVectorXd velocity = d.velocity[0] * p[end] + d.velocity[1] * p[1 + end] + d.velocity[2] * p[2 + end];
+    const Eigen::RowVectorXd acceleration =
+        d.acceleration[0] * p[end] + d.acceleration[1] * p[1 + end] + d.acceleration[2] * p[2 + end];
+    blended.array() += (share * (length * h[2 + end] * velocity.transpose().array() +
+                                 length * length * h[4 + end] * acceleration.transpose().array())).transpose();
   }
   return blended.transpose();
 }
@@ -196,6 +267,12 @@ std::vector<double> KeyframeSequence::sample_parameters(int count) const {
   const int segments = segment_count();
   const int steps = closed_ ? count : count - 1;
   std::vector<double> parameters(count, 0.0);
+  if (!even_) {
+    std::vector<double> times(count);
+    const double start = key_times_.front(), span = key_times_.back() - start;
+    for (int f = 0; f < count; ++f) times[f] = f > 0 && f == steps ? key_times_.back() : start + span * f / std::max(steps, 1);
+    return parameters_at_times(times);
+  }
   if (steps < segments || steps % segments == 0) {
     for (int f = 1; f < count; ++f) parameters[f] = std::min<double>(segments, static_cast<double>(segments) * f / steps);
     return parameters;
