@@ -14,6 +14,7 @@ import argparse
 import collections
 import contextlib
 import importlib
+import math
 import os
 import pathlib
 import re
@@ -64,6 +65,10 @@ def parse_arguments(argv):
     count.add_argument("--frames", type=positive_int, default=60, help="frames along the whole path (default 60)")
     count.add_argument("--frames-per-segment", type=positive_int,
                        help="frames per path segment; every path point is then exactly a frame")
+    count.add_argument("--key-frames", nargs="+", type=float, metavar="FRAME",
+                       help="the frame of each --through key, in order (with --closed one more: the frame the cycle "
+                            "is back at its first key); a frame is made at every whole frame from the first, the "
+                            "motion timed by them, each key on its own frame")
     parser.add_argument("--spacing", choices=list(SPACINGS), default="parameter",
                         help="frames in equal steps of the path parameter (default: each segment between two keys or "
                              "points gets the same number), of the drawn path's arc length, or of shape change "
@@ -138,19 +143,22 @@ def path_frames(sm, manifold, names, args):
     """(sampling.PathFrames of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
     from . import sampling
     if args.through:
-        path = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed)
+        path = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed,
+                                   args.key_frames)
         path_points = manifold.keyframe_points[path.order]
     else:
         path = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
         path_points = path.points
     frames = sampling.frames_of(manifold, path, args.frames, args.frames_per_segment,
-                                getattr(sm.PathSpacing, SPACINGS[args.spacing]), args.ease_ends)
+                                getattr(sm.PathSpacing, SPACINGS[args.spacing]), args.ease_ends,
+                                every_frame=bool(args.key_frames))
     samples, outside = frames.points, frames.outside
     if args.through:
         missed = [names[key] for key in sampling.keys_between_frames(path, frames.weights)]
         if missed:
             visits = path.segment_count + (0 if path.closed else 1)
-            remedy = (f"--frames {visits} or more" if args.spacing == "parameter" and len(frames) < visits
+            remedy = ("whole numbers of frames apart in --key-frames" if args.key_frames else
+                      f"--frames {visits} or more" if args.spacing == "parameter" and len(frames) < visits
                       else "--spacing parameter, or --frames-per-segment")
             print(f"shape_manifold: warning: {', '.join(missed)} fall{'s' if len(missed) == 1 else ''} between frames: "
                   f"use {remedy} to show every key", file=sys.stderr)
@@ -170,8 +178,11 @@ def keyframes_named(sm, names):
 
 
 def frame_count_of(args):
-    """Frames the run makes, known before anything is read: --frames, or --frames-per-segment times the
-    path's segments (one more at the end of an open path)."""
+    """Frames the run makes, known before anything is read: --frames, the whole frames --key-frames span, or
+    --frames-per-segment times the path's segments (one more at the end of an open path)."""
+    if args.key_frames:
+        span = args.key_frames[-1] - args.key_frames[0]
+        return math.ceil(span - 1e-9) if args.closed else math.floor(span + 1e-9) + 1
     if not args.frames_per_segment:
         return args.frames
     points = len(args.through) if args.through else len(args.path)
@@ -183,13 +194,19 @@ def check_route(sm, args, names):
     """Checks what the path asks for before anything is read or built: the --through names and their order
     (a closed path not ending on its first key, to which it returns by itself; a key twice in a row is a
     hold), and at most MAX_FRAMES frames in all. Raises ValueError naming the problem."""
+    if args.key_frames and not args.through:
+        raise ValueError("--key-frames times the keys of --through; a --path has no keys to time")
     if args.through:
         with keyframes_named(sm, names):
-            sm.KeyframeSequence(len(names), keyframe_order(names, args.through), args.closed)
+            try:
+                sm.KeyframeSequence(len(names), keyframe_order(names, args.through), args.closed, args.key_frames)
+            except ValueError as error:
+                raise ValueError(str(error).replace("key_times", "--key-frames")) from None
     total = frame_count_of(args)
     if total > MAX_FRAMES:
-        raise ValueError(f"--frames-per-segment {args.frames_per_segment} makes {total:,} frames along the path; "
-                         f"at most {MAX_FRAMES:,}")
+        given = (f"--key-frames {args.key_frames[0]:g} .. {args.key_frames[-1]:g}" if args.key_frames else
+                 f"--frames-per-segment {args.frames_per_segment}")
+        raise ValueError(f"{given} makes {total:,} frames along the path; at most {MAX_FRAMES:,}")
 
 
 def frame_files(out, count, format):
@@ -364,6 +381,9 @@ def warn_of_ignored_options(args):
     if args.frames_per_segment and args.spacing != "parameter":
         print(f"shape_manifold: warning: --spacing {args.spacing} has no effect with --frames-per-segment "
               "(every segment gets that many frames, in equal steps)", file=sys.stderr)
+    if args.key_frames and args.spacing != "parameter":
+        print(f"shape_manifold: warning: --spacing {args.spacing} has no effect with --key-frames "
+              "(a frame at every whole frame, timed by the keys' frames)", file=sys.stderr)
     if args.ease_ends and args.closed:
         print("shape_manifold: warning: --ease-ends has no effect with --closed (a closed path loops and has no ends)",
               file=sys.stderr)

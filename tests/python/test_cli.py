@@ -528,6 +528,36 @@ def test_a_key_twice_in_a_row_holds_it_for_a_segment(keyframe_files, tmp_path):
     assert max(np.abs(frame - half).max() for frame in held) <= 1e-6 * sm.bounding_box_diagonal(half)
 
 
+def test_keys_at_their_frames_make_a_frame_at_every_whole_frame(keyframe_files, tmp_path):
+    out = tmp_path / "out"
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "most", "--key-frames", "1", "3", "9",
+                     "--mode", "fast", "-o", out, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    frames = [sm.read_mesh(str(out / f"frame_{index:04d}.obj"))[0] for index in range(9)]
+    assert not (out / "frame_0009.obj").exists()
+    for index, key in [(0, 0), (2, 2), (8, 3)]:   # frames 1, 3 and 9
+        expected = sm.read_mesh(str(keyframe_files[key]))[0]
+        assert np.abs(frames[index] - expected).max() <= 1e-6 * sm.bounding_box_diagonal(expected)
+    topology, keys, _, _ = sm.read_keyframes(keyframe_files)
+    manifold = sm.ShapeManifold(topology, keys, sm.ShapeManifoldOptions(
+        reconstruction=sm.ReconstructionOptions(mode=sm.ReconstructionMode.Fast)))
+    sequence = sm.KeyframeSequence(4, [0, 2, 3], False, [1, 3, 9])
+    expected, _ = manifold.sample_sequence(sequence, sequence.parameters_at_times(np.arange(1.0, 10.0)))
+    np.testing.assert_allclose(np.stack(frames), expected, atol=1e-12 * sm.bounding_box_diagonal(keys[0]))
+
+
+@pytest.mark.parametrize("route, message", [
+    (["--through", "straight", "half", "--key-frames", "1", "2", "3"], "--key-frames needs one time per key"),
+    (["--through", "straight", "half", "--key-frames", "5", "2"], "--key-frames must be finite and increasing"),
+    (["--through", "straight", "half", "--closed", "--key-frames", "1", "4"], "the time the closed sequence is back"),
+    (["--path", "0,0", "1,1", "--key-frames", "1", "4"], "a --path has no keys to time"),
+    (["--through", "straight", "half", "--key-frames", "1", "4", "--frames", "5"], "not allowed with argument"),
+])
+def test_key_frames_that_do_not_fit_the_keys_are_refused_before_building(keyframe_files, tmp_path, route, message):
+    result = run_cli(*keyframe_files, *route, "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 2 and message in result.stderr and "building" not in result.stderr, result.stderr
+
+
 def run_cli_as_nobody(*arguments, cwd):
     return subprocess.run(["runuser", "-u", "nobody", "--", "env", f"PYTHONPATH={PYTHON_PACKAGE_DIR}", "PATH=/usr/bin:/bin",
                            *[f"{name}={value}" for name, value in SANITIZER_ENVIRONMENT.items()],
