@@ -96,6 +96,15 @@ def path_through_keyframes(obj, names=None, closed=False):
     core.path_through_keyframes(obj, names, closed)
 
 
+def set_key_frames(obj, frames):
+    """Sets the frame of each key of the path through keyframes, in order (a closed path's list one longer:
+    the frame it is back at its first key), for bake(frame_mode='KEY_FRAMES'): a frame at every frame from
+    the first key's, the motion timed by them. Raises ShapeManifoldError without such a path, for another
+    number of frames or frames that do not increase."""
+    core.check_object(obj)
+    core.set_key_frames(obj, frames)
+
+
 def preview(obj, position):
     """Shows the shape at a path position in [0, 1] through the preview shape key."""
     core.check_object(obj)
@@ -115,7 +124,8 @@ def sample(obj, points):
 
 
 def bake(obj, **settings):
-    """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT',
+    """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT'|
+    'KEY_FRAMES' (each key at its frame, set_key_frames()),
     frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', ease_ends (an open path starts
     and stops at rest), reconstruction 'AUTO'|'ACCURATE'|'FAST',
     output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). The settings hold for this bake only: the
@@ -132,7 +142,8 @@ def bake(obj, **settings):
                                           obj.shape_manifold.spacing, entry.names)
         adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
         loops = settings.get("ease_ends") and obj.shape_manifold.path_closed
-        unspaced = settings.get("spacing", 'PARAMETER') != 'PARAMETER' and obj.shape_manifold.frame_mode == 'PER_SEGMENT'
+        mode = obj.shape_manifold.frame_mode   # the frame mode that leaves a spacing given no effect, or None
+        unspaced = mode if settings.get("spacing", 'PARAMETER') != 'PARAMETER' and mode != 'COUNT' else None
     finally:
         _apply(obj, kept)
     if outside:
@@ -141,8 +152,9 @@ def bake(obj, **settings):
     if loops:
         warnings.warn("ease_ends has no effect on a closed path: it loops and has no ends", stacklevel=2)
     if unspaced:
-        warnings.warn(f"spacing {settings['spacing']!r} has no effect with frame_mode 'PER_SEGMENT': every segment gets "
-                      "frames_per_segment frames, in equal steps", stacklevel=2)
+        how = ("every segment gets frames_per_segment frames, in equal steps" if unspaced == 'PER_SEGMENT' else
+               "a frame at every frame, timed by the keys' frames")
+        warnings.warn(f"spacing {settings['spacing']!r} has no effect with frame_mode {unspaced!r}: {how}", stacklevel=2)
     for warning in (missed, adding):
         if warning:
             warnings.warn(warning[0].upper() + warning[1:], stacklevel=2)

@@ -426,8 +426,12 @@ def path_through_keyframes(obj, names=None, closed=False):
         raise UserError(f"Not keyframes: {', '.join(_why_not_a_keyframe(obj, name) for name in unknown)}")
     _sequence_of(entry, names, closed)   # refuses an order no sequence can take, before anything changes
     settings = settings_of(obj)
-    before = ([(item.name, item.fingerprint) for item in settings.path_keys], settings.path_closed)
-    _store_visits(settings, [(name, _fingerprint(obj, name)) for name in names], closed)
+    before = ([(item.name, item.fingerprint, item.frame) for item in settings.path_keys], settings.path_closed,
+              settings.return_frame)
+    # The keys' frames start evenly spaced, as a bake Per Segment would place them.
+    frames = [settings.start_frame + i * settings.frames_per_segment for i in range(len(names) + 1)]
+    _store_visits(settings, [(name, _fingerprint(obj, name), frame) for name, frame in zip(names, frames)], closed,
+                  frames[-1])
     try:
         entry = build(obj)   # a Keyframe Order layout is drawn anew for this order
     except UserError:
@@ -437,13 +441,49 @@ def path_through_keyframes(obj, names=None, closed=False):
     update_picture(obj)
 
 
-def _store_visits(settings, visits, closed):
-    """Stores a path's visits, (name, _fingerprint()) each, in order."""
+def _store_visits(settings, visits, closed, return_frame):
+    """Stores a path's visits, (name, _fingerprint(), frame) each, in order, and the frame a closed one is back
+    at its first key."""
     settings.path_keys.clear()
-    for name, fingerprint in visits:
+    for name, fingerprint, frame in visits:
         item = settings.path_keys.add()
-        item.name, item.fingerprint = name, fingerprint
+        item.name, item.fingerprint, item.frame = name, fingerprint, frame
     settings.path_closed = bool(closed)
+    settings.return_frame = return_frame
+
+
+def set_key_frames(obj, frames):
+    """Sets the frame of each key of the path through keyframes (a closed path's list one longer: the frame
+    it is back at its first key), for a bake At Key Frames. UserError without such a path, for another
+    number of frames or frames that do not increase; nothing changes then."""
+    settings = settings_of(obj)
+    visits = len(settings.path_keys)
+    if not visits:
+        raise UserError("Key frames time a path through keyframes: use Through Keyframes first")
+    frames = [int(frame) for frame in frames]
+    wanted = visits + (1 if settings.path_closed else 0)
+    if len(frames) != wanted:
+        raise UserError(f"The path visits {visits} keys{', and returns to its first' if settings.path_closed else ''}: "
+                        f"give {wanted} frames, got {len(frames)}")
+    if any(later <= earlier for earlier, later in zip(frames, frames[1:])):
+        raise UserError(f"Key frames must increase along the path, got {', '.join(map(str, frames))}")
+    for item, frame in zip(settings.path_keys, frames):
+        item.frame = frame
+    if settings.path_closed:
+        settings.return_frame = frames[-1]
+
+
+def timed_by_keys(settings):
+    """Whether a bake places each key of the path at its own frame (At Key Frames, with a range of its own)."""
+    return settings.frame_mode == 'KEY_FRAMES' and settings.frame_range == 'CUSTOM'
+
+
+def key_times(settings):
+    """The frames of the path's keys (a closed path's with the frame it is back at its first) for a bake At
+    Key Frames, else None (the keys evenly apart)."""
+    if not timed_by_keys(settings) or not len(settings.path_keys):
+        return None
+    return [item.frame for item in settings.path_keys] + ([settings.return_frame] if settings.path_closed else [])
 
 
 def spline(obj):
@@ -462,16 +502,17 @@ def keyframe_sequence(obj, entry):
         raise UserError(f"The path visits keys that are no longer keyframes: "
                         f"{', '.join(_why_not_a_keyframe(obj, name) for name in gone)}; or use Through Keyframes "
                         "again, or Edit Path")
-    return _sequence_of(entry, names, settings.path_closed)
+    return _sequence_of(entry, names, settings.path_closed, key_times(settings))
 
 
-def _sequence_of(entry, names, closed):
-    """The KeyframeSequence visiting the entry's keyframes `names` in order; UserError if it cannot."""
+def _sequence_of(entry, names, closed, times=None):
+    """The KeyframeSequence visiting the entry's keyframes `names` in order (at frames `times`, or evenly);
+    UserError if it cannot."""
     sm = _native()
     try:
-        return sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed)
+        return sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed, times)
     except ValueError as error:
-        message = sm.named_keyframes(str(error), entry.names)
+        message = sm.named_keyframes(str(error), entry.names).replace("key_times", "the keys' frames")
         raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {message}") from None
 
 
@@ -507,9 +548,15 @@ def frames_to_bake(obj, entry):
     settings = settings_of(obj)
     sm = _native()
     start, count = frame_range(obj)
+    timed = timed_by_keys(settings)
+    if timed and not len(settings.path_keys):
+        raise UserError("At Key Frames times a path through keyframes, and this path is a free one: use Through "
+                        "Keyframes, or another frame mode")
+    if timed:
+        start = settings.path_keys[0].frame
     per_segment = settings.frames_per_segment if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM' else None
     frames = sm.sampling.frames_of(entry.manifold, current_path(obj, entry), count, per_segment, _spacing(sm, settings),
-                                   settings.ease_ends)
+                                   settings.ease_ends, every_frame=timed)
     entry.samples_outside = frames.outside
     return frames, start
 
@@ -549,6 +596,10 @@ def planned_range(obj, scene=None):
     """(start frame, number of frames) the next bake will write."""
     settings = settings_of(obj)
     start, count = frame_range(obj, scene)
+    times = key_times(settings)
+    if times is not None:
+        span = times[-1] - times[0]
+        return times[0], max(span if settings.path_closed else span + 1, 1)
     if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM':
         points = len(settings.path_points)
         segments = points if settings.path_closed else max(points - 1, 0)

@@ -157,6 +157,18 @@ class VIEW3D_PT_shape_manifold_path(_SubPanel, bpy.types.Panel):
         layout.operator("object.shape_manifold_clear_preview", icon='HIDE_ON')
 
 
+def _draw_key_frames(layout, settings):
+    """The frame of each key of the path through keyframes (and of a closed path's return to its first)."""
+    if not len(settings.path_keys):
+        layout.label(text="Use Through Keyframes to time its keys", icon='INFO')
+        return
+    column = layout.column(align=True)
+    for item in settings.path_keys:
+        column.prop(item, "frame", text=item.name)
+    if settings.path_closed:
+        column.prop(settings, "return_frame")
+
+
 class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
     bl_label = "Bake"
 
@@ -167,7 +179,10 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         settings = obj.shape_manifold
         layout.prop(settings, "frame_range", expand=True)
         column = layout.column(align=True)
-        if settings.frame_range == 'CUSTOM':
+        if settings.frame_range == 'CUSTOM' and settings.frame_mode == 'KEY_FRAMES':
+            column.prop(settings, "frame_mode", text="")
+            _draw_key_frames(layout, settings)
+        elif settings.frame_range == 'CUSTOM':
             column.prop(settings, "start_frame")
             column.prop(settings, "frame_mode", text="")
             column.prop(settings, "frame_count" if settings.frame_mode == 'COUNT' else "frames_per_segment")

@@ -26,6 +26,8 @@ RECONSTRUCTION_MODES = (
 FRAME_MODES = (
     ('COUNT', "Frame Count", "A number of frames along the whole path"),
     ('PER_SEGMENT', "Per Segment", "A number of frames between consecutive path points"),
+    ('KEY_FRAMES', "At Key Frames", "Each key of a path through keyframes at its own frame: a frame at every frame "
+     "between, the motion timed by them (keys at uneven frames move evenly)"),
 )
 SPACINGS = (
     ('PARAMETER', "Uniform", "Equal steps of the curve parameter: every segment gets the same number of frames "
@@ -78,6 +80,8 @@ class ShapeManifoldKeyName(bpy.types.PropertyGroup):
     fingerprint: StringProperty(name="Fingerprint", description="Digest of a visited key's stored coordinates "
                                 "when the path was made: the path follows the key renamed only while it holds "
                                 "them (empty: not recorded)", default="")
+    frame: IntProperty(name="Frame", description="Frame of this key of the path in a bake At Key Frames",
+                       default=1, min=-100000, max=1000000)
 
 
 class ShapeManifoldSettings(bpy.types.PropertyGroup):
@@ -110,6 +114,9 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                                   "(empty: a free path through its points)")
     path_closed: BoolProperty(name="Closed Path", description="The path returns to its first point (cycles)",
                               default=False)
+    return_frame: IntProperty(name="Back at First Key", description="Frame at which a closed path through "
+                              "keyframes is back at its first key, in a bake At Key Frames", default=25,
+                              min=-100000, max=1000000)
     path_position: FloatProperty(name="Path Position", description="Show the shape at this point along the "
                                  "path (0: first point, 1: last), without baking", default=0.0, min=0.0,
                                  max=1.0, subtype='FACTOR', get=_get_path_position,

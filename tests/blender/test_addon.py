@@ -115,15 +115,15 @@ def test_live_preview_on_the_horse_shows_the_solver_shape(blender, tmp_path):
 
 def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
     """Through Keyframes in the add-on and --through on the command line, same keys, order, count and spacing,
-    closed, and open with eased ends."""
+    closed, open with eased ends, and at the keys' own frames (At Key Frames, --key-frames)."""
     blender("addon_matches_cli.py", "--out", tmp_path / "match.json", "--dir", tmp_path)
     result = json.loads((tmp_path / "match.json").read_text())
     keys = [tmp_path / f"{name}.obj" for name in result["keys"]]
 
     def command_line_frames(out, *options):
+        count = () if "--key-frames" in options else ("--frames", str(result["count"]))
         process = subprocess.run(["/usr/bin/python3", "-m", "shape_manifold", *map(str, keys), "--through", *result["order"],
-                                  "--frames", str(result["count"]), *options, "--mode", "fast", "--format", "npz",
-                                  "-o", str(out)],
+                                  *count, *options, "--mode", "fast", "--format", "npz", "-o", str(out)],
                                  env={"PYTHONPATH": str(REPOSITORY / "python"), "PATH": "/usr/bin:/bin"},
                                  capture_output=True, text=True, timeout=300)
         assert process.returncode == 0, process.stderr
@@ -132,11 +132,15 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
 
     assert result["closed_eased_unchanged"] and any("no effect on a closed path" in w for w in result["warned"]), result
     assert any("'ARC_LENGTH' has no effect with frame_mode 'PER_SEGMENT'" in w for w in result["warned"]), result
-    for addon_file, options in [("addon_frames.npy", ("--closed", "--spacing", "shape")),
-                                ("addon_eased_frames.npy", ("--ease-ends",))]:
+    key_frames = result["key_frames"]
+    assert result["timed"] == [key_frames[-1] - key_frames[0] + 1, key_frames[0]], result["timed"]
+    assert "must increase" in result["unordered"] and result["kept_frames"] == key_frames, result
+    for addon_file, options, count in [("addon_frames.npy", ("--closed", "--spacing", "shape"), 20),
+                                       ("addon_eased_frames.npy", ("--ease-ends",), 20),
+                                       ("addon_timed_frames.npy", ("--key-frames", *map(str, key_frames)), result["timed"][0])]:
         addon = np.load(tmp_path / addon_file)
         cli = command_line_frames(tmp_path / addon_file.replace(".npy", ""), *options)
-        assert addon.shape == cli.shape == (20, addon.shape[1], 3), addon_file
+        assert addon.shape == cli.shape == (count, addon.shape[1], 3), addon_file
         assert np.abs(addon - cli).max() < 1e-5 * np.ptp(cli.reshape(-1, 3), axis=0).max(), addon_file  # float32 keys
 
 

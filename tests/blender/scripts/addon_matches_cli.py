@@ -1,6 +1,6 @@
 """The add-on's Through Keyframes bake, the Python API of the package and the command line make the same
 frames from the same keys in the same order: a closed path spaced by shape change, and an open one with
-eased ends. Writes the twisted bar's shape keys as OBJ files for the
+eased ends, and one timed by the keys' frames. Writes the twisted bar's shape keys as OBJ files for the
 command line (run by the test outside Blender) and the baked frames as .npy.
 
     blender -b --factory-startup --python-exit-code 1 --python addon_matches_cli.py -- --out R.json --dir DIR
@@ -22,6 +22,7 @@ from shape_manifold_addon import api, blender_mesh, native  # noqa: E402
 sm = native.module()   # the add-on's bundled package
 
 ORDER = ["Twist 270", "Basis", "Bend 90", "Twist Bend"]
+KEY_FRAMES = [5, 7, 8, 14]
 folder = pathlib.Path(args.dir)
 folder.mkdir(parents=True, exist_ok=True)
 corners, sizes = blender_mesh.polygons(obj.data)
@@ -49,5 +50,16 @@ with warnings.catch_warnings(record=True) as caught:   # a closed path has no en
 api.path_through_keyframes(obj, ORDER, closed=False)
 api.bake(obj, frame_count=20, ease_ends=True, reconstruction='FAST')
 np.save(folder / "addon_eased_frames.npy", baked_frames())
+# Keys at their own frames: a frame at every frame between, as --key-frames makes them.
+api.set_key_frames(obj, KEY_FRAMES)
+timed_count, timed_start = api.bake(obj, frame_mode='KEY_FRAMES', reconstruction='FAST')
+np.save(folder / "addon_timed_frames.npy", baked_frames())
+try:
+    api.set_key_frames(obj, [1, 5, 3, 9])
+    unordered = None
+except api.ShapeManifoldError as error:
+    unordered = str(error)
 common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4],
-                    closed_eased_unchanged=closed_eased_unchanged, warned=[str(w.message) for w in caught])
+                    closed_eased_unchanged=closed_eased_unchanged, warned=[str(w.message) for w in caught],
+                    key_frames=KEY_FRAMES, timed=[timed_count, timed_start], unordered=unordered,
+                    kept_frames=[item.frame for item in obj.shape_manifold.path_keys])

@@ -99,6 +99,11 @@ entry = core.build(obj)
 core.path_through_keyframes(obj, ["Basis", "Bend Left", "S Curve"])
 labels_after = draw_all(obj)
 assert "Build to see the domain" not in labels_after and "Through 3 keyframes" in labels_after, labels_after
+# At Key Frames: each key's frame, the range running from the first key's frame to the last's.
+obj.shape_manifold.frame_mode = 'KEY_FRAMES'
+core.set_key_frames(obj, [3, 5, 12])
+assert "Frames 3 .. 12" in draw_all(obj)
+obj.shape_manifold.frame_mode = 'COUNT'
 preview = core.picture_preview(obj)
 assert preview is not None and tuple(preview.image_size) == (core.PICTURE_SIZE, core.PICTURE_SIZE), "no picture"
 rgba = core.render_picture(obj, 128)
