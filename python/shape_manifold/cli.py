@@ -18,6 +18,7 @@ import math
 import os
 import pathlib
 import re
+import shutil
 import signal
 import sys
 import tempfile
@@ -228,6 +229,48 @@ def picture_path(args):
     return args.png or args.out / "domain.png"
 
 
+# Bytes of an OBJ frame per vertex (a `v` line of three shortest round-trip doubles) and per face corner.
+OBJ_BYTES_PER_VERTEX, OBJ_BYTES_PER_CORNER = 64, 16
+
+
+def room_needed(args, first_keyframe, vertex_count, corner_count, frame_count):
+    """(bytes of disk, bytes of memory) the run's frames take about: every frame is staged on disk until all
+    are written, and an .npz holds every frame in memory until the end (twice, as it is put together)."""
+    if args.format == "npz":
+        solved = 8 * 3 * vertex_count * frame_count
+        return solved, 2 * solved
+    rest_of_file = first_keyframe.stat().st_size if first_keyframe.suffix.lower() == ".obj" else OBJ_BYTES_PER_CORNER * corner_count
+    return frame_count * (OBJ_BYTES_PER_VERTEX * vertex_count + rest_of_file), 0
+
+
+def free_room(out):
+    """(bytes free on the disk OUT is on, bytes of memory available or None where the system does not say)."""
+    folder = out
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    disk = shutil.disk_usage(folder).free
+    memory = None
+    with contextlib.suppress(OSError, ValueError):
+        with open("/proc/meminfo") as info:
+            fields = dict(line.split(":", 1) for line in info)
+        memory = int(fields["MemAvailable"].split()[0]) * 1024
+    return disk, memory
+
+
+def check_room(args, needed, free):
+    """Refuses, before anything is built, a run whose frames would not fit: `needed` (disk, memory) bytes from
+    room_needed(), `free` from free_room(). Raises ValueError naming both and the remedy."""
+    (disk, memory), (free_disk, free_memory) = needed, free
+    gigabytes = lambda count: f"{count / 1e9:.1f} GB"
+    if free_memory is not None and memory > free_memory:
+        raise ValueError(f"--format npz holds every frame in memory, about {gigabytes(memory)}, and "
+                         f"{gigabytes(free_memory)} are available: make fewer frames, or write OBJ frames")
+    if disk > free_disk:
+        raise ValueError(f"the frames need about {gigabytes(disk)} on the disk of {args.out} (all are written before "
+                         f"any is put in place) and {gigabytes(free_disk)} are free: make fewer frames, or write "
+                         "them elsewhere")
+
+
 def check_output(args, keyframe_paths, frame_count):
     """Checks, before anything is solved or written, that the run can write where it is told, over none of
     its keyframes and none of its own files, and over no existing picture file unless --force. Returns the
@@ -407,6 +450,8 @@ def run(args, stops):
         names = [p.stem for p in paths]
         check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
+        check_room(args, room_needed(args, paths[0], topology.vertex_count, len(corners), frame_count_of(args)),
+                   free_room(args.out))
         warn_of_topology(topology.report)
         source = frame_source(paths[0], corners, sizes, args)
         mode = sm.reconstruction_mode(args.mode)
@@ -463,8 +508,9 @@ STOPPED_STATUS = {KeyboardInterrupt: 130, Terminated: 143}   # a shell's 128 + t
 
 class StopSignals:
     """Ctrl+C (SIGINT) and SIGTERM while the `with` block runs, in the main thread (where Python handles
-    signals; elsewhere nothing changes). Each raises KeyboardInterrupt or Terminated and is kept in `received`,
-    so that a stop which code on its way turned into another error, or swallowed, is still known to be one:
+    signals; elsewhere nothing changes). The first raises KeyboardInterrupt or Terminated and is kept in
+    `received`; later ones are ignored, so that the clean-up it sets off (removing the staged files) runs to
+    its end. So a stop which code on its way turned into another error, or swallowed, is still known to be one:
     Python itself turns an exception raised while a class is created (as during an import) into a
     RuntimeError."""
 
@@ -518,6 +564,8 @@ class StopSignals:
             raise self.received
 
     def _stop(self, number, _frame):
+        if self.received is not None:
+            return   # the first stop stands: a second must not break off the clean-up the first started
         self.received = self.STOPS[number]()
         raise self.received
 

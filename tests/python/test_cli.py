@@ -482,6 +482,40 @@ def test_a_stop_while_frames_are_solved_cancels_them_and_is_raised_once_they_hav
     assert stopped_solving == [True]
 
 
+def test_frames_that_would_not_fit_on_the_disk_or_in_memory_are_refused_before_building(tmp_path):
+    from shape_manifold import cli
+    mesh = pm.cloth(100, 100)   # 10,201 vertices
+    key = tmp_path / "flat.obj"
+    sm.write_obj(str(key), mesh.positions, mesh.corner_vertices, mesh.polygon_sizes)
+    bent = tmp_path / "bent.obj"
+    sm.write_obj(str(bent), pm.bend(mesh.positions, 0.5), mesh.corner_vertices, mesh.polygon_sizes)
+    args = cli.parse_arguments([str(key), "--through", "flat", "bent", "--frames", "1000", "-o", str(tmp_path / "o")])
+    disk, memory = cli.room_needed(args, key, len(mesh.positions), len(mesh.corner_vertices), 1000)
+    assert 1000 * key.stat().st_size < disk < 3000 * key.stat().st_size and memory == 0   # frames like the key
+    with pytest.raises(ValueError, match=r"need about [0-9.]+ GB on the disk of .* and [0-9.]+ GB are free"):
+        cli.check_room(args, (disk, memory), (disk // 2, None))
+    cli.check_room(args, (disk, memory), (disk, None))
+    # A million frames of 10,201 vertices held in memory (--format npz): hundreds of gigabytes, refused at once.
+    result = run_cli(key, bent, "--through", "flat", "bent", "--frames", "1000000", "--format", "npz",
+                     "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 2 and "holds every frame in memory, about 489.6 GB" in result.stderr, result.stderr
+    assert "building" not in result.stderr and not (tmp_path / "out").exists()
+
+
+def test_a_second_stop_does_not_break_off_the_clean_up_of_the_first():
+    from shape_manifold import cli
+    cleaned = []
+    with cli.StopSignals() as stops:
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)   # the handler runs here at the latest
+        except KeyboardInterrupt:
+            os.kill(os.getpid(), signal.SIGTERM)   # while the clean-up runs
+            time.sleep(0.1)
+            cleaned.append(True)
+    assert cleaned == [True] and isinstance(stops.received, KeyboardInterrupt)
+
+
 def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path, held_run):
     first, out, pipe = held_run
     second = run_cli(*keyframe_files, "--through", "most", "straight", "--frames", "3", "--mode", "fast", "-o", out,
