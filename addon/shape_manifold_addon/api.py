@@ -140,7 +140,8 @@ def bake(obj, **settings):
         outside = entry.samples_outside
         missed = core.missed_keys_warning(core.keyframe_sequence(obj, entry), core.frames_to_bake(obj, entry)[0].weights,
                                           obj.shape_manifold.spacing, entry.names)
-        adding = baking.keys_adding_to_bake(obj) if obj.shape_manifold.output == 'SHAPE_KEYS' else None
+        adding = (baking.keys_adding_to_bake(obj, range(start, start + count))
+                  if obj.shape_manifold.output == 'SHAPE_KEYS' else None)
         loops = settings.get("ease_ends") and obj.shape_manifold.path_closed
         mode = obj.shape_manifold.frame_mode   # the frame mode that leaves a spacing given no effect, or None
         unspaced = mode if settings.get("spacing", 'PARAMETER') != 'PARAMETER' and mode != 'COUNT' else None

@@ -74,17 +74,18 @@ def remove_bake(obj):
     return len(names)
 
 
-def keys_adding_to_bake(obj):
-    """What of the user's shape keys adds to a shape-key bake as Blender blends relative keys: a message
-    naming each key that is not muted and has a value other than 0, a driver or an animated value (the
-    bake then plays off by them), or None."""
+def keys_adding_to_bake(obj, frames):
+    """What of the user's shape keys adds to a shape-key bake over `frames` (a range) as Blender blends
+    relative keys: a message naming each key that is not muted and has a value other than 0, a driver or a
+    value its animation takes off 0 on one of the frames (the bake then plays off by them), or None."""
     key = obj.data.shape_keys
     if key is None or not key.use_relative:
         return None
     own = own_key_names(obj)
     anim = key.animation_data
     driven = {driver.data_path for driver in anim.drivers if not driver.mute} if anim else set()
-    animated = {fcurve.data_path for fcurve in (animation.fcurves_of(key) or ()) if not fcurve.mute}
+    animated = {fcurve.data_path for fcurve in (animation.fcurves_of(key) or ())
+                if not fcurve.mute and any(fcurve.evaluate(frame) != 0.0 for frame in frames)}
     for track in (anim.nla_tracks if anim else ()):
         for strip in track.strips:
             if not (track.mute or strip.mute) and strip.action is not None:

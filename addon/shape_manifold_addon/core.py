@@ -906,7 +906,7 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
     if plan.entry.samples_outside:
         written += (f"; {plan.entry.samples_outside} frame(s) lie outside the domain and show the shape at its "
                     "nearest outline point: keep the path inside, or use Through Keyframes")
-    adding = baking.keys_adding_to_bake(obj) if settings.output == 'SHAPE_KEYS' else None
+    adding = baking.keys_adding_to_bake(obj, range(start, start + count)) if settings.output == 'SHAPE_KEYS' else None
     for warning in (plan.missed_keys, adding):
         if warning:
             written += f"; {warning}"

@@ -159,6 +159,7 @@ def test_keyframes_are_the_shapes_their_keys_show(blender, tmp_path):
     assert result["quiet"] == [] and len(result["loud"]) == 1, result
     assert "'Bend Right' (value 0.40)" in result["loud"][0] and "'Push' (driven)" in result["loud"][0]
     assert """'Brow "Up"' (animated)""" in result["loud"][0] and "'Strip Key' (animated)" in result["loud"][0]
+    assert "'Later'" not in result["loud"][0]   # animated only outside the baked frames
     assert result["few_frames"] == ["'Push', 'S Curve' fall between frames (the path visits 4 keys): bake at least "
                                     "4 frames to show every key"], result["few_frames"]
     assert result["after_renames"] == ["Basis", "Bend Forward", "S Curve", "Pushed"], result["after_renames"]   # key order

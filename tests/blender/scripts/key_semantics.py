@@ -86,6 +86,10 @@ curve = strip_action.fcurves.new('key_blocks["Strip Key"].value')
 curve.keyframe_points.insert(1, 0.0)
 curve.keyframe_points.insert(10, 1.0)
 obj.data.shape_keys.animation_data.nla_tracks.new().strips.new("Strip", 1, strip_action)
+later = obj.shape_key_add(name="Later", from_mix=False)   # animated only after the bake's frames: adds nothing
+for frame, value in ((100, 0.0), (110, 1.0)):
+    later.value = value
+    later.keyframe_insert("value", frame=frame)
 bpy.context.scene.frame_set(1)
 api.set_keyframes(obj, keys)   # keys added later are no keyframes of this bake
 loud = bake_warnings()
