@@ -921,7 +921,10 @@ def write_bake(obj, plan, frames, progress=None, scene=None):
 
 def bake(obj, progress=None, scene=None):
     """Plans, solves and writes a bake in one call (scripts; the panel's Bake runs the solving in the
-    background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result."""
+    background, bake_job.py). progress(done, total) follows both halves. Returns write_bake()'s result.
+    UserError while the panel bakes the same object: the two would write over each other."""
+    if obj.name in session.bakes_in_progress:
+        raise UserError(f"A bake of '{obj.name}' is running in the panel: wait for it, or press Esc to cancel it")
     plan = plan_bake(obj)
     total = 2 * len(plan.frames)
     frames = sample_frames(plan.entry, plan.frames, None if progress is None else lambda done: progress(done, total))

@@ -266,6 +266,7 @@ def test_a_bake_is_written_only_onto_what_it_was_solved_for(blender, tmp_path):
     result = json.loads((tmp_path / "stale.json").read_text())
     cases = result["cases"]
     assert cases["unchanged"] is None and result["baked_count"] == 6
+    assert "is running in the panel" in cases["script during panel bake"]
     for case in ("frame count", "keyframe moved", "path shortened"):
         assert cases[case] is not None and "changed while the bake was solving" in cases[case], case
     assert cases["edit mode"] is not None and "Edit Mode" in cases["edit mode"]

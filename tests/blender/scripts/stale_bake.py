@@ -1,6 +1,6 @@
 """A bake solved in the background is written only onto what it was solved for: an undo or an edit of the
 keyframes, the path or the frame settings while it solves, or the object in Edit Mode when it is done,
-leaves the object as it is, with a message.
+leaves the object as it is, with a message; so does a script's bake while the panel bakes the object.
 
     blender -b --factory-startup --python-exit-code 1 --python stale_bake.py -- --out R.json
 """
@@ -65,6 +65,15 @@ def drop_the_last_key_of_the_path():
     return None
 
 
+# A script's bake while the panel bakes the same object is refused: the two would write over each other.
+core.session.bakes_in_progress.add(obj.name)
+try:
+    api.bake(obj)
+    cases["script during panel bake"] = None
+except api.ShapeManifoldError as error:
+    cases["script during panel bake"] = str(error)
+finally:
+    core.session.bakes_in_progress.discard(obj.name)
 cases["unchanged"] = written_after(lambda: None)
 cases["frame count"] = written_after(lambda: set_frame_count(9))
 cases["edit mode"] = written_after(enter_edit_mode)
