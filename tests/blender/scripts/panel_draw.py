@@ -103,6 +103,15 @@ assert "Build to see the domain" not in labels_after and "Through 3 keyframes" i
 obj.shape_manifold.frame_mode = 'KEY_FRAMES'
 core.set_key_frames(obj, [3, 5, 12])
 assert "Frames 3 .. 12" in draw_all(obj)
+timed_path = core.path_array(obj)
+core.set_path(obj, timed_path[::-1])   # a free path: no keys to time, said in the panel and by a bake
+assert "Use Through Keyframes to time its keys" in draw_all(obj)
+try:
+    core.plan_bake(obj)
+    raise AssertionError("a bake At Key Frames of a free path was planned")
+except core.UserError as error:
+    assert "this path is a free one" in str(error), str(error)
+core.path_through_keyframes(obj, ["Basis", "Bend Left", "S Curve"])
 obj.shape_manifold.frame_mode = 'COUNT'
 preview = core.picture_preview(obj)
 assert preview is not None and tuple(preview.image_size) == (core.PICTURE_SIZE, core.PICTURE_SIZE), "no picture"
