@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
 #include <numeric>
 #include <thread>
 
@@ -40,6 +41,24 @@ TEST(FillReducingOrder, NestedDissectionIsTheSameFromConcurrentThreads) {
   for (auto& thread : threads) thread.join();
   for (const auto& order : orders) EXPECT_EQ(order, serial);
 }
+
+#if defined(__unix__) || defined(__APPLE__)
+void count_signal(int) {}
+
+// METIS (GKlib) traps SIGTERM while it runs and puts the handler back as one that runs once: a caller's
+// handler must stay as it was installed, so that a second SIGTERM is handled too.
+TEST(FillReducingOrder, NestedDissectionLeavesTheCallersSignalHandlersAsTheyWere) {
+  struct sigaction mine {}, before {}, after {};
+  mine.sa_handler = count_signal;
+  sigemptyset(&mine.sa_mask);
+  mine.sa_flags = SA_RESTART;
+  ASSERT_EQ(sigaction(SIGTERM, &mine, &before), 0);
+  detail::nested_dissection_order(triangle_dual(10, 10));
+  sigaction(SIGTERM, &before, &after);
+  EXPECT_EQ(after.sa_handler, count_signal);
+  EXPECT_EQ(after.sa_flags & (SA_RESETHAND | SA_NODEFER), 0);
+}
+#endif
 
 // A chain split in the middle: its last vertex eliminated is an inner one, not an end (natural order).
 TEST(FillReducingOrder, NestedDissectionEliminatesASeparatorLast) {

@@ -5,6 +5,7 @@
 #include <metis.h>
 
 #include <algorithm>
+#include <csignal>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -24,6 +25,33 @@ std::vector<int> minimum_degree_order(const std::vector<std::vector<int>>& neigh
   Eigen::AMDOrdering<int>()(pattern, permutation);
   return std::vector<int>(permutation.indices().data(), permutation.indices().data() + n);
 }
+
+namespace {
+
+// The process's handlers of the signals GKlib traps (SIGTERM, its SIGERR, and SIGABRT, its SIGMEM), as
+// they were before METIS_NodeND and put back, flags and all, after it: GKlib puts them back with signal(),
+// which leaves a handler that runs once (SA_RESETHAND), so that the caller's second SIGTERM (a farm's
+// timeout, Ctrl+C's clean-up interrupted) would kill the process outright.
+class KeptSignalHandlers {
+ public:
+#if defined(__unix__) || defined(__APPLE__)
+  KeptSignalHandlers() {
+    sigaction(SIGTERM, nullptr, &terminate_);
+    sigaction(SIGABRT, nullptr, &abort_);
+  }
+  ~KeptSignalHandlers() {
+    sigaction(SIGTERM, &terminate_, nullptr);
+    sigaction(SIGABRT, &abort_, nullptr);
+  }
+  KeptSignalHandlers(const KeptSignalHandlers&) = delete;
+  KeptSignalHandlers& operator=(const KeptSignalHandlers&) = delete;
+
+ private:
+  struct sigaction terminate_ {}, abort_ {};
+#endif
+};
+
+}  // namespace
 
 std::vector<int> nested_dissection_order(const std::vector<std::vector<int>>& neighbours) {
   const idx_t n = static_cast<idx_t>(neighbours.size());
@@ -56,6 +84,7 @@ std::vector<int> nested_dissection_order(const std::vector<std::vector<int>>& ne
   // rand() during a call still perturbs the order; no lock here can prevent that.
   static std::mutex metis;
   const std::lock_guard<std::mutex> turn(metis);
+  const KeptSignalHandlers kept;
   if (METIS_NodeND(&count, offsets.data(), adjacent.data(), nullptr, options, permutation.data(), inverse.data()) != METIS_OK) {
     throw std::runtime_error("nested dissection: METIS_NodeND failed");
   }
