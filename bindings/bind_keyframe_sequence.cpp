@@ -65,6 +65,15 @@ void bind_keyframe_sequence(py::module_& module) {
       .def_property_readonly(
           "key_times", [](const KeyframeSequence& s) { return vector_array(s.key_times()); },
           "(segment_count + 1,) the time of each key (closed: and of the return to the first)")
+      .def("with_even_speed", [](const KeyframeSequence& s, const ArrayLike& metric, double largest_scale) {
+             const auto view = stack_view(metric, "metric", {{"n", s.keyframe_count()}, {"n", s.keyframe_count()}});
+             return s.with_even_speed(Eigen::MatrixXd(view.map), largest_scale);
+           },
+           py::arg("metric"), py::arg("largest_scale") = 2.0,
+           "This sequence with each key's velocity lengthened, where the sequence turns there, to the speed of its two "
+           "chords under the (n, n) metric (sqrt(d^T G d) the length of a step d of the weights, e.g. "
+           "ShapeManifold.shape_metric), by at most largest_scale: a turning sequence otherwise slows at every key. "
+           "Raises ValueError for a metric of another shape or largest_scale < 1.")
       .def(
           "parameters_at_times",
           [](const KeyframeSequence& s, const ArrayLike& times) {

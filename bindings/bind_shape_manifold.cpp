@@ -220,6 +220,11 @@ void bind_manifold(py::module_& module) {
                                                                          {m.keyframe_count(), m.keyframe_count()}); },
           "(n, n) Gram matrix of the keyframes' shape-change features (layout features, the pieces' placement and the "
           "whole mesh's rigid motion): sqrt(d @ G @ d) is the shape change of a weight step d")
+      .def("even_speed", &ShapeManifold::even_speed, py::arg("sequence"),
+           "The KeyframeSequence with each key's velocity evened out by the keyframes' vertex motion "
+           "(KeyframeSequence.with_even_speed under the Gram matrix of their positions): where the sequence turns "
+           "at a key, as a cycle's keys do, its motion would otherwise slow there and rush between (distinct poses then "
+           "rush through their keys; --even-speed). Raises ValueError for a sequence over another number of keyframes.")
       .def(
           "sequence_parameters",
           [](const ShapeManifold& m, const KeyframeSequence& sequence, int count, PathSpacing spacing) {

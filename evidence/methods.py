@@ -56,13 +56,16 @@ def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, 
             "build_seconds": built - started, "domain": domain_diagnostics(manifold, points)}
 
 
-def keyframe_sequence_frames(case, topology, accurate=False, threads=0):
+def keyframe_sequence_frames(case, topology, accurate=False, threads=0, even_speed=False):
     """Ours for keys in order: a ShapeManifold over every keyframe sampled along the KeyframeSequence of the
-    path (closed for a closed case, ShapeManifold.sample_sequence()), frames_per_segment samples per segment."""
+    path (closed for a closed case, ShapeManifold.sample_sequence(); even_speed: ShapeManifold.even_speed()
+    of it, --even-speed), frames_per_segment samples per segment."""
     started = time.perf_counter()
     manifold = sm.ShapeManifold(topology, case.keyframes,
                                 sm.ShapeManifoldOptions(reconstruction=reconstruction_options(accurate)))
     sequence = sm.KeyframeSequence(len(case.keyframes), case.path.tolist(), case.closed)
+    if even_speed:
+        sequence = manifold.even_speed(sequence)
     parameters = sequence.parameters_per_segment(case.frames_per_segment)
     built = time.perf_counter()
     frames, _ = manifold.sample_sequence(sequence, parameters, threads)
@@ -103,7 +106,7 @@ def blender_frames(case):
                      "build_seconds": 0.0} for method in blender_baselines.METHODS}
 
 
-def all_frames(case, accurate=False, threads=0):
+def all_frames(case, accurate=False, threads=0, even_speed=False):
     """{method: result or {"error": message}} for every name in METHODS; a method that refuses the
     case (ValueError, RuntimeError) is recorded, not fatal, so one bad case does not stop a run."""
     topology = topology_of(case)
@@ -113,7 +116,7 @@ def all_frames(case, accurate=False, threads=0):
     except RuntimeError as error:
         results.update({method: {"error": str(error)} for method in blender_baselines.METHODS})
     runs = {"piecewise_linear": lambda: piecewise_linear_frames(case, topology, accurate, threads),
-            OURS_SEQUENCE: lambda: keyframe_sequence_frames(case, topology, accurate, threads)}
+            OURS_SEQUENCE: lambda: keyframe_sequence_frames(case, topology, accurate, threads, even_speed)}
     for method, (interpolation, steps) in OURS.items():
         runs[method] = lambda i=interpolation, s=steps: shape_manifold_frames(case, topology, i, s, accurate, threads)
     for method, run in runs.items():

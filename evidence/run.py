@@ -55,6 +55,8 @@ def parse_arguments(argv):
     parser.add_argument("--quick", action="store_true",
                         help="the smallest dataset, the gallop with a keyframe every 4th frame, the examples and the "
                              "analytic captured motions; timing without refinement")
+    parser.add_argument("--even-speed", action="store_true",
+                        help="keys in order with their speed evened out (ShapeManifold.even_speed, --even-speed)")
     parser.add_argument("--accurate", action="store_true",
                         help="accurate (Levenberg-Marquardt) reconstruction: far slower above ~10k vertices")
     parser.add_argument("--frames-per-segment", type=int, default=8, help="frames per step between keyframes (default 8)")
@@ -107,7 +109,7 @@ def sequence_summary(case, frames, curves, diagonal):
     return summary
 
 
-def evaluate_case(case, accurate, threads):
+def evaluate_case(case, accurate, threads, even_speed=False):
     """(report of the case, {method: frames}) with every method's curves, summary and timings."""
     topology = topology_of(case)
     diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))
@@ -117,7 +119,7 @@ def evaluate_case(case, accurate, threads):
               "frames": case.frame_count, "key_frames": case.key_frames.tolist(), "closed": case.closed,
               "closed_surface": closed_surface, "diagonal": diagonal, "methods": {}}
     frames_of = {}
-    for method, result in all_frames(case, accurate, threads).items():
+    for method, result in all_frames(case, accurate, threads, even_speed).items():
         if "error" in result:
             report["methods"][method] = {"error": result["error"]}
             continue
@@ -244,7 +246,7 @@ def run(args):
                            "datasets": str(args.datasets)}, "cases": {}}
     for case in cases:
         case_started = time.perf_counter()
-        report["cases"][case.name], frames_of = evaluate_case(case, args.accurate, args.threads)
+        report["cases"][case.name], frames_of = evaluate_case(case, args.accurate, args.threads, args.even_speed)
         plots.curves(case.name, report["cases"][case.name], args.out / f"curves_{case.name}.png")
         if (case.name in args.strip if args.strip is not None else case.large_turn) and frames_of:
             plots.strip(case, frames_of, report["cases"][case.name], args.out / f"strip_{case.name}.png")

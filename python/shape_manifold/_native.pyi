@@ -525,6 +525,11 @@ class KeyframeSequence:
     @property
     def key_times(self) -> _Float64Array:
         """(segment_count + 1,) the time of each key (closed: and of the return to the first)."""
+    def with_even_speed(self, metric: npt.ArrayLike, largest_scale: float = 2.0) -> KeyframeSequence:
+        """This sequence with each key's velocity lengthened, where the sequence turns there, to the speed of its
+        two chords under the (n, n) metric (sqrt(d @ G @ d) the length of a weight step d), by at most
+        largest_scale: a turning sequence otherwise slows at every key. Raises ValueError for a metric of
+        another shape or largest_scale < 1."""
     def parameters_at_times(self, times: npt.ArrayLike) -> _Float64Array:
         """(m,) parameters s of (m,) times: key i's time gives s = i, times within a segment s in proportion.
         Raises ValueError for a time outside [key_times[0], key_times[-1]]."""
@@ -870,6 +875,12 @@ class ShapeManifold:
     def shape_metric(self) -> _Float64Array:
         """(n, n) Gram matrix of the keyframes' shape-change features (layout features, the pieces' placement and the
         whole mesh's rigid motion): sqrt(d @ G @ d) is the shape change of a step d."""
+    def even_speed(self, sequence: KeyframeSequence) -> KeyframeSequence:
+        """The sequence with each key's velocity evened out by the keyframes' vertex motion
+        (KeyframeSequence.with_even_speed under the Gram matrix of their positions): where it turns at a key,
+        as a cycle's keys do, its motion would otherwise slow there and rush between (distinct poses then
+        rush through their keys; --even-speed). Raises ValueError for a sequence over another number of
+        keyframes."""
     def sequence_parameters(self, sequence: KeyframeSequence, count: int, spacing: PathSpacing = ...) -> _Float64Array:
         """(count,) parameters of a KeyframeSequence in equal steps of s, of its drawn curve or of shape change."""
     def path_parameters(self, path: InterpolatingSpline, count: int, spacing: PathSpacing = ...) -> _Float64Array:

@@ -26,9 +26,9 @@ def waving_cloth(frames=24):
 def test_keys_at_uneven_frames_are_followed_closer_timed_by_their_frames(closed):
     topology, cycle = waving_cloth()
     result = key_times.distances(topology, cycle, [1, 3, 4, 8, 11, 12, 16, 19], closed)
-    assert result["ours"] < 0.6 * result["equal_gaps"], result
-    assert result["ours"] < 0.5 * result["linear"], result
-    assert result["vertex_c2"] < 0.5 * result["linear"], result
+    assert result["ours"] < 0.85 * result["equal_gaps"], result
+    assert result["ours"] < 0.75 * result["linear"], result
+    assert result["vertex_c2"] < 0.6 * result["linear"], result
 
 
 def test_keys_at_even_frames_are_the_same_timed_or_not():

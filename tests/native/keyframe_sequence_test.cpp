@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -45,13 +46,21 @@ std::vector<double> uneven_times(int count, unsigned seed) {
 
 class KeyframeSequenceFamily : public ::testing::TestWithParam<Family> {
  protected:
-  // Random orders, every other one with its keys at uneven times.
+  // Random orders, every other one with its keys at uneven times, every fourth with its speed evened out
+  // under a random metric.
   std::vector<KeyframeSequence> sequences() const {
     std::vector<KeyframeSequence> all;
     for (unsigned seed = 1; seed <= 8; ++seed) {
       const std::vector<int> order = random_order(GetParam().n, GetParam().keys, GetParam().closed, seed);
       const int times = static_cast<int>(order.size()) + (GetParam().closed ? 1 : 0);
-      all.emplace_back(GetParam().n, order, GetParam().closed, seed % 2 ? std::vector<double>{} : uneven_times(times, seed));
+      KeyframeSequence sequence(GetParam().n, order, GetParam().closed,
+                                seed % 2 ? std::vector<double>{} : uneven_times(times, seed));
+      if (seed % 4 < 2) {
+        std::srand(seed);
+        const Eigen::MatrixXd root = Eigen::MatrixXd::Random(GetParam().n, GetParam().n);
+        sequence = sequence.with_even_speed(root * root.transpose());
+      }
+      all.push_back(std::move(sequence));
     }
     return all;
   }
@@ -125,7 +134,7 @@ TEST_P(KeyframeSequenceFamily, CurvesThroughTheKeysAreC2AtEveryKey) {
     const auto f = [&](double t) { return sequence.weights(at_time(sequence, t)).dot(values); };
     const std::vector<double>& times = sequence.key_times();
     for (int key = sequence.closed() ? 0 : 1; key < sequence.segment_count(); ++key) {
-      expect_c2_at(f, times[key], key == 0 ? times.back() : times[key], 1e-3, "key " + std::to_string(key));
+      expect_c2_at(f, times[key], key == 0 ? times.back() : times[key], 2.5e-4, "key " + std::to_string(key));
     }
   }
 }
@@ -294,19 +303,38 @@ TEST(KeyframeSequence, ReproducesQuadraticMotionAwayFromTheEnds) {
   for (double s = 1.0; s <= 5.0; s += 0.125) EXPECT_NEAR(sequence.weights(s).dot(values), quadratic(s), 1e-12) << s;
 }
 
-// Keys at uneven times on a quadratic of time: the curve is that quadratic between them (each key's
-// velocity and acceleration are the parabola's through it and its neighbours), away from the open ends.
-TEST(KeyframeSequence, KeysAtUnevenTimesReproduceQuadraticMotionInTime) {
+// Keys at uneven times of a motion at constant speed: the curve is that motion, ends included.
+TEST(KeyframeSequence, KeysAtUnevenTimesOfASteadyMotionGiveItSteady) {
   const std::vector<double> times{0.0, 0.5, 2.0, 2.75, 5.0, 5.5, 8.0};
   const KeyframeSequence sequence(7, {0, 1, 2, 3, 4, 5, 6}, false, times);
-  const auto quadratic = [](double t) { return 0.3 - 1.2 * t + 0.7 * t * t; };
+  const auto steady = [](double t) { return 0.3 - 1.2 * t; };
   Eigen::VectorXd values(7);
-  for (int k = 0; k < 7; ++k) values[k] = quadratic(times[k]);
-  for (double t = times[1]; t <= times[5]; t += 0.0625) {
-    EXPECT_NEAR(sequence.weights(at_time(sequence, t)).dot(values), quadratic(t), 1e-12) << t;
+  for (int k = 0; k < 7; ++k) values[k] = steady(times[k]);
+  for (double t = times.front(); t <= times.back(); t += 0.0625) {
+    EXPECT_NEAR(sequence.weights(at_time(sequence, t)).dot(values), steady(t), 1e-12) << t;
   }
   EXPECT_EQ(sequence.parameters_at_times(times), (std::vector<double>{0, 1, 2, 3, 4, 5, 6}));
   EXPECT_DOUBLE_EQ(at_time(sequence, 1.25), 1.5);   // halfway through the second segment
+}
+
+// A short gap next to a long one: the long segment does not swing past its keys (weights beyond [0, 1]
+// only by a little), as the slope of the parabola through the three keys alone, dominated by the short
+// gap, would send it (to weights of -0.74 and 1.59 for keys at 1, 17 and 20).
+TEST(KeyframeSequence, AShortGapNextToALongOneSendsNoSegmentFarPastItsKeys) {
+  for (const std::vector<double>& times : {std::vector<double>{1, 17, 20}, std::vector<double>{1, 3, 20},
+                                           std::vector<double>{0, 1, 11, 12}, std::vector<double>{1, 3, 4, 8, 11, 12, 17, 20}}) {
+    const int keys = static_cast<int>(times.size());
+    std::vector<int> order(keys);
+    std::iota(order.begin(), order.end(), 0);
+    const KeyframeSequence sequence(keys, order, false, times);
+    double lowest = 0.0, highest = 1.0;
+    for (double s = 0.0; s <= keys - 1; s += 1.0 / 64) {
+      lowest = std::min(lowest, sequence.weights(s).minCoeff());
+      highest = std::max(highest, sequence.weights(s).maxCoeff());
+    }
+    EXPECT_GT(lowest, -0.2) << "keys at " << times.front() << " .. " << times.back();
+    EXPECT_LT(highest, 1.05) << "keys at " << times.front() << " .. " << times.back();
+  }
 }
 
 // Times in equal steps are the sequence without times, whatever their unit.
@@ -330,6 +358,44 @@ TEST(KeyframeSequence, SamplesOfKeysAtUnevenTimesAreEvenInTime) {
   EXPECT_EQ(open.sample_parameters(4), (std::vector<double>{0.0, 0.5, 1.0, 2.0}));
   const KeyframeSequence closed(3, {0, 1, 2}, true, {1.0, 3.0, 4.0, 8.0});
   EXPECT_EQ(closed.sample_parameters(7), (std::vector<double>{0.0, 0.5, 1.0, 2.0, 2.25, 2.5, 2.75}));
+}
+
+// Keys round a circle (the metric: the Gram matrix of their points, so weights' lengths are the blended
+// point's): the central difference is shorter than the chords, and the curve slows at every key; evened
+// out, the speed along the curve varies far less, where it goes straight on nothing changes, and a
+// sequence that turns back (a key between two alike) keeps its velocity of nought.
+TEST(KeyframeSequence, EvenSpeedKeepsTheMotionFromSlowingWhereTheSequenceTurns) {
+  const int n = 6;
+  Eigen::MatrixXd points(n, 2);
+  for (int k = 0; k < n; ++k) points.row(k) << std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n);
+  const Eigen::MatrixXd metric = points * points.transpose();
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const KeyframeSequence plain(n, order, true);
+  const KeyframeSequence even = plain.with_even_speed(metric);
+  const auto speed_ratio = [&](const KeyframeSequence& sequence) {
+    std::vector<double> speeds;
+    for (double s = 0.0; s < n; s += 1.0 / 64) {
+      const Eigen::VectorXd step = sequence.weights(s + 1.0 / 64 > n ? n : s + 1.0 / 64) - sequence.weights(s);
+      speeds.push_back(std::sqrt(step.dot(metric * step)));
+    }
+    return *std::max_element(speeds.begin(), speeds.end()) / *std::min_element(speeds.begin(), speeds.end());
+  };
+  EXPECT_GT(speed_ratio(plain), 1.3);
+  EXPECT_LT(speed_ratio(even), 1.1);
+  for (int k = 0; k < n; ++k) EXPECT_LT((even.weights(k) - Eigen::VectorXd::Unit(n, k)).cwiseAbs().maxCoeff(), 1e-14);
+  Eigen::MatrixXd line(n, 1);
+  for (int k = 0; k < n; ++k) line(k, 0) = k * k;   // straight on, at uneven steps
+  const KeyframeSequence open(n, order);
+  const KeyframeSequence straight = open.with_even_speed(line * line.transpose());
+  const KeyframeSequence back(3, {0, 1, 2}, false);
+  Eigen::MatrixXd there_and_back(3, 1);
+  there_and_back << 0.0, 1.0, 0.0;
+  const KeyframeSequence turned = back.with_even_speed(there_and_back * there_and_back.transpose());
+  for (double s = 0.0; s <= n - 1; s += 0.125) EXPECT_EQ(straight.weights(s), open.weights(s)) << s;
+  for (double s = 0.0; s <= 2; s += 0.125) EXPECT_EQ(turned.weights(s), back.weights(s)) << s;
+  EXPECT_THROW(plain.with_even_speed(Eigen::MatrixXd::Identity(2, 2)), std::invalid_argument);
+  EXPECT_THROW(plain.with_even_speed(metric, 0.5), std::invalid_argument);
 }
 
 TEST(KeyframeSequence, OpenEndsAreNatural) {

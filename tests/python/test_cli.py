@@ -194,6 +194,22 @@ def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
 
 
+def test_even_speed_gives_the_python_apis_evened_frames(keyframe_files, tmp_path):
+    result = run_cli(*keyframe_files, "--through", "half", "straight", "most", "--closed", "--frames", "9",
+                     "--even-speed", "--format", "npz", "--mode", "fast", "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
+    manifold = sm.ShapeManifold(topology, keyframes)
+    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
+    evened = manifold.even_speed(sequence)
+    parameters = sequence.sample_parameters(9)
+    expected, _ = manifold.sample_sequence(evened, parameters)
+    plain, _ = manifold.sample_sequence(sequence, parameters)
+    with np.load(tmp_path / "out" / "frames.npz") as data:
+        np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
+        assert np.abs(data["frames"] - plain).max() > 1e-3   # the keys turn: their velocities were lengthened
+
+
 def test_eased_ends_give_the_python_apis_eased_frames_and_are_said_to_do_nothing_on_a_closed_path(keyframe_files, tmp_path):
     common = [*keyframe_files, "--through", "half", "straight", "most", "--frames", "9", "--format", "npz",
               "--mode", "fast", "--ease-ends"]

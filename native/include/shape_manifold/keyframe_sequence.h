@@ -4,11 +4,13 @@
 /// two consecutive keys is made from those two keys and their neighbours in the sequence only, never
 /// from keys elsewhere in the list, whatever the 2D layout of the keys. The weights over the keyframes
 /// are a C2 interpolating scheme with local support: on segment i (from key order[i] to
-/// order[i + 1]) a quintic Hermite curve in time whose first and second derivatives at each key are
-/// those of the parabola through the key and its two neighbours at their times (for keys a frame
-/// apart, the central differences of Catmull-Rom and the central second differences), so only
-/// order[i - 1] .. order[i + 2] carry weight and value, velocity and acceleration agree at every key
-/// from both sides, and keys at uneven times give even motion. blend() applies the same curve to each value on its own, with the velocity
+/// order[i + 1]) a quintic Hermite curve in time whose velocity at each key is the slope of the parabola
+/// through it and its neighbours at their times, tending to the secant from the key before to the key
+/// after as their gaps differ, and whose acceleration is the change of the chords' slopes over half the
+/// time between the neighbours (for keys a frame apart, the central differences of Catmull-Rom and the
+/// central second differences), so only order[i - 1] .. order[i + 2] carry weight and value, velocity
+/// and acceleration agree at every key from both sides, keys at uneven times of a motion at constant
+/// speed give it at constant speed, and a short gap next to a long one sends no segment far past its keys. blend() applies the same curve to each value on its own, with the velocity
 /// and acceleration of what two consecutive keys agree on taken down, so that it stays still.
 
 #include "shape_manifold/mesh_features.h"  // RowMatrix
@@ -49,6 +51,14 @@ class KeyframeSequence {
   bool closed() const { return closed_; }
   /// The time of each key, segment_count() + 1 entries (the last a closed sequence's return to its first).
   const std::vector<double>& key_times() const { return key_times_; }
+  /// This sequence with each key's velocity lengthened, where the sequence turns there, to the speed of
+  /// its two chords (each weighed as the velocity weighs it) under `metric` (n x n, symmetric positive
+  /// semi-definite: sqrt(d^T G d) the length of a step d of the weights), by at most `largest_scale`: the
+  /// central difference of a turning sequence is shorter than its chords, and the motion would slow at
+  /// every key and rush between. Keys where it does not turn keep their velocity; the curve stays C2 and
+  /// interpolating, with the same keys. @throws std::invalid_argument for a metric of another size or a
+  /// non-finite entry, or largest_scale < 1.
+  KeyframeSequence with_even_speed(const Eigen::Ref<const Eigen::MatrixXd>& metric, double largest_scale = 2.0) const;
   /// Parameters s of `times` (each in [key_times().front(), key_times().back()]): key i's time gives s = i,
   /// times within a segment s in proportion. @throws std::invalid_argument for a time outside or not finite.
   std::vector<double> parameters_at_times(const std::vector<double>& times) const;
@@ -115,6 +125,8 @@ class KeyframeSequence {
  private:
   // Segment of parameter s and s's position within it (throws as weights()).
   std::pair<int, double> locate(double parameter) const;
+  // Scale of the velocity at sequence position p (with_even_speed(); 1 past an open end).
+  double key_speed(int position) const;
   // Duration of segment j, also of the segments an open end extrapolates (as its end segment) and, closed,
   // round the cycle.
   double gap(int segment) const;
@@ -129,6 +141,7 @@ class KeyframeSequence {
   bool closed_;
   std::vector<double> key_times_;
   bool even_ = true;  // all segments of one duration
+  std::vector<double> key_speeds_;  // velocity scale of each key in order (with_even_speed()); empty: all 1
 };
 
 /// `count` parameters in [0, end] in equal steps of the length of a tabulated weight curve: `knots`

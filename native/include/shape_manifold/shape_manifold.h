@@ -176,6 +176,14 @@ class ShapeManifold {
   /// placement and the whole mesh's rigid motion, centred on their mean): sqrt(d^T G d) is the shape change
   /// of a step d of the weights, in the units of the layout features (radians, lengths over their mean).
   const Eigen::MatrixXd& shape_metric() const { return shape_metric_; }
+  /// `sequence` (over n keyframes) with each key's velocity evened out by the keyframes' motion,
+  /// KeyframeSequence::with_even_speed() under the Gram matrix of their vertex positions (so sqrt(d^T G d)
+  /// is how far the vertices of the weights' vertex blend move in a step d, in the mesh's units): where
+  /// the sequence turns at a key (a cycle's keys), its motion would otherwise slow there and rush
+  /// between; a sequence of distinct poses, which should ease through them, then rushes through its keys
+  /// (the command line's --even-speed). @throws std::invalid_argument on a sequence over another number
+  /// of keyframes.
+  KeyframeSequence even_speed(const KeyframeSequence& sequence) const;
   /// `count` parameters of `sequence` (whose keyframe_count() must be n) in equal steps of s
   /// (Parameter), of the drawn domain curve sum_j c_j p_j (ArcLength) or of shape change (ShapeChange).
   /// @throws std::invalid_argument on a sequence over another number of keyframes or count < 1.
@@ -219,6 +227,7 @@ class ShapeManifold {
   mutable std::map<std::pair<int, int>, std::shared_ptr<const detail::StillRegions>> segment_still_;  // by key pair
   Points2 keyframe_points_;
   Eigen::MatrixXd shape_metric_;
+  Eigen::MatrixXd motion_metric_;  // n x n Gram matrix of the keyframes' vertex positions (even_speed())
   ShapeManifoldOptions options_;
   std::unique_ptr<LoopSurface> surface_;
   std::unique_ptr<ShapeDomain> domain_;

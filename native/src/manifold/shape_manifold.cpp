@@ -305,6 +305,7 @@ ShapeManifold::ShapeManifold(const MeshTopology& topology, const Eigen::Ref<cons
   // layout features are made once for the metric and the layout.
   const RowMatrix layout = layout_features(welded, keyframes_, features_);
   shape_metric_ = gram_matrix(layout) + gram_matrix(whole_motion_columns(welded, keyframes_, features_));
+  motion_metric_ = gram_matrix(keyframes_);
   blend_ = std::make_unique<detail::FeatureBlend>(welded, features_);
   if (options.hold_still_vertices) still_ = std::make_unique<detail::StillRegions>(welded, keyframes_);
   if (options.carry_small_pieces) {
@@ -489,6 +490,11 @@ std::shared_ptr<const detail::StillRegions> ShapeManifold::segment_still(const K
     regions = std::make_shared<const detail::StillRegions>(reconstructor_.topology(), pair);
   }
   return regions;
+}
+
+KeyframeSequence ShapeManifold::even_speed(const KeyframeSequence& sequence) const {
+  require_sequence_over(sequence, keyframe_count());
+  return sequence.with_even_speed(motion_metric_);
 }
 
 std::vector<double> ShapeManifold::sequence_parameters(const KeyframeSequence& sequence, int count,

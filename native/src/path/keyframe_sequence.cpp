@@ -22,35 +22,42 @@ Eigen::Array<double, 6, 1> hermite_basis(double t) {
   return h;
 }
 
-/// Coefficients over a key's previous, own and next position of its velocity and acceleration: those
-/// of the parabola through the three at their times, `before` and `after` the gaps to the key's
-/// neighbours (for gaps of 1, the central differences (p_{i+1} - p_{i-1}) / 2 and p_{i+1} - 2 p_i + p_{i-1}
-/// of Catmull-Rom).
+/// Coefficients over a key's previous, own and next position of its velocity and acceleration, `before`
+/// and `after` the gaps (durations) to the key's neighbours (for gaps of 1, the central differences
+/// (p_{i+1} - p_{i-1}) / 2 and p_{i+1} - 2 p_i + p_{i-1} of Catmull-Rom). The acceleration is the change
+/// of the chords' slopes over half the time between the neighbours. The velocity is the slope of the
+/// parabola through the three keys where the gaps are alike and tends to the secant from the previous
+/// key to the next as they differ (a share of the parabola's of the shorter gap over the longer): the
+/// parabola's follows captured motion closely, but a short gap next to a long one dominates it and sends
+/// the long segment far past its keys, where the secant keeps it between them. Both, and so the
+/// acceleration, are exact for motion at constant speed.
 struct KeyDerivatives {
   Eigen::Vector3d velocity, acceleration;
 };
 
 KeyDerivatives key_derivatives(double before, double after) {
   const double span = before + after;
-  const double slope_in = 1.0 / before, slope_out = 1.0 / after;  // of the chords' slopes (p_i - p_{i-1}) / before, ...
+  const double parabola = std::min(before, after) / std::max(before, after);
+  // velocity = on_in (p_i - p_{i-1}) + on_out (p_{i+1} - p_i)
+  const double on_in = (parabola * after / before + (1.0 - parabola)) / span;
+  const double on_out = (parabola * before / after + (1.0 - parabola)) / span;
   KeyDerivatives d;
-  // Velocity: the chords' slopes weighted each by the other gap.
-  d.velocity << -after * slope_in / span, (after * slope_in - before * slope_out) / span, before * slope_out / span;
-  // Acceleration: the change of the chords' slopes over half the span.
-  d.acceleration << 2.0 * slope_in / span, -2.0 * (slope_in + slope_out) / span, 2.0 * slope_out / span;
+  d.velocity << -on_in, on_in - on_out, on_out;
+  d.acceleration << 2.0 / (before * span), -2.0 * (1.0 / before + 1.0 / after) / span, 2.0 / (after * span);
   return d;
 }
 
 /// Weights of keys i - 1, i, i + 1, i + 2 at t in [0, 1] on segment i, whose gaps (durations) are
 /// gaps[0] (segment i - 1), gaps[1] (segment i, t's) and gaps[2] (segment i + 1): the quintic Hermite
-/// basis in time, with each key's velocity and acceleration from key_derivatives().
-Eigen::Vector4d local_weights(double t, const std::array<double, 3>& gaps) {
+/// basis in time, with each key's velocity and acceleration from key_derivatives(), the velocities of
+/// keys i and i + 1 scaled by speeds[0] and speeds[1].
+Eigen::Vector4d local_weights(double t, const std::array<double, 3>& gaps, const std::array<double, 2>& speeds) {
   const Eigen::Array<double, 6, 1> h = hermite_basis(t);
   const double length = gaps[1];
   Eigen::Vector4d weights(0.0, h[0], h[1], 0.0);
   for (int end = 0; end < 2; ++end) {
     const KeyDerivatives d = key_derivatives(gaps[end], gaps[end + 1]);
-    weights.segment<3>(end) += length * h[2 + end] * d.velocity + length * length * h[4 + end] * d.acceleration;
+    weights.segment<3>(end) += length * h[2 + end] * speeds[end] * d.velocity + length * length * h[4 + end] * d.acceleration;
   }
   return weights;
 }
@@ -138,6 +145,44 @@ double KeyframeSequence::gap(int segment) const {
   return key_times_[j + 1] - key_times_[j];
 }
 
+double KeyframeSequence::key_speed(int position) const {
+  const int keys = static_cast<int>(order_.size());
+  if (key_speeds_.empty() || (!closed_ && (position < 0 || position >= keys))) return 1.0;
+  return key_speeds_[((position % keys) + keys) % keys];
+}
+
+KeyframeSequence KeyframeSequence::with_even_speed(const Eigen::Ref<const Eigen::MatrixXd>& metric,
+                                                   double largest_scale) const {
+  const int n = keyframe_count_;
+  if (metric.rows() != n || metric.cols() != n || !metric.allFinite()) {
+    throw std::invalid_argument("metric must be a finite " + std::to_string(n) + " x " + std::to_string(n) + " matrix, got " +
+                                std::to_string(metric.rows()) + " x " + std::to_string(metric.cols()));
+  }
+  if (!(std::isfinite(largest_scale) && largest_scale >= 1.0)) {
+    throw std::invalid_argument("largest_scale must be finite and >= 1, got " + std::to_string(largest_scale));
+  }
+  // The weights of a sequence position (its key, or an open end's extrapolation) as a vector over the keys.
+  const auto at = [&](int position) {
+    Eigen::VectorXd weights = Eigen::VectorXd::Zero(n);
+    for (const auto& [key, coefficient] : position_terms(position)) weights[key] += coefficient;
+    return weights;
+  };
+  const auto length = [&](const Eigen::VectorXd& step) { return std::sqrt(std::max(0.0, step.dot(metric * step))); };
+  KeyframeSequence even = *this;
+  even.key_speeds_.assign(order_.size(), 1.0);
+  for (int i = 0; i < static_cast<int>(order_.size()); ++i) {
+    // The key's velocity (key_derivatives(), on_in times the chord in plus on_out times the chord out)
+    // against the speed of those chords weighed alike: where the sequence turns, the velocity is shorter
+    // and the motion would slow at the key.
+    const Eigen::Vector3d v = key_derivatives(gap(i - 1), gap(i)).velocity;
+    const double on_in = -v[0], on_out = v[2];
+    const Eigen::VectorXd in = at(i) - at(i - 1), out = at(i + 1) - at(i);
+    const double chords = on_in * length(in) + on_out * length(out), velocity = length(on_in * in + on_out * out);
+    if (velocity > 0.0 && chords > velocity) even.key_speeds_[i] = std::min(largest_scale, chords / velocity);
+  }
+  return even;
+}
+
 std::vector<double> KeyframeSequence::parameters_at_times(const std::vector<double>& times) const {
   std::vector<double> parameters;
   parameters.reserve(times.size());
@@ -204,7 +249,8 @@ Eigen::RowVectorXd KeyframeSequence::position_row(int position, const Eigen::Ref
 
 Eigen::VectorXd KeyframeSequence::weights(double parameter) const {
   const auto [segment, t] = locate(parameter);
-  const Eigen::Vector4d local = local_weights(t, {gap(segment - 1), gap(segment), gap(segment + 1)});
+  const Eigen::Vector4d local = local_weights(t, {gap(segment - 1), gap(segment), gap(segment + 1)},
+                                              {key_speed(segment), key_speed(segment + 1)});
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(keyframe_count_);
   for (int offset = -1; offset <= 2; ++offset) {
     for (const auto& [key, coefficient] : position_terms(segment + offset)) weights[key] += coefficient * local[offset + 1];
@@ -228,7 +274,8 @@ Eigen::VectorXd KeyframeSequence::blend(double parameter, const Eigen::Ref<const
     const Eigen::ArrayXd before = (p[1 + end] - p[end]).transpose().array();
     const Eigen::ArrayXd after = (p[2 + end] - p[1 + end]).transpose().array();
     const Eigen::ArrayXd share = group_shares(before, after, group, still_ratio);
-    const Eigen::RowVectorXd velocity = d.velocity[0] * p[end] + d.velocity[1] * p[1 + end] + d.velocity[2] * p[2 + end];
+    const Eigen::RowVectorXd velocity = key_speed(segment + end) *
+                                        (d.velocity[0] * p[end] + d.velocity[1] * p[1 + end] + d.velocity[2] * p[2 + end]);
     const Eigen::RowVectorXd acceleration =
         d.acceleration[0] * p[end] + d.acceleration[1] * p[1 + end] + d.acceleration[2] * p[2 + end];
     blended.array() += (share * (length * h[2 + end] * velocity.transpose().array() +
