@@ -239,14 +239,16 @@ def picture_path(args):
 OBJ_BYTES_PER_VERTEX, OBJ_BYTES_PER_CORNER = 64, 16
 
 
-def room_needed(args, first_keyframe, vertex_count, corner_count, frame_count):
+def room_needed(args, source, vertex_count, corner_count, frame_count):
     """(bytes of disk, bytes of memory) the run's frames take about: every frame is staged on disk until all
-    are written, and an .npz holds every frame in memory until the end (twice, as it is put together)."""
+    are written (as the first keyframe's file, `source.obj`, where it is an OBJ), and an .npz holds every
+    frame in memory until the end (twice, as it is put together)."""
     if args.format == "npz":
         solved = 8 * 3 * vertex_count * frame_count
         return solved, 2 * solved
-    rest_of_file = first_keyframe.stat().st_size if first_keyframe.suffix.lower() == ".obj" else OBJ_BYTES_PER_CORNER * corner_count
-    return frame_count * (OBJ_BYTES_PER_VERTEX * vertex_count + rest_of_file), 0
+    per_frame = (source.obj.frame_bytes() if source.obj is not None else
+                 OBJ_BYTES_PER_VERTEX * vertex_count + OBJ_BYTES_PER_CORNER * corner_count)
+    return frame_count * per_frame, 0
 
 
 def free_room(out):
@@ -459,10 +461,10 @@ def run(args, stops):
         names = [p.stem for p in paths]
         check_route(sm, args, names)
         topology, keyframes, corners, sizes = read_keyframes(paths)
-        check_room(args, room_needed(args, paths[0], topology.vertex_count, len(corners), frame_count_of(args)),
+        source = frame_source(paths[0], corners, sizes, args)
+        check_room(args, room_needed(args, source, topology.vertex_count, len(corners), frame_count_of(args)),
                    free_room(args.out))
         warn_of_topology(topology.report)
-        source = frame_source(paths[0], corners, sizes, args)
         mode = sm.reconstruction_mode(args.mode)
         print(f"{len(paths)} keyframes, {topology.vertex_count} vertices: building the manifold "
               f"({mode.name.lower()} reconstruction)", file=sys.stderr)

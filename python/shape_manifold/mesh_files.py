@@ -101,9 +101,10 @@ class ObjFrames:
     """Writes frames as the keyframe OBJ file they come from with its vertices moved. Every line but the
     positions and the normals stays as it is: objects, groups, materials (`mtllib`, pointed at from the
     output folder), smoothing groups, texture coordinates, a vertex's colour after its position. Normals
-    are made again in each frame: each (vertex, normal) pair of the file's corners gets the mean of the
-    normals of the faces that share it, weighted by their angles there, so edges the file has hard stay
-    hard and smooth ones smooth."""
+    are made again in each frame: the corners of a vertex whose normals in the file are the same (one
+    `vn` line, or several alike, as exporters that write a normal per corner give them) share the mean of
+    the normals of their faces, weighted by their angles there, so edges the file has hard stay hard and
+    smooth ones smooth."""
 
     @classmethod
     def of(cls, path, corner_vertices, polygon_sizes, folder):
@@ -134,6 +135,14 @@ class ObjFrames:
         self._next_corner[ends] = self._polygon_starts
         self._previous_corner = np.arange(len(corner_vertices)) - 1
         self._previous_corner[self._polygon_starts] = ends
+
+    # Bytes of a `v` or `vn` line of three shortest round-trip doubles, at most.
+    LINE_BYTES = 64
+
+    def frame_bytes(self):
+        """About how many bytes a frame takes (at most a LINE_BYTES per vertex and normal, the rest as read)."""
+        text = sum(len(part.encode("utf-8", "surrogateescape")) for part in self._parts if isinstance(part, str))
+        return text + sum(len(tail) for tail in self._tails) + self.LINE_BYTES * (len(self._tails) + self._normal_count)
 
     def write(self, path, positions):
         """Writes (#V, 3) positions in the file's lines to path; raises ValueError for a NaN or infinite
@@ -183,8 +192,8 @@ class _ObjLines:
         self.parts, self.vertex_tails = [], []
         self.corner_normal, self.corner_vertices, self.polygon_sizes = [], [], []
         self.normal_count = 0
-        self._normal_ids = {}          # (vertex, normal line) -> the normal written for them
-        self._file_normals = 0         # `vn` lines read so far
+        self._normal_ids = {}          # (vertex, the file's normal) -> the normal written for them
+        self._file_normals = []        # each `vn` line's normal as read (its text where it is no normal)
         self._faces_begun = False
 
     def add(self, line):
@@ -193,7 +202,10 @@ class _ObjLines:
         if tag == "v" and len(fields) >= 4:
             self._add_vertex(line, fields)
         elif tag == "vn":
-            self._file_normals += 1
+            try:
+                self._file_normals.append(tuple(float(value) for value in fields[1:4]))
+            except ValueError:
+                self._file_normals.append(line)
         elif tag == "f":
             self._add_face(fields[1:])
         elif tag == "mtllib":
@@ -236,7 +248,8 @@ class _ObjLines:
             try:
                 number = int(vertex)
                 index = number - 1 if number > 0 else len(self.vertex_tails) + number
-                normal_line = None if not normal else int(normal) - 1 if int(normal) > 0 else self._file_normals + int(normal)
+                normal_line = (None if not normal else int(normal) - 1 if int(normal) > 0
+                               else len(self._file_normals) + int(normal))
             except ValueError:
                 index, normal_line = -1, None     # read_mesh() refuses such a corner; gives() then fails
             self.corner_vertices.append(index)
@@ -244,7 +257,9 @@ class _ObjLines:
                 self.corner_normal.append(-1)
                 written.append(vertex + ("/" + texture if texture else ""))
                 continue
-            new = self._normal_ids.setdefault((index, normal_line), len(self._normal_ids))
+            known = 0 <= normal_line < len(self._file_normals)
+            value = self._file_normals[normal_line] if known else ("line", normal_line)
+            new = self._normal_ids.setdefault((index, value), len(self._normal_ids))
             self.normal_count = len(self._normal_ids)
             self.corner_normal.append(new)
             written.append(f"{vertex}/{texture}/{new + 1}")

@@ -506,8 +506,11 @@ def test_frames_that_would_not_fit_on_the_disk_or_in_memory_are_refused_before_b
     bent = tmp_path / "bent.obj"
     sm.write_obj(str(bent), pm.bend(mesh.positions, 0.5), mesh.corner_vertices, mesh.polygon_sizes)
     args = cli.parse_arguments([str(key), "--through", "flat", "bent", "--frames", "1000", "-o", str(tmp_path / "o")])
-    disk, memory = cli.room_needed(args, key, len(mesh.positions), len(mesh.corner_vertices), 1000)
-    assert 1000 * key.stat().st_size < disk < 3000 * key.stat().st_size and memory == 0   # frames like the key
+    source = cli.frame_source(key, mesh.corner_vertices, mesh.polygon_sizes, args)
+    disk, memory = cli.room_needed(args, source, len(mesh.positions), len(mesh.corner_vertices), 1000)
+    frame = tmp_path / "frame.obj"
+    source.obj.write(frame, pm.bend(mesh.positions, 0.5))
+    assert 1000 * frame.stat().st_size <= disk < 1500 * frame.stat().st_size and memory == 0   # frames as written
     with pytest.raises(ValueError, match=r"need about [0-9.]+ GB on the disk of .* and [0-9.]+ GB are free"):
         cli.check_room(args, (disk, memory), (disk // 2, None))
     cli.check_room(args, (disk, memory), (disk, None))

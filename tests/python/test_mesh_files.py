@@ -117,13 +117,15 @@ def test_texture_coordinates_are_read_in_corner_order_and_kept_by_the_frames_wri
 def dressed_obj(path, mesh, shading):
     """Writes `mesh` as an OBJ a modelling program might: comments, a material library, an object, two groups
     with a material each, smoothing groups, a colour after each position, a UV per corner and normals, one
-    per vertex (`shading` 'smooth') or one per face ('flat'). Returns the lines that are neither positions,
-    normals nor faces."""
+    per vertex (`shading` 'smooth'), one per face ('flat') or one per corner holding its vertex's ('per
+    corner', smooth as exporters writing a normal per corner give it). Returns the lines that are neither
+    positions, normals nor faces."""
     corners, sizes = mesh.corner_vertices, mesh.polygon_sizes
     header = ["# exported for a test", "mtllib looks.mtl", "o Dressed"]
     lines = header + [f"v {x!r} {y!r} {z!r} 0.5 0.25 1" for x, y, z in mesh.positions.tolist()]
     lines += [f"vt {c / len(corners)!r} 0.5" for c in range(len(corners))]
-    lines += [f"vn 0 0 {1 + i}" for i in range(len(mesh.positions) if shading == "smooth" else len(sizes))]
+    normal_count = {"smooth": len(mesh.positions), "flat": len(sizes), "per corner": len(corners)}[shading]
+    lines += [f"vn 0 0 {1 + (i if shading != 'per corner' else corners[i])}" for i in range(normal_count)]
     starts = np.cumsum(sizes) - sizes
     halves = [("g front", "usemtl skin", "s 1"), ("g back", "usemtl cloth", "s off")]
     kept = list(header)
@@ -131,8 +133,9 @@ def dressed_obj(path, mesh, shading):
         if face in (0, len(sizes) // 2):
             lines += halves[face > 0]
             kept += halves[face > 0]
-        normal = lambda vertex: vertex if shading == "smooth" else face
-        lines.append("f " + " ".join(f"{v + 1}/{c + 1}/{normal(v) + 1}"
+        normal = {"smooth": lambda corner, vertex: vertex, "flat": lambda corner, vertex: face,
+                  "per corner": lambda corner, vertex: corner}[shading]
+        lines.append("f " + " ".join(f"{v + 1}/{c + 1}/{normal(c, v) + 1}"
                                      for c, v in enumerate(corners[start:start + size].tolist(), start)))
     path.write_text("\n".join(lines) + "\n")
     return kept
@@ -164,7 +167,7 @@ def frame_normals(path):
     return np.asarray(normals), np.asarray(corner_normals)
 
 
-@pytest.mark.parametrize("shading", ["smooth", "flat"])
+@pytest.mark.parametrize("shading", ["smooth", "flat", "per corner"])
 def test_obj_frames_keep_every_line_of_the_keyframe_and_make_its_normals_again(tmp_path, procedural_mesh, shading):
     mesh, corners, sizes = procedural_mesh, procedural_mesh.corner_vertices, procedural_mesh.polygon_sizes
     source = tmp_path / "keys" / "key.obj"
@@ -189,7 +192,7 @@ def test_obj_frames_keep_every_line_of_the_keyframe_and_make_its_normals_again(t
         [[c.rsplit("/", 1)[0] for c in face] for face in source_faces]          # the UVs
     normals, corner_normals = frame_normals(written)
     weighted = angle_weighted_normals(frame, corners, sizes)
-    if shading == "smooth":
+    if shading != "flat":
         expected = np.zeros((len(frame), 3))
         np.add.at(expected, corners, weighted)
         expected = expected[corners]
