@@ -455,11 +455,18 @@ def _store_visits(settings, visits, closed, return_frame):
 def set_key_frames(obj, frames):
     """Sets the frame of each key of the path through keyframes (a closed path's list one longer: the frame
     it is back at its first key), for a bake At Key Frames. UserError without such a path, for another
-    number of frames or frames that do not increase; nothing changes then."""
+    number of frames, frames that are not whole, outside a frame's range or that do not increase; nothing
+    changes then."""
     settings = settings_of(obj)
     visits = len(settings.path_keys)
     if not visits:
         raise UserError("Key frames time a path through keyframes: use Through Keyframes first")
+    lowest, highest = type(settings.path_keys[0]).bl_rna.properties["frame"].hard_min, \
+        type(settings.path_keys[0]).bl_rna.properties["frame"].hard_max
+    wrong = [frame for frame in frames if not (isinstance(frame, (int, float, np.integer, np.floating))
+                                                and float(frame).is_integer() and lowest <= frame <= highest)]
+    if wrong:
+        raise UserError(f"Key frames must be whole frames from {lowest} to {highest}, got {', '.join(map(str, wrong))}")
     frames = [int(frame) for frame in frames]
     wanted = visits + (1 if settings.path_closed else 0)
     if len(frames) != wanted:
@@ -483,7 +490,11 @@ def key_times(settings):
     Key Frames, else None (the keys evenly apart)."""
     if not timed_by_keys(settings) or not len(settings.path_keys):
         return None
-    return [item.frame for item in settings.path_keys] + ([settings.return_frame] if settings.path_closed else [])
+    frames = [item.frame for item in settings.path_keys]
+    if settings.path_closed and settings.return_frame <= frames[-1]:
+        raise UserError(f"Back at First Key (frame {settings.return_frame}) must come after the last key's frame "
+                        f"({frames[-1]}): a closed path returns to its first key after its last")
+    return frames + ([settings.return_frame] if settings.path_closed else [])
 
 
 def spline(obj):
@@ -596,7 +607,10 @@ def planned_range(obj, scene=None):
     """(start frame, number of frames) the next bake will write."""
     settings = settings_of(obj)
     start, count = frame_range(obj, scene)
-    times = key_times(settings)
+    try:
+        times = key_times(settings)
+    except UserError:   # the bake says what is wrong; the panel shows the range as it stands
+        times = None
     if times is not None:
         span = times[-1] - times[0]
         return times[0], max(span if settings.path_closed else span + 1, 1)

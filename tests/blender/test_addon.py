@@ -134,7 +134,11 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
     assert any("'ARC_LENGTH' has no effect with frame_mode 'PER_SEGMENT'" in w for w in result["warned"]), result
     key_frames = result["key_frames"]
     assert result["timed"] == [key_frames[-1] - key_frames[0] + 1, key_frames[0]], result["timed"]
-    assert "must increase" in result["unordered"] and result["kept_frames"] == key_frames, result
+    refused = result["refused"]
+    assert "must increase" in refused["unordered"] and result["kept_frames"] == key_frames, result
+    assert "must be whole frames" in refused["fractional"] and "2.5" in refused["fractional"], refused
+    assert "must be whole frames" in refused["not a number"], refused
+    assert "Back at First Key (frame 10) must come after the last key's frame (14)" in refused["return before the last key"]
     for addon_file, options, count in [("addon_frames.npy", ("--closed", "--spacing", "shape"), 20),
                                        ("addon_eased_frames.npy", ("--ease-ends",), 20),
                                        ("addon_timed_frames.npy", ("--key-frames", *map(str, key_frames)), result["timed"][0])]:

@@ -54,12 +54,23 @@ np.save(folder / "addon_eased_frames.npy", baked_frames())
 api.set_key_frames(obj, KEY_FRAMES)
 timed_count, timed_start = api.bake(obj, frame_mode='KEY_FRAMES', reconstruction='FAST')
 np.save(folder / "addon_timed_frames.npy", baked_frames())
+refused = {}
+for case, frames in (("unordered", [1, 5, 3, 9]), ("fractional", [1, 2.5, 4, 9]), ("not a number", [1, float("nan"), 4, 9])):
+    try:
+        api.set_key_frames(obj, frames)
+        refused[case] = None
+    except api.ShapeManifoldError as error:
+        refused[case] = str(error)
+# A closed path back at its first key before its last key's frame (Closed Path ticked after the frames were set).
+obj.shape_manifold.path_closed = True
+obj.shape_manifold.return_frame = 10
 try:
-    api.set_key_frames(obj, [1, 5, 3, 9])
-    unordered = None
+    api.bake(obj, frame_mode='KEY_FRAMES', reconstruction='FAST')
+    refused["return before the last key"] = None
 except api.ShapeManifoldError as error:
-    unordered = str(error)
+    refused["return before the last key"] = str(error)
+obj.shape_manifold.path_closed = False
 common.write_result(args.out, count=count, order=ORDER, keys=[b.name for b in obj.data.shape_keys.key_blocks][:4],
                     closed_eased_unchanged=closed_eased_unchanged, warned=[str(w.message) for w in caught],
-                    key_frames=KEY_FRAMES, timed=[timed_count, timed_start], unordered=unordered,
+                    key_frames=KEY_FRAMES, timed=[timed_count, timed_start], refused=refused,
                     kept_frames=[item.frame for item in obj.shape_manifold.path_keys])
