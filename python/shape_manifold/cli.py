@@ -486,6 +486,8 @@ def run(args, stops):
         return 2
     except (KeyboardInterrupt, Terminated) as stop:
         return stopped(stop, args)
+    if stops.received is not None:   # while the frames were moved into place: they were, all of them
+        print("shape_manifold: a stop came while the frames were moved into place; all of them were", file=sys.stderr)
     what = f"{len(frames)} frames to {written[0]}" if args.format == "npz" else f"{len(written)} frame file(s) to {args.out}"
     print(f"wrote {what} and the domain picture {picture_path(args)}",
           file=sys.stderr)
@@ -530,6 +532,7 @@ class StopSignals:
     def __init__(self):
         self.received = None
         self._previous = {}
+        self._deferring = False
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
@@ -569,6 +572,16 @@ class StopSignals:
             raise outcome["error"]
         return outcome["value"]
 
+    @contextlib.contextmanager
+    def deferred(self):
+        """A block that a stop does not break off (the frames being moved into place: stopped halfway, OUT
+        would hold some of them): one received meanwhile is kept in `received`, and the block runs on."""
+        self._deferring = True
+        try:
+            yield
+        finally:
+            self._deferring = False
+
     def raise_if_received(self):
         """Raises the stop received, if one was (one that something on its way swallowed)."""
         if self.received is not None:
@@ -578,7 +591,8 @@ class StopSignals:
         if self.received is not None:
             return   # the first stop stands: a second must not break off the clean-up the first started
         self.received = self.STOPS[number]()
-        raise self.received
+        if not self._deferring:
+            raise self.received
 
 
 @contextlib.contextmanager
@@ -667,7 +681,8 @@ def write_outputs(sm, manifold, frames, polygons, drawing, earlier, args, stops)
         files.write("the domain picture", picture_path(args),
                     lambda path: draw_domain(manifold, names, curve, args.closed, path_points, samples, path))
         stops.raise_if_received()
-        files.commit()
+        with stops.deferred():
+            files.commit()
     except BaseException:
         files.discard()
         raise

@@ -535,6 +535,19 @@ def test_a_second_stop_does_not_break_off_the_clean_up_of_the_first():
     assert cleaned == [True] and isinstance(stops.received, KeyboardInterrupt)
 
 
+def test_a_stop_while_the_frames_are_moved_into_place_lets_the_move_finish():
+    from shape_manifold import cli
+    moved = []
+    with cli.StopSignals() as stops:
+        with stops.deferred():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.2)   # the handler has run: the block goes on
+            moved.append(True)
+        with pytest.raises(cli.Terminated):
+            stops.raise_if_received()
+    assert moved == [True] and isinstance(stops.received, cli.Terminated)
+
+
 def test_a_second_run_into_a_folder_being_written_is_refused(keyframe_files, tmp_path, held_run):
     first, out, pipe = held_run
     second = run_cli(*keyframe_files, "--through", "most", "straight", "--frames", "3", "--mode", "fast", "-o", out,
