@@ -38,8 +38,9 @@ LAYOUTS = {"lle": "LLE", "isomap": "Isomap", "ltsa": "LTSA", "sequence": "Sequen
 SPACINGS = {"parameter": "Parameter", "arc-length": "ArcLength", "shape": "ShapeChange"}
 MAX_FRAMES = 1_000_000
 DEFAULT_STEPS = 5
-# A domain point whose x is negative ("-0.5,0.3"), which argparse would take for an option.
-NEGATIVE_POINT = re.compile(r"-[0-9.].*,.*")
+# A domain point whose x is negative ("-0.5,0.3") or a negative number ("-1e1", a key frame), which argparse
+# would take for an option.
+NEGATIVE_POINT = re.compile(r"-[0-9.].*,.*|-(\d|\.\d)[\d.eE+-]*")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -213,7 +214,8 @@ def check_route(sm, args, names):
     if total > MAX_FRAMES:
         given = (f"--key-frames {args.key_frames[0]:g} .. {args.key_frames[-1]:g}" if args.key_frames else
                  f"--frames-per-segment {args.frames_per_segment}")
-        raise ValueError(f"{given} makes {total:,} frames along the path; at most {MAX_FRAMES:,}")
+        raise ValueError(f"{given} makes {total:,} frames along the path; at most {MAX_FRAMES:,}" if total < 10 * MAX_FRAMES
+                         else f"{given} makes more than {10 * MAX_FRAMES:,} frames along the path; at most {MAX_FRAMES:,}")
 
 
 def frame_files(out, count, format):
@@ -269,7 +271,7 @@ def check_room(args, needed, free):
     """Refuses, before anything is built, a run whose frames would not fit: `needed` (disk, memory) bytes from
     room_needed(), `free` from free_room(). Raises ValueError naming both and the remedy."""
     (disk, memory), (free_disk, free_memory) = needed, free
-    gigabytes = lambda count: f"{count / 1e9:.1f} GB"
+    gigabytes = lambda count: f"{count / 1e9:.1f} GB" if count >= 1e8 else f"{count / 1e6:.1f} MB"
     if free_memory is not None and memory > free_memory:
         raise ValueError(f"--format npz holds every frame in memory, about {gigabytes(memory)}, and "
                          f"{gigabytes(free_memory)} are available: make fewer frames, or write OBJ frames")

@@ -612,9 +612,15 @@ def test_keys_at_their_frames_make_a_frame_at_every_whole_frame(keyframe_files, 
     np.testing.assert_allclose(np.stack(frames), expected, atol=1e-12 * sm.bounding_box_diagonal(keys[0]))
 
 
+def test_key_frames_may_be_negative_in_any_notation():
+    from shape_manifold import cli
+    args = cli.parse_arguments(["a.obj", "--through", "a", "b", "c", "--key-frames", "-1e1", "-5", "-.5", "-o", "out"])
+    assert args.key_frames == [-10.0, -5.0, -0.5]
+
+
 @pytest.mark.parametrize("route, message", [
     (["--through", "straight", "half", "--key-frames", "1", "2", "3"], "--key-frames needs one time per key"),
-    (["--through", "straight", "half", "--key-frames", "5", "2"], "--key-frames must be finite and increasing"),
+    (["--through", "straight", "half", "--key-frames", "5", "2"], "--key-frames must be finite and increasing, got 5, 2"),
     (["--through", "straight", "half", "--closed", "--key-frames", "1", "4"], "the time the closed sequence is back"),
     (["--path", "0,0", "1,1", "--key-frames", "1", "4"], "a --path has no keys to time"),
     (["--through", "straight", "half", "--key-frames", "1", "4", "--frames", "5"], "not allowed with argument"),

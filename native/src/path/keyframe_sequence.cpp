@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -130,8 +131,9 @@ KeyframeSequence::KeyframeSequence(int keyframe_count, std::vector<int> order, b
   }
   for (std::size_t i = 0; i < times; ++i) {
     if (!std::isfinite(key_times_[i]) || (i > 0 && !(key_times_[i] > key_times_[i - 1]))) {
-      throw std::invalid_argument("key_times must be finite and increasing: entry " + std::to_string(i) + " is " +
-                                  std::to_string(key_times_[i]) + (i > 0 ? ", after " + std::to_string(key_times_[i - 1]) : ""));
+      std::ostringstream given;
+      for (std::size_t j = 0; j < times; ++j) given << (j ? ", " : "") << key_times_[j];
+      throw std::invalid_argument("key_times must be finite and increasing, got " + given.str());
     }
   }
   for (std::size_t i = 1; i + 1 < times; ++i) {
