@@ -74,13 +74,19 @@ def build(obj, **settings):
     entry = core.build(obj)
     for warning in core.topology_warnings(entry):
         warnings.warn(warning, stacklevel=2)
-    return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
+    return _points_of(entry)
+
+
+def _points_of(entry):
+    """{chosen keyframe name: (x, y)}: a copy of a key at the point of the key it copies."""
+    return {name: tuple(map(float, entry.keyframe_points[entry.names.index(entry.keyframe_of(name))]))
+            for name in entry.chosen}
 
 
 def keyframe_points(obj):
     """{keyframe name: (x, y)} of the built manifold (building it if needed)."""
     entry = core.build(obj)
-    return {name: tuple(map(float, point)) for name, point in zip(entry.names, entry.keyframe_points)}
+    return _points_of(entry)
 
 
 def set_path(obj, points, closed=False):

@@ -27,7 +27,9 @@ class Entry:
 
     def __init__(self, manifold, keyframes, settings_key, reconstruction):
         self.manifold = manifold
-        self.names = list(keyframes.names)
+        self.names = list(keyframes.names)     # the manifold's keyframes, of distinct shapes
+        self.chosen = list(keyframes.chosen)   # every chosen shape key, in key order
+        self.twins = dict(keyframes.twins)     # {chosen key: the keyframe it is a copy of}
         self.settings_key = settings_key
         self.data_key = keyframes.digest   # the keyframes it was built from (keyframe_input.Keyframes)
         self.vertex_count = keyframes.vertex_count
@@ -46,6 +48,14 @@ class Entry:
         self.picture_size = PICTURE_SIZE  # pixels of the panel picture, drawn 1:1 so its labels keep their size
         self.picture_resizing = False     # a redraw at the panel's size is on its way (fit_picture)
         self.message = ""
+
+    def keyframe_of(self, name):
+        """The keyframe a chosen shape key stands for: itself, or the key it is a copy of."""
+        return self.twins.get(name, name)
+
+    def labels(self):
+        """The keyframes' names as the domain shows them: with their copies' ('Basis = Rest')."""
+        return [" = ".join([name, *(copy for copy, twin in self.twins.items() if twin == name)]) for name in self.names]
 
 
 # -- the picture collection (bpy.utils.previews), created at registration --------------------------
@@ -213,23 +223,23 @@ def _settings_key(obj, names):
             overrides, len(obj.data.vertices))
 
 
-def _layout_order(obj, names):
-    """(order, closed) of a Keyframe Order layout: the path's keyframes when it visits each keyframe once,
-    else the list order; () for the other layouts."""
+def _layout_order(obj, names, twins=None):
+    """(order, closed) of a Keyframe Order layout of keyframes `names`: the path's keyframes (a copy of a key
+    standing for it, twins) when it visits each keyframe once, else the list order; () for the other layouts."""
     settings = settings_of(obj)
     if settings.layout_method != 'SEQUENCE':
         return ()
-    visits = _visits(obj)
+    visits = [(twins or {}).get(name, name) for name in _visits(obj)]
     order = visits if sorted(visits) == sorted(names) else list(names)
     return tuple(names.index(name) for name in order), settings.path_closed
 
 
-def _options(sm, obj, names):
+def _options(sm, obj, names, twins=None):
     method = {'LLE': sm.LayoutMethod.LLE, 'ISOMAP': sm.LayoutMethod.Isomap, 'LTSA': sm.LayoutMethod.LTSA,
               'SEQUENCE': sm.LayoutMethod.Sequence}
     interpolation = {'EXACT': sm.InterpolationMode.Exact, 'PROGRESSIVE': sm.InterpolationMode.Progressive}
     settings = settings_of(obj)
-    order, closed = _layout_order(obj, names) or ((), False)
+    order, closed = _layout_order(obj, names, twins) or ((), False)
     return sm.ShapeManifoldOptions(
         layout=sm.LayoutOptions(method=method[settings.layout_method], neighbours=settings.neighbours,
                                 order=list(order), closed=closed),
@@ -295,18 +305,28 @@ def build(obj, force=False):
             entry.reconstruction = settings.reconstruction
             return entry
         # A background bake is solving on this manifold: a new one for the new Quality leaves it alone.
-    options = _options(sm, obj, names)
-    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(obj, names), names)
+    distinct = list(keyframes.names)
+    options = _options(sm, obj, distinct, keyframes.twins)
+    manifold = _construct(sm, keyframes.topology, keyframes.positions, options, _given_points(obj, distinct),
+                          distinct)
     # Only now, with everything checked, change the settings.
     sync_keyframes(obj)
+    entry = Entry(manifold, keyframes, _settings_key(obj, names), settings.reconstruction)
     items = {item.name: item for item in settings.keyframes}
-    for name, point in zip(names, np.asarray(manifold.keyframe_points)):
+    for name in names:
+        point = entry.keyframe_points[distinct.index(entry.keyframe_of(name))]
         items[name].point = (float(point[0]), float(point[1]))
         items[name].has_point = True
-    entry = Entry(manifold, keyframes, _settings_key(obj, names), settings.reconstruction)
     session.entries[obj.name] = entry
     update_picture(obj)
     return entry
+
+
+def built_summary(entry):
+    """What was built, for the status bar: the keyframes and which chosen keys are copies of them."""
+    copies = keyframe_input.twins_note(entry.twins)
+    return (f"Shape manifold of {len(entry.names)} keyframes: {', '.join(entry.names)}"
+            f"{f' ({copies})' if copies else ''}")
 
 
 def _being_baked(entry):
@@ -420,8 +440,8 @@ def path_through_keyframes(obj, names=None, closed=False):
     """Sets the path through the named keyframes in order (default: all, in key order): its frames blend
     only consecutive keys and their neighbours in that order. A Keyframe Order layout follows the path."""
     entry = build(obj)
-    names = list(entry.names if names is None else names)
-    unknown = [name for name in names if name not in entry.names]
+    names = list(entry.chosen if names is None else names)
+    unknown = [name for name in names if name not in entry.chosen]
     if unknown:
         raise UserError(f"Not keyframes: {', '.join(_why_not_a_keyframe(obj, name) for name in unknown)}")
     _sequence_of(entry, names, closed)   # refuses an order no sequence can take, before anything changes
@@ -437,7 +457,7 @@ def path_through_keyframes(obj, names=None, closed=False):
     except UserError:
         _store_visits(settings, *before)
         raise
-    _store_path(settings, entry.keyframe_points[[entry.names.index(name) for name in names]], closed)
+    _store_path(settings, entry.keyframe_points[[entry.names.index(entry.keyframe_of(name)) for name in names]], closed)
     update_picture(obj)
 
 
@@ -508,7 +528,7 @@ def keyframe_sequence(obj, entry):
     names = _visits(obj)
     if not names:
         return None
-    gone = [name for name in names if name not in entry.names]
+    gone = [name for name in names if name not in entry.chosen]
     if gone:
         raise UserError(f"The path visits keys that are no longer keyframes: "
                         f"{', '.join(_why_not_a_keyframe(obj, name) for name in gone)}; or use Through Keyframes "
@@ -521,10 +541,13 @@ def _sequence_of(entry, names, closed, times=None):
     UserError if it cannot."""
     sm = _native()
     try:
-        return sm.KeyframeSequence(len(entry.names), [entry.names.index(name) for name in names], closed, times)
+        return sm.KeyframeSequence(len(entry.names), [entry.names.index(entry.keyframe_of(name)) for name in names],
+                                   closed, times)
     except ValueError as error:
         message = sm.named_keyframes(str(error), entry.names).replace("key_times", "the keys' frames")
-        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {message}") from None
+        copies = keyframe_input.twins_note({name: entry.twins[name] for name in names if name in entry.twins})
+        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)}: {message}"
+                        f"{f' ({copies})' if copies else ''}") from None
 
 
 def _clamped_position(obj, position):
@@ -984,7 +1007,7 @@ def render_picture(obj, size=PICTURE_SIZE, entry=None):
     items = {item.name: item for item in settings.keyframes}
     placed = [bool(items[name].override) if name in items else False for name in entry.names]
     scene = _native().domain_scene
-    layers = scene.domain_layers(entry.outline, entry.keyframe_points, entry.names, entry.control_triangles,
+    layers = scene.domain_layers(entry.outline, entry.keyframe_points, entry.labels(), entry.control_triangles,
                                  placed=placed, curve=curve, closed=settings.path_closed, path_points=path,
                                  frame_points=entry.frame_points if settings.baked_count else None,  # none once undone
                                  marker=marker)

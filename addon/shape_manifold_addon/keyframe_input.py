@@ -11,12 +11,16 @@ from .errors import UserError
 
 
 class Keyframes:
-    """names (n,) shape key names; positions (n, #V, 3) float64; corners, sizes the polygons
+    """chosen: the shape key names read, in key order; names (n,) those of distinct shapes, the manifold's
+    keyframes (a chosen key with the very coordinates of an earlier one is its twin: twins maps it to that
+    one's name); positions (n, #V, 3) float64 of names; corners, sizes the polygons
     (MeshTopology.from_polygons's input); topology; digest identifies all of them; source holds the
     pointers of the mesh and shape keys read; current turns False when Blender reports a change there."""
 
-    def __init__(self, names, positions, corners, sizes, topology, source):
-        self.names = tuple(names)
+    def __init__(self, chosen, twins, positions, corners, sizes, topology, source):
+        self.chosen = tuple(chosen)
+        self.twins = dict(twins)
+        self.names = tuple(name for name in self.chosen if name not in self.twins)
         self.positions, self.corners, self.sizes, self.topology = positions, corners, sizes, topology
         self.vertex_count = positions.shape[1]
         self.source = source
@@ -25,6 +29,7 @@ class Keyframes:
         digest.update(corners.tobytes())
         digest.update(sizes.tobytes())
         digest.update(positions.astype(np.float32).tobytes())
+        digest.update(repr(sorted(self.twins.items())).encode())
         self.digest = digest.hexdigest()
 
     def read_from(self, obj):
@@ -46,6 +51,28 @@ def require_enough(names):
                         "(the Basis may be one)")
 
 
+def twins_of(names, positions):
+    """{name: name of the first earlier key with the very same coordinates} of shape keys `names` with
+    positions (n, #V, 3): a copy of a key (a duplicated Basis to end a path at rest, a key not sculpted yet)
+    is the same keyframe."""
+    first_of, twins = {}, {}
+    for name, shape in zip(names, positions):
+        coordinates = (shape + 0.0).tobytes()   # + 0.0 makes -0.0 and 0.0 the same bytes
+        if coordinates in first_of:
+            twins[name] = first_of[coordinates]
+        else:
+            first_of[coordinates] = name
+    return twins
+
+
+def twins_note(twins):
+    """A sentence naming the keys that are copies of others, or '' when none is."""
+    if not twins:
+        return ""
+    pairs = ", ".join(f"'{name}' copies '{twin}'" for name, twin in twins.items())
+    return f"{pairs}: a copy is the same keyframe as the key it copies"
+
+
 def read(sm, obj, names):
     """Reads and checks the named shape keys of a mesh object (raises UserError naming the problem)."""
     mesh = obj.data
@@ -56,13 +83,14 @@ def read(sm, obj, names):
     positions = blender_mesh.keyframe_stack(obj, names)
     if not np.all(np.isfinite(positions)):
         raise UserError("A keyframe holds a NaN or infinite coordinate")
-    for i in range(len(names)):
-        for j in range(i + 1, len(names)):
-            if np.array_equal(positions[i], positions[j]):
-                raise UserError(f"Shape keys '{names[i]}' and '{names[j]}' are identical: each keyframe must be "
-                                "a different pose (unchoose one)")
-    topology = _topology(sm, obj, positions, corners, sizes, names)
-    return Keyframes(names, positions, corners, sizes, topology, data_pointers(obj))
+    twins = twins_of(names, positions)
+    distinct = [i for i, name in enumerate(names) if name not in twins]
+    if len(distinct) < 3:
+        raise UserError(f"{len(distinct)} different shape(s) among the keyframes chosen ({twins_note(twins)}): "
+                        "choose at least 3 shape keys of different shapes")
+    positions = positions[distinct]
+    topology = _topology(sm, obj, positions, corners, sizes, [names[i] for i in distinct])
+    return Keyframes(names, twins, positions, corners, sizes, topology, data_pointers(obj))
 
 
 def _topology(sm, obj, positions, corners, sizes, names):

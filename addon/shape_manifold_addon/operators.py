@@ -95,7 +95,7 @@ class OBJECT_OT_shape_manifold_build(bpy.types.Operator):
             for warning in [*core.topology_warnings(entry), core.fold_warning(entry)]:
                 if warning:
                     self.report({'WARNING'}, warning)
-            return f"Shape manifold of {len(entry.names)} keyframes: {', '.join(entry.names)}"
+            return core.built_summary(entry)
         return _run(self, context, action)
 
 

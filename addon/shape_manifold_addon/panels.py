@@ -71,6 +71,10 @@ class VIEW3D_PT_shape_manifold(bpy.types.Panel):
         entry = core.current_entry(obj)
         layout.label(text=f"{chosen} keyframes, {'built' if entry is not None else 'not built'}",
                      icon='CHECKMARK' if entry is not None else 'DOT')
+        if entry is not None and entry.twins:   # a row of its own: never cut when narrow
+            copies = len(entry.twins)
+            layout.label(text=f"{chosen - copies} shapes ({copies} {'copies' if copies > 1 else 'copy'})",
+                         icon='DUPLICATE')
 
 
 class _SubPanel:

@@ -82,7 +82,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             spline, entry.keyframe_points, entry.names, entry.outline, entry.tessellation_points,
             entry.tessellation_triangles, entry.control_triangles,
             path_state.overlay_rect(self._region.width, self._region.height),
-            None if sequence is None else core.path_drawing(obj, entry))
+            None if sequence is None else core.path_drawing(obj, entry), labels=entry.labels())
         self._state.area_pointer = self._area.as_pointer()
         self._region_size = (self._region.width, self._region.height)
         session.editor_state = self._state

@@ -27,13 +27,14 @@ class EditorState:
     """Path and keyframe points being edited over a built manifold's domain."""
 
     def __init__(self, spline, keyframe_points, names, outline, tessellation_points, tessellation_triangles,
-                 control_triangles, rect, sequence_curve=None):
+                 control_triangles, rect, sequence_curve=None, labels=None):
         self.spline = spline
         # (k, 2) drawing of the path through keyframes in order that the editor opened on (None: a free path).
         # It is the path, drawn and never leaving the domain (its frames blend keys, never located), until an
         # edit makes the path a free spline through its points.
         self.sequence_curve = None if sequence_curve is None else np.asarray(sequence_curve, dtype=np.float64)
         self.names = list(names)
+        self.labels = self.names if labels is None else list(labels)   # drawn at the keyframe points
         self.drag = None          # ('path', index) or ('keyframe', index) while the button is down
         self.hover = None         # domain point under the cursor (inside the overlay)
         self.preview_ms = None    # time of the last live preview
@@ -263,7 +264,7 @@ class EditorState:
     def _layers(self, curve=None, path_points=None, marker=None):
         from . import native
         return native.module().domain_scene.domain_layers(
-            self.outline, self.keyframe_points, self.names, self.control_triangles,
+            self.outline, self.keyframe_points, self.labels, self.control_triangles,
             tessellation=(self.tessellation_points, self.tessellation_triangles), curve=curve,
             closed=self.spline.closed, path_points=path_points, marker=marker)
 

@@ -47,7 +47,7 @@ class Session:
         else None (read them again)."""
         notice_pending_changes()
         value = self.keyframes.get(obj.name)
-        if value is None or not value.current or value.names != tuple(names) or not value.read_from(obj):
+        if value is None or not value.current or value.chosen != tuple(names) or not value.read_from(obj):
             return None
         return value
 

@@ -58,7 +58,7 @@ def test_bad_input_reports_and_changes_nothing(blender, tmp_path):
     blender("bad_input.py", "--out", tmp_path / "bad.json")
     messages = json.loads((tmp_path / "bad.json").read_text())["messages"]
     assert set(messages) == {"not a mesh", "no shape keys", "fewer than 3 keyframes", "only two shape keys",
-                             "edit mode", "identical keys", "keyframes on one point", "no faces", "zero-length edge", "no path",
+                             "edit mode", "copies leave two shapes", "keyframes on one point", "no faces", "zero-length edge", "no path",
                              "pc2 unsaved", "one-frame scene range", "path through an unticked key",
                              "path through no shape key", "two keyframes given"}
     assert all("Traceback" not in text for text in messages.values())
@@ -274,3 +274,15 @@ def test_a_bake_is_written_only_onto_what_it_was_solved_for(blender, tmp_path):
     for case in ("frame count", "keyframe moved", "path shortened"):
         assert cases[case] is not None and "changed while the bake was solving" in cases[case], case
     assert cases["edit mode"] is not None and "Edit Mode" in cases["edit mode"]
+
+
+def test_a_copy_of_a_key_is_the_same_keyframe_and_ends_a_path_at_rest(blender, tmp_path):
+    blender("key_copies.py", "--out", tmp_path / "copies.json")
+    result = json.loads((tmp_path / "copies.json").read_text())
+    assert result["visits"] == result["list_order"] and result["visits"][-1] == "Rest"
+    assert "'Rest' copies 'Basis'" in result["summary"] and "Basis = Rest" in result["labels"]
+    assert result["unchanged"] and result["frame_count"] == 13
+    # The same frames as the path named with the Basis again at its end, to float32.
+    assert result["largest_difference"] is not None and result["largest_difference"] < 1e-5
+    assert result["first_from_basis"] < 1e-5 and result["last_from_basis"] < 1e-5
+    assert "'Rest' copies 'Basis'" in result["closed_message"]

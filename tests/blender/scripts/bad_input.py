@@ -77,11 +77,10 @@ bpy.ops.object.mode_set(mode='EDIT')
 expect_error("edit mode", obj, "Edit Mode")
 bpy.ops.object.mode_set(mode='OBJECT')
 
-# Identical keys: a copy of a pose.
+# Copies of keys leave two different shapes: a copy is the same keyframe.
 copy = common.make_examples.make_object("Copies", positions, polygons,
-                                         {"Bend Left": poses["Bend Left"], "Bend Left Again": poses["Bend Left"],
-                                          "S Curve": poses["S Curve"]})
-expect_error("identical keys", copy, "identical")
+                                         {"Bend Left": poses["Bend Left"], "Bend Left Again": poses["Bend Left"]})
+expect_error("copies leave two shapes", copy, "2 different shape(s)")
 # Two keyframes dragged onto one domain point: the core finds it, and the message names the shape keys.
 from shape_manifold_addon import core  # noqa: E402
 api.build(obj)
