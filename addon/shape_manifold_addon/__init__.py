@@ -66,37 +66,37 @@ def _notice_undo(*_args):
 @persistent
 def _release_previews_on_the_timeline(scene, *_args):
     """The timeline moved: a preview shown alone gives way to the object's own keys and bake, so that they
-    play as keyed and baked. Not while a render job runs: its frame changes come from the render's thread,
-    which must not write data the viewport reads."""
+    play as keyed and baked, and its key goes (the next preview adds it again). Not while a render job runs:
+    its frame changes come from the render's thread, which must not write data the viewport reads."""
     if bpy.app.is_job_running('RENDER'):
         return
     from . import baking
-    baking.release_previews(scene.objects)
+    baking.release_previews(scene.objects, remove=True)
 
 
-# Previews released while a file is written (save_pre), shown again once it is (save_post, or a timer
+# Previews taken out while a file is written (save_pre), shown again once it is (save_post, or a timer
 # after a save that failed, which calls no save_post).
 _released_while_saving = []
 
 
 @persistent
 def _release_previews_in_saved_files(*_args):
-    """A saved file plays its keys and bakes as keyed and baked, also in a Blender without the add-on: it holds
-    no pinned preview."""
+    """A saved file plays its keys and bakes as keyed and baked, also in a Blender without the add-on, and
+    exports no preview: it holds no preview key."""
     from . import baking
     _repin_previews_after_saving()
-    _released_while_saving[:] = baking.release_previews(bpy.data.objects, saving=True)
+    _released_while_saving[:] = baking.remove_previews_for_saving(bpy.data.objects)
     if _released_while_saving and not bpy.app.timers.is_registered(_repin_previews_after_saving):
         bpy.app.timers.register(_repin_previews_after_saving, first_interval=0.0)
 
 
 @persistent
 def _repin_previews_after_saving(*_args):
-    """Pins again what _release_previews_in_saved_files released (once); as a timer, runs once."""
+    """Shows again what _release_previews_in_saved_files took out (once); as a timer, runs once."""
     from . import baking
     hidden = list(_released_while_saving)
     _released_while_saving.clear()
-    baking.repin_previews(hidden)
+    baking.restore_previews(hidden)
     return None
 
 

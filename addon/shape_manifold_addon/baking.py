@@ -133,13 +133,14 @@ def pin_preview(obj):
     obj.show_only_shape_key = True
 
 
-def release_previews(objects, saving=False):
+def release_previews(objects, saving=False, remove=False):
     """Gives the objects whose preview pin_preview() pinned their Shape Key Lock and active key back, so that
     they show their own keys and bake again (the timeline moved, a file is written, Edit Mode); a preview key
     left at a value other than 0 (files of earlier versions, where previews were shown by their value) goes
-    to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
-    [(object name, preview value or None, pin or None)] for repin_previews(). Writes outside the add-on's
-    own writes: the keyframes are then read again (cheaply; the manifold stays)."""
+    to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. remove then
+    removes each preview key no longer shown (_removable()), so that exporters, which write every shape key,
+    never write it. Returns [(object name, preview value or None, pin or None)] for repin_previews(). Writes
+    outside the add-on's own writes: the keyframes are then read again (cheaply; the manifold stays)."""
     released = []
     for obj in objects:
         if obj.type != 'MESH' or not _editable(obj):
@@ -163,7 +164,57 @@ def release_previews(objects, saving=False):
             block.value = 0.0
         if pin is not None or value is not None:
             released.append((obj.name, value, pin))
+        if remove and not _shown_alone(obj, block) and _removable(obj, block):
+            _remove_preview_block(obj, block)
     return released
+
+
+def _removable(obj, block):
+    """Whether the preview key can go without touching anything else: the object is in Object Mode (Edit
+    Mode holds the keys in its own copy) and no other key is relative to it."""
+    return obj.mode == 'OBJECT' and not any(other.relative_key == block and other != block
+                                            for other in obj.data.shape_keys.key_blocks)
+
+
+def _remove_preview_block(obj, block):
+    active = _remember_active(obj)
+    obj.shape_key_remove(block)
+    obj.shape_manifold.preview_key = ""
+    _restore_active(obj, active)
+
+
+def remove_previews_for_saving(objects):
+    """A file is written: each object's preview is released (release_previews(saving=True)) and its key
+    removed where _removable(), so that the file holds no preview key. Returns what restore_previews() needs
+    to show the previews again in the open file."""
+    released = {name: (value, pin) for name, value, pin in release_previews(objects, saving=True)}
+    removed = []
+    for obj in objects:
+        block = preview_block(obj) if obj.type == 'MESH' and _editable(obj) else None
+        if block is None:
+            continue
+        value, pin = released.pop(obj.name, (None, None))
+        kept = None
+        if _removable(obj, block):
+            kept = (block.name, blender_mesh.key_positions(block))
+            _remove_preview_block(obj, block)
+        if kept is not None or value is not None or pin is not None:
+            removed.append((obj.name, kept, value, pin))
+    return removed
+
+
+def restore_previews(removed):
+    """Adds back and shows the previews that remove_previews_for_saving() took out, as they were."""
+    for name, kept, _value, _pin in removed:
+        obj = bpy.data.objects.get(name)
+        if kept is None or obj is None or obj.type != 'MESH' or preview_block(obj) is not None:
+            continue
+        active = _remember_active(obj)
+        block = obj.shape_key_add(name=kept[0], from_mix=False)
+        blender_mesh.set_key_positions(block, kept[1])
+        obj.shape_manifold.preview_key = block.name
+        _restore_active(obj, active)
+    repin_previews([(name, value, pin) for name, _kept, value, pin in removed])
 
 
 def repin_previews(released):
@@ -203,9 +254,7 @@ def remove_preview_key(obj):
     obj.shape_manifold.preview_key = ""
     if block is None:
         return False
-    active = _remember_active(obj)
-    obj.shape_key_remove(block)
-    _restore_active(obj, active)
+    _remove_preview_block(obj, block)
     return True
 
 

@@ -202,16 +202,18 @@ def test_a_path_through_keyframes_follows_renamed_keys(blender, tmp_path):
 
 
 def test_a_preview_never_spoils_a_bake(blender, tmp_path):
-    """A preview shows alone, over a bake or the artist's keys, until the timeline moves; a saved file holds it
-    unpinned (it stays pinned in the open one) and shows the artist's keys or the bake; Clear Bake removes
-    it; a mesh shared by two objects gets no preview."""
+    """A preview shows alone, over a bake or the artist's keys, until the timeline moves, which removes its key;
+    a saved file holds no preview key (the open one keeps showing it) and shows the artist's keys or the bake;
+    Clear Bake removes it; a mesh shared by two objects gets no preview."""
     blender("preview_over_bake.py", "--out", tmp_path / "preview.json", "--dir", tmp_path / "files")
     result = json.loads((tmp_path / "preview.json").read_text())
     assert result["preview_moves"] > 0.01, "the preview must differ from the frames for this test to see it"
     assert result["preview_value"] == 0.0 and result["preview_shown_alone"] < 1e-6
-    assert result["failed_save"] and result["pinned_after_saving"]
-    assert result["playback_error"] < 1e-5 and result["released"]
-    assert result["saved_value"] == 0.0 and not result["saved_pinned"] and result["saved_active"] == "Bend Left"
+    assert result["failed_save"] and result["pinned_after_saving"] and result["shown_after_saving"] < 1e-6
+    assert result["playback_error"] < 1e-5 and result["released"] and not result["preview_after_timeline"]
+    assert result["preview_in_fbx"] == 0
+    assert result["saved_keys"] == ["Basis", "Bend Left", "Bend Right", "Bend Forward", "S Curve"]
+    assert not result["saved_pinned"] and result["saved_active"] == "Bend Left"
     assert result["saved_shows_frame_3"] < 1e-5 and result["saved_playback_error"] < 1e-5
     assert result["over_keys_shown_alone"] < 1e-6 and result["unbaked_file_shows_own_keys"] < 1e-6 and result["legacy_value_played"] < 1e-6
     assert result["editing_active_key"] == "Bend Left" and result["preview_kept"] == 0.0

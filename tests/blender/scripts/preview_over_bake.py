@@ -1,6 +1,6 @@
-"""A preview shown over a bake does not spoil the bake: the timeline hides it, a saved file holds it
-hidden (and the open file keeps showing it), Clear Bake removes it with the bake (and the action the bake
-created), and a mesh shared by two objects gets no preview.
+"""A preview shown over a bake does not spoil the bake: the timeline takes it away, a saved file does not
+hold it (so that no exporter writes it; the open file keeps showing it), Clear Bake removes it with the
+bake (and the action the bake created), and a mesh shared by two objects gets no preview.
 
     blender -b --factory-startup --python-exit-code 1 --python preview_over_bake.py -- --out R.json --dir DIR
 """
@@ -36,17 +36,25 @@ result = {"preview_moves": float(np.abs(common.key_coordinates(obj, preview.name
           "preview_value": preview.value,
           "preview_shown_alone": float(np.abs(common.evaluated_now(obj) - common.key_coordinates(obj, preview.name)).max())}
 
+shown, preview_name = common.key_coordinates(obj, preview.name), preview.name
 # A save that fails (no save_post follows) leaves nothing released once the next save is done.
 try:
     bpy.ops.wm.save_as_mainfile(filepath=str(folder / "no such folder" / "failed.blend"))
 except RuntimeError:
     result["failed_save"] = True
-# Saving writes the file without the pin, and leaves the preview pinned in the open file.
+# Saving writes the file without the preview key, and leaves the preview pinned in the open file.
 bpy.ops.wm.save_as_mainfile(filepath=str(folder / "saved.blend"))
-result["pinned_after_saving"] = obj.show_only_shape_key and blocks[obj.active_shape_key_index] == preview
-# The timeline plays the bake as baked, and the artist's active key and lock are back.
+preview = baking.preview_block(obj)
+result["pinned_after_saving"] = (preview is not None and obj.show_only_shape_key
+                                 and blocks[obj.active_shape_key_index] == preview)
+result["shown_after_saving"] = float(np.abs(common.evaluated_now(obj) - shown).max())
+# The timeline plays the bake as baked, the artist's active key and lock are back, and the preview key is gone.
 result["playback_error"] = max(float(np.abs(common.evaluated(obj, frame) - frames[frame - 1]).max()) for frame in (3, 5))
 result["released"] = not obj.show_only_shape_key and blocks[obj.active_shape_key_index].name == "Bend Left"
+result["preview_after_timeline"] = baking.preview_block(obj) is not None
+# So an export writes no preview: FBX writes every shape key, muted or not.
+bpy.ops.export_scene.fbx(filepath=str(folder / "played.fbx"), use_selection=False)
+result["preview_in_fbx"] = (folder / "played.fbx").read_bytes().count(preview_name.encode())
 
 # Clear Bake takes the preview with it: the object is back at its rest shape.
 api.preview(obj, 0.6)
@@ -76,10 +84,10 @@ except api.ShapeManifoldError as error:
     result["shared_mesh"] = str(error)
 result["keys_after_shared"] = [block.name for block in obj.data.shape_keys.key_blocks]
 
-# The saved file, opened: its preview key is there, neither pinned nor adding to the bake.
+# The saved file, opened: no preview key, nothing pinned, the bake as baked.
 bpy.ops.wm.open_mainfile(filepath=str(folder / "saved.blend"))
 saved = bpy.data.objects["Column"]
-result["saved_value"] = saved.data.shape_keys.key_blocks[saved.shape_manifold.preview_key].value
+result["saved_keys"] = [block.name for block in saved.data.shape_keys.key_blocks if not block.name.startswith("SM_bake_")]
 result["saved_pinned"] = saved.show_only_shape_key
 result["saved_active"] = saved.data.shape_keys.key_blocks[saved.active_shape_key_index].name
 result["saved_shows_frame_3"] = float(np.abs(common.evaluated_now(saved) - frames[2]).max())
@@ -97,7 +105,8 @@ bpy.ops.wm.save_as_mainfile(filepath=str(folder / "unbaked.blend"))
 bpy.ops.wm.open_mainfile(filepath=str(folder / "unbaked.blend"))
 reopened = bpy.data.objects["Column"]
 result["unbaked_file_shows_own_keys"] = float(np.abs(common.evaluated_now(reopened) - own).max())
-# A preview key at value 1, as files of earlier versions held it, goes to 0 once the timeline moves.
+# A preview key at value 1, as files of earlier versions held it, adds nothing once the timeline moves.
+api.preview(reopened, 0.5)
 reopened.data.shape_keys.key_blocks[reopened.shape_manifold.preview_key].value = 1.0
 result["legacy_value_played"] = float(np.abs(common.evaluated(reopened, 2) - own).max())
 
