@@ -635,8 +635,7 @@ def planned_range(obj, scene=None):
     except UserError:   # the bake says what is wrong; the panel shows the range as it stands
         times = None
     if times is not None:
-        span = times[-1] - times[0]
-        return times[0], max(span if settings.path_closed else span + 1, 1)
+        return times[0], max(_native().sampling.whole_frame_count(times, settings.path_closed), 1)
     if settings.frame_mode == 'PER_SEGMENT' and settings.frame_range == 'CUSTOM':
         points = len(settings.path_points)
         segments = points if settings.path_closed else max(points - 1, 0)

@@ -14,7 +14,6 @@ import argparse
 import collections
 import contextlib
 import importlib
-import math
 import os
 import pathlib
 import re
@@ -189,8 +188,8 @@ def frame_count_of(args):
     """Frames the run makes, known before anything is read: --frames, the whole frames --key-frames span, or
     --frames-per-segment times the path's segments (one more at the end of an open path)."""
     if args.key_frames:
-        span = args.key_frames[-1] - args.key_frames[0]
-        return math.ceil(span - 1e-9) if args.closed else math.floor(span + 1e-9) + 1
+        from . import sampling
+        return sampling.whole_frame_count(args.key_frames, args.closed)
     if not args.frames_per_segment:
         return args.frames
     points = len(args.through) if args.through else len(args.path)

@@ -9,6 +9,8 @@ Two kinds of path:
                        gives where the curve passes (paper section 4.3.1)
 """
 
+import math
+
 import numpy as np
 
 from ._native import KeyframeSequence, PathSpacing, ease_path_ends
@@ -57,13 +59,19 @@ def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None
     return eased(parameters, sequence, ease_ends)
 
 
+def whole_frame_count(key_times, closed):
+    """Number of whole frames from the first of `key_times` (increasing, in frames): open, up to the last;
+    closed, up to the last before the last time, when the cycle is back at its first key."""
+    span = key_times[-1] - key_times[0]
+    return int(math.ceil(span - 1e-9)) if closed else int(math.floor(span + 1e-9)) + 1
+
+
 def whole_frames(sequence):
     """(m,) parameters of a KeyframeSequence at every whole frame from its first key's time (key_times[0]):
     open, up to its last key's; closed, up to the last before it is back at its first. A key at a whole
     number of frames from the first is exactly a frame."""
     times = np.asarray(sequence.key_times)
-    span = times[-1] - times[0]
-    count = int(np.ceil(span - 1e-9)) if sequence.closed else int(np.floor(span + 1e-9)) + 1
+    count = whole_frame_count(times, sequence.closed)
     return sequence.parameters_at_times(np.minimum(times[0] + np.arange(count), times[-1]))
 
 

@@ -173,6 +173,18 @@ def test_frames_at_every_whole_frame_of_the_keys_times():
         sampling.frames_of(None, sm.InterpolatingSpline(np.eye(2), False), every_frame=True)
 
 
+@pytest.mark.parametrize("closed", [False, True])
+def test_the_whole_frame_count_is_the_frames_that_fall_within_the_keys_times(closed):
+    """Whole (integer), fractional and rounding-level spans: the frames first + 0, 1, 2, ... up to the last
+    time (open) or before it (closed), counted one by one."""
+    rng = np.random.default_rng(7)
+    spans = [1.0, 3.0, 2.5, 0.25, 7.0 + 1e-12, 7.0 - 1e-12, *rng.uniform(0.1, 30.0, 20)]
+    for first, span in zip(rng.uniform(-50.0, 50.0, len(spans)), spans):
+        times = [first, first + span]
+        within = [k for k in range(int(span) + 3) if (k < span - 1e-9 if closed else k <= span + 1e-9)]
+        assert sampling.whole_frame_count(times, closed) == len(within), (times, closed)
+
+
 def test_a_key_twice_in_a_row_holds_its_shape_and_the_motion_eases_into_and_out_of_it(bar):
     topology, keys = bar
     _, weights, frames = sequence_frames(topology, keys, [0, 2, 2, 4], False, steps=8)
