@@ -156,7 +156,7 @@ def _path_renames(obj, names):
             if fingerprints.get(old) and fingerprints[old] == _fingerprint(obj, new)}
 
 
-def _visits(obj):
+def path_visits(obj):
     """The keyframes a path through keyframes visits, in order, under the names sync_keyframes() gives
     them (before it runs: building reads the settings before it may change them)."""
     renames = _path_renames(obj, candidate_keys(obj))
@@ -229,7 +229,7 @@ def _layout_order(obj, names, twins=None):
     settings = settings_of(obj)
     if settings.layout_method != 'SEQUENCE':
         return ()
-    visits = [(twins or {}).get(name, name) for name in _visits(obj)]
+    visits = [(twins or {}).get(name, name) for name in path_visits(obj)]
     order = visits if sorted(visits) == sorted(names) else list(names)
     return tuple(names.index(name) for name in order), settings.path_closed
 
@@ -525,7 +525,7 @@ def spline(obj):
 def keyframe_sequence(obj, entry):
     """The KeyframeSequence of a path through keyframes, or None for a free path."""
     settings = settings_of(obj)
-    names = _visits(obj)
+    names = path_visits(obj)
     if not names:
         return None
     gone = [name for name in names if name not in entry.chosen]

@@ -161,14 +161,17 @@ class VIEW3D_PT_shape_manifold_path(_SubPanel, bpy.types.Panel):
         layout.operator("object.shape_manifold_clear_preview", icon='HIDE_ON')
 
 
-def _draw_key_frames(layout, settings):
-    """The frame of each key of the path through keyframes (and of a closed path's return to its first)."""
+def _draw_key_frames(layout, obj):
+    """The frame of each key of the path through keyframes (and of a closed path's return to its first),
+    each under its key's name as it is now (a key renamed since the path was made under its new name)."""
+    from . import core
+    settings = obj.shape_manifold
     if not len(settings.path_keys):
         layout.label(text="Use Through Keyframes to time its keys", icon='INFO')
         return
     column = layout.column(align=True)
-    for item in settings.path_keys:
-        column.prop(item, "frame", text=item.name)
+    for item, name in zip(settings.path_keys, core.path_visits(obj)):
+        column.prop(item, "frame", text=name)
     if settings.path_closed:
         column.prop(settings, "return_frame")
 
@@ -185,7 +188,7 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         column = layout.column(align=True)
         if settings.frame_range == 'CUSTOM' and settings.frame_mode == 'KEY_FRAMES':
             column.prop(settings, "frame_mode", text="")
-            _draw_key_frames(layout, settings)
+            _draw_key_frames(layout, obj)
         elif settings.frame_range == 'CUSTOM':
             column.prop(settings, "start_frame")
             column.prop(settings, "frame_mode", text="")

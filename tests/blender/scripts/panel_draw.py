@@ -37,8 +37,8 @@ class Recorder:
             object.__setattr__(self, name, value)
 
 
-def draw_all(obj):
-    """Draws every panel whose poll passes; returns the texts of their labels."""
+def draw_all(obj, kinds=("label",)):
+    """Draws every panel whose poll passes; returns the texts of their labels (or of the calls `kinds`)."""
     context = types.SimpleNamespace(active_object=obj, region=types.SimpleNamespace(width=320),
                                     preferences=bpy.context.preferences, scene=bpy.context.scene)
     labels = []
@@ -53,7 +53,7 @@ def draw_all(obj):
                 pass
         layout = Recorder()
         cls.draw(types.SimpleNamespace(layout=layout), context)
-        labels += [k.get("text", "") for name, _, k in layout.calls if name == "label"]
+        labels += [k.get("text", "") for name, _, k in layout.calls if name in kinds]
     return labels
 
 
@@ -103,6 +103,11 @@ assert "Build to see the domain" not in labels_after and "Through 3 keyframes" i
 obj.shape_manifold.frame_mode = 'KEY_FRAMES'
 core.set_key_frames(obj, [3, 5, 12])
 assert "Frames 3 .. 12" in draw_all(obj)
+# A key renamed since the path was made shows its frame under its new name.
+obj.data.shape_keys.key_blocks["Bend Left"].name = "Lean Left"
+key_frame_texts = draw_all(obj, kinds=("prop",))
+assert "Lean Left" in key_frame_texts and "Bend Left" not in key_frame_texts, key_frame_texts
+obj.data.shape_keys.key_blocks["Lean Left"].name = "Bend Left"
 timed_path = core.path_array(obj)
 core.set_path(obj, timed_path[::-1])   # a free path: no keys to time, said in the panel and by a bake
 assert "Use Through Keyframes to time its keys" in draw_all(obj)
