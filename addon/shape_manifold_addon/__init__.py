@@ -66,12 +66,24 @@ def _notice_undo(*_args):
 @persistent
 def _release_previews_on_the_timeline(scene, *_args):
     """The timeline moved: a preview shown alone gives way to the object's own keys and bake, so that they
-    play as keyed and baked, and its key goes (the next preview adds it again). Not while a render job runs:
-    its frame changes come from the render's thread, which must not write data the viewport reads."""
+    play as keyed and baked, and its key goes once Blender is back in its loop (_remove_released_previews).
+    Not while a render job runs: its frame changes come from the render's thread, which must not write data
+    the viewport reads."""
     if bpy.app.is_job_running('RENDER'):
         return
     from . import baking
-    baking.release_previews(scene.objects, remove=True)
+    if baking.release_previews(scene.objects) or baking.released_previews(scene.objects):
+        if not bpy.app.timers.is_registered(_remove_released_previews):
+            bpy.app.timers.register(_remove_released_previews, first_interval=0.0)
+
+
+def _remove_released_previews():
+    """Removes the preview keys a timeline move released (the next preview adds one again), so that an
+    export writes none. A timer, not the frame change itself: what changed the frame (an exporter stepping
+    through an animation) may hold the keys it reads. Runs once."""
+    from . import baking
+    baking.remove_previews(baking.released_previews(bpy.data.objects))
+    return None
 
 
 # Previews taken out while a file is written (save_pre), shown again once it is (save_post, or a timer

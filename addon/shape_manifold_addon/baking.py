@@ -133,14 +133,13 @@ def pin_preview(obj):
     obj.show_only_shape_key = True
 
 
-def release_previews(objects, saving=False, remove=False):
+def release_previews(objects, saving=False):
     """Gives the objects whose preview pin_preview() pinned their Shape Key Lock and active key back, so that
     they show their own keys and bake again (the timeline moved, a file is written, Edit Mode); a preview key
     left at a value other than 0 (files of earlier versions, where previews were shown by their value) goes
-    to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. remove then
-    removes each preview key no longer shown (_removable()), so that exporters, which write every shape key,
-    never write it. Returns [(object name, preview value or None, pin or None)] for repin_previews(). Writes
-    outside the add-on's own writes: the keyframes are then read again (cheaply; the manifold stays)."""
+    to 0. saving also unpins the path editor's pin, so that no file holds a pinned preview. Returns
+    [(object name, preview value or None, pin or None)] for repin_previews(). Writes outside the add-on's
+    own writes: the keyframes are then read again (cheaply; the manifold stays)."""
     released = []
     for obj in objects:
         if obj.type != 'MESH' or not _editable(obj):
@@ -154,7 +153,7 @@ def release_previews(objects, saving=False, remove=False):
             obj.show_only_shape_key = settings.pinned_over_lock   # the artist chose another key: the lock goes back
         elif (settings.preview_pinned or saving) and _shown_alone(obj, block):
             pin = ((settings.pinned_over_lock, settings.pinned_over_key, settings.preview_pinned)
-                   if settings.preview_pinned else (False, None, False))
+                   if settings.preview_pinned else (*_display_under_editor(obj), False))
             obj.show_only_shape_key = pin[0]
             _restore_active(obj, pin[1] or None)
         if settings.preview_pinned:
@@ -164,9 +163,28 @@ def release_previews(objects, saving=False, remove=False):
             block.value = 0.0
         if pin is not None or value is not None:
             released.append((obj.name, value, pin))
-        if remove and not _shown_alone(obj, block) and _removable(obj, block):
-            _remove_preview_block(obj, block)
     return released
+
+
+def _display_under_editor(obj):
+    """(Shape Key Lock, active key name) the path editor, if it runs on obj, gives back when it ends: what a
+    file saved while it runs holds; else (False, None)."""
+    from .session import session
+    state = session.editor_state
+    return state.display_before if state is not None and state.object_name == obj.name else (False, None)
+
+
+def released_previews(objects):
+    """The objects among `objects` whose preview key no longer shows (released, or never pinned) and can go
+    (_removable())."""
+    return [obj for obj in objects if obj.type == 'MESH' and _editable(obj) and preview_block(obj) is not None
+            and not _shown_alone(obj, preview_block(obj)) and _removable(obj, preview_block(obj))]
+
+
+def remove_previews(objects):
+    """Removes the preview key of each object (released_previews())."""
+    for obj in objects:
+        _remove_preview_block(obj, preview_block(obj))
 
 
 def _removable(obj, block):

@@ -84,6 +84,7 @@ class VIEW3D_OT_shape_manifold_edit_path(bpy.types.Operator):
             path_state.overlay_rect(self._region.width, self._region.height),
             None if sequence is None else core.path_drawing(obj, entry), labels=entry.labels())
         self._state.area_pointer = self._area.as_pointer()
+        self._state.object_name, self._state.display_before = obj.name, (self._saved["show_only"], self._saved["active"])
         self._region_size = (self._region.width, self._region.height)
         session.editor_state = self._state
         self._handle = bpy.types.SpaceView3D.draw_handler_add(overlay.draw, (self._state,), 'WINDOW', 'POST_PIXEL')

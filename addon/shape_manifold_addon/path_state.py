@@ -40,6 +40,8 @@ class EditorState:
         self.preview_ms = None    # time of the last live preview
         self.message = ""
         self.area_pointer = None  # the 3D Viewport area the editor draws in (others show nothing)
+        self.object_name = None   # the object edited, and its (Shape Key Lock, active key) before the editor
+        self.display_before = (False, None)
         self.set_domain(keyframe_points, outline, tessellation_points, tessellation_triangles, control_triangles)
         self.fit(rect)
         self.history = [self._snapshot()]   # the path after each finished edit; the last is the current one

@@ -211,7 +211,7 @@ def test_a_preview_never_spoils_a_bake(blender, tmp_path):
     assert result["preview_value"] == 0.0 and result["preview_shown_alone"] < 1e-6
     assert result["failed_save"] and result["pinned_after_saving"] and result["shown_after_saving"] < 1e-6
     assert result["playback_error"] < 1e-5 and result["released"] and not result["preview_after_timeline"]
-    assert result["preview_in_fbx"] == 0
+    assert result["preview_during_export"] and result["removal_pending"] and result["preview_in_fbx"] == 0
     assert result["saved_keys"] == ["Basis", "Bend Left", "Bend Right", "Bend Forward", "S Curve"]
     assert not result["saved_pinned"] and result["saved_active"] == "Bend Left"
     assert result["saved_shows_frame_3"] < 1e-5 and result["saved_playback_error"] < 1e-5

@@ -48,11 +48,17 @@ preview = baking.preview_block(obj)
 result["pinned_after_saving"] = (preview is not None and obj.show_only_shape_key
                                  and blocks[obj.active_shape_key_index] == preview)
 result["shown_after_saving"] = float(np.abs(common.evaluated_now(obj) - shown).max())
-# The timeline plays the bake as baked, the artist's active key and lock are back, and the preview key is gone.
+# The timeline plays the bake as baked, the artist's active key and lock are back, and the preview key goes
+# once Blender is back in its loop: not under an exporter that steps the timeline while it holds the keys.
 result["playback_error"] = max(float(np.abs(common.evaluated(obj, frame) - frames[frame - 1]).max()) for frame in (3, 5))
 result["released"] = not obj.show_only_shape_key and blocks[obj.active_shape_key_index].name == "Bend Left"
+bpy.ops.export_scene.fbx(filepath=str(folder / "animated.fbx"), use_selection=False, bake_anim=True)
+result["preview_during_export"] = baking.preview_block(obj) is not None
+import shape_manifold_addon  # noqa: E402
+result["removal_pending"] = bpy.app.timers.is_registered(shape_manifold_addon._remove_released_previews)
+shape_manifold_addon._remove_released_previews()   # what the event loop runs; a script run with -b runs no timers
 result["preview_after_timeline"] = baking.preview_block(obj) is not None
-# So an export writes no preview: FBX writes every shape key, muted or not.
+# So an export then writes no preview: FBX writes every shape key, muted or not.
 bpy.ops.export_scene.fbx(filepath=str(folder / "played.fbx"), use_selection=False)
 result["preview_in_fbx"] = (folder / "played.fbx").read_bytes().count(preview_name.encode())
 

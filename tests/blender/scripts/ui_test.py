@@ -138,6 +138,9 @@ def steps():
     yield 0.3
 
     # -- open the path editor and click -------------------------------------------------------------
+    obj.active_shape_key_index = obj.data.shape_keys.key_blocks.find("Bend Right")   # the artist's display
+    obj.show_only_shape_key = False
+    artists_display = (False, "Bend Right")
     with bpy.context.temp_override(window=window, area=area, region=region):
         assert bpy.ops.view3d.shape_manifold_edit_path('INVOKE_DEFAULT') == {'RUNNING_MODAL'}
     yield 0.3
@@ -179,6 +182,21 @@ def steps():
     shown = blender_mesh.key_positions(preview)
     basis = blender_mesh.key_positions(obj.data.shape_keys.key_blocks["Basis"])
     assert np.abs(shown - basis).max() > 1e-3, "the preview shows the Basis"
+    # A file saved while the editor runs holds the artist's display and no preview key; the editor goes on.
+    saved_copy = pathlib.Path(args.out).with_name("saved_while_editing.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=str(saved_copy), copy=True)
+    yield 0.6
+    with bpy.data.libraries.load(str(saved_copy)) as (_, loaded):
+        loaded.objects = [obj.name]
+    saved = loaded.objects[0]
+    saved_display = (saved.show_only_shape_key, saved.data.shape_keys.key_blocks[saved.active_shape_key_index].name)
+    saved_keys = [block.name for block in saved.data.shape_keys.key_blocks]
+    assert saved_display == artists_display and blender_mesh.PREVIEW_KEY not in saved_keys, (saved_display, saved_keys)
+    saved_mesh = saved.data
+    bpy.data.objects.remove(saved)
+    bpy.data.meshes.remove(saved_mesh)
+    assert path_editor.active_state() is state and obj.show_only_shape_key, "saving ended the editor's preview"
+    assert obj.data.shape_keys.key_blocks.get(blender_mesh.PREVIEW_KEY) is not None
     yield 0.2
     bpy.ops.screen.screenshot(filepath=str(shots / "path_editor.png"))
     result["steps"].append("clicked")
@@ -200,6 +218,11 @@ def steps():
     assert np.abs(blender_mesh.key_positions(preview) - at_position).max() < 1e-5, "the mesh is not at the Path Position"
     bpy.context.scene.frame_set(bpy.context.scene.frame_current + 1)
     assert not obj.show_only_shape_key and preview.value == 0.0, "the timeline moved and the preview still shows"
+    for _ in range(20):   # the timeline's removal of the preview key runs once Blender is back in its loop
+        if blocks.get(blender_mesh.PREVIEW_KEY) is None:
+            break
+        yield 0.1
+    assert blocks.get(blender_mesh.PREVIEW_KEY) is None, "the preview key stayed after the timeline moved"
     result["path"] = stored.tolist()
     result["steps"].append("finished")
     yield from slow_slider_keeps_blender_responsive(obj)
@@ -412,8 +435,8 @@ def until_previewed(obj, expected, ticks, what):
     throughout (a preview solved in Blender's thread would stop them for SLOW_SOLVE_SECONDS at every
     request; software-GL redraws under Xvfb take up to about a second on a busy machine)."""
     def error():
-        shown = blender_mesh.key_positions(obj.data.shape_keys.key_blocks[blender_mesh.PREVIEW_KEY])
-        return np.abs(shown - expected).max()
+        block = obj.data.shape_keys.key_blocks.get(blender_mesh.PREVIEW_KEY)   # none until the first preview
+        return np.inf if block is None else np.abs(blender_mesh.key_positions(block) - expected).max()
     for _ in range(60):
         yield 0.25
         if error() < 1e-5:
