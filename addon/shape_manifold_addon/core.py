@@ -314,6 +314,8 @@ def build(obj, force=False):
     entry = Entry(manifold, keyframes, _settings_key(obj, names), settings.reconstruction)
     items = {item.name: item for item in settings.keyframes}
     for name in names:
+        if name in entry.twins and items[name].override:
+            continue   # a copy placed by hand when it was a shape of its own keeps that place for when it is again
         point = entry.keyframe_points[distinct.index(entry.keyframe_of(name))]
         items[name].point = (float(point[0]), float(point[1]))
         items[name].has_point = True
@@ -383,6 +385,9 @@ def move_keyframe_point(obj, name, point):
     item = settings.keyframes.get(name)
     if item is None:
         raise UserError(f"'{name}' is not in the keyframe list")
+    twins = read_keyframes(obj, chosen_keyframes(obj)).twins
+    if name in twins:
+        raise UserError(f"'{name}' copies '{twins[name]}' and sits at its point: place '{twins[name]}'")
     before = (tuple(item.point), item.override)
     item.point, item.override = (float(point[0]), float(point[1])), True
     try:
@@ -540,6 +545,10 @@ def _sequence_of(entry, names, closed, times=None):
     """The KeyframeSequence visiting the entry's keyframes `names` in order (at frames `times`, or evenly);
     UserError if it cannot."""
     sm = _native()
+    if closed and len(names) > 1 and names[-1] in entry.twins and entry.keyframe_of(names[-1]) == entry.keyframe_of(names[0]):
+        raise UserError(f"Cannot go through {', '.join(repr(n) for n in names)} and back: '{names[-1]}' copies "
+                        f"'{entry.twins[names[-1]]}', the first key, to which a closed path returns by itself: untick "
+                        f"'{names[-1]}', or untick Closed Path")
     try:
         return sm.KeyframeSequence(len(entry.names), [entry.names.index(entry.keyframe_of(name)) for name in names],
                                    closed, times)

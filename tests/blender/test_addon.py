@@ -287,4 +287,6 @@ def test_a_copy_of_a_key_is_the_same_keyframe_and_ends_a_path_at_rest(blender, t
     # The same frames as the path named with the Basis again at its end, to float32.
     assert result["largest_difference"] is not None and result["largest_difference"] < 1e-5
     assert result["first_from_basis"] < 1e-5 and result["last_from_basis"] < 1e-5
-    assert "'Rest' copies 'Basis'" in result["closed_message"]
+    assert "'Rest' copies 'Basis', the first key" in result["closed_message"]
+    assert "untick 'Rest', or untick Closed Path" in result["closed_message"]
+    assert "'Rest' copies 'Basis'" in result["move_message"] and result["kept_while_a_copy"] and result["placed_again"]

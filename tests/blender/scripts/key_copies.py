@@ -57,8 +57,32 @@ else:
     raise AssertionError("a closed path ending on a copy of its first key was accepted")
 
 labels = core.build(obj).labels()
+
+# A copy sits at its original's point: placing it by hand is refused. A key placed by hand keeps its place
+# while it is a copy, for when it is a shape of its own again.
+try:
+    core.move_keyframe_point(obj, "Rest", (0.5, 0.5))
+except core.UserError as error:
+    move_message = str(error)
+else:
+    raise AssertionError("a copy was placed by hand")
+blocks = obj.data.shape_keys.key_blocks
+halfway = 0.5 * (common.key_coordinates(obj, "Basis") + common.key_coordinates(obj, "Bend Left"))
+blocks["Rest"].data.foreach_set("co", halfway.ravel())
+obj.data.update()
+placed = tuple(0.5 * np.add(points["Bend Right"], points["S Curve"]))
+core.move_keyframe_point(obj, "Rest", placed)
+blocks["Rest"].data.foreach_set("co", basis.ravel())
+obj.data.update()
+core.build(obj)
+item = obj.shape_manifold.keyframes["Rest"]
+kept_while_a_copy = item.override and np.allclose(tuple(item.point), placed)
+blocks["Rest"].data.foreach_set("co", halfway.ravel())
+obj.data.update()
+placed_again = np.allclose(api.keyframe_points(obj)["Rest"], placed)
 common.write_result(
-    args.out, summary=summary, visits=visits, list_order=list_order, labels=labels, closed_message=closed_message,
+    args.out, move_message=move_message, kept_while_a_copy=bool(kept_while_a_copy), placed_again=bool(placed_again),
+    summary=summary, visits=visits, list_order=list_order, labels=labels, closed_message=closed_message,
     unchanged=unchanged, frame_count=len(frames),
     largest_difference=float(np.abs(frames - expected).max()) if frames.shape == expected.shape else None,
     first_from_basis=float(np.abs(frames[0] - basis).max()), last_from_basis=float(np.abs(frames[-1] - basis).max()))
