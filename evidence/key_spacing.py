@@ -24,6 +24,7 @@ import pathlib
 import numpy as np
 
 import shape_manifold as sm
+from shape_manifold import sampling
 
 from . import cases as evidence_cases
 from .interpolation_bound import truth_rms
@@ -44,7 +45,7 @@ def distances(case):
     """{"ours", "linear", "vertex_c2"}: RMS distance to the case's true frames over the diagonal."""
     keys = case.keyframes[case.path]
     manifold = sm.ShapeManifold(topology_of(case), keys)
-    sequence = sm.KeyframeSequence(len(keys), list(range(len(keys))), True)
+    sequence = sampling.played_sequence(manifold, sm.KeyframeSequence(len(keys), list(range(len(keys))), True))
     parameters = sequence.parameters_per_segment(case.frames_per_segment)
     weights = sequence.weights_along(parameters)
     return {"ours": truth_rms(manifold.sample_sequence(sequence, parameters)[0], case),

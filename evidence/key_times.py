@@ -49,9 +49,10 @@ def distances(topology, capture, key_frames, closed):
     keys = capture[frames]
     manifold = sm.ShapeManifold(topology, keys)
     order = list(range(len(keys)))
-    timed = sm.KeyframeSequence(len(keys), order, closed, list(frames) + ([len(capture)] if closed else []))
+    timed = sampling.played_sequence(manifold, sm.KeyframeSequence(len(keys), order, closed, list(frames) + (
+        [len(capture)] if closed else [])))
     parameters = sampling.whole_frames(timed)
-    untimed = sm.KeyframeSequence(len(keys), order, closed)
+    untimed = sampling.played_sequence(manifold, sm.KeyframeSequence(len(keys), order, closed))
     linear = interpolate_between_keys(keys, frames, len(capture) if closed else None)
     return {"ours": rms(manifold.sample_sequence(timed, parameters)[0], truth),
             "equal_gaps": rms(manifold.sample_sequence(untimed, parameters)[0], truth),

@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 import shape_manifold as sm
+from shape_manifold import sampling
 
 from . import blender_baselines
 from .measures import interpolate_between_keys
@@ -56,16 +57,16 @@ def shape_manifold_frames(case, topology, interpolation, steps, accurate=False, 
             "build_seconds": built - started, "domain": domain_diagnostics(manifold, points)}
 
 
-def keyframe_sequence_frames(case, topology, accurate=False, threads=0, even_speed=False):
+def keyframe_sequence_frames(case, topology, accurate=False, threads=0, even_speed=None):
     """Ours for keys in order: a ShapeManifold over every keyframe sampled along the KeyframeSequence of the
-    path (closed for a closed case, ShapeManifold.sample_sequence(); even_speed: ShapeManifold.even_speed()
-    of it, --even-speed), frames_per_segment samples per segment."""
+    path (closed for a closed case, ShapeManifold.sample_sequence()) as the front ends play it
+    (sampling.played_sequence(): evened out when even_speed, or by default when closed),
+    frames_per_segment samples per segment."""
     started = time.perf_counter()
     manifold = sm.ShapeManifold(topology, case.keyframes,
                                 sm.ShapeManifoldOptions(reconstruction=reconstruction_options(accurate)))
-    sequence = sm.KeyframeSequence(len(case.keyframes), case.path.tolist(), case.closed)
-    if even_speed:
-        sequence = manifold.even_speed(sequence)
+    sequence = sampling.played_sequence(manifold, sm.KeyframeSequence(len(case.keyframes), case.path.tolist(),
+                                                                      case.closed), even_speed)
     parameters = sequence.parameters_per_segment(case.frames_per_segment)
     built = time.perf_counter()
     frames, _ = manifold.sample_sequence(sequence, parameters, threads)
@@ -106,7 +107,7 @@ def blender_frames(case):
                      "build_seconds": 0.0} for method in blender_baselines.METHODS}
 
 
-def all_frames(case, accurate=False, threads=0, even_speed=False):
+def all_frames(case, accurate=False, threads=0, even_speed=None):
     """{method: result or {"error": message}} for every name in METHODS; a method that refuses the
     case (ValueError, RuntimeError) is recorded, not fatal, so one bad case does not stop a run."""
     topology = topology_of(case)

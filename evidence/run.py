@@ -55,8 +55,9 @@ def parse_arguments(argv):
     parser.add_argument("--quick", action="store_true",
                         help="the smallest dataset, the gallop with a keyframe every 4th frame, the examples and the "
                              "analytic captured motions; timing without refinement")
-    parser.add_argument("--even-speed", action="store_true",
-                        help="keys in order with their speed evened out (ShapeManifold.even_speed, --even-speed)")
+    parser.add_argument("--even-speed", action=argparse.BooleanOptionalAction, default=None,
+                        help="keys in order with their speed evened out through the keys (ShapeManifold.even_speed), "
+                             "or --no-even-speed never; default: as the command line does, on closed cases")
     parser.add_argument("--accurate", action="store_true",
                         help="accurate (Levenberg-Marquardt) reconstruction: far slower above ~10k vertices")
     parser.add_argument("--frames-per-segment", type=int, default=8, help="frames per step between keyframes (default 8)")
@@ -109,7 +110,7 @@ def sequence_summary(case, frames, curves, diagonal):
     return summary
 
 
-def evaluate_case(case, accurate, threads, even_speed=False):
+def evaluate_case(case, accurate, threads, even_speed=None):
     """(report of the case, {method: frames}) with every method's curves, summary and timings."""
     topology = topology_of(case)
     diagonal = sm.bounding_box_diagonal(case.keyframes.reshape(-1, 3))

@@ -20,7 +20,7 @@ from . import baking, core
 ShapeManifoldError = core.UserError
 
 _BAKE_SETTINGS = ("start_frame", "frame_count", "frames_per_segment", "frame_mode", "frame_range", "spacing",
-                  "ease_ends", "reconstruction", "output", "cache_filepath", "set_scene_range")
+                  "ease_ends", "key_speed", "reconstruction", "output", "cache_filepath", "set_scene_range")
 _BUILD_SETTINGS = ("layout_method", "neighbours", "relax_layout", "interpolation", "progressive_steps",
                    "domain_tessellation")
 
@@ -133,7 +133,8 @@ def bake(obj, **settings):
     """Bakes the path (settings: start_frame, frame_count, frames_per_segment, frame_mode 'COUNT'|'PER_SEGMENT'|
     'KEY_FRAMES' (each key at its frame, set_key_frames()),
     frame_range 'CUSTOM'|'SCENE', spacing 'PARAMETER'|'ARC_LENGTH'|'SHAPE_CHANGE', ease_ends (an open path starts
-    and stops at rest), reconstruction 'AUTO'|'ACCURATE'|'FAST',
+    and stops at rest), key_speed 'AUTO'|'EVEN'|'SLOW' (through the keys of a path through keyframes: even on a
+    closed one by default), reconstruction 'AUTO'|'ACCURATE'|'FAST',
     output 'SHAPE_KEYS'|'PC2', cache_filepath, set_scene_range). The settings hold for this bake only: the
     object's own stay as they were. Returns (frame count, start frame)."""
     core.check_object(obj)

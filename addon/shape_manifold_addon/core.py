@@ -538,7 +538,9 @@ def keyframe_sequence(obj, entry):
         raise UserError(f"The path visits keys that are no longer keyframes: "
                         f"{', '.join(_why_not_a_keyframe(obj, name) for name in gone)}; or use Through Keyframes "
                         "again, or Edit Path")
-    return _sequence_of(entry, names, settings.path_closed, key_times(settings))
+    return _native().sampling.played_sequence(entry.manifold, _sequence_of(entry, names, settings.path_closed,
+                                                                           key_times(settings)),
+                                              {'AUTO': None, 'EVEN': True, 'SLOW': False}[settings.key_speed])
 
 
 def _sequence_of(entry, names, closed, times=None):

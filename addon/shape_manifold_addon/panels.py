@@ -204,6 +204,9 @@ class VIEW3D_PT_shape_manifold_bake(_SubPanel, bpy.types.Panel):
         ease = options.row()
         ease.active = not settings.path_closed
         ease.prop(settings, "ease_ends")
+        speed = options.row()
+        speed.active = len(settings.path_keys) > 0   # a free path has no keys to move through
+        speed.prop(settings, "key_speed")
         options.prop(settings, "reconstruction")
         options.prop(settings, "output")
         if settings.output == 'PC2':

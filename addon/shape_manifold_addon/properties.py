@@ -35,6 +35,12 @@ SPACINGS = (
     ('ARC_LENGTH', "Arc Length", "Equal steps of length along the path: constant speed through the domain"),
     ('SHAPE_CHANGE', "Shape Change", "Equal steps of shape change, the whole mesh's turns and moves included: keyframe gaps of equal size give even motion"),
 )
+KEY_SPEEDS = (
+    ('AUTO', "Automatic", "Even on a closed path, as a cycle keeps moving through its keys; on an open one the "
+     "motion slows where it turns at a key, easing through distinct poses"),
+    ('EVEN', "Even", "Through every key at the speed of the motion around it"),
+    ('SLOW', "Slow at Turns", "Slows where the motion turns at a key, as the keys in order blend by themselves"),
+)
 OUTPUTS = (
     ('SHAPE_KEYS', "Shape Keys", "One shape key per frame, keyed to show at its frame"),
     ('PC2', "PC2 Cache", "A PC2 point cache played by a Mesh Cache modifier (for long sequences)"),
@@ -139,6 +145,8 @@ class ShapeManifoldSettings(bpy.types.PropertyGroup):
                             "first and last segments ease in and out, every key keeps its frame (off: it starts "
                             "and stops at full speed, as linear keys do; a closed path loops and has no ends)",
                             default=False)
+    key_speed: EnumProperty(name="Speed", description="How a path through keyframes moves through its keys",
+                            items=KEY_SPEEDS, default='AUTO')
     reconstruction: EnumProperty(name="Quality", description="Solver of the baked frames",
                                  items=RECONSTRUCTION_MODES, default='AUTO')
     output: EnumProperty(name="Output", description="What the bake writes", items=OUTPUTS, default='SHAPE_KEYS')

@@ -74,10 +74,11 @@ def parse_arguments(argv):
                         help="frames in equal steps of the path parameter (default: each segment between two keys or "
                              "points gets the same number), of the drawn path's arc length, or of shape change "
                              "(equal keyframe gaps give even motion)")
-    parser.add_argument("--even-speed", action="store_true",
-                        help="with --through: even out each key's velocity by the keys' motion, for cycles of "
-                             "captured motion, which otherwise slow at every key (distinct poses then rush "
-                             "through their keys)")
+    parser.add_argument("--even-speed", action=argparse.BooleanOptionalAction, default=None,
+                        help="with --through: even out each key's velocity by the keys' motion, so that the motion "
+                             "does not slow at keys where it turns (default: with --closed, as a cycle keeps "
+                             "moving through its keys; --no-even-speed: never; an open sequence of distinct poses "
+                             "eases through its keys, and rushes through them evened out)")
     parser.add_argument("--ease-ends", action="store_true",
                         help="an open path starts from rest and comes to rest (its first and last segments ease in "
                              "and out; every key keeps its frame); default: it starts and stops at full speed")
@@ -148,10 +149,8 @@ def path_frames(sm, manifold, names, args):
     """(sampling.PathFrames of the frames, (k, 2) drawing of the path, (m, 2) frame points, (p, 2) path points)."""
     from . import sampling
     if args.through:
-        path = sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(names, args.through), args.closed,
-                                   args.key_frames)
-        if args.even_speed:
-            path = manifold.even_speed(path)
+        path = sampling.played_sequence(manifold, sm.KeyframeSequence(manifold.keyframe_count, keyframe_order(
+            names, args.through), args.closed, args.key_frames), args.even_speed)
         path_points = manifold.keyframe_points[path.order]
     else:
         path = sm.InterpolatingSpline(np.array(args.path, dtype=float), args.closed)
@@ -436,9 +435,10 @@ def warn_of_ignored_options(args):
     if args.key_frames and args.spacing != "parameter":
         print(f"shape_manifold: warning: --spacing {args.spacing} has no effect with --key-frames "
               "(a frame at every whole frame, timed by the keys' frames)", file=sys.stderr)
-    if args.even_speed and not args.through:
-        print("shape_manifold: warning: --even-speed has no effect with --path (it evens out a --through "
-              "sequence's keys)", file=sys.stderr)
+    if args.even_speed is not None and not args.through:
+        flag = "--even-speed" if args.even_speed else "--no-even-speed"
+        print(f"shape_manifold: warning: {flag} has no effect with --path (it is about a --through sequence's keys)",
+              file=sys.stderr)
     if args.ease_ends and args.closed:
         print("shape_manifold: warning: --ease-ends has no effect with --closed (a closed path loops and has no ends)",
               file=sys.stderr)

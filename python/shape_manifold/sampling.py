@@ -59,6 +59,15 @@ def sequence_parameters(manifold, sequence, frames=None, frames_per_segment=None
     return eased(parameters, sequence, ease_ends)
 
 
+def played_sequence(manifold, sequence, even_speed=None):
+    """The KeyframeSequence as the command line and the add-on play it: its speed evened out through its keys
+    (ShapeManifold.even_speed) when even_speed is True, left as it is when False, and by default (None) evened
+    out when it is closed: a cycle (a gallop, a walk) keeps moving through its keys, where its own weights
+    slow it at every key, while an open sequence of distinct poses eases through them."""
+    evened = sequence.closed if even_speed is None else even_speed
+    return manifold.even_speed(sequence) if evened else sequence
+
+
 def whole_frame_count(key_times, closed):
     """Number of whole frames from the first of `key_times` (increasing, in frames): open, up to the last;
     closed, up to the last before the last time, when the cycle is back at its first key."""

@@ -139,7 +139,9 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
     assert "must be whole frames" in refused["fractional"] and "2.5" in refused["fractional"], refused
     assert "must be whole frames" in refused["not a number"], refused
     assert "Back at First Key (frame 10) must come after the last key's frame (14)" in refused["return before the last key"]
+    assert np.abs(np.load(tmp_path / "addon_frames.npy") - np.load(tmp_path / "addon_slow_frames.npy")).max() > 1e-3
     for addon_file, options, count in [("addon_frames.npy", ("--closed", "--spacing", "shape"), 20),
+                                       ("addon_slow_frames.npy", ("--closed", "--spacing", "shape", "--no-even-speed"), 20),
                                        ("addon_eased_frames.npy", ("--ease-ends",), 20),
                                        ("addon_timed_frames.npy", ("--key-frames", *map(str, key_frames)), result["timed"][0])]:
         addon = np.load(tmp_path / addon_file)

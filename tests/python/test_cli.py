@@ -187,27 +187,32 @@ def test_through_keyframes_gives_the_python_apis_frames(keyframe_files, tmp_path
     from shape_manifold import cli, sampling
     topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
     manifold = sm.ShapeManifold(topology, keyframes)
-    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
+    # A closed sequence keeps an even speed through its keys by default.
+    sequence = manifold.even_speed(sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True))
     parameters = sampling.sequence_parameters(manifold, sequence, frames=10, spacing=getattr(sm.PathSpacing, cli.SPACINGS[spacing]))
     expected, _ = manifold.sample_sequence(sequence, parameters)
     with np.load(out / "frames.npz") as data:
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
 
 
-def test_even_speed_gives_the_python_apis_evened_frames(keyframe_files, tmp_path):
-    result = run_cli(*keyframe_files, "--through", "half", "straight", "most", "--closed", "--frames", "9",
-                     "--even-speed", "--format", "npz", "--mode", "fast", "-o", tmp_path / "out", cwd=tmp_path)
+@pytest.mark.parametrize("flag, closed, evened", [("--even-speed", True, True), (None, True, True),
+                                                 ("--no-even-speed", True, False), (None, False, False),
+                                                 ("--even-speed", False, True)])
+def test_even_speed_gives_the_python_apis_evened_frames_by_default_on_a_cycle(keyframe_files, tmp_path, flag, closed,
+                                                                              evened):
+    result = run_cli(*keyframe_files, "--through", "half", "straight", "most", *(["--closed"] if closed else []),
+                     "--frames", "9", *([flag] if flag else []), "--format", "npz", "--mode", "fast",
+                     "-o", tmp_path / "out", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     topology, keyframes, _, _ = sm.read_keyframes(keyframe_files)
     manifold = sm.ShapeManifold(topology, keyframes)
-    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
-    evened = manifold.even_speed(sequence)
+    sequence = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=closed)
     parameters = sequence.sample_parameters(9)
-    expected, _ = manifold.sample_sequence(evened, parameters)
+    even, _ = manifold.sample_sequence(manifold.even_speed(sequence), parameters)
     plain, _ = manifold.sample_sequence(sequence, parameters)
+    assert np.abs(even - plain).max() > 1e-3   # the keys turn: their velocities were lengthened
     with np.load(tmp_path / "out" / "frames.npz") as data:
-        np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
-        assert np.abs(data["frames"] - plain).max() > 1e-3   # the keys turn: their velocities were lengthened
+        np.testing.assert_allclose(data["frames"], even if evened else plain, rtol=0, atol=1e-12)
 
 
 def test_eased_ends_give_the_python_apis_eased_frames_and_are_said_to_do_nothing_on_a_closed_path(keyframe_files, tmp_path):
@@ -226,7 +231,7 @@ def test_eased_ends_give_the_python_apis_eased_frames_and_are_said_to_do_nothing
         np.testing.assert_allclose(data["frames"], expected, rtol=0, atol=1e-12)
     closed = run_cli(*common, "--closed", "-o", tmp_path / "closed", cwd=tmp_path)
     assert closed.returncode == 0 and "--ease-ends has no effect with --closed" in closed.stderr, closed.stderr
-    cycle = sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True)
+    cycle = manifold.even_speed(sm.KeyframeSequence(len(keyframes), [2, 0, 3], closed=True))   # a cycle's default
     plain, _ = manifold.sample_sequence(cycle, sampling.sequence_parameters(manifold, cycle, frames=9))
     with np.load(tmp_path / "closed" / "frames.npz") as data:
         np.testing.assert_allclose(data["frames"], plain, rtol=0, atol=1e-12)

@@ -1,6 +1,6 @@
 """The add-on's Through Keyframes bake, the Python API of the package and the command line make the same
-frames from the same keys in the same order: a closed path spaced by shape change, and an open one with
-eased ends, and one timed by the keys' frames. Writes the twisted bar's shape keys as OBJ files for the
+frames from the same keys in the same order: a closed path spaced by shape change (evened out through its keys, by default, and not), an
+open one with eased ends, and one timed by the keys' frames. Writes the twisted bar's shape keys as OBJ files for the
 command line (run by the test outside Blender) and the baked frames as .npy.
 
     blender -b --factory-startup --python-exit-code 1 --python addon_matches_cli.py -- --out R.json --dir DIR
@@ -41,6 +41,10 @@ api.path_through_keyframes(obj, ORDER, closed=True)
 count, _ = api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST')
 closed = baked_frames()
 np.save(folder / "addon_frames.npy", closed)
+# The closed path by default keeps an even speed through its keys, as the command line's; Slow at Turns
+# plays the sequence's own weights, as --no-even-speed.
+api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST', key_speed='SLOW')
+np.save(folder / "addon_slow_frames.npy", baked_frames())
 with warnings.catch_warnings(record=True) as caught:   # a closed path has no ends to ease: said, and unchanged
     warnings.simplefilter("always")
     api.bake(obj, frame_count=20, spacing='SHAPE_CHANGE', reconstruction='FAST', ease_ends=True)
