@@ -80,7 +80,9 @@ def _release_previews_on_the_timeline(scene, *_args):
 def _remove_released_previews():
     """Removes the preview keys a timeline move released (the next preview adds one again), so that an
     export writes none. A timer, not the frame change itself: what changed the frame (an exporter stepping
-    through an animation) may hold the keys it reads. Runs once."""
+    through an animation) may hold the keys it reads. Runs once, after any render job, whose thread reads them."""
+    if bpy.app.is_job_running('RENDER'):
+        return 1.0
     from . import baking
     baking.remove_previews(baking.released_previews(bpy.data.objects))
     return None

@@ -177,8 +177,10 @@ def _display_under_editor(obj):
 def released_previews(objects):
     """The objects among `objects` whose preview key no longer shows (released, or never pinned) and can go
     (_removable())."""
-    return [obj for obj in objects if obj.type == 'MESH' and _editable(obj) and preview_block(obj) is not None
-            and not _shown_alone(obj, preview_block(obj)) and _removable(obj, preview_block(obj))]
+    def gone(obj):
+        block = preview_block(obj)
+        return block is not None and not _shown_alone(obj, block) and _removable(obj, block)
+    return [obj for obj in objects if obj.type == 'MESH' and _editable(obj) and gone(obj)]
 
 
 def remove_previews(objects):
