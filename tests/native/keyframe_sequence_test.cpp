@@ -394,6 +394,19 @@ TEST(KeyframeSequence, EvenSpeedKeepsTheMotionFromSlowingWhereTheSequenceTurns) 
   const KeyframeSequence turned = back.with_even_speed(there_and_back * there_and_back.transpose());
   for (double s = 0.0; s <= n - 1; s += 0.125) EXPECT_EQ(straight.weights(s), open.weights(s)) << s;
   for (double s = 0.0; s <= 2; s += 0.125) EXPECT_EQ(turned.weights(s), back.weights(s)) << s;
+  // At uneven times a key between two alike gets a velocity from the parabola through them; the motion
+  // still goes back the way it came there, an extreme where it comes to rest: nothing is lengthened, open
+  // or closed (a cycle of two keys).
+  const KeyframeSequence back_timed(3, {0, 1, 2}, false, {0.0, 3.0, 12.0});
+  const KeyframeSequence cycle_timed(2, {0, 1}, true, {0.0, 3.0, 12.0});
+  Eigen::MatrixXd two(2, 1);
+  two << 0.0, 1.0;
+  const KeyframeSequence back_even = back_timed.with_even_speed(there_and_back * there_and_back.transpose());
+  const KeyframeSequence cycle_even = cycle_timed.with_even_speed(two * two.transpose());
+  for (double s = 0.0; s <= 2; s += 0.125) {
+    EXPECT_EQ(back_even.weights(s), back_timed.weights(s)) << s;
+    EXPECT_EQ(cycle_even.weights(s), cycle_timed.weights(s)) << s;
+  }
   EXPECT_THROW(plain.with_even_speed(Eigen::MatrixXd::Identity(2, 2)), std::invalid_argument);
   EXPECT_THROW(plain.with_even_speed(metric, 0.5), std::invalid_argument);
 }

@@ -55,9 +55,11 @@ class KeyframeSequence {
   /// its two chords (each weighed as the velocity weighs it) under `metric` (n x n, symmetric positive
   /// semi-definite: sqrt(d^T G d) the length of a step d of the weights), by at most `largest_scale`: the
   /// central difference of a turning sequence is shorter than its chords, and the motion would slow at
-  /// every key and rush between. Keys where it does not turn keep their velocity; the curve stays C2 and
-  /// interpolating, with the same keys. @throws std::invalid_argument for a metric of another size or a
-  /// non-finite entry, or largest_scale < 1.
+  /// every key and rush between. Keys where it does not turn keep their velocity, and so do keys where it
+  /// goes back the way it came (an extreme of the motion, where it should come to rest): the lengthening
+  /// is whole up to a turn of 150 degrees between the chords and fades to none at 180. The curve stays C2
+  /// and interpolating, with the same keys. @throws std::invalid_argument for a metric of another size or
+  /// a non-finite entry, or largest_scale < 1.
   KeyframeSequence with_even_speed(const Eigen::Ref<const Eigen::MatrixXd>& metric, double largest_scale = 2.0) const;
   /// Parameters s of `times` (each in [key_times().front(), key_times().back()]): key i's time gives s = i,
   /// times within a segment s in proportion. @throws std::invalid_argument for a time outside or not finite.

@@ -180,7 +180,14 @@ KeyframeSequence KeyframeSequence::with_even_speed(const Eigen::Ref<const Eigen:
     const double on_in = -v[0], on_out = v[2];
     const Eigen::VectorXd in = at(i) - at(i - 1), out = at(i + 1) - at(i);
     const double chords = on_in * length(in) + on_out * length(out), velocity = length(on_in * in + on_out * out);
-    if (velocity > 0.0 && chords > velocity) even.key_speeds_[i] = std::min(largest_scale, chords / velocity);
+    if (!(velocity > 0.0 && chords > velocity)) continue;
+    // How far the chords turn: up to 150 degrees the velocity is lengthened fully, then less and less, and
+    // not at all where the motion goes back the way it came (cos -1).
+    constexpr double kFullUpTo = 1.0 - 0.86602540378443865;  // 1 + cos 150 degrees
+    const double lengths = length(in) * length(out);
+    const double turn = lengths > 0.0 ? in.dot(metric * out) / lengths : 1.0;
+    const double share = std::clamp((1.0 + turn) / kFullUpTo, 0.0, 1.0);
+    even.key_speeds_[i] = 1.0 + share * (std::min(largest_scale, chords / velocity) - 1.0);
   }
   return even;
 }
