@@ -150,6 +150,7 @@ def bake(obj, **settings):
         adding = (baking.keys_adding_to_bake(obj, range(start, start + count))
                   if obj.shape_manifold.output == 'SHAPE_KEYS' else None)
         loops = settings.get("ease_ends") and obj.shape_manifold.path_closed
+        keyless = settings.get("key_speed") not in (None, 'AUTO') and not len(obj.shape_manifold.path_keys)
         mode = obj.shape_manifold.frame_mode   # the frame mode that leaves a spacing given no effect, or None
         unspaced = mode if settings.get("spacing", 'PARAMETER') != 'PARAMETER' and mode != 'COUNT' else None
     finally:
@@ -159,6 +160,9 @@ def bake(obj, **settings):
                       "point: keep the path inside, or use path_through_keyframes()", stacklevel=2)
     if loops:
         warnings.warn("ease_ends has no effect on a closed path: it loops and has no ends", stacklevel=2)
+    if keyless:
+        warnings.warn(f"key_speed {settings['key_speed']!r} has no effect on a free path: it is about a path through "
+                      "keyframes' keys", stacklevel=2)
     if unspaced:
         how = ("every segment gets frames_per_segment frames, in equal steps" if unspaced == 'PER_SEGMENT' else
                "a frame at every frame, timed by the keys' frames")

@@ -38,7 +38,8 @@ SPACINGS = (
 KEY_SPEEDS = (
     ('AUTO', "Automatic", "Even on a closed path, as a cycle keeps moving through its keys; on an open one the "
      "motion slows where it turns at a key, easing through distinct poses"),
-    ('EVEN', "Even", "Through every key at the speed of the motion around it"),
+    ('EVEN', "Even", "Where the motion turns at a key, its speed there is raised towards that of the motion "
+     "around it (at most twice)"),
     ('SLOW', "Slow at Turns", "Slows where the motion turns at a key, as the keys in order blend by themselves"),
 )
 OUTPUTS = (

@@ -161,6 +161,11 @@ def path_frames(sm, manifold, names, args):
     samples, outside = frames.points, frames.outside
     if args.through:
         missed = [names[key] for key in sampling.keys_between_frames(path, frames.weights)]
+        cycle = args.key_frames[-1] - args.key_frames[0] if args.key_frames and args.closed else 0
+        if abs(cycle - round(cycle)) > 1e-9:
+            print(f"shape_manifold: warning: the cycle is back at its first key at frame {args.key_frames[-1]:g}, "
+                  f"between frames: played in a loop, the {len(frames)} frames hitch at the seam; give a whole number of "
+                  "frames after the first key's", file=sys.stderr)
         if missed:
             visits = path.segment_count + (0 if path.closed else 1)
             remedy = ("whole numbers of frames apart in --key-frames" if args.key_frames else

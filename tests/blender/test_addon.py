@@ -132,6 +132,7 @@ def test_addon_and_command_line_bake_the_same_frames(blender, tmp_path):
 
     assert result["closed_eased_unchanged"] and any("no effect on a closed path" in w for w in result["warned"]), result
     assert any("'ARC_LENGTH' has no effect with frame_mode 'PER_SEGMENT'" in w for w in result["warned"]), result
+    assert any("key_speed 'EVEN' has no effect on a free path" in w for w in result["warned"]), result
     key_frames = result["key_frames"]
     assert result["timed"] == [key_frames[-1] - key_frames[0] + 1, key_frames[0]], result["timed"]
     refused = result["refused"]

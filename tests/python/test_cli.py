@@ -617,6 +617,16 @@ def test_keys_at_their_frames_make_a_frame_at_every_whole_frame(keyframe_files, 
     np.testing.assert_allclose(np.stack(frames), expected, atol=1e-12 * sm.bounding_box_diagonal(keys[0]))
 
 
+@pytest.mark.parametrize("back_at, hitches", [("7.5", True), ("8", False)])
+def test_a_cycle_back_at_its_first_key_between_frames_is_said_to_hitch_at_the_seam(keyframe_files, tmp_path, back_at,
+                                                                                  hitches):
+    result = run_cli(*keyframe_files, "--through", "straight", "half", "most", "--closed", "--key-frames", "1", "3",
+                     "5", back_at, "--mode", "fast", "--format", "npz", "-o", tmp_path / "out", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    said = "back at its first key at frame 7.5, between frames" in result.stderr
+    assert said == hitches, result.stderr
+
+
 def test_key_frames_may_be_negative_in_any_notation():
     from shape_manifold import cli
     args = cli.parse_arguments(["a.obj", "--through", "a", "b", "c", "--key-frames", "-1e1", "-5", "-.5", "-o", "out"])

@@ -51,6 +51,9 @@ with warnings.catch_warnings(record=True) as caught:   # a closed path has no en
     closed_eased_unchanged = bool(np.array_equal(baked_frames(), closed))
     # Frames per segment are in equal steps: a spacing given with them is said to have no effect.
     api.bake(obj, frame_mode='PER_SEGMENT', frames_per_segment=4, spacing='ARC_LENGTH', reconstruction='FAST')
+    # A free path has no keys to move through: a Speed given for it is said to have no effect.
+    api.set_path(obj, 0.5 * np.array(list(api.keyframe_points(obj).values())[:3]))
+    api.bake(obj, frame_count=6, key_speed='EVEN', reconstruction='FAST')
 api.path_through_keyframes(obj, ORDER, closed=False)
 api.bake(obj, frame_count=20, ease_ends=True, reconstruction='FAST')
 np.save(folder / "addon_eased_frames.npy", baked_frames())
